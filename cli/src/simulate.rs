@@ -1,0 +1,142 @@
+//! `cpg-biped simulate`.
+
+use clap::Args;
+use cpg_biped_core::actor::parse_theta_weights;
+use cpg_biped_core::run::{simulate_with, RunConfig};
+use cpg_biped_core::{KneeStop, ModelParams, Terrain, Theta};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    /// θ1..θ8: a preset (ht, rl, rl-flat, rl-slope, zero) or eight comma-separated numbers.
+    #[arg(long, default_value = "ht", value_parser = parse_theta_weights)]
+    theta: [f64; 8],
+    /// θ9, the policy variance; 0 is the deterministic controller.
+    #[arg(long, default_value_t = 0.0)]
+    variance: f64,
+    /// Tonic drive u0 of the oscillators.
+    #[arg(long, default_value_t = 5.5)]
+    u0: f64,
+    /// Terrain slope in degrees (positive = up-slope), starting 0.5 m ahead of the hip.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    slope: f64,
+    /// Model time to simulate, s.
+    #[arg(long, default_value_t = 20.0)]
+    duration: f64,
+    /// Seed of every random draw (initial perturbation, policy noise).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Randomise the initial leg angles (uniform within ±posture.perturbation).
+    #[arg(long)]
+    perturb: bool,
+    /// RK4 step, s; must divide the 0.01 s control interval.
+    #[arg(long, default_value_t = 1e-4)]
+    dt: f64,
+    /// Knee stop variant: smooth or as-printed.
+    #[arg(long, default_value = "smooth")]
+    knee_stop: KneeStop,
+    /// Stop at the first fall instead of simulating the whole duration.
+    #[arg(long)]
+    stop_on_fall: bool,
+    /// Write one row per control step to this CSV file.
+    #[arg(long)]
+    csv: Option<PathBuf>,
+    /// Print exactly one JSON object instead of the human summary.
+    #[arg(long)]
+    json: bool,
+}
+
+const CSV_HEADER: &str = "time_s,x1,h1,a2,a3,a4,a5,dx1,dh1,da2,da3,da4,da5,contact_right,contact_left,tau_hip_r,tau_hip_l,tau_knee_r,tau_knee_l,tau_ankle_r,tau_ankle_l,cost";
+
+pub fn run(args: SimulateArgs) -> Result<(), String> {
+    let mut params = ModelParams::default();
+    params.oscillator.u0 = args.u0;
+    params.timing.dt = args.dt;
+    params.passive.knee_stop = args.knee_stop;
+    if !args.slope.is_finite() {
+        return Err(format!("--slope: must be finite, got {}", args.slope));
+    }
+    params.terrain = Terrain::slope(args.slope);
+    params.validate().map_err(|e| format!("{e}"))?;
+    let theta = Theta::new(args.theta, args.variance);
+    theta
+        .validate("--variance/--theta")
+        .map_err(|e| e.to_string())?;
+    if !(args.duration.is_finite() && args.duration > 0.0) {
+        return Err(format!(
+            "--duration: must be a positive number of seconds, got {}",
+            args.duration
+        ));
+    }
+    let config = RunConfig {
+        theta,
+        seed: args.seed,
+        perturb: args.perturb,
+        duration_s: args.duration,
+        stop_on_fall: args.stop_on_fall,
+    };
+
+    let mut csv = match &args.csv {
+        Some(path) => {
+            let f = File::create(path).map_err(|e| format!("--csv {}: {e}", path.display()))?;
+            let mut w = BufWriter::new(f);
+            writeln!(w, "{CSV_HEADER}").map_err(|e| e.to_string())?;
+            Some(w)
+        }
+        None => None,
+    };
+    let mut io_error = None;
+    let summary = simulate_with(&params, &config, |sim, outcome| {
+        if let Some(w) = csv.as_mut() {
+            let o = sim.outputs();
+            let mut row = format!("{:.4}", outcome.time_s);
+            for v in o.physical {
+                row.push_str(&format!(",{v:.9}"));
+            }
+            for c in o.contact {
+                row.push_str(if c { ",1" } else { ",0" });
+            }
+            for t in o.torques {
+                row.push_str(&format!(",{t:.6}"));
+            }
+            row.push_str(&format!(",{:.9}", outcome.cost));
+            if let Err(e) = writeln!(w, "{row}") {
+                io_error.get_or_insert(e);
+            }
+        }
+    })
+    .map_err(|e| e.to_string())?;
+    if let Some(mut w) = csv {
+        if let Some(e) = io_error {
+            return Err(format!("--csv: {e}"));
+        }
+        w.flush().map_err(|e| format!("--csv: {e}"))?;
+    }
+
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string(&summary).map_err(|e| e.to_string())?
+        );
+    } else {
+        let opt =
+            |v: Option<f64>, unit: &str| v.map_or("n/a".to_string(), |v| format!("{v:.3} {unit}"));
+        println!(
+            "cpg-biped simulate: θ = {:?}, θ9 = {}, slope {}°, u0 {}",
+            args.theta, args.variance, args.slope, args.u0
+        );
+        match summary.fall_time_s {
+            Some(t) => println!("  FELL at t = {t:.3} s"),
+            None => println!("  walked {:.1} s without falling", summary.duration_s),
+        }
+        println!("  distance        {:.3} m", summary.distance_m);
+        println!("  stride period   {}", opt(summary.stride_period_s, "s"));
+        println!("  stride length   {}", opt(summary.stride_length_m, "m"));
+        println!("  speed           {}", opt(summary.speed_mps, "m/s"));
+        println!("  mean hip height {:.3} m", summary.mean_hip_height_m);
+        println!("  mean cost       {:.4}", summary.mean_cost);
+    }
+    Ok(())
+}

@@ -1,0 +1,28 @@
+//! # cpg-biped core
+//!
+//! The CPG-coupled Taga (1991) biped and the CPG-actor-critic of Mori, Nakamura, Sato &
+//! Ishii (AAAI 2004). Equations and constants follow `MODEL.md` (shared with the project);
+//! comments cite its sections and the paper's equation numbers.
+//!
+//! Modules are named after what they hold: [`body`] (linkage dynamics), [`contact`]
+//! (ground), [`terrain`], [`oscillator`] (basic CPG and torques), [`actor`] (feedback,
+//! policy), [`cost`], [`sim`] (the coupled system, RK4, control), [`gait`] (metrics),
+//! [`run`] (whole runs). No I/O happens here; everything builds for wasm32.
+
+pub mod actor;
+pub mod body;
+pub mod contact;
+pub mod cost;
+pub mod error;
+pub mod gait;
+pub mod oscillator;
+pub mod params;
+pub mod run;
+pub mod sim;
+pub mod terrain;
+
+pub use actor::{Theta, ThetaPreset};
+pub use error::{Error, Result};
+pub use params::{KneeStop, ModelParams};
+pub use sim::{Control, SimState, Simulation, StepOutcome};
+pub use terrain::Terrain;

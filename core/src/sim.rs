@@ -1,0 +1,567 @@
+//! The CPG-coupled system (eq. 6): body, ground, passive elements and the basic CPG,
+//! integrated by RK4 at `dt` (MODEL.md section 7) and driven by an actor every control
+//! interval with a zero-order hold (MODEL.md section 6).
+//!
+//! Contract (Gymnasium-like): [`Simulation::reset`] lays the initial posture,
+//! [`Simulation::step`] advances one control interval (0.01 s by default) under a
+//! [`Control`] and returns the cost of eq. (21) of the state it ends in. Stepping is
+//! deterministic: the whole dynamic state, RNG included, is [`SimState`], which
+//! [`Simulation::snapshot`] and [`Simulation::restore`] copy out and back bit for bit.
+
+use crate::actor::{policy_mean, sensory_feedback, Feedback, Theta};
+use crate::body::{self, BodyConstants, Leg, LegKinematics, HIP_X, HIP_Y};
+use crate::contact::{ground_force, GroundForce};
+use crate::cost::step_cost;
+use crate::error::{invalid, Error, Result};
+use crate::oscillator::{
+    action_to_inputs, joint_torques, NeuronVector, Oscillator, JOINTS, NEURONS,
+};
+use crate::params::{KneeStop, ModelParams};
+use nalgebra::{SVector, Vector2, Vector6};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::FRAC_PI_2;
+
+/// Length of the coupled state: q (6), q̇ (6), u (12), v (12).
+pub const STATE_DIM: usize = 36;
+/// The coupled state vector (x, ν).
+pub type StateVector = SVector<f64, STATE_DIM>;
+
+const QD: usize = 6;
+const U: usize = 12;
+const V: usize = 24;
+
+/// A foot must have been in the air this long before a contact counts as a touch-down
+/// for gait metrics, s (filters the grazes at lift-off; a choice).
+pub const MIN_SWING_TIME_S: f64 = 0.1;
+
+/// How the action u of one control interval is chosen (MODEL.md section 6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Control {
+    /// u = μ(θ, ω); θ9 is ignored. Taga's controller sampled every interval.
+    Deterministic(Theta),
+    /// u ~ N(μ(θ, ω), θ9), drawn from the simulation's RNG; θ9 = 0 draws nothing.
+    Stochastic(Theta),
+    /// u given by the caller, who plays the actor.
+    External([f64; JOINTS]),
+}
+
+/// Why a run counts as fallen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FallCause {
+    /// The hip dropped below `fall.min_hip_height` above the terrain.
+    HipTooLow,
+    /// The state became non-finite.
+    NonFinite,
+}
+
+/// A fall: when and why.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Fall {
+    pub time_s: f64,
+    pub cause: FallCause,
+}
+
+/// A foot touching down after a swing of at least [`MIN_SWING_TIME_S`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Touchdown {
+    pub time_s: f64,
+    pub ankle_x: f64,
+}
+
+/// The complete dynamic state: with the same `Simulation` parameters, restoring it
+/// continues a run bit-identically.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimState {
+    /// (q, q̇, u, v).
+    pub x: StateVector,
+    /// Touch-down anchors (x_a0, y_a0) of the right and left ankle, m.
+    pub anchors: [Vector2<f64>; 2],
+    /// The action held over the current interval.
+    pub held_action: [f64; JOINTS],
+    /// a4, a5 at the previous observation, for the interval-averaged rates.
+    pub prev_shank_angles: [f64; 2],
+    /// Integration steps taken since reset.
+    pub steps: u64,
+    /// Integration steps each foot has been out of geometric contact.
+    pub air_steps: [u64; 2],
+    /// The first fall, if any.
+    pub fall: Option<Fall>,
+    /// The generator of perturbations and policy noise.
+    pub rng: ChaCha8Rng,
+}
+
+/// What one control interval did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepOutcome {
+    /// Model time at the end of the interval, s.
+    pub time_s: f64,
+    /// Cost of eq. (21) of the state at the end of the interval.
+    pub cost: f64,
+    /// True once the robot has fallen (at any time up to the end of the interval).
+    pub fallen: bool,
+    /// ω observed at the start of the interval.
+    pub feedback: Feedback,
+    /// μ(θ, ω) (zero for an external actor).
+    pub mean: [f64; JOINTS],
+    /// The action u held over the interval.
+    pub action: [f64; JOINTS],
+    /// Right and left touch-downs within the interval.
+    pub touchdowns: [Option<Touchdown>; 2],
+}
+
+/// Instantaneous quantities of a state, for output and drawing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outputs {
+    /// x = (x1, h1, a2, a3, a4, a5, ẋ1, ḣ1, ȧ2, ȧ3, ȧ4, ȧ5); a_i = φ_i − π/2.
+    pub physical: [f64; 12],
+    /// Neuron outputs y1..y12.
+    pub neuron_outputs: [f64; NEURONS],
+    /// Joint torques (hip R, hip L, knee R, knee L, ankle R, ankle L), N·m.
+    pub torques: [f64; JOINTS],
+    /// Ξ4, Ξ5 = step(Fy).
+    pub contact: [bool; 2],
+    /// Ground forces (Fx, Fy) at the right and left ankle, N.
+    pub ground_forces: [[f64; 2]; 2],
+    /// Hip, right knee, left knee, right ankle, left ankle, (x, y) in m.
+    pub joints: [[f64; 2]; 5],
+    /// Hip height above the terrain under it, m.
+    pub hip_height: f64,
+    /// Ankle heights above the terrain under them, m.
+    pub ankle_heights: [f64; 2],
+}
+
+/// Immutable model data derived from `ModelParams`.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub params: ModelParams,
+    pub body: BodyConstants,
+    pub oscillator: Oscillator,
+    pub steps_per_interval: u32,
+}
+
+impl Model {
+    /// Validates `params` and derives the constants.
+    pub fn new(params: ModelParams) -> Result<Self> {
+        params.validate()?;
+        Ok(Self {
+            body: BodyConstants::new(&params.body),
+            oscillator: Oscillator::new(&params.oscillator),
+            steps_per_interval: params.timing.steps_per_interval(),
+            params,
+        })
+    }
+
+    /// The initial posture of MODEL.md section 8, each φ perturbed uniformly within
+    /// ±`posture.perturbation` when `perturb` is set; neurons zero, at rest.
+    pub fn initial_state(&self, perturb: bool, rng: &mut ChaCha8Rng) -> StateVector {
+        let p = &self.params.posture;
+        let mut x = StateVector::zeros();
+        x[HIP_X] = p.hip_x;
+        x[HIP_Y] = p.hip_height + self.params.terrain.height(p.hip_x);
+        x[Leg::Right.thigh()] = p.right_leg_angle;
+        x[Leg::Right.shank()] = p.right_leg_angle;
+        x[Leg::Left.thigh()] = p.left_leg_angle;
+        x[Leg::Left.shank()] = p.left_leg_angle;
+        if perturb && p.perturbation > 0.0 {
+            for i in 2..6 {
+                x[i] += rng.random_range(-p.perturbation..=p.perturbation);
+            }
+        }
+        x
+    }
+
+    #[inline]
+    fn legs(&self, q: &Vector6<f64>, qd: &Vector6<f64>) -> [LegKinematics; 2] {
+        [
+            body::leg_kinematics(&self.body, q, qd, Leg::Right),
+            body::leg_kinematics(&self.body, q, qd, Leg::Left),
+        ]
+    }
+
+    /// The time derivative of the coupled state (eq. 6) with the anchors and the neuron
+    /// inputs held; also returns the ground forces and joint torques it used.
+    #[inline]
+    pub fn evaluate(
+        &self,
+        x: &StateVector,
+        anchors: &[Vector2<f64>; 2],
+        inputs: &NeuronVector,
+    ) -> (StateVector, [GroundForce; 2], [f64; JOINTS]) {
+        let q: Vector6<f64> = x.fixed_rows::<6>(0).into_owned();
+        let qd: Vector6<f64> = x.fixed_rows::<6>(QD).into_owned();
+        let u: NeuronVector = x.fixed_rows::<NEURONS>(U).into_owned();
+        let v: NeuronVector = x.fixed_rows::<NEURONS>(V).into_owned();
+        let legs = self.legs(&q, &qd);
+        let p = &self.params;
+
+        let mut gen = Vector6::zeros();
+        let mut forces = [GroundForce {
+            force: Vector2::zeros(),
+            touching: false,
+        }; 2];
+        for leg in Leg::BOTH {
+            let k = &legs[leg as usize];
+            let gf = ground_force(
+                &p.ground,
+                &p.terrain,
+                k.ankle,
+                k.ankle_velocity,
+                anchors[leg as usize],
+            );
+            body::add_ankle_force(&self.body, k, leg, gf.force, &mut gen);
+            forces[leg as usize] = gf;
+        }
+        let y = Oscillator::outputs(&u);
+        let torques = joint_torques(
+            &p.torque,
+            &y,
+            [forces[0].indicator(), forces[1].indicator()],
+        );
+        let pass = &p.passive;
+        for leg in Leg::BOTH {
+            let (t, s) = (leg.thigh(), leg.shank());
+            let i = leg as usize;
+            // Active torques: hip +1 on the thigh; knee +1 thigh, −1 shank; ankle −1 shank.
+            gen[t] += torques[i] + torques[2 + i];
+            gen[s] -= torques[2 + i] + torques[4 + i];
+            // Passive hip damping on the absolute thigh rate.
+            gen[t] -= pass.hip_damping * (q[t] - FRAC_PI_2).abs() * qd[t];
+            // Passive knee: damping, stop damping and the stop S(Δ).
+            let hyperextension = q[t] - q[s];
+            let over = hyperextension.max(0.0);
+            let stop = match pass.knee_stop {
+                KneeStop::Smooth => over,
+                KneeStop::AsPrinted => {
+                    if hyperextension > 0.0 {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                }
+            };
+            let knee = -(pass.knee_damping + pass.knee_stop_damping * over) * (qd[t] - qd[s])
+                - pass.knee_stop_stiffness * stop;
+            gen[t] += knee;
+            gen[s] -= knee;
+        }
+        let qdd = body::accelerations(&self.body, &legs, &qd, &gen);
+        let (du, dv) = self.oscillator.derivatives(&u, &v, &y, inputs);
+
+        let mut dx = StateVector::zeros();
+        dx.fixed_rows_mut::<6>(0).copy_from(&qd);
+        dx.fixed_rows_mut::<6>(QD).copy_from(&qdd);
+        dx.fixed_rows_mut::<NEURONS>(U).copy_from(&du);
+        dx.fixed_rows_mut::<NEURONS>(V).copy_from(&dv);
+        (dx, forces, torques)
+    }
+
+    /// One classical RK4 step of `dt` with the anchors and inputs held (MODEL.md section 7).
+    #[inline]
+    pub fn rk4_step(
+        &self,
+        x: &StateVector,
+        anchors: &[Vector2<f64>; 2],
+        inputs: &NeuronVector,
+        dt: f64,
+    ) -> StateVector {
+        let k1 = self.evaluate(x, anchors, inputs).0;
+        let k2 = self.evaluate(&(x + k1 * (0.5 * dt)), anchors, inputs).0;
+        let k3 = self.evaluate(&(x + k2 * (0.5 * dt)), anchors, inputs).0;
+        let k4 = self.evaluate(&(x + k3 * dt), anchors, inputs).0;
+        x + (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0)
+    }
+
+    /// Ankle positions of a state, m.
+    #[inline]
+    pub fn ankles(&self, x: &StateVector) -> [Vector2<f64>; 2] {
+        let q: Vector6<f64> = x.fixed_rows::<6>(0).into_owned();
+        let legs = self.legs(&q, &Vector6::zeros());
+        [legs[0].ankle, legs[1].ankle]
+    }
+
+    /// Hip height above the terrain under it, m.
+    #[inline]
+    pub fn hip_height(&self, x: &StateVector) -> f64 {
+        x[HIP_Y] - self.params.terrain.height(x[HIP_X])
+    }
+}
+
+/// The CPG-coupled biped: a [`Model`] and its dynamic [`SimState`].
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    model: Model,
+    state: SimState,
+}
+
+impl Simulation {
+    /// A simulation at the unperturbed initial posture, its RNG seeded with `seed`.
+    pub fn new(params: ModelParams, seed: u64) -> Result<Self> {
+        let model = Model::new(params)?;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let state = Self::initial(&model, false, &mut rng);
+        Ok(Self { model, state })
+    }
+
+    fn initial(model: &Model, perturb: bool, rng: &mut ChaCha8Rng) -> SimState {
+        let x = model.initial_state(perturb, rng);
+        SimState {
+            anchors: model.ankles(&x),
+            prev_shank_angles: [
+                x[Leg::Right.shank()] - FRAC_PI_2,
+                x[Leg::Left.shank()] - FRAC_PI_2,
+            ],
+            x,
+            held_action: [0.0; JOINTS],
+            steps: 0,
+            air_steps: [0; 2],
+            fall: None,
+            rng: rng.clone(),
+        }
+    }
+
+    /// Back to the initial posture. `seed: Some(s)` reseeds the RNG first; `None` goes on
+    /// with the current RNG stream (successive episodes). `perturb` draws the leg angles.
+    pub fn reset(&mut self, seed: Option<u64>, perturb: bool) {
+        let mut rng = match seed {
+            Some(s) => ChaCha8Rng::seed_from_u64(s),
+            None => self.state.rng.clone(),
+        };
+        self.state = Self::initial(&self.model, perturb, &mut rng);
+    }
+
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+    pub fn params(&self) -> &ModelParams {
+        &self.model.params
+    }
+    pub fn state(&self) -> &SimState {
+        &self.state
+    }
+    /// A copy of the whole dynamic state.
+    pub fn snapshot(&self) -> SimState {
+        self.state.clone()
+    }
+    /// Restores a snapshot taken from a simulation with the same parameters.
+    pub fn restore(&mut self, snapshot: SimState) -> Result<()> {
+        if snapshot.x.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidState(
+                "snapshot holds a non-finite state".into(),
+            ));
+        }
+        self.state = snapshot;
+        Ok(())
+    }
+
+    /// Model time, s.
+    pub fn time(&self) -> f64 {
+        self.state.steps as f64 * self.model.params.timing.dt
+    }
+    /// True once the robot has fallen.
+    pub fn fallen(&self) -> bool {
+        self.state.fall.is_some()
+    }
+    pub fn fall(&self) -> Option<Fall> {
+        self.state.fall
+    }
+
+    /// The feedback ω the actor would observe now (MODEL.md section 6).
+    pub fn feedback(&self) -> Feedback {
+        let x = &self.state.x;
+        let a = |i: usize| x[i] - FRAC_PI_2;
+        let contact = self.contact_indicators();
+        let dtc = self.model.params.timing.control_interval;
+        let rates = [
+            (a(Leg::Right.shank()) - self.state.prev_shank_angles[0]) / dtc,
+            (a(Leg::Left.shank()) - self.state.prev_shank_angles[1]) / dtc,
+        ];
+        sensory_feedback(
+            [
+                a(Leg::Right.thigh()),
+                a(Leg::Left.thigh()),
+                a(Leg::Right.shank()),
+                a(Leg::Left.shank()),
+            ],
+            contact,
+            rates,
+        )
+    }
+
+    fn contact_indicators(&self) -> [bool; 2] {
+        let (_, forces, _) = self.evaluate_now();
+        [forces[0].indicator(), forces[1].indicator()]
+    }
+
+    fn evaluate_now(&self) -> (StateVector, [GroundForce; 2], [f64; JOINTS]) {
+        let inputs = action_to_inputs(&self.state.held_action);
+        self.model
+            .evaluate(&self.state.x, &self.state.anchors, &inputs)
+    }
+
+    /// Advances one control interval under `control`.
+    ///
+    /// Errors: a non-finite external action (naming `action[k]`), or a state that became
+    /// non-finite (the state is left at the last finite step and the run counts as fallen).
+    pub fn step(&mut self, control: &Control) -> Result<StepOutcome> {
+        let feedback = self.feedback();
+        let (mean, action) = match control {
+            Control::Deterministic(theta) => {
+                let m = policy_mean(theta, &feedback);
+                (m, m)
+            }
+            Control::Stochastic(theta) => {
+                let m = policy_mean(theta, &feedback);
+                let sd = theta.variance().sqrt();
+                let mut u = m;
+                if sd > 0.0 {
+                    for uk in u.iter_mut() {
+                        let z: f64 = self.state.rng.sample(StandardNormal);
+                        *uk += sd * z;
+                    }
+                }
+                (m, u)
+            }
+            Control::External(u) => {
+                for (k, uk) in u.iter().enumerate() {
+                    if !uk.is_finite() {
+                        return Err(invalid(
+                            format!("action[{k}]"),
+                            format!("must be finite, got {uk}"),
+                        ));
+                    }
+                }
+                ([0.0; JOINTS], *u)
+            }
+        };
+        let touchdowns = self.advance_interval(action)?;
+        let out_state = &self.state.x;
+        let ankles = self.model.ankles(out_state);
+        let terrain = &self.model.params.terrain;
+        let cost = step_cost(
+            self.model.hip_height(out_state),
+            [
+                ankles[0].y - terrain.height(ankles[0].x),
+                ankles[1].y - terrain.height(ankles[1].x),
+            ],
+            out_state[QD + HIP_X],
+        );
+        Ok(StepOutcome {
+            time_s: self.time(),
+            cost,
+            fallen: self.fallen(),
+            feedback,
+            mean,
+            action,
+            touchdowns,
+        })
+    }
+
+    /// Holds `action` for one control interval of RK4 steps, updating anchors between
+    /// steps (never inside RK4 stages), and detecting falls and touch-downs.
+    fn advance_interval(&mut self, action: [f64; JOINTS]) -> Result<[Option<Touchdown>; 2]> {
+        let m = &self.model;
+        let dt = m.params.timing.dt;
+        let min_swing_steps = (MIN_SWING_TIME_S / dt).round() as u64;
+        let st = &mut self.state;
+        st.held_action = action;
+        st.prev_shank_angles = [
+            st.x[Leg::Right.shank()] - FRAC_PI_2,
+            st.x[Leg::Left.shank()] - FRAC_PI_2,
+        ];
+        let inputs = action_to_inputs(&action);
+        let mut touchdowns = [None; 2];
+        for _ in 0..m.steps_per_interval {
+            let next = m.rk4_step(&st.x, &st.anchors, &inputs, dt);
+            if !next.sum().is_finite() {
+                let time_s = st.steps as f64 * dt;
+                st.fall.get_or_insert(Fall {
+                    time_s,
+                    cause: FallCause::NonFinite,
+                });
+                return Err(Error::NonFinite { time_s });
+            }
+            st.x = next;
+            st.steps += 1;
+            let time_s = st.steps as f64 * dt;
+            let ankles = m.ankles(&st.x);
+            for i in 0..2 {
+                let in_air = ankles[i].y >= m.params.terrain.height(ankles[i].x);
+                if in_air {
+                    st.anchors[i] = ankles[i];
+                    st.air_steps[i] += 1;
+                } else {
+                    if st.air_steps[i] >= min_swing_steps {
+                        touchdowns[i] = Some(Touchdown {
+                            time_s,
+                            ankle_x: ankles[i].x,
+                        });
+                    }
+                    st.air_steps[i] = 0;
+                }
+            }
+            if st.fall.is_none() && m.hip_height(&st.x) < m.params.fall.min_hip_height {
+                st.fall = Some(Fall {
+                    time_s,
+                    cause: FallCause::HipTooLow,
+                });
+            }
+        }
+        Ok(touchdowns)
+    }
+
+    /// Outputs of the current state.
+    pub fn outputs(&self) -> Outputs {
+        let x = &self.state.x;
+        let (_, forces, torques) = self.evaluate_now();
+        let q: Vector6<f64> = x.fixed_rows::<6>(0).into_owned();
+        let qd: Vector6<f64> = x.fixed_rows::<6>(QD).into_owned();
+        let legs = self.model.legs(&q, &qd);
+        let terrain = &self.model.params.terrain;
+        let mut physical = [0.0; 12];
+        for i in 0..6 {
+            physical[i] = q[i] - if i >= 2 { FRAC_PI_2 } else { 0.0 };
+            physical[6 + i] = qd[i];
+        }
+        let u: NeuronVector = x.fixed_rows::<NEURONS>(U).into_owned();
+        let y = Oscillator::outputs(&u);
+        let p = |v: Vector2<f64>| [v.x, v.y];
+        Outputs {
+            physical,
+            neuron_outputs: y.into(),
+            torques,
+            contact: [forces[0].indicator(), forces[1].indicator()],
+            ground_forces: [p(forces[0].force), p(forces[1].force)],
+            joints: [
+                [q[HIP_X], q[HIP_Y]],
+                p(legs[0].knee),
+                p(legs[1].knee),
+                p(legs[0].ankle),
+                p(legs[1].ankle),
+            ],
+            hip_height: self.model.hip_height(x),
+            ankle_heights: [
+                legs[0].ankle.y - terrain.height(legs[0].ankle.x),
+                legs[1].ankle.y - terrain.height(legs[1].ankle.x),
+            ],
+        }
+    }
+
+    /// Total mechanical energy of the linkage, J (for tests and diagnostics).
+    pub fn mechanical_energy(&self) -> f64 {
+        let x = &self.state.x;
+        body::mechanical_energy(
+            &self.model.body,
+            &x.fixed_rows::<6>(0).into_owned(),
+            &x.fixed_rows::<6>(QD).into_owned(),
+        )
+    }
+
+    /// Mutable access to the coupled state, for tests and for impulses (e.g. a push on the
+    /// hip). Anchors are kept; the caller keeps the state finite.
+    pub fn state_mut(&mut self) -> &mut SimState {
+        &mut self.state
+    }
+}

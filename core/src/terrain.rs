@@ -1,0 +1,132 @@
+//! Terrain as a height profile y_g(x) (MODEL.md section 3). Heights in m, x in m.
+
+use crate::error::{check_finite, invalid, Result};
+use serde::{Deserialize, Serialize};
+
+/// A terrain height profile. Positive slope degrees climb in +x (an up-slope).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
+pub enum Terrain {
+    /// y_g = 0.
+    #[default]
+    Level,
+    /// y_g = tan(degrees)·max(0, x − start_x); `start_x` defaults to 0.5 m (a choice).
+    Slope { degrees: f64, start_x: f64 },
+    /// Piecewise-linear through `points` (x, y), sorted by x; constant beyond both ends.
+    Profile { points: Vec<(f64, f64)> },
+}
+
+/// Where a slope begins by default, m (MODEL.md section 3, a choice).
+pub const DEFAULT_SLOPE_START_X: f64 = 0.5;
+
+impl Terrain {
+    /// A slope of `degrees` starting at the default x_s = 0.5 m; 0° is `Level`.
+    pub fn slope(degrees: f64) -> Self {
+        if degrees == 0.0 {
+            Terrain::Level
+        } else {
+            Terrain::Slope {
+                degrees,
+                start_x: DEFAULT_SLOPE_START_X,
+            }
+        }
+    }
+
+    /// Terrain height at `x`, m.
+    #[inline]
+    pub fn height(&self, x: f64) -> f64 {
+        match self {
+            Terrain::Level => 0.0,
+            Terrain::Slope { degrees, start_x } => {
+                degrees.to_radians().tan() * (x - start_x).max(0.0)
+            }
+            Terrain::Profile { points } => profile_height(points, x),
+        }
+    }
+
+    /// The slope angle at the start, degrees (0 for level or profiles), for display.
+    pub fn slope_degrees(&self) -> f64 {
+        match self {
+            Terrain::Slope { degrees, .. } => *degrees,
+            _ => 0.0,
+        }
+    }
+
+    pub(crate) fn validate(&self, field: &str) -> Result<()> {
+        match self {
+            Terrain::Level => Ok(()),
+            Terrain::Slope { degrees, start_x } => {
+                check_finite(&format!("{field}.degrees"), *degrees)?;
+                check_finite(&format!("{field}.start_x"), *start_x)?;
+                if degrees.abs() >= 45.0 {
+                    return Err(invalid(
+                        format!("{field}.degrees"),
+                        format!("must lie strictly between -45 and 45, got {degrees}"),
+                    ));
+                }
+                Ok(())
+            }
+            Terrain::Profile { points } => {
+                if points.is_empty() {
+                    return Err(invalid(
+                        format!("{field}.points"),
+                        "needs at least one point",
+                    ));
+                }
+                for (i, &(x, y)) in points.iter().enumerate() {
+                    check_finite(&format!("{field}.points[{i}].x"), x)?;
+                    check_finite(&format!("{field}.points[{i}].y"), y)?;
+                    if i > 0 && x <= points[i - 1].0 {
+                        return Err(invalid(
+                            format!("{field}.points[{i}].x"),
+                            "points must be sorted by strictly increasing x",
+                        ));
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+}
+
+fn profile_height(points: &[(f64, f64)], x: f64) -> f64 {
+    let i = points.partition_point(|p| p.0 <= x);
+    if i == 0 {
+        return points[0].1;
+    }
+    if i == points.len() {
+        return points[i - 1].1;
+    }
+    let (x0, y0) = points[i - 1];
+    let (x1, y1) = points[i];
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slope_starts_at_start_x_and_rises_by_tan() {
+        let t = Terrain::slope(5.7);
+        assert_eq!(t.height(0.4), 0.0);
+        let expect = 5.7f64.to_radians().tan() * 1.5;
+        assert!((t.height(2.0) - expect).abs() < 1e-15);
+        assert!(Terrain::slope(-2.9).height(3.0) < 0.0);
+    }
+
+    #[test]
+    fn profile_interpolates_and_is_flat_outside() {
+        let t = Terrain::Profile {
+            points: vec![(0.0, 0.0), (1.0, 0.1), (2.0, 0.1)],
+        };
+        assert_eq!(t.height(-5.0), 0.0);
+        assert!((t.height(0.5) - 0.05).abs() < 1e-15);
+        assert_eq!(t.height(9.0), 0.1);
+        let bad = Terrain::Profile {
+            points: vec![(1.0, 0.0), (0.5, 0.0)],
+        };
+        let err = bad.validate("terrain").unwrap_err().to_string();
+        assert!(err.contains("terrain.points[1].x"), "{err}");
+    }
+}
