@@ -86,6 +86,15 @@ pub fn segment_direction_derivative(sin: f64, cos: f64) -> Vector2<f64> {
     Vector2::new(-sin, -cos)
 }
 
+/// (sin φ, cos φ) evaluated through a = φ − π/2, the angle from the vertical: sin φ = cos a,
+/// cos φ = −sin a. Legs stay near vertical, so `libm::sincos` takes its fast path without
+/// range reduction. `libm` (pure Rust) gives the same bits natively and in wasm.
+#[inline(always)]
+pub fn sin_cos_near_vertical(phi: f64) -> (f64, f64) {
+    let (sa, ca) = libm::sincos(phi - std::f64::consts::FRAC_PI_2);
+    (ca, -sa)
+}
+
 /// Positions and velocities of one leg's joints, m and m/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LegKinematics {
@@ -105,8 +114,8 @@ pub fn leg_kinematics(
     qd: &Vector6<f64>,
     leg: Leg,
 ) -> LegKinematics {
-    let (st, ct) = q[leg.thigh()].sin_cos();
-    let (ss, cs) = q[leg.shank()].sin_cos();
+    let (st, ct) = sin_cos_near_vertical(q[leg.thigh()]);
+    let (ss, cs) = sin_cos_near_vertical(q[leg.shank()]);
     let hip = Vector2::new(q[HIP_X], q[HIP_Y]);
     let knee = hip + segment_direction(st, ct) * c.thigh_length;
     let ankle = knee + segment_direction(ss, cs) * c.shank_length;
@@ -145,7 +154,7 @@ pub fn add_ankle_force(
 /// M has the block form [[m I, Bᵣᵀ, Bₗᵀ], [Bᵣ, Aᵣ, 0], [Bₗ, 0, Aₗ]], with a 2×2 block
 /// per leg. It is solved exactly by a Schur complement on the hip block.
 /// Gravity is included here. Returns q̈.
-#[inline]
+#[inline(always)]
 pub fn accelerations(
     c: &BodyConstants,
     legs: &[LegKinematics; 2],
@@ -171,8 +180,8 @@ pub fn accelerations(
         let sin_d = st * cs - ct * ss;
         let j_ts = c.thigh_shank_coupling * cos_d;
         let a = Matrix2::new(c.thigh_inertia, j_ts, j_ts, c.shank_inertia);
-        let det = c.thigh_inertia * c.shank_inertia - j_ts * j_ts;
-        let a_inv = Matrix2::new(c.shank_inertia, -j_ts, -j_ts, c.thigh_inertia) / det;
+        let inv_det = 1.0 / (c.thigh_inertia * c.shank_inertia - j_ts * j_ts);
+        let a_inv = Matrix2::new(c.shank_inertia, -j_ts, -j_ts, c.thigh_inertia) * inv_det;
         debug_assert!((a * a_inv - Matrix2::identity()).norm() < 1e-9);
         // Rows: thigh, shank; columns: x, y.
         let b = Matrix2::new(
@@ -198,10 +207,10 @@ pub fn accelerations(
         leg_inv[leg as usize] = a_inv;
         coupling[leg as usize] = b;
     }
-    let det = schur.m11 * schur.m22 - schur.m12 * schur.m21;
+    let inv_det = 1.0 / (schur.m11 * schur.m22 - schur.m12 * schur.m21);
     let hip_acc = Vector2::new(
-        (schur.m22 * hip_rhs.x - schur.m12 * hip_rhs.y) / det,
-        (schur.m11 * hip_rhs.y - schur.m21 * hip_rhs.x) / det,
+        (schur.m22 * hip_rhs.x - schur.m12 * hip_rhs.y) * inv_det,
+        (schur.m11 * hip_rhs.y - schur.m21 * hip_rhs.x) * inv_det,
     );
     let mut qdd = Vector6::zeros();
     qdd[HIP_X] = hip_acc.x;
@@ -224,8 +233,8 @@ pub fn mechanical_energy(c: &BodyConstants, q: &Vector6<f64>, qd: &Vector6<f64>)
     let mut kinetic = 0.5 * m_body * hip_v.norm_squared();
     let mut potential = m_body * c.gravity * hip.y;
     for leg in Leg::BOTH {
-        let (st, ct) = q[leg.thigh()].sin_cos();
-        let (ss, cs) = q[leg.shank()].sin_cos();
+        let (st, ct) = sin_cos_near_vertical(q[leg.thigh()]);
+        let (ss, cs) = sin_cos_near_vertical(q[leg.shank()]);
         let (wt, ws) = (qd[leg.thigh()], qd[leg.shank()]);
         let dt_ = segment_direction_derivative(st, ct);
         let ds = segment_direction_derivative(ss, cs);

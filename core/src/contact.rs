@@ -14,6 +14,8 @@ pub struct GroundForce {
     pub force: Vector2<f64>,
     /// Geometric contact: y_a < y_g(x_a).
     pub touching: bool,
+    /// Where the ankle was, m (to move the anchor of an airborne foot).
+    pub ankle: Vector2<f64>,
 }
 
 impl GroundForce {
@@ -39,11 +41,13 @@ pub fn ground_force(
         GroundForce {
             force: Vector2::new(fx, fy),
             touching: true,
+            ankle,
         }
     } else {
         GroundForce {
             force: Vector2::zeros(),
             touching: false,
+            ankle,
         }
     }
 }

@@ -27,7 +27,7 @@ mod tests {
     fn cost_terms_follow_eq_21() {
         // Upright and fast: c_h = -(1.0 - 0.9) = -0.1, penalty (0.8)^2, c_s = -1.
         let c = step_cost(1.0, [0.0, 0.05], 2.0);
-        assert!((c - (0.1 * -0.1 + 0.64 + 0.0002 * -1.0)).abs() < 1e-15);
+        assert!((c - (0.1 * -0.1 + 0.64 + -0.0002)).abs() < 1e-15);
         // Hip 1.8 m above the lower foot: the penalty vanishes.
         let c = step_cost(1.9, [0.1, 0.2], -0.5);
         assert!((c - (0.1 * -0.9 + 0.0 + 0.0002 * 0.5)).abs() < 1e-15);

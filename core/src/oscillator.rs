@@ -15,10 +15,55 @@ pub const JOINTS: usize = 6;
 
 pub type NeuronVector = SVector<f64, NEURONS>;
 
-/// The fixed network: weights w_ij (from j to i), time constants, β and u0.
+/// Which of the three weights of MODEL.md section 4 a synapse carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Synapse {
+    /// Between the flexor and extensor of one pair.
+    FlexorExtensor,
+    /// Between the left and right hips.
+    HipHip,
+    /// From a hip neuron to the same side's knee or ankle extensor.
+    HipToExtensor,
+}
+
+/// The non-zero entries of W as (to, from, kind), 0-based (MODEL.md section 4).
+pub const TOPOLOGY: [(usize, usize, Synapse); 24] = {
+    use Synapse::*;
+    [
+        (0, 1, FlexorExtensor),
+        (1, 0, FlexorExtensor),
+        (2, 3, FlexorExtensor),
+        (3, 2, FlexorExtensor),
+        (4, 5, FlexorExtensor),
+        (5, 4, FlexorExtensor),
+        (6, 7, FlexorExtensor),
+        (7, 6, FlexorExtensor),
+        (8, 9, FlexorExtensor),
+        (9, 8, FlexorExtensor),
+        (10, 11, FlexorExtensor),
+        (11, 10, FlexorExtensor),
+        // w13 = w31 = w24 = w42
+        (0, 2, HipHip),
+        (2, 0, HipHip),
+        (1, 3, HipHip),
+        (3, 1, HipHip),
+        // w61 = w62 = w10,1 = w10,2 and w83 = w84 = w12,3 = w12,4
+        (5, 0, HipToExtensor),
+        (5, 1, HipToExtensor),
+        (9, 0, HipToExtensor),
+        (9, 1, HipToExtensor),
+        (7, 2, HipToExtensor),
+        (7, 3, HipToExtensor),
+        (11, 2, HipToExtensor),
+        (11, 3, HipToExtensor),
+    ]
+};
+
+/// The fixed network: weights of W by synapse kind, time constants, β and u0.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Oscillator {
-    pub weights: SMatrix<f64, NEURONS, NEURONS>,
+    /// Weights indexed by `Synapse as usize`.
+    pub synapse_weights: [f64; 3],
     pub inv_tau: NeuronVector,
     pub inv_tau_adapt: NeuronVector,
     pub beta: f64,
@@ -28,23 +73,6 @@ pub struct Oscillator {
 impl Oscillator {
     /// Builds W and the time constants of MODEL.md section 4.
     pub fn new(p: &OscillatorParams) -> Self {
-        let mut w = SMatrix::<f64, NEURONS, NEURONS>::zeros();
-        for pair in 0..JOINTS {
-            let (f, e) = (2 * pair, 2 * pair + 1);
-            w[(f, e)] = p.w_flexor_extensor;
-            w[(e, f)] = p.w_flexor_extensor;
-        }
-        // Left–right hips: w13 = w31 = w24 = w42.
-        for (i, j) in [(0, 2), (2, 0), (1, 3), (3, 1)] {
-            w[(i, j)] = p.w_hip_hip;
-        }
-        // Each hip's neurons to the same side's knee and ankle extensors.
-        for (hip_flexor, knee_extensor, ankle_extensor) in [(0, 5, 9), (2, 7, 11)] {
-            for hip in [hip_flexor, hip_flexor + 1] {
-                w[(knee_extensor, hip)] = p.w_hip_to_extensor;
-                w[(ankle_extensor, hip)] = p.w_hip_to_extensor;
-            }
-        }
         let mut inv_tau = NeuronVector::zeros();
         let mut inv_tau_adapt = NeuronVector::zeros();
         for i in 0..NEURONS {
@@ -58,7 +86,7 @@ impl Oscillator {
                 };
         }
         Self {
-            weights: w,
+            synapse_weights: [p.w_flexor_extensor, p.w_hip_hip, p.w_hip_to_extensor],
             inv_tau,
             inv_tau_adapt,
             beta: p.beta,
@@ -66,15 +94,50 @@ impl Oscillator {
         }
     }
 
+    /// The dense weight matrix W (row i = target neuron).
+    pub fn weight_matrix(&self) -> SMatrix<f64, NEURONS, NEURONS> {
+        let mut w = SMatrix::zeros();
+        for (to, from, kind) in TOPOLOGY {
+            w[(to, from)] = self.synapse_weights[kind as usize];
+        }
+        w
+    }
+
+    /// du += W·y, written out for the fixed [`TOPOLOGY`] (a test checks it against W).
+    #[inline(always)]
+    fn add_synaptic_drive(&self, y: &NeuronVector, du: &mut NeuronVector) {
+        let [w_pair, w_hips, w_ext] = self.synapse_weights;
+        for pair in 0..JOINTS {
+            let (f, e) = (2 * pair, 2 * pair + 1);
+            du[f] += w_pair * y[e];
+            du[e] += w_pair * y[f];
+        }
+        du[0] += w_hips * y[2];
+        du[2] += w_hips * y[0];
+        du[1] += w_hips * y[3];
+        du[3] += w_hips * y[1];
+        let right_hip = w_ext * (y[0] + y[1]);
+        let left_hip = w_ext * (y[2] + y[3]);
+        du[5] += right_hip;
+        du[9] += right_hip;
+        du[7] += left_hip;
+        du[11] += left_hip;
+    }
+
     /// Outputs y_i = max(0, u_i).
-    #[inline]
+    #[inline(always)]
     pub fn outputs(u: &NeuronVector) -> NeuronVector {
-        u.map(|x| x.max(0.0))
+        let mut y = *u;
+        for yi in y.iter_mut() {
+            *yi = yi.max(0.0);
+        }
+        y
     }
 
     /// (u̇, v̇) for the membrane states `u`, adaptation states `v`, outputs `y` and the
-    /// external inputs `external` (the indirect control signal, eq. 7).
-    #[inline]
+    /// external inputs `external` (the indirect control signal, eq. 7):
+    /// τ u̇ = −u + Σ w y − β v + u0 + I, τ' v̇ = −v + y.
+    #[inline(always)]
     pub fn derivatives(
         &self,
         u: &NeuronVector,
@@ -82,9 +145,16 @@ impl Oscillator {
         y: &NeuronVector,
         external: &NeuronVector,
     ) -> (NeuronVector, NeuronVector) {
-        let drive = self.weights * y - v * self.beta + external - u;
-        let du = (drive.add_scalar(self.u0)).component_mul(&self.inv_tau);
-        let dv = (y - v).component_mul(&self.inv_tau_adapt);
+        let mut du = NeuronVector::zeros();
+        let mut dv = NeuronVector::zeros();
+        for i in 0..NEURONS {
+            du[i] = external[i] - u[i] - self.beta * v[i] + self.u0;
+            dv[i] = (y[i] - v[i]) * self.inv_tau_adapt[i];
+        }
+        self.add_synaptic_drive(y, &mut du);
+        for i in 0..NEURONS {
+            du[i] *= self.inv_tau[i];
+        }
         (du, dv)
     }
 }
@@ -122,7 +192,8 @@ mod tests {
     #[test]
     fn weight_matrix_matches_model_section_4() {
         let osc = Oscillator::new(&OscillatorParams::default());
-        let w = |i: usize, j: usize| osc.weights[(i - 1, j - 1)];
+        let dense = osc.weight_matrix();
+        let w = |i: usize, j: usize| dense[(i - 1, j - 1)];
         assert_eq!(w(1, 2), -2.0);
         assert_eq!(w(12, 11), -2.0);
         assert_eq!(w(1, 3), -1.0);
@@ -134,7 +205,23 @@ mod tests {
         assert_eq!(w(5, 1), 0.0);
         assert_eq!(w(2, 4 - 1), 0.0);
         // 12 pair weights + 4 hip-hip + 8 hip-to-extensor entries.
-        assert_eq!(osc.weights.iter().filter(|x| **x != 0.0).count(), 24);
+        assert_eq!(dense.iter().filter(|x| **x != 0.0).count(), 24);
+    }
+
+    #[test]
+    fn written_out_drive_equals_w_times_y() {
+        let p = OscillatorParams {
+            w_flexor_extensor: -2.1,
+            w_hip_hip: -0.7,
+            w_hip_to_extensor: -1.3,
+            ..Default::default()
+        };
+        let osc = Oscillator::new(&p);
+        let y = NeuronVector::from_fn(|i, _| 0.3 + 0.17 * i as f64);
+        let mut du = NeuronVector::zeros();
+        osc.add_synaptic_drive(&y, &mut du);
+        let dense = osc.weight_matrix() * y;
+        assert!((du - dense).norm() < 1e-14, "{du} vs {dense}");
     }
 
     #[test]
@@ -146,22 +233,25 @@ mod tests {
         let mut v = NeuronVector::zeros();
         let ext = NeuronVector::zeros();
         let dt = 1e-4;
-        let mut crossings = 0;
+        let mut crossings = Vec::new();
         let mut prev = 0.0;
-        for step in 0..50_000 {
+        for step in 0..100_000 {
             let y = Oscillator::outputs(&u);
             let (du, dv) = osc.derivatives(&u, &v, &y, &ext);
             u += du * dt;
             v += dv * dt;
             let diff = y[0] - y[1];
-            if step > 10_000 && prev <= 0.0 && diff > 0.0 {
-                crossings += 1;
+            if step > 20_000 && prev <= 0.0 && diff > 0.0 {
+                crossings.push(step as f64 * dt);
             }
             prev = diff;
         }
-        assert!(
-            crossings >= 3,
-            "hip pair did not oscillate: {crossings} cycles in 4 s"
-        );
+        // A sustained rhythm (intrinsic period about 2.2 s, the body entrains it to 1.13 s).
+        assert!(crossings.len() >= 3, "no sustained rhythm: {crossings:?}");
+        let periods: Vec<f64> = crossings.windows(2).map(|w| w[1] - w[0]).collect();
+        let lo = periods.iter().cloned().fold(f64::MAX, f64::min);
+        let hi = periods.iter().cloned().fold(0.0, f64::max);
+        assert!(hi - lo < 0.01 * hi, "irregular periods {periods:?}");
+        assert!(lo > 0.3 && hi < 3.0, "implausible period {periods:?}");
     }
 }

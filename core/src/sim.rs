@@ -183,17 +183,17 @@ impl Model {
 
     /// The time derivative of the coupled state (eq. 6) with the anchors and the neuron
     /// inputs held; also returns the ground forces and joint torques it used.
-    #[inline]
+    #[inline(always)]
     pub fn evaluate(
         &self,
         x: &StateVector,
         anchors: &[Vector2<f64>; 2],
         inputs: &NeuronVector,
     ) -> (StateVector, [GroundForce; 2], [f64; JOINTS]) {
-        let q: Vector6<f64> = x.fixed_rows::<6>(0).into_owned();
-        let qd: Vector6<f64> = x.fixed_rows::<6>(QD).into_owned();
-        let u: NeuronVector = x.fixed_rows::<NEURONS>(U).into_owned();
-        let v: NeuronVector = x.fixed_rows::<NEURONS>(V).into_owned();
+        let q: Vector6<f64> = segment::<6>(x, 0);
+        let qd: Vector6<f64> = segment::<6>(x, QD);
+        let u: NeuronVector = segment::<NEURONS>(x, U);
+        let v: NeuronVector = segment::<NEURONS>(x, V);
         let legs = self.legs(&q, &qd);
         let p = &self.params;
 
@@ -201,6 +201,7 @@ impl Model {
         let mut forces = [GroundForce {
             force: Vector2::zeros(),
             touching: false,
+            ankle: Vector2::zeros(),
         }; 2];
         for leg in Leg::BOTH {
             let k = &legs[leg as usize];
@@ -251,33 +252,62 @@ impl Model {
         let (du, dv) = self.oscillator.derivatives(&u, &v, &y, inputs);
 
         let mut dx = StateVector::zeros();
-        dx.fixed_rows_mut::<6>(0).copy_from(&qd);
-        dx.fixed_rows_mut::<6>(QD).copy_from(&qdd);
-        dx.fixed_rows_mut::<NEURONS>(U).copy_from(&du);
-        dx.fixed_rows_mut::<NEURONS>(V).copy_from(&dv);
+        set_segment(&mut dx, 0, &qd);
+        set_segment(&mut dx, QD, &qdd);
+        set_segment(&mut dx, U, &du);
+        set_segment(&mut dx, V, &dv);
         (dx, forces, torques)
     }
 
-    /// One classical RK4 step of `dt` with the anchors and inputs held (MODEL.md section 7).
+    /// One classical RK4 step of `dt` with the inputs held (MODEL.md section 7).
+    ///
+    /// The anchors are discrete state, updated between steps only (MODEL.md section 3): a
+    /// foot in the air at the step's start state gets its anchor moved to its ankle, then
+    /// all four stages use the same anchors. Returns which feet touched the ground at the
+    /// start state.
     #[inline]
     pub fn rk4_step(
         &self,
-        x: &StateVector,
-        anchors: &[Vector2<f64>; 2],
+        x: &mut StateVector,
+        anchors: &mut [Vector2<f64>; 2],
         inputs: &NeuronVector,
         dt: f64,
-    ) -> StateVector {
-        let k1 = self.evaluate(x, anchors, inputs).0;
-        let k2 = self.evaluate(&(x + k1 * (0.5 * dt)), anchors, inputs).0;
-        let k3 = self.evaluate(&(x + k2 * (0.5 * dt)), anchors, inputs).0;
-        let k4 = self.evaluate(&(x + k3 * dt), anchors, inputs).0;
-        x + (k1 + (k2 + k3) * 2.0 + k4) * (dt / 6.0)
+    ) -> [bool; 2] {
+        let (k1, touching) = self.evaluate_and_anchor(x, anchors, inputs);
+        let k2 = self.evaluate(&axpy(x, 0.5 * dt, &k1), anchors, inputs).0;
+        let k3 = self.evaluate(&axpy(x, 0.5 * dt, &k2), anchors, inputs).0;
+        let k4 = self.evaluate(&axpy(x, dt, &k3), anchors, inputs).0;
+        let h = dt / 6.0;
+        for i in 0..STATE_DIM {
+            x[i] += h * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+        }
+        touching
+    }
+
+    /// `evaluate` at a step's start state, first moving the anchors of airborne feet to
+    /// their ankles (an airborne foot exerts no force, so its k1 is unaffected).
+    #[inline(always)]
+    fn evaluate_and_anchor(
+        &self,
+        x: &StateVector,
+        anchors: &mut [Vector2<f64>; 2],
+        inputs: &NeuronVector,
+    ) -> (StateVector, [bool; 2]) {
+        let (k1, forces, _) = self.evaluate(x, anchors, inputs);
+        let mut touching = [false; 2];
+        for i in 0..2 {
+            touching[i] = forces[i].touching;
+            if !forces[i].touching {
+                anchors[i] = forces[i].ankle;
+            }
+        }
+        (k1, touching)
     }
 
     /// Ankle positions of a state, m.
     #[inline]
     pub fn ankles(&self, x: &StateVector) -> [Vector2<f64>; 2] {
-        let q: Vector6<f64> = x.fixed_rows::<6>(0).into_owned();
+        let q: Vector6<f64> = segment::<6>(x, 0);
         let legs = self.legs(&q, &Vector6::zeros());
         [legs[0].ankle, legs[1].ankle]
     }
@@ -287,6 +317,30 @@ impl Model {
     pub fn hip_height(&self, x: &StateVector) -> f64 {
         x[HIP_Y] - self.params.terrain.height(x[HIP_X])
     }
+}
+
+/// Entries `start..start + N` of a state, copied.
+#[inline(always)]
+fn segment<const N: usize>(x: &StateVector, start: usize) -> SVector<f64, N> {
+    let mut out = [0.0; N];
+    out.copy_from_slice(&x.as_slice()[start..start + N]);
+    SVector::from(out)
+}
+
+/// Writes `v` into entries `start..start + N`.
+#[inline(always)]
+fn set_segment<const N: usize>(x: &mut StateVector, start: usize, v: &SVector<f64, N>) {
+    x.as_mut_slice()[start..start + N].copy_from_slice(v.as_slice());
+}
+
+/// x + h·k, element by element.
+#[inline(always)]
+fn axpy(x: &StateVector, h: f64, k: &StateVector) -> StateVector {
+    let mut out = *x;
+    for i in 0..STATE_DIM {
+        out[i] += h * k[i];
+    }
+    out
 }
 
 /// The CPG-coupled biped: a [`Model`] and its dynamic [`SimState`].
@@ -474,7 +528,8 @@ impl Simulation {
         let inputs = action_to_inputs(&action);
         let mut touchdowns = [None; 2];
         for _ in 0..m.steps_per_interval {
-            let next = m.rk4_step(&st.x, &st.anchors, &inputs, dt);
+            let mut next = st.x;
+            let touching = m.rk4_step(&mut next, &mut st.anchors, &inputs, dt);
             if !next.sum().is_finite() {
                 let time_s = st.steps as f64 * dt;
                 st.fall.get_or_insert(Fall {
@@ -483,28 +538,25 @@ impl Simulation {
                 });
                 return Err(Error::NonFinite { time_s });
             }
-            st.x = next;
-            st.steps += 1;
-            let time_s = st.steps as f64 * dt;
-            let ankles = m.ankles(&st.x);
+            // Swing bookkeeping for the step's start state (anchors are already updated).
             for i in 0..2 {
-                let in_air = ankles[i].y >= m.params.terrain.height(ankles[i].x);
-                if in_air {
-                    st.anchors[i] = ankles[i];
-                    st.air_steps[i] += 1;
-                } else {
+                if touching[i] {
                     if st.air_steps[i] >= min_swing_steps {
                         touchdowns[i] = Some(Touchdown {
-                            time_s,
-                            ankle_x: ankles[i].x,
+                            time_s: st.steps as f64 * dt,
+                            ankle_x: st.anchors[i].x,
                         });
                     }
                     st.air_steps[i] = 0;
+                } else {
+                    st.air_steps[i] += 1;
                 }
             }
+            st.x = next;
+            st.steps += 1;
             if st.fall.is_none() && m.hip_height(&st.x) < m.params.fall.min_hip_height {
                 st.fall = Some(Fall {
-                    time_s,
+                    time_s: st.steps as f64 * dt,
                     cause: FallCause::HipTooLow,
                 });
             }
@@ -516,8 +568,8 @@ impl Simulation {
     pub fn outputs(&self) -> Outputs {
         let x = &self.state.x;
         let (_, forces, torques) = self.evaluate_now();
-        let q: Vector6<f64> = x.fixed_rows::<6>(0).into_owned();
-        let qd: Vector6<f64> = x.fixed_rows::<6>(QD).into_owned();
+        let q: Vector6<f64> = segment::<6>(x, 0);
+        let qd: Vector6<f64> = segment::<6>(x, QD);
         let legs = self.model.legs(&q, &qd);
         let terrain = &self.model.params.terrain;
         let mut physical = [0.0; 12];
@@ -525,7 +577,7 @@ impl Simulation {
             physical[i] = q[i] - if i >= 2 { FRAC_PI_2 } else { 0.0 };
             physical[6 + i] = qd[i];
         }
-        let u: NeuronVector = x.fixed_rows::<NEURONS>(U).into_owned();
+        let u: NeuronVector = segment::<NEURONS>(x, U);
         let y = Oscillator::outputs(&u);
         let p = |v: Vector2<f64>| [v.x, v.y];
         Outputs {
@@ -552,11 +604,7 @@ impl Simulation {
     /// Total mechanical energy of the linkage, J (for tests and diagnostics).
     pub fn mechanical_energy(&self) -> f64 {
         let x = &self.state.x;
-        body::mechanical_energy(
-            &self.model.body,
-            &x.fixed_rows::<6>(0).into_owned(),
-            &x.fixed_rows::<6>(QD).into_owned(),
-        )
+        body::mechanical_energy(&self.model.body, &segment::<6>(x, 0), &segment::<6>(x, QD))
     }
 
     /// Mutable access to the coupled state, for tests and for impulses (e.g. a push on the

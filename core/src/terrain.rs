@@ -33,12 +33,12 @@ impl Terrain {
     }
 
     /// Terrain height at `x`, m.
-    #[inline]
+    #[inline(always)]
     pub fn height(&self, x: f64) -> f64 {
         match self {
             Terrain::Level => 0.0,
             Terrain::Slope { degrees, start_x } => {
-                degrees.to_radians().tan() * (x - start_x).max(0.0)
+                libm::tan(degrees.to_radians()) * (x - start_x).max(0.0)
             }
             Terrain::Profile { points } => profile_height(points, x),
         }
@@ -110,7 +110,7 @@ mod tests {
     fn slope_starts_at_start_x_and_rises_by_tan() {
         let t = Terrain::slope(5.7);
         assert_eq!(t.height(0.4), 0.0);
-        let expect = 5.7f64.to_radians().tan() * 1.5;
+        let expect = libm::tan(5.7f64.to_radians()) * 1.5;
         assert!((t.height(2.0) - expect).abs() < 1e-15);
         assert!(Terrain::slope(-2.9).height(3.0) < 0.0);
     }

@@ -1,0 +1,324 @@
+//! Physics of the CPG-coupled biped against MODEL.md (sections 1–9, 11).
+#![allow(clippy::field_reassign_with_default)]
+
+use cpg_biped_core::run::{simulate, RunConfig};
+use cpg_biped_core::sim::{Model, StateVector};
+use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
+use nalgebra::Vector2;
+
+const G: f64 = 9.8;
+
+/// Gravity only: no ground forces, no passive elements, no torques.
+fn gravity_only() -> ModelParams {
+    let mut p = ModelParams::default();
+    p.ground.stiffness = 0.0;
+    p.ground.damping = 0.0;
+    p.passive.hip_damping = 0.0;
+    p.passive.knee_damping = 0.0;
+    p.passive.knee_stop_damping = 0.0;
+    p.passive.knee_stop_stiffness = 0.0;
+    let t = &mut p.torque;
+    t.hip_flexor = 0.0;
+    t.hip_extensor = 0.0;
+    t.knee_flexor = 0.0;
+    t.knee_extensor = 0.0;
+    t.ankle_flexor = 0.0;
+    t.ankle_extensor = 0.0;
+    p.fall.min_hip_height = 1e-9;
+    p
+}
+
+fn ht() -> Theta {
+    ThetaPreset::Ht.theta(0.0)
+}
+
+fn run(p: &ModelParams, theta: Theta, seconds: f64) -> cpg_biped_core::gait::RunSummary {
+    simulate(
+        p,
+        &RunConfig {
+            theta,
+            seed: 0,
+            perturb: false,
+            duration_s: seconds,
+            stop_on_fall: true,
+        },
+    )
+    .unwrap()
+}
+
+/// Hip x after `steps` deterministic θ_HT control steps.
+fn hip_trajectory(p: &ModelParams, steps: usize) -> Vec<[f64; 2]> {
+    let mut sim = Simulation::new(p.clone(), 0).unwrap();
+    let c = Control::Deterministic(ht());
+    (0..steps)
+        .map(|_| {
+            sim.step(&c).unwrap();
+            [sim.state().x[0], sim.state().x[1]]
+        })
+        .collect()
+}
+
+#[test]
+fn flying_linkage_conserves_energy() {
+    let mut sim = Simulation::new(gravity_only(), 0).unwrap();
+    // Give every coordinate a velocity so that all coupling terms act.
+    let x = &mut sim.state_mut().x;
+    for (i, v) in [0.7, 1.3, 2.0, -1.5, 3.0, -2.5].iter().enumerate() {
+        x[6 + i] = *v;
+    }
+    let e0 = sim.mechanical_energy();
+    let mut max_rel: f64 = 0.0;
+    for _ in 0..100 {
+        sim.step(&Control::External([0.0; 6])).unwrap();
+        max_rel = max_rel.max(((sim.mechanical_energy() - e0) / e0).abs());
+    }
+    assert!((sim.time() - 1.0).abs() < 1e-12);
+    assert!(max_rel < 1e-6, "energy drift {max_rel:e} over 1 s");
+    // The linkage did move: the thigh turned by more than a radian.
+    assert!((sim.state().x[2] - ModelParams::default().posture.right_leg_angle).abs() > 1.0);
+}
+
+#[test]
+fn released_from_rest_every_point_falls_at_g() {
+    let p = gravity_only();
+    let model = Model::new(p.clone()).unwrap();
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0);
+    let x0: StateVector = model.initial_state(false, &mut rng);
+    let anchors = model.ankles(&x0);
+    let (dx, _, _) = model.evaluate(&x0, &anchors, &Default::default());
+    assert!(dx[6].abs() < 1e-12, "hip x acceleration {}", dx[6]);
+    assert!((dx[7] + G).abs() < 1e-12, "hip y acceleration {}", dx[7]);
+    for i in 8..12 {
+        assert!(dx[i].abs() < 1e-12, "angular acceleration {i}: {}", dx[i]);
+    }
+    // Integrated: after 0.5 s every joint is g t²/2 lower, and nothing moved sideways.
+    let mut sim = Simulation::new(p, 0).unwrap();
+    let before = sim.outputs().joints;
+    for _ in 0..50 {
+        sim.step(&Control::External([0.0; 6])).unwrap();
+    }
+    let after = sim.outputs().joints;
+    let drop = 0.5 * G * 0.25;
+    for (b, a) in before.iter().zip(after.iter()) {
+        assert!((b[0] - a[0]).abs() < 1e-12);
+        assert!(
+            ((b[1] - a[1]) - drop).abs() < 1e-9,
+            "dropped {} not {drop}",
+            b[1] - a[1]
+        );
+    }
+}
+
+#[test]
+fn zero_neural_drive_collapses() {
+    let mut p = ModelParams::default();
+    p.oscillator.u0 = 0.0;
+    let s = run(&p, ThetaPreset::Zero.theta(0.0), 3.0);
+    assert!(s.fell, "no fall with u0 = 0: {s:?}");
+    assert!(s.fall_time_s.unwrap() < 3.0);
+}
+
+#[test]
+fn theta_ht_walks_with_the_reference_gait() {
+    let s = run(&ModelParams::default(), ht(), 60.0);
+    assert!(!s.fell, "θ_HT fell: {s:?}");
+    let period = s.stride_period_s.unwrap();
+    let speed = s.speed_mps.unwrap();
+    assert!((period / 1.13 - 1.0).abs() < 0.05, "stride period {period}");
+    assert!((speed / 1.31 - 1.0).abs() < 0.05, "speed {speed}");
+    assert!(s.strides >= 20);
+    // Average hip height of a walking gait, MODEL.md section 11.
+    assert!(
+        (s.mean_hip_height_m - 1.025).abs() < 0.01,
+        "{}",
+        s.mean_hip_height_m
+    );
+}
+
+#[test]
+fn hip_x_matches_the_reference_implementations() {
+    let traj = hip_trajectory(&ModelParams::default(), 200);
+    let (x1, x2) = (traj[99][0], traj[199][0]);
+    assert!((x1 - 1.4972).abs() < 1e-3, "x(1 s) = {x1}");
+    assert!((x2 - 2.5094).abs() < 1e-3, "x(2 s) = {x2}");
+}
+
+#[test]
+fn paper_thetas_walk_on_level_ground() {
+    for preset in [
+        ThetaPreset::Ht,
+        ThetaPreset::Rl,
+        ThetaPreset::RlFlat,
+        ThetaPreset::RlSlope,
+    ] {
+        let s = run(&ModelParams::default(), preset.theta(0.0), 20.0);
+        assert!(!s.fell, "{preset:?} fell at {:?}", s.fall_time_s);
+        assert!(
+            s.distance_m > 20.0,
+            "{preset:?} only reached {} m",
+            s.distance_m
+        );
+    }
+}
+
+#[test]
+fn theta_ht_falls_uphill_and_walks_downhill() {
+    for deg in [2.9, 5.7] {
+        let mut p = ModelParams::default();
+        p.terrain = Terrain::slope(deg);
+        let up = run(&p, ht(), 10.0);
+        assert!(
+            up.fell && up.fall_time_s.unwrap() < 10.0,
+            "{deg}° up: {up:?}"
+        );
+        p.terrain = Terrain::slope(-deg);
+        let down = run(&p, ht(), 20.0);
+        assert!(!down.fell, "{deg}° down fell at {:?}", down.fall_time_s);
+        assert!(down.distance_m > 20.0);
+    }
+}
+
+#[test]
+fn finer_dt_agrees_after_five_seconds() {
+    let coarse = *hip_trajectory(&ModelParams::default(), 500).last().unwrap();
+    let mut fine_p = ModelParams::default();
+    fine_p.timing.dt = 1e-5;
+    let fine = *hip_trajectory(&fine_p, 500).last().unwrap();
+    let d = Vector2::from(coarse) - Vector2::from(fine);
+    assert!(d.norm() < 0.05, "hip at 5 s: {coarse:?} vs {fine:?}");
+    assert!(coarse[0] > 5.5, "not walking: {coarse:?}");
+}
+
+#[test]
+fn as_printed_knee_stop_walks_at_fine_dt() {
+    let mut p = ModelParams::default();
+    p.passive.knee_stop = KneeStop::AsPrinted;
+    p.timing.dt = 1e-5;
+    let s = run(&p, ht(), 10.0);
+    assert!(!s.fell, "as-printed knee stop fell at {:?}", s.fall_time_s);
+    assert!(s.distance_m > 10.0);
+}
+
+fn stochastic_run(seed: u64) -> Vec<f64> {
+    let mut sim = Simulation::new(ModelParams::default(), seed).unwrap();
+    sim.reset(Some(seed), true);
+    let c = Control::Stochastic(ThetaPreset::Ht.theta(0.1));
+    let mut out = Vec::new();
+    for _ in 0..300 {
+        sim.step(&c).unwrap();
+        out.extend(sim.state().x.iter().copied());
+    }
+    out
+}
+
+#[test]
+fn same_seed_is_bit_identical_and_other_seeds_differ() {
+    let a = stochastic_run(7);
+    let b = stochastic_run(7);
+    assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+    let c = stochastic_run(8);
+    assert!(a.iter().zip(&c).any(|(x, y)| x != y));
+}
+
+#[test]
+fn snapshot_restore_continues_bit_identically() {
+    let c = Control::Stochastic(ThetaPreset::Ht.theta(0.05));
+    let mut sim = Simulation::new(ModelParams::default(), 3).unwrap();
+    sim.reset(Some(3), true);
+    for _ in 0..200 {
+        sim.step(&c).unwrap();
+    }
+    let snap = sim.snapshot();
+    let json = serde_json::to_string(&snap).unwrap();
+    let mut reference = Vec::new();
+    for _ in 0..300 {
+        reference.push(sim.step(&c).unwrap().cost);
+    }
+    let end = sim.snapshot();
+    for restored in [snap.clone(), serde_json::from_str(&json).unwrap()] {
+        let mut other = Simulation::new(ModelParams::default(), 99).unwrap();
+        other.restore(restored).unwrap();
+        let costs: Vec<f64> = (0..300).map(|_| other.step(&c).unwrap().cost).collect();
+        assert!(costs
+            .iter()
+            .zip(&reference)
+            .all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert_eq!(other.snapshot(), end);
+    }
+}
+
+#[test]
+fn invalid_parameters_name_their_field() {
+    type Mutation = Box<dyn Fn(&mut ModelParams)>;
+    let cases: Vec<(Mutation, &str)> = vec![
+        (Box::new(|p| p.body.thigh_mass = -1.0), "body.thigh_mass"),
+        (Box::new(|p| p.body.shank_length = 0.0), "body.shank_length"),
+        (
+            Box::new(|p| p.oscillator.tau_hip = f64::NAN),
+            "oscillator.tau_hip",
+        ),
+        (
+            Box::new(|p| p.oscillator.u0 = f64::INFINITY),
+            "oscillator.u0",
+        ),
+        (Box::new(|p| p.timing.dt = 3e-3), "timing.dt"),
+        (Box::new(|p| p.timing.dt = 0.02), "timing.dt"),
+        (Box::new(|p| p.ground.stiffness = -5.0), "ground.stiffness"),
+        (
+            Box::new(|p| p.terrain = Terrain::slope(f64::NAN)),
+            "terrain.degrees",
+        ),
+        (
+            Box::new(|p| p.posture.perturbation = -0.1),
+            "posture.perturbation",
+        ),
+        (
+            Box::new(|p| p.fall.min_hip_height = 0.0),
+            "fall.min_hip_height",
+        ),
+    ];
+    for (mutate, field) in cases {
+        let mut p = ModelParams::default();
+        mutate(&mut p);
+        let err = Simulation::new(p, 0).unwrap_err().to_string();
+        assert!(
+            err.contains(&format!("`{field}`")),
+            "{err} should name {field}"
+        );
+    }
+    // Unknown fields in a JSON parameter file are rejected too.
+    let err = serde_json::from_str::<ModelParams>(r#"{"body": {"thigh_mas": 7}}"#).unwrap_err();
+    assert!(err.to_string().contains("thigh_mas"), "{err}");
+    // A non-finite external action names its index.
+    let mut sim = Simulation::new(ModelParams::default(), 0).unwrap();
+    let err = sim
+        .step(&Control::External([0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0]))
+        .unwrap_err();
+    assert!(err.to_string().contains("action[2]"), "{err}");
+}
+
+#[test]
+fn divergent_state_is_reported_not_returned() {
+    let mut sim = Simulation::new(ModelParams::default(), 0).unwrap();
+    // An absurd action drives the neurons and torques to overflow.
+    let mut result = Ok(());
+    for _ in 0..100 {
+        match sim.step(&Control::External([1e300; 6])) {
+            Ok(_) => {}
+            Err(e) => {
+                result = Err(e);
+                break;
+            }
+        }
+    }
+    let err = result.expect_err("a 1e300 drive must overflow");
+    assert!(
+        matches!(err, cpg_biped_core::Error::NonFinite { .. }),
+        "{err}"
+    );
+    assert!(sim.fallen());
+    assert!(
+        sim.state().x.iter().all(|v| v.is_finite()),
+        "state left non-finite"
+    );
+}
