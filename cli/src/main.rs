@@ -1,6 +1,10 @@
 //! `cpg-biped`: simulate the CPG-coupled Taga biped from the command line.
 
+mod evaluate;
+mod files;
+mod plot;
 mod simulate;
+mod train;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -20,12 +24,18 @@ struct Cli {
 enum Command {
     /// Simulate one run under a fixed θ and print its gait summary.
     Simulate(simulate::SimulateArgs),
+    /// Train θ with the CPG-actor-critic (writes curve.csv, checkpoint.json, curve.svg).
+    Train(train::TrainArgs),
+    /// Run the paper's test task (or its Table 1 or 2) and count successes.
+    Evaluate(evaluate::EvaluateArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Train(args) => train::run(args),
+        Command::Evaluate(args) => evaluate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

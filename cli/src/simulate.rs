@@ -14,16 +14,16 @@ pub struct SimulateArgs {
     #[arg(long, default_value = "ht", value_parser = parse_theta_weights)]
     theta: [f64; 8],
     /// θ9, the policy variance; 0 is the deterministic controller.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     variance: f64,
     /// Tonic drive u0 of the oscillators.
-    #[arg(long, default_value_t = 5.5)]
+    #[arg(long, default_value_t = 5.5, allow_negative_numbers = true)]
     u0: f64,
     /// Terrain slope in degrees (positive = up-slope), starting 0.5 m ahead of the hip.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     slope: f64,
     /// Model time to simulate, s.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     duration: f64,
     /// Seed of every random draw (initial perturbation, policy noise).
     #[arg(long, default_value_t = 0)]
@@ -32,7 +32,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     perturb: bool,
     /// RK4 step, s; must divide the 0.01 s control interval.
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
     dt: f64,
     /// Knee stop variant: smooth or as-printed.
     #[arg(long, default_value = "smooth")]

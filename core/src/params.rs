@@ -214,7 +214,8 @@ pub struct PostureParams {
     pub right_leg_angle: f64,
     /// φ3 = φ5, the left (rear) leg's segment angles, rad.
     pub left_leg_angle: f64,
-    /// Half-width of the uniform perturbation of each φ when perturbing, rad (a choice).
+    /// Half-width of the uniform perturbation of each φ when perturbing, rad (a choice,
+    /// calibrated with the test-task θ9 on the paper's level-ground cells; docs/results.md).
     pub perturbation: f64,
 }
 
@@ -225,7 +226,7 @@ impl Default for PostureParams {
             hip_height: 1.09,
             right_leg_angle: 0.45 * PI,
             left_leg_angle: 0.57 * PI,
-            perturbation: 0.01,
+            perturbation: 0.02,
         }
     }
 }

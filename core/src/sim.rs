@@ -386,6 +386,11 @@ impl Simulation {
         self.state = Self::initial(&self.model, perturb, &mut rng);
     }
 
+    /// Back to the initial posture with the given generator (which then drives the run).
+    pub fn reset_with_rng(&mut self, mut rng: ChaCha8Rng, perturb: bool) {
+        self.state = Self::initial(&self.model, perturb, &mut rng);
+    }
+
     pub fn model(&self) -> &Model {
         &self.model
     }

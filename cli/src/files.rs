@@ -1,0 +1,82 @@
+//! File I/O of the CLI: atomic writes, θ and checkpoint files.
+
+use cpg_biped_core::actor::{parse_theta_weights, Theta};
+use cpg_biped_core::learner::Checkpoint;
+use std::fs::{self, File};
+use std::io::Write;
+use std::path::Path;
+
+/// Writes `contents` to `path` atomically: a temporary file in the same folder, fsync,
+/// rename. A failure leaves any previous file untouched.
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), String> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .ok_or_else(|| format!("{}: not a file path", path.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| {
+        let mut f = File::create(&tmp)?;
+        f.write_all(contents)?;
+        f.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    result.map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        format!("writing {}: {e}", path.display())
+    })
+}
+
+/// Reads a checkpoint; the error names the file and what is wrong with it.
+pub fn read_checkpoint(path: &Path) -> Result<Checkpoint, String> {
+    let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Checkpoint::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// θ from a preset name, eight numbers, or a JSON file: a checkpoint, `{"theta": [..9]}`
+/// or a bare array of 8 or 9 numbers. Returns θ1..θ8 and θ9 if the source has one.
+pub fn read_theta(spec: &str) -> Result<([f64; 8], Option<f64>), String> {
+    if let Ok(w) = parse_theta_weights(spec) {
+        return Ok((w, None));
+    }
+    let path = Path::new(spec);
+    if !path.exists() {
+        return Err(format!(
+            "--theta: `{spec}` is neither a preset (ht, rl, rl-flat, rl-slope, zero), 8 numbers, nor an existing file"
+        ));
+    }
+    let text = fs::read_to_string(path).map_err(|e| format!("--theta {spec}: {e}"))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("--theta {spec}: not JSON: {e}"))?;
+    let theta_value = if value.get("format").is_some() {
+        let c = Checkpoint::from_json(&text).map_err(|e| format!("--theta {spec}: {e}"))?;
+        return Ok((
+            c.state.theta.0[..8].try_into().unwrap(),
+            Some(c.state.theta.variance()),
+        ));
+    } else if let Some(t) = value.get("theta") {
+        t.clone()
+    } else {
+        value
+    };
+    let numbers: Vec<f64> = serde_json::from_value(theta_value)
+        .map_err(|_| format!("--theta {spec}: expected a checkpoint, {{\"theta\": [...]}} or an array of 8 or 9 numbers"))?;
+    if numbers.len() != 8 && numbers.len() != 9 {
+        return Err(format!(
+            "--theta {spec}: expected 8 or 9 numbers, got {}",
+            numbers.len()
+        ));
+    }
+    let theta = Theta::new(
+        numbers[..8].try_into().unwrap(),
+        numbers.get(8).copied().unwrap_or(0.0),
+    );
+    theta.validate("--theta").map_err(|e| e.to_string())?;
+    Ok((numbers[..8].try_into().unwrap(), numbers.get(8).copied()))
+}

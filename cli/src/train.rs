@@ -1,0 +1,266 @@
+//! `cpg-biped train`: the CPG-actor-critic with curve.csv, checkpoint.json and curve.svg.
+
+use crate::files::{read_checkpoint, read_theta, write_atomic};
+use crate::plot::plot_curve;
+use clap::Args;
+use cpg_biped_core::learner::{Checkpoint, EpisodeRecord, Learner, LearnerParams, Phase};
+use cpg_biped_core::{ModelParams, Terrain, Theta};
+use indicatif::{ProgressBar, ProgressStyle};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::collections::VecDeque;
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+#[derive(Args, Debug)]
+pub struct TrainArgs {
+    /// Initial actor: ht, zero, random (θ1..θ8 uniform in ±0.1), a preset, or a θ/checkpoint file.
+    #[arg(long, default_value = "ht")]
+    from: String,
+    /// Episodes to run in this invocation.
+    #[arg(long)]
+    episodes: u64,
+    /// Terrain slope in degrees (positive = up-slope).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    slope: f64,
+    /// Seed of every random draw of the run.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Initial policy variance θ9 (raised to the learner's floor).
+    #[arg(long, default_value_t = 0.02)]
+    variance: f64,
+    /// Output folder for curve.csv, checkpoint.json and curve.svg.
+    #[arg(long, default_value = "runs/train")]
+    out: PathBuf,
+    /// Continue the run saved in this folder (bit-identically); writes there.
+    #[arg(long, conflicts_with_all = ["from", "slope", "variance"])]
+    resume: Option<PathBuf>,
+    /// Re-training: forget the critic (r = 0) before the first episode.
+    #[arg(long)]
+    reset_critic: bool,
+    /// Write the checkpoint every this many episodes.
+    #[arg(long, default_value_t = 500)]
+    checkpoint_every: u64,
+    /// Learner hyper-parameters as a JSON file (LearnerParams); defaults otherwise.
+    #[arg(long)]
+    learner: Option<PathBuf>,
+    /// No progress bar (for logs).
+    #[arg(long)]
+    quiet: bool,
+}
+
+const CURVE_HEADER: &str = "episode,phase,steps,fell,mean_cost,mean_critic,td_variance,average_cost,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9";
+
+pub fn run(args: TrainArgs) -> Result<(), String> {
+    if args.episodes == 0 {
+        return Err("--episodes: must be at least 1".into());
+    }
+    if args.checkpoint_every == 0 {
+        return Err("--checkpoint-every: must be at least 1".into());
+    }
+    let (mut learner, out) = match &args.resume {
+        Some(dir) => {
+            let c = read_checkpoint(&dir.join("checkpoint.json"))?;
+            (c.into_learner().map_err(|e| e.to_string())?, dir.clone())
+        }
+        None => (new_learner(&args)?, args.out.clone()),
+    };
+    if args.reset_critic {
+        learner.reset_critic();
+    }
+    fs::create_dir_all(&out).map_err(|e| format!("--out {}: {e}", out.display()))?;
+    let curve_path = out.join("curve.csv");
+    let mut history = load_curve(&curve_path, learner.state().episodes)?;
+    let mut curve = open_curve(&curve_path, &history)?;
+
+    let interrupted = Arc::new(AtomicBool::new(false));
+    {
+        let flag = interrupted.clone();
+        // A second handler registration (tests running in-process) is not an error for us.
+        let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    }
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(args.episodes)
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} episodes  {per_sec}  ETA {eta}  {msg}")
+            .map_err(|e| e.to_string())?,
+    );
+    let mut recent: VecDeque<EpisodeRecord> = VecDeque::new();
+    let started = std::time::Instant::now();
+    for i in 0..args.episodes {
+        if interrupted.load(Ordering::SeqCst) {
+            save(&learner, &out, &mut curve, &history)?;
+            bar.abandon_with_message("interrupted: checkpoint written");
+            return Err(format!(
+                "interrupted after {} episodes; resume with --resume {}",
+                learner.state().episodes,
+                out.display()
+            ));
+        }
+        let record = learner.run_episode().map_err(|e| e.to_string())?;
+        writeln!(curve, "{}", curve_row(&record))
+            .map_err(|e| format!("{}: {e}", curve_path.display()))?;
+        history.push(record);
+        recent.push_back(record);
+        if recent.len() > 100 {
+            recent.pop_front();
+        }
+        if (i + 1) % args.checkpoint_every == 0 {
+            save(&learner, &out, &mut curve, &history)?;
+        }
+        if i % 20 == 0 || i + 1 == args.episodes {
+            let n = recent.len() as f64;
+            let steps = recent.iter().map(|r| r.steps as f64).sum::<f64>() / n;
+            let cost = recent.iter().map(|r| r.mean_cost).sum::<f64>() / n;
+            bar.set_message(format!("steps to failure {steps:.0}  cost {cost:.4}"));
+        }
+        bar.inc(1);
+    }
+    bar.finish();
+    save(&learner, &out, &mut curve, &history)?;
+    let secs = started.elapsed().as_secs_f64();
+    let theta = learner.theta();
+    println!(
+        "trained {} episodes in {secs:.1} s ({:.0} episodes/s); {} in total",
+        args.episodes,
+        args.episodes as f64 / secs,
+        learner.state().episodes
+    );
+    println!("θ = {:?}", theta.0);
+    println!(
+        "wrote {}/{{curve.csv,checkpoint.json,curve.svg}}",
+        out.display()
+    );
+    Ok(())
+}
+
+fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
+    if !args.slope.is_finite() {
+        return Err(format!("--slope: must be finite, got {}", args.slope));
+    }
+    let mut model = ModelParams::default();
+    model.terrain = Terrain::slope(args.slope);
+    model.validate().map_err(|e| e.to_string())?;
+    let params = match &args.learner {
+        Some(path) => {
+            let text = fs::read_to_string(path)
+                .map_err(|e| format!("--learner {}: {e}", path.display()))?;
+            let p: LearnerParams = serde_json::from_str(&text)
+                .map_err(|e| format!("--learner {}: {e}", path.display()))?;
+            p.validate()
+                .map_err(|e| format!("--learner {}: {e}", path.display()))?;
+            p
+        }
+        None => LearnerParams::default(),
+    };
+    let (weights, file_variance) = if args.from == "random" {
+        let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
+        rng.set_stream(u64::MAX);
+        (std::array::from_fn(|_| rng.random_range(-0.1..=0.1)), None)
+    } else {
+        read_theta(&args.from).map_err(|e| e.replace("--theta", "--from"))?
+    };
+    let theta = Theta::new(weights, file_variance.unwrap_or(args.variance));
+    theta
+        .validate("--from/--variance")
+        .map_err(|e| e.to_string())?;
+    Learner::new(model, params, theta, args.seed).map_err(|e| e.to_string())
+}
+
+fn save(
+    learner: &Learner,
+    out: &Path,
+    curve: &mut fs::File,
+    history: &[EpisodeRecord],
+) -> Result<(), String> {
+    curve.sync_data().map_err(|e| format!("curve.csv: {e}"))?;
+    write_atomic(
+        &out.join("checkpoint.json"),
+        Checkpoint::of(learner).to_json().as_bytes(),
+    )?;
+    plot_curve(&out.join("curve.svg"), history)
+}
+
+fn curve_row(r: &EpisodeRecord) -> String {
+    let mut row = format!(
+        "{},{},{},{},{:.9},{:.9e},{:.9e},{:.9}",
+        r.episode,
+        match r.phase {
+            Phase::Actor => "actor",
+            Phase::Critic => "critic",
+        },
+        r.steps,
+        r.fell as u8,
+        r.mean_cost,
+        r.mean_critic,
+        r.td_variance,
+        r.average_cost
+    );
+    for t in r.theta.0 {
+        row.push_str(&format!(",{t:.9}"));
+    }
+    row
+}
+
+/// Reads the rows of an existing curve up to `episodes` (rows past the checkpoint are
+/// from an interrupted stretch that the resumed run repeats).
+fn load_curve(path: &Path, episodes: u64) -> Result<Vec<EpisodeRecord>, String> {
+    if episodes == 0 || !path.exists() {
+        return Ok(Vec::new());
+    }
+    let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut out = Vec::new();
+    for (n, line) in text.lines().enumerate().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let bad = || format!("{}: line {} is not a curve row", path.display(), n + 1);
+        if f.len() != 17 {
+            return Err(bad());
+        }
+        let num = |i: usize| f[i].parse::<f64>().map_err(|_| bad());
+        let episode: u64 = f[0].parse().map_err(|_| bad())?;
+        if episode > episodes {
+            break;
+        }
+        let mut theta = [0.0; 9];
+        for (k, t) in theta.iter_mut().enumerate() {
+            *t = num(8 + k)?;
+        }
+        out.push(EpisodeRecord {
+            episode,
+            phase: if f[1] == "actor" {
+                Phase::Actor
+            } else {
+                Phase::Critic
+            },
+            steps: f[2].parse().map_err(|_| bad())?,
+            fell: f[3] == "1",
+            mean_cost: num(4)?,
+            mean_critic: num(5)?,
+            td_variance: num(6)?,
+            average_cost: num(7)?,
+            theta: Theta(theta),
+        });
+    }
+    Ok(out)
+}
+
+/// Rewrites curve.csv with `history` and opens it for appending.
+fn open_curve(path: &Path, history: &[EpisodeRecord]) -> Result<fs::File, String> {
+    let mut text = String::from(CURVE_HEADER);
+    text.push('\n');
+    for r in history {
+        text.push_str(&curve_row(r));
+        text.push('\n');
+    }
+    write_atomic(path, text.as_bytes())?;
+    fs::OpenOptions::new()
+        .append(true)
+        .open(path)
+        .map_err(|e| format!("{}: {e}", path.display()))
+}

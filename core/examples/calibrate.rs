@@ -1,0 +1,38 @@
+//! Grid over the two open test-task choices (MODEL.md section 8): perturbation range and θ9.
+//! Usage: calibrate PERTURB,... VARIANCE,... [SLOPE]
+use cpg_biped_core::evaluate::{run_test_task, TestTask};
+use cpg_biped_core::{ModelParams, Terrain, ThetaPreset};
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let list = |s: &str| {
+        s.split(',')
+            .map(|v| v.parse::<f64>().unwrap())
+            .collect::<Vec<_>>()
+    };
+    let slope: f64 = args.get(3).map_or(0.0, |s| s.parse().unwrap());
+    for p in list(&args[1]) {
+        for v in list(&args[2]) {
+            let mut m = ModelParams::default();
+            m.posture.perturbation = p;
+            m.terrain = Terrain::slope(slope);
+            let mut line = format!("perturb {p:<6} var {v:<7} slope {slope:<5}");
+            for preset in [ThetaPreset::Ht, ThetaPreset::RlFlat, ThetaPreset::RlSlope] {
+                let t = TestTask {
+                    theta: preset.theta(v),
+                    trials: 100,
+                    limit_s: 20.0,
+                    seed: 1,
+                    perturb: true,
+                };
+                let s = run_test_task(&m, &t).unwrap();
+                line += &format!(
+                    "  {}={:>3} ({:.1}s)",
+                    preset.name(),
+                    s.successes,
+                    s.mean_walk_time_s
+                );
+            }
+            println!("{line}");
+        }
+    }
+}

@@ -1,0 +1,146 @@
+//! The paper's test task (MODEL.md sections 8, 11): from the randomised motionless posture,
+//! control with the stochastic policy until a fall or a time limit; count successes.
+//!
+//! Trial k draws everything from ChaCha8 seeded with the run's seed on stream k, so the
+//! counts do not depend on how trials are spread over threads.
+
+use crate::actor::Theta;
+use crate::error::{check_positive, Error, Result};
+use crate::params::ModelParams;
+use crate::sim::{Control, Simulation};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// A test task: θ (θ9 is the test-time policy variance), trials, time limit, seed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TestTask {
+    pub theta: Theta,
+    pub trials: u32,
+    pub limit_s: f64,
+    pub seed: u64,
+    pub perturb: bool,
+}
+
+/// The outcome of one trial.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TrialResult {
+    pub success: bool,
+    /// Time walked until the fall, or the limit, s.
+    pub walk_time_s: f64,
+}
+
+/// Counts over all trials.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TestSummary {
+    pub successes: u32,
+    pub trials: u32,
+    pub mean_walk_time_s: f64,
+}
+
+impl TestTask {
+    pub fn validate(&self) -> Result<()> {
+        self.theta.validate("theta")?;
+        if self.trials == 0 {
+            return Err(crate::error::invalid("trials", "must be at least 1"));
+        }
+        check_positive("limit_s", self.limit_s)
+    }
+}
+
+/// Runs trial `index` of `task`.
+pub fn run_trial(model: &ModelParams, task: &TestTask, index: u32) -> Result<TrialResult> {
+    let mut sim = Simulation::new(model.clone(), task.seed)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(task.seed);
+    rng.set_stream(index as u64);
+    sim.reset_with_rng(rng, task.perturb);
+    let control = Control::Stochastic(task.theta);
+    let steps = (task.limit_s / model.timing.control_interval).round() as u64;
+    for _ in 0..steps {
+        match sim.step(&control) {
+            Ok(o) if o.fallen => break,
+            Ok(_) => {}
+            Err(Error::NonFinite { .. }) => break,
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(match sim.fall() {
+        Some(f) => TrialResult {
+            success: false,
+            walk_time_s: f.time_s,
+        },
+        None => TrialResult {
+            success: true,
+            walk_time_s: sim.time(),
+        },
+    })
+}
+
+/// Runs every trial (in parallel with the `parallel` feature) and sums them up.
+pub fn run_test_task(model: &ModelParams, task: &TestTask) -> Result<TestSummary> {
+    task.validate()?;
+    model.validate()?;
+    let results: Vec<Result<TrialResult>> = map_trials(task.trials, |i| run_trial(model, task, i));
+    let mut successes = 0;
+    let mut total = 0.0;
+    for r in results {
+        let r = r?;
+        successes += r.success as u32;
+        total += r.walk_time_s;
+    }
+    Ok(TestSummary {
+        successes,
+        trials: task.trials,
+        mean_walk_time_s: total / task.trials as f64,
+    })
+}
+
+#[cfg(feature = "parallel")]
+fn map_trials<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync + Send) -> Vec<T> {
+    use rayon::prelude::*;
+    (0..n).into_par_iter().map(f).collect()
+}
+
+#[cfg(not(feature = "parallel"))]
+fn map_trials<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync + Send) -> Vec<T> {
+    (0..n).map(f).collect()
+}
+
+/// Policy variance θ9 of test tasks, calibrated on the paper's level-ground cells
+/// (MODEL.md section 8; docs/results.md).
+pub const TEST_VARIANCE: f64 = 0.01;
+
+/// One of the paper's Tables 1 and 2: θ_HT against a learned θ on three terrains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperTable {
+    pub number: u8,
+    pub learned: crate::actor::ThetaPreset,
+    /// (terrain name, slope in degrees, paper's successes for θ_HT, for the learned θ).
+    pub rows: [(&'static str, f64, u32, u32); 3],
+}
+
+/// Table 1 (θ_RL^flat, ±2.9°) or Table 2 (θ_RL^slope, ±5.7°) of the paper.
+pub fn paper_table(number: u8) -> Option<PaperTable> {
+    use crate::actor::ThetaPreset;
+    match number {
+        1 => Some(PaperTable {
+            number,
+            learned: ThetaPreset::RlFlat,
+            rows: [
+                ("flat", 0.0, 94, 96),
+                ("up-slope 2.9°", 2.9, 17, 44),
+                ("down-slope 2.9°", -2.9, 95, 95),
+            ],
+        }),
+        2 => Some(PaperTable {
+            number,
+            learned: ThetaPreset::RlSlope,
+            rows: [
+                ("flat", 0.0, 96, 96),
+                ("up-slope 5.7°", 5.7, 13, 41),
+                ("down-slope 5.7°", -5.7, 41, 98),
+            ],
+        }),
+        _ => None,
+    }
+}

@@ -1,0 +1,419 @@
+//! The CPG-actor-critic (MODEL.md section 10; the paper's eqs. 10–17).
+//!
+//! Policy π_θ(u|s) = N(μ(θ, ω), θ9·I) (eq. 20). Critic Q^r(s, u) = r·ψ(s, u) (eq. 13)
+//! trained by TD(λ) with the average-cost estimate α (eqs. 14, 15); actor
+//! θ ← θ − β·Q^r·ψ (eq. 17). Within one episode only the actor or only the critic learns,
+//! alternating episode by episode. Episodes last at most `episode_s` and end at a fall.
+
+use crate::actor::{score_function, Theta, THETA_DIM};
+use crate::error::{check_non_negative, check_positive, invalid, Error, Result};
+use crate::params::ModelParams;
+use crate::sim::{Control, Simulation};
+use nalgebra::SVector;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// ψ, r and Z live in the span of the nine policy parameters.
+pub type ParamVector = SVector<f64, THETA_DIM>;
+
+/// Hyper-parameters of the learner. The paper gives none of them; these defaults are
+/// choices (see docs/results.md for why).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LearnerParams {
+    /// γ, the critic's step size (eq. 14).
+    pub critic_rate: f64,
+    /// β, the actor's step size (eq. 17).
+    pub actor_rate: f64,
+    /// λ of the eligibility trace Z ← λZ + ψ.
+    pub trace_decay: f64,
+    /// Divide γ by (1 + Z·Z) (normalised TD, bounded steps; a choice). ψ9 scales as
+    /// 1/θ9, so without it a fixed γ either diverges or barely learns θ1..θ8.
+    pub normalize_critic: bool,
+    /// Step size of the average-cost estimate α ← α + κ(c − α).
+    pub average_cost_rate: f64,
+    /// θ9 is kept at or above this floor while learning.
+    pub variance_floor: f64,
+    /// Each actor update changes a θ_i by at most this much (guards against the rare
+    /// huge Q^r·ψ of a fall; a choice).
+    pub max_actor_step: f64,
+    /// Episode length limit, s (the paper: 5 s = 500 control steps).
+    pub episode_s: f64,
+    /// Randomise the initial leg angles at every episode start.
+    pub perturb: bool,
+    /// Whether the first episode updates the critic (then the actor, then the critic, ...).
+    pub critic_first: bool,
+}
+
+impl Default for LearnerParams {
+    fn default() -> Self {
+        Self {
+            critic_rate: 0.05,
+            normalize_critic: true,
+            actor_rate: 1e-5,
+            trace_decay: 0.9,
+            average_cost_rate: 1e-3,
+            variance_floor: 1e-3,
+            max_actor_step: 0.01,
+            episode_s: 5.0,
+            perturb: true,
+            critic_first: true,
+        }
+    }
+}
+
+impl LearnerParams {
+    pub fn validate(&self) -> Result<()> {
+        check_non_negative("learner.critic_rate", self.critic_rate)?;
+        check_non_negative("learner.actor_rate", self.actor_rate)?;
+        check_non_negative("learner.trace_decay", self.trace_decay)?;
+        if self.trace_decay > 1.0 {
+            return Err(invalid("learner.trace_decay", "must lie in [0, 1]"));
+        }
+        check_non_negative("learner.average_cost_rate", self.average_cost_rate)?;
+        if self.average_cost_rate > 1.0 {
+            return Err(invalid("learner.average_cost_rate", "must lie in [0, 1]"));
+        }
+        check_positive("learner.variance_floor", self.variance_floor)?;
+        check_positive("learner.max_actor_step", self.max_actor_step)?;
+        check_positive("learner.episode_s", self.episode_s)?;
+        Ok(())
+    }
+}
+
+/// Which part learned in an episode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    Actor,
+    Critic,
+}
+
+/// What the paper plots per episode (Fig. 5, 6).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRecord {
+    /// 1-based episode number.
+    pub episode: u64,
+    pub phase: Phase,
+    /// Control steps until the fall or the time limit.
+    pub steps: u32,
+    pub fell: bool,
+    /// Mean cost of eq. (21) per control step.
+    pub mean_cost: f64,
+    /// Mean critic output Q^r over the episode.
+    pub mean_critic: f64,
+    /// Variance of the TD error δ over the episode.
+    pub td_variance: f64,
+    /// α after the episode.
+    pub average_cost: f64,
+    /// θ after the episode.
+    pub theta: Theta,
+}
+
+/// The learner's whole state between episodes: with the same parameters, restoring it
+/// continues a run bit-identically.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LearnerState {
+    pub theta: Theta,
+    /// Critic weights r.
+    pub critic: ParamVector,
+    /// α, the average-cost estimate.
+    pub average_cost: f64,
+    /// Episodes completed.
+    pub episodes: u64,
+    pub rng: ChaCha8Rng,
+}
+
+/// The CPG-actor-critic learner on one terrain.
+#[derive(Debug, Clone)]
+pub struct Learner {
+    params: LearnerParams,
+    sim: Simulation,
+    state: LearnerState,
+}
+
+impl Learner {
+    /// A learner starting from `theta` (θ9 raised to the floor), with r = 0, α = 0.
+    pub fn new(model: ModelParams, params: LearnerParams, theta: Theta, seed: u64) -> Result<Self> {
+        params.validate()?;
+        theta.validate("theta")?;
+        let sim = Simulation::new(model, seed)?;
+        let mut theta = theta;
+        theta.0[8] = theta.0[8].max(params.variance_floor);
+        Ok(Self {
+            params,
+            sim,
+            state: LearnerState {
+                theta,
+                critic: ParamVector::zeros(),
+                average_cost: 0.0,
+                episodes: 0,
+                rng: ChaCha8Rng::seed_from_u64(seed),
+            },
+        })
+    }
+
+    /// A learner continuing from a saved state.
+    pub fn from_state(
+        model: ModelParams,
+        params: LearnerParams,
+        state: LearnerState,
+    ) -> Result<Self> {
+        params.validate()?;
+        state.theta.validate("checkpoint.theta")?;
+        if state.critic.iter().any(|v| !v.is_finite()) || !state.average_cost.is_finite() {
+            return Err(Error::InvalidState(
+                "checkpoint critic is not finite".into(),
+            ));
+        }
+        let sim = Simulation::new(model, 0)?;
+        Ok(Self { params, sim, state })
+    }
+
+    pub fn state(&self) -> &LearnerState {
+        &self.state
+    }
+    pub fn params(&self) -> &LearnerParams {
+        &self.params
+    }
+    pub fn model(&self) -> &ModelParams {
+        self.sim.params()
+    }
+    pub fn theta(&self) -> Theta {
+        self.state.theta
+    }
+
+    /// Re-training (Fig. 8): forget the critic (r = 0) and go on from the current actor.
+    pub fn reset_critic(&mut self) {
+        self.state.critic = ParamVector::zeros();
+    }
+
+    /// The phase of the next episode.
+    pub fn next_phase(&self) -> Phase {
+        let even = self.state.episodes % 2 == 0;
+        if even == self.params.critic_first {
+            Phase::Critic
+        } else {
+            Phase::Actor
+        }
+    }
+
+    /// Runs one learning episode and returns its record.
+    pub fn run_episode(&mut self) -> Result<EpisodeRecord> {
+        let phase = self.next_phase();
+        let p = self.params;
+        self.sim.reset_with_rng(self.state.rng.clone(), p.perturb);
+        let max_steps = (p.episode_s / self.sim.params().timing.control_interval).round() as u32;
+
+        let mut trace = ParamVector::zeros();
+        let mut theta = self.state.theta;
+        let mut previous: Option<(ParamVector, f64, f64)> = None; // (ψ_t, Q_t, c_{t+1})
+        let (mut cost_sum, mut critic_sum) = (0.0, 0.0);
+        let (mut td_sum, mut td_sq_sum, mut td_count) = (0.0, 0.0, 0u32);
+        let mut steps = 0;
+        let mut fell = false;
+
+        while steps < max_steps {
+            let control = Control::Stochastic(theta);
+            let outcome = match self.sim.step(&control) {
+                Ok(o) => o,
+                Err(Error::NonFinite { .. }) => {
+                    fell = true;
+                    break;
+                }
+                Err(e) => return Err(e),
+            };
+            steps += 1;
+            let psi = score_function(&theta, &outcome.feedback, &outcome.action);
+            let q = self.state.critic.dot(&psi);
+            critic_sum += q;
+            cost_sum += outcome.cost;
+            // TD error of the previous transition, now that Q(s_{t+1}, u_{t+1}) is known (eq. 15).
+            if let Some((psi_prev, q_prev, c_prev)) = previous {
+                let delta = td_error(c_prev, q, q_prev, self.state.average_cost);
+                self.learn(
+                    phase, &mut trace, &mut theta, &psi_prev, q_prev, delta, c_prev,
+                );
+                td_sum += delta;
+                td_sq_sum += delta * delta;
+                td_count += 1;
+            }
+            previous = Some((psi, q, outcome.cost));
+            if outcome.fallen {
+                fell = true;
+                break;
+            }
+        }
+        // A fall ends the process: the last transition has no successor (Q = 0).
+        // A time-limit end is a truncation: its last transition is not learnt from.
+        if let (true, Some((psi_prev, q_prev, c_prev))) = (fell, previous) {
+            let delta = td_error(c_prev, 0.0, q_prev, self.state.average_cost);
+            self.learn(
+                phase, &mut trace, &mut theta, &psi_prev, q_prev, delta, c_prev,
+            );
+            td_sum += delta;
+            td_sq_sum += delta * delta;
+            td_count += 1;
+        }
+        self.state.theta = theta;
+        self.state.rng = self.sim.state().rng.clone();
+        self.state.episodes += 1;
+        let n = steps.max(1) as f64;
+        let td_mean = td_sum / td_count.max(1) as f64;
+        Ok(EpisodeRecord {
+            episode: self.state.episodes,
+            phase,
+            steps,
+            fell,
+            mean_cost: cost_sum / n,
+            mean_critic: critic_sum / n,
+            td_variance: (td_sq_sum / td_count.max(1) as f64 - td_mean * td_mean).max(0.0),
+            average_cost: self.state.average_cost,
+            theta,
+        })
+    }
+
+    /// One update from the transition (s_t, u_t) → c_{t+1} with TD error `delta`.
+    #[allow(clippy::too_many_arguments)]
+    fn learn(
+        &mut self,
+        phase: Phase,
+        trace: &mut ParamVector,
+        theta: &mut Theta,
+        psi: &ParamVector,
+        q: f64,
+        delta: f64,
+        cost: f64,
+    ) {
+        let p = &self.params;
+        match phase {
+            Phase::Critic => critic_update(
+                &mut self.state.critic,
+                &mut self.state.average_cost,
+                trace,
+                psi,
+                delta,
+                cost,
+                p,
+            ),
+            Phase::Actor => {
+                // θ ← θ − β·Q^r·ψ (eq. 17), each step bounded, θ9 kept above its floor.
+                *theta = actor_update(
+                    theta,
+                    p.actor_rate,
+                    q,
+                    psi,
+                    p.max_actor_step,
+                    p.variance_floor,
+                );
+            }
+        }
+    }
+}
+
+/// δ = c_{t+1} + Q(s_{t+1}, u_{t+1}) − Q(s_t, u_t) − α (eq. 15).
+#[inline]
+pub fn td_error(cost: f64, q_next: f64, q: f64, average_cost: f64) -> f64 {
+    cost + q_next - q - average_cost
+}
+
+/// TD(λ) with the average-cost correction: Z ← λZ + ψ, r ← r + γδZ (eq. 14), and
+/// α ← α + κ(c − α). With `normalize_critic`, γ is divided by 1 + Z·Z.
+#[inline]
+pub fn critic_update(
+    critic: &mut ParamVector,
+    average_cost: &mut f64,
+    trace: &mut ParamVector,
+    psi: &ParamVector,
+    delta: f64,
+    cost: f64,
+    p: &LearnerParams,
+) {
+    *trace = *trace * p.trace_decay + psi;
+    let rate = if p.normalize_critic {
+        p.critic_rate / (1.0 + trace.norm_squared())
+    } else {
+        p.critic_rate
+    };
+    *critic += *trace * (rate * delta);
+    *average_cost += p.average_cost_rate * (cost - *average_cost);
+}
+
+/// θ − β·Q·ψ with each component change clamped to ±`max_step` and θ9 ≥ `floor`.
+pub fn actor_update(
+    theta: &Theta,
+    rate: f64,
+    q: f64,
+    psi: &ParamVector,
+    max_step: f64,
+    floor: f64,
+) -> Theta {
+    let mut out = *theta;
+    for i in 0..THETA_DIM {
+        let step = (-rate * q * psi[i]).clamp(-max_step, max_step);
+        if step.is_finite() {
+            out.0[i] += step;
+        }
+    }
+    out.0[8] = out.0[8].max(floor);
+    out
+}
+
+/// Format tag of a learner checkpoint.
+pub const CHECKPOINT_FORMAT: &str = "cpg-biped-learner-checkpoint";
+/// Version of the checkpoint layout.
+pub const CHECKPOINT_VERSION: u32 = 1;
+
+/// Everything needed to continue a training run bit-identically (JSON via serde).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Checkpoint {
+    pub format: String,
+    pub version: u32,
+    pub model: ModelParams,
+    pub learner: LearnerParams,
+    pub state: LearnerState,
+}
+
+impl Checkpoint {
+    pub fn of(learner: &Learner) -> Self {
+        Self {
+            format: CHECKPOINT_FORMAT.into(),
+            version: CHECKPOINT_VERSION,
+            model: learner.model().clone(),
+            learner: *learner.params(),
+            state: learner.state().clone(),
+        }
+    }
+
+    /// Parses and checks a checkpoint; the error says what is wrong.
+    pub fn from_json(text: &str) -> Result<Self> {
+        let c: Checkpoint = serde_json::from_str(text)
+            .map_err(|e| Error::InvalidState(format!("not a checkpoint: {e}")))?;
+        if c.format != CHECKPOINT_FORMAT {
+            return Err(Error::InvalidState(format!(
+                "format is `{}`, expected `{CHECKPOINT_FORMAT}`",
+                c.format
+            )));
+        }
+        if c.version != CHECKPOINT_VERSION {
+            return Err(Error::InvalidState(format!(
+                "version {} is not supported (expected {CHECKPOINT_VERSION})",
+                c.version
+            )));
+        }
+        c.model.validate()?;
+        c.learner.validate()?;
+        Ok(c)
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("checkpoints serialise")
+    }
+
+    /// The learner this checkpoint describes.
+    pub fn into_learner(self) -> Result<Learner> {
+        Learner::from_state(self.model, self.learner, self.state)
+    }
+}

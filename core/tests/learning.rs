@@ -1,0 +1,208 @@
+//! The CPG-actor-critic against its definitions (MODEL.md section 10).
+#![allow(clippy::field_reassign_with_default)]
+
+use cpg_biped_core::actor::{log_policy, score_function, Feedback, Theta};
+use cpg_biped_core::evaluate::{run_test_task, TestTask};
+use cpg_biped_core::learner::{
+    actor_update, critic_update, td_error, Learner, LearnerParams, LearnerState, ParamVector,
+};
+use cpg_biped_core::{ModelParams, ThetaPreset};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+#[test]
+fn score_function_is_the_gradient_of_log_policy() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..20 {
+        let mut t = [0.0; 9];
+        for v in t.iter_mut().take(8) {
+            *v = rng.random_range(-3.0..3.0);
+        }
+        t[8] = rng.random_range(0.01..0.5);
+        let theta = Theta(t);
+        let mut w = [0.0; 8];
+        for v in w.iter_mut().take(4) {
+            *v = rng.random_range(-0.5..0.5);
+        }
+        w[4] = 1.0;
+        w[5] = if rng.random_bool(0.5) { 1.0 } else { 0.0 };
+        w[6] = rng.random_range(-3.0..3.0);
+        w[7] = rng.random_range(-3.0..3.0);
+        let omega = Feedback::from(w);
+        let u: [f64; 6] = std::array::from_fn(|_| rng.random_range(-2.0..2.0));
+        let psi = score_function(&theta, &omega, &u);
+        for i in 0..9 {
+            let h = 1e-6 * theta.0[i].abs().max(1e-2);
+            let (mut plus, mut minus) = (theta, theta);
+            plus.0[i] += h;
+            minus.0[i] -= h;
+            let fd = (log_policy(&plus, &omega, &u) - log_policy(&minus, &omega, &u)) / (2.0 * h);
+            let tol = 1e-6 * fd.abs().max(1.0);
+            assert!(
+                (psi[i] - fd).abs() < tol,
+                "ψ{} = {} but finite difference {}",
+                i + 1,
+                psi[i],
+                fd
+            );
+        }
+    }
+}
+
+/// A 3-state chain with one-hot features. The average cost ᾱ and the differential values
+/// h solve h(s) = c(s) − ᾱ + Σ P(s'|s) h(s') in closed form.
+#[test]
+fn td_lambda_with_average_cost_converges_on_a_markov_chain() {
+    let p = [[0.1, 0.6, 0.3], [0.5, 0.2, 0.3], [0.3, 0.3, 0.4]];
+    let c = [1.0, 0.0, 3.0];
+    // Stationary distribution: solve ηP = η by power iteration.
+    let mut eta = [1.0 / 3.0; 3];
+    for _ in 0..10_000 {
+        let next: Vec<f64> = (0..3)
+            .map(|j| (0..3).map(|i| eta[i] * p[i][j]).sum())
+            .collect();
+        eta.copy_from_slice(&next);
+    }
+    let avg: f64 = (0..3).map(|i| eta[i] * c[i]).sum();
+    // Poisson equation with h(0) = 0: two linear equations in h1, h2.
+    // s = 0: 0 = c0 − ᾱ + p01 h1 + p02 h2;  s = 1: h1 = c1 − ᾱ + p11 h1 + p12 h2.
+    let (a11, a12, b1) = (p[0][1], p[0][2], avg - c[0]);
+    let (a21, a22, b2) = (p[1][1] - 1.0, p[1][2], avg - c[1]);
+    let det = a11 * a22 - a12 * a21;
+    let h1 = (b1 * a22 - a12 * b2) / det;
+    let h2 = (a11 * b2 - b1 * a21) / det;
+
+    let params = LearnerParams {
+        critic_rate: 0.002,
+        trace_decay: 0.5,
+        average_cost_rate: 0.002,
+        normalize_critic: false,
+        ..Default::default()
+    };
+    let feature = |s: usize| {
+        let mut f = ParamVector::zeros();
+        f[s] = 1.0;
+        f
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let (mut r, mut alpha, mut z) = (ParamVector::zeros(), 0.0, ParamVector::zeros());
+    let mut s = 0;
+    let (mut sum_r, mut sum_alpha, mut n) = (ParamVector::zeros(), 0.0, 0.0);
+    for step in 0..400_000 {
+        let x: f64 = rng.random();
+        let next = if x < p[s][0] {
+            0
+        } else if x < p[s][0] + p[s][1] {
+            1
+        } else {
+            2
+        };
+        let (q, q_next) = (r.dot(&feature(s)), r.dot(&feature(next)));
+        let delta = td_error(c[s], q_next, q, alpha);
+        critic_update(
+            &mut r,
+            &mut alpha,
+            &mut z,
+            &feature(s),
+            delta,
+            c[s],
+            &params,
+        );
+        s = next;
+        if step >= 200_000 {
+            sum_r += r;
+            sum_alpha += alpha;
+            n += 1.0;
+        }
+    }
+    let (r, alpha) = (sum_r / n, sum_alpha / n);
+    assert!((alpha - avg).abs() < 0.02, "α = {alpha}, ᾱ = {avg}");
+    assert!(
+        ((r[1] - r[0]) - h1).abs() < 0.05,
+        "h1: {} vs {h1}",
+        r[1] - r[0]
+    );
+    assert!(
+        ((r[2] - r[0]) - h2).abs() < 0.05,
+        "h2: {} vs {h2}",
+        r[2] - r[0]
+    );
+}
+
+#[test]
+fn actor_update_moves_theta_by_beta_q_psi() {
+    let theta = ThetaPreset::Ht.theta(0.05);
+    let psi = ParamVector::from_fn(|i, _| (i as f64 - 4.0) * 0.3);
+    let (beta, q) = (1e-3, 2.5);
+    let next = actor_update(&theta, beta, q, &psi, 1.0, 1e-3);
+    for i in 0..9 {
+        let moved = next.0[i] - theta.0[i];
+        assert!(
+            (moved + beta * q * psi[i]).abs() < 1e-15,
+            "θ{}: moved {moved}",
+            i + 1
+        );
+    }
+    // The per-step bound and the variance floor hold.
+    let clamped = actor_update(&theta, 1.0, 100.0, &psi, 0.01, 0.04);
+    assert!((clamped.0[0] - theta.0[0] - 0.01).abs() < 1e-15);
+    assert!(clamped.0[8] >= 0.04);
+}
+
+fn learner(seed: u64) -> Learner {
+    Learner::new(
+        ModelParams::default(),
+        LearnerParams::default(),
+        ThetaPreset::Ht.theta(0.02),
+        seed,
+    )
+    .unwrap()
+}
+
+#[test]
+fn training_is_bit_identical_repeated_and_resumed() {
+    let episodes = 200;
+    let mut a = learner(21);
+    let rec_a: Vec<_> = (0..episodes).map(|_| a.run_episode().unwrap()).collect();
+    let mut b = learner(21);
+    let rec_b: Vec<_> = (0..episodes).map(|_| b.run_episode().unwrap()).collect();
+    assert_eq!(rec_a, rec_b);
+    assert_eq!(a.state(), b.state());
+    // Interrupted after 77 episodes, saved as JSON, resumed.
+    let mut c = learner(21);
+    let mut rec_c: Vec<_> = (0..77).map(|_| c.run_episode().unwrap()).collect();
+    let saved = serde_json::to_string(c.state()).unwrap();
+    let state: LearnerState = serde_json::from_str(&saved).unwrap();
+    let mut d =
+        Learner::from_state(ModelParams::default(), LearnerParams::default(), state).unwrap();
+    rec_c.extend((77..episodes).map(|_| d.run_episode().unwrap()));
+    assert_eq!(rec_a, rec_c);
+    assert_eq!(a.state(), d.state());
+    // The learner did learn something: θ moved and the critic is non-zero.
+    assert_ne!(a.theta(), ThetaPreset::Ht.theta(0.02));
+    assert!(a.state().critic.norm() > 0.0);
+}
+
+#[test]
+fn evaluation_does_not_depend_on_the_thread_count() {
+    let task = TestTask {
+        theta: ThetaPreset::Ht.theta(0.05),
+        trials: 12,
+        limit_s: 4.0,
+        seed: 9,
+        perturb: true,
+    };
+    let m = ModelParams::default();
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| run_test_task(&m, &task).unwrap())
+    };
+    let one = run(1);
+    let two = run(2);
+    assert_eq!(one, two);
+    assert_eq!(one.trials, 12);
+    assert!(one.mean_walk_time_s > 0.0 && one.mean_walk_time_s <= 4.0);
+}
