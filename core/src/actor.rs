@@ -102,8 +102,19 @@ pub fn feedback_matrix(w: &Feedback) -> FeedbackMatrix {
 
 /// The policy mean μ(θ, ω), one entry per joint (eq. 20).
 #[inline]
+///
+/// Written out term by term, left to right as eq. (19) prints them, so that an external
+/// actor (e.g. the Python example driving the FMU) can reproduce it bit for bit.
 pub fn policy_mean(theta: &Theta, w: &Feedback) -> [f64; JOINTS] {
-    (feedback_matrix(w) * theta.weights()).into()
+    let t = &theta.0;
+    [
+        t[0] * w[0] - t[1] * w[1] + t[2] * w[2] + t[3] * w[5],
+        t[0] * w[1] - t[1] * w[0] + t[2] * w[3] + t[3] * w[4],
+        -(t[4] * w[3]),
+        -(t[4] * w[2]),
+        -(t[5] * w[2]) - t[6] * w[3] - t[7] * w[6],
+        -(t[5] * w[3]) - t[6] * w[2] - t[7] * w[7],
+    ]
 }
 
 /// Score function ψ = ∂ ln π_θ(u|s)/∂θ of the Gaussian policy N(μ, θ9·I) (MODEL.md
@@ -224,4 +235,23 @@ pub fn parse_theta_weights(s: &str) -> std::result::Result<[f64; 8], String> {
         w[i] = v;
     }
     Ok(w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn written_out_mean_equals_the_feedback_matrix_product() {
+        let theta = ThetaPreset::Rl.theta(0.1);
+        let w = Feedback::from([0.1, -0.2, 0.05, -0.15, 1.0, 0.0, 1.7, -0.4]);
+        let direct = policy_mean(&theta, &w);
+        let product = feedback_matrix(&w) * theta.weights();
+        for k in 0..JOINTS {
+            assert!(
+                (direct[k] - product[k]).abs() < 1e-14,
+                "{k}: {direct:?} vs {product}"
+            );
+        }
+    }
 }

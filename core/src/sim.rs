@@ -465,6 +465,62 @@ impl Simulation {
     /// Errors: a non-finite external action (naming `action[k]`), or a state that became
     /// non-finite (the state is left at the last finite step and the run counts as fallen).
     pub fn step(&mut self, control: &Control) -> Result<StepOutcome> {
+        let (feedback, mean, action) = self.begin_interval(control)?;
+        let touchdowns = self.integrate(self.model.steps_per_interval)?;
+        let cost = self.cost();
+        Ok(StepOutcome {
+            time_s: self.time(),
+            cost,
+            fallen: self.fallen(),
+            feedback,
+            mean,
+            action,
+            touchdowns,
+        })
+    }
+
+    /// True when the model time is a control instant (the actor acts at the next step).
+    pub fn at_control_instant(&self) -> bool {
+        self.state.steps % self.model.steps_per_interval as u64 == 0
+    }
+
+    /// Advances `n` RK4 steps. At every control instant on the way the actor observes and
+    /// chooses the action held until the next one (for co-simulation with communication
+    /// steps that are not whole control intervals).
+    pub fn advance_steps(&mut self, mut n: u64, control: &Control) -> Result<()> {
+        let spi = self.model.steps_per_interval as u64;
+        while n > 0 {
+            if self.at_control_instant() {
+                self.begin_interval(control)?;
+            }
+            let left = spi - self.state.steps % spi;
+            let k = n.min(left);
+            self.integrate(k as u32)?;
+            n -= k;
+        }
+        Ok(())
+    }
+
+    /// Cost of eq. (21) of the current state.
+    pub fn cost(&self) -> f64 {
+        let x = &self.state.x;
+        let ankles = self.model.ankles(x);
+        let terrain = &self.model.params.terrain;
+        step_cost(
+            self.model.hip_height(x),
+            [
+                ankles[0].y - terrain.height(ankles[0].x),
+                ankles[1].y - terrain.height(ankles[1].x),
+            ],
+            x[QD + HIP_X],
+        )
+    }
+
+    /// Observes ω, chooses the action of the interval starting now and holds it.
+    fn begin_interval(
+        &mut self,
+        control: &Control,
+    ) -> Result<(Feedback, [f64; JOINTS], [f64; JOINTS])> {
         let feedback = self.feedback();
         let (mean, action) = match control {
             Control::Deterministic(theta) => {
@@ -495,44 +551,25 @@ impl Simulation {
                 ([0.0; JOINTS], *u)
             }
         };
-        let touchdowns = self.advance_interval(action)?;
-        let out_state = &self.state.x;
-        let ankles = self.model.ankles(out_state);
-        let terrain = &self.model.params.terrain;
-        let cost = step_cost(
-            self.model.hip_height(out_state),
-            [
-                ankles[0].y - terrain.height(ankles[0].x),
-                ankles[1].y - terrain.height(ankles[1].x),
-            ],
-            out_state[QD + HIP_X],
-        );
-        Ok(StepOutcome {
-            time_s: self.time(),
-            cost,
-            fallen: self.fallen(),
-            feedback,
-            mean,
-            action,
-            touchdowns,
-        })
-    }
-
-    /// Holds `action` for one control interval of RK4 steps, updating anchors between
-    /// steps (never inside RK4 stages), and detecting falls and touch-downs.
-    fn advance_interval(&mut self, action: [f64; JOINTS]) -> Result<[Option<Touchdown>; 2]> {
-        let m = &self.model;
-        let dt = m.params.timing.dt;
-        let min_swing_steps = (MIN_SWING_TIME_S / dt).round() as u64;
         let st = &mut self.state;
         st.held_action = action;
         st.prev_shank_angles = [
             st.x[Leg::Right.shank()] - FRAC_PI_2,
             st.x[Leg::Left.shank()] - FRAC_PI_2,
         ];
-        let inputs = action_to_inputs(&action);
+        Ok((feedback, mean, action))
+    }
+
+    /// Integrates `n` RK4 steps with the held action, updating anchors between steps
+    /// (never inside RK4 stages), and detecting falls and touch-downs.
+    fn integrate(&mut self, n: u32) -> Result<[Option<Touchdown>; 2]> {
+        let m = &self.model;
+        let dt = m.params.timing.dt;
+        let min_swing_steps = (MIN_SWING_TIME_S / dt).round() as u64;
+        let st = &mut self.state;
+        let inputs = action_to_inputs(&st.held_action);
         let mut touchdowns = [None; 2];
-        for _ in 0..m.steps_per_interval {
+        for _ in 0..n {
             let mut next = st.x;
             let touching = m.rk4_step(&mut next, &mut st.anchors, &inputs, dt);
             if !next.sum().is_finite() {

@@ -322,3 +322,24 @@ fn divergent_state_is_reported_not_returned() {
         "state left non-finite"
     );
 }
+
+#[test]
+fn sub_interval_stepping_equals_whole_intervals() {
+    let c = Control::Stochastic(ThetaPreset::Ht.theta(0.02));
+    let mut whole = Simulation::new(ModelParams::default(), 4).unwrap();
+    whole.reset(Some(4), true);
+    let mut pieces = whole.clone();
+    for _ in 0..150 {
+        whole.step(&c).unwrap();
+    }
+    let mut left = 15_000u64;
+    for chunk in [37u64, 100, 1, 263].iter().cycle() {
+        let k = (*chunk).min(left);
+        pieces.advance_steps(k, &c).unwrap();
+        left -= k;
+        if left == 0 {
+            break;
+        }
+    }
+    assert_eq!(whole.snapshot(), pieces.snapshot());
+}
