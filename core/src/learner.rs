@@ -191,7 +191,7 @@ impl Learner {
 
     /// The phase of the next episode.
     pub fn next_phase(&self) -> Phase {
-        let even = self.state.episodes % 2 == 0;
+        let even = self.state.episodes.is_multiple_of(2);
         if even == self.params.critic_first {
             Phase::Critic
         } else {

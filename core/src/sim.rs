@@ -46,6 +46,9 @@ pub enum Control {
     Stochastic(Theta),
     /// u given by the caller, who plays the actor.
     External([f64; JOINTS]),
+    /// The stochastic policy's u plus a caller's offset (e.g. FMU inputs on top of the
+    /// internal actor).
+    StochasticWithOffset(Theta, [f64; JOINTS]),
 }
 
 /// Why a run counts as fallen.
@@ -333,6 +336,19 @@ fn set_segment<const N: usize>(x: &mut StateVector, start: usize, v: &SVector<f6
     x.as_mut_slice()[start..start + N].copy_from_slice(v.as_slice());
 }
 
+/// Rejects a non-finite action, naming its index.
+fn check_action(u: &[f64; JOINTS]) -> Result<()> {
+    for (k, uk) in u.iter().enumerate() {
+        if !uk.is_finite() {
+            return Err(invalid(
+                format!("action[{k}]"),
+                format!("must be finite, got {uk}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// x + h·k, element by element.
 #[inline(always)]
 fn axpy(x: &StateVector, h: f64, k: &StateVector) -> StateVector {
@@ -481,7 +497,9 @@ impl Simulation {
 
     /// True when the model time is a control instant (the actor acts at the next step).
     pub fn at_control_instant(&self) -> bool {
-        self.state.steps % self.model.steps_per_interval as u64 == 0
+        self.state
+            .steps
+            .is_multiple_of(self.model.steps_per_interval as u64)
     }
 
     /// Advances `n` RK4 steps. At every control instant on the way the actor observes and
@@ -527,7 +545,7 @@ impl Simulation {
                 let m = policy_mean(theta, &feedback);
                 (m, m)
             }
-            Control::Stochastic(theta) => {
+            Control::Stochastic(theta) | Control::StochasticWithOffset(theta, _) => {
                 let m = policy_mean(theta, &feedback);
                 let sd = theta.variance().sqrt();
                 let mut u = m;
@@ -537,17 +555,16 @@ impl Simulation {
                         *uk += sd * z;
                     }
                 }
+                if let Control::StochasticWithOffset(_, offset) = control {
+                    check_action(offset)?;
+                    for (uk, o) in u.iter_mut().zip(offset) {
+                        *uk += o;
+                    }
+                }
                 (m, u)
             }
             Control::External(u) => {
-                for (k, uk) in u.iter().enumerate() {
-                    if !uk.is_finite() {
-                        return Err(invalid(
-                            format!("action[{k}]"),
-                            format!("must be finite, got {uk}"),
-                        ));
-                    }
-                }
+                check_action(u)?;
                 ([0.0; JOINTS], *u)
             }
         };

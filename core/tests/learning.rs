@@ -1,5 +1,4 @@
 //! The CPG-actor-critic against its definitions (MODEL.md section 10).
-#![allow(clippy::field_reassign_with_default)]
 
 use cpg_biped_core::actor::{log_policy, score_function, Feedback, Theta};
 use cpg_biped_core::evaluate::{run_test_task, TestTask};

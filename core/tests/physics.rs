@@ -1,5 +1,4 @@
 //! Physics of the CPG-coupled biped against MODEL.md (sections 1–9, 11).
-#![allow(clippy::field_reassign_with_default)]
 
 use cpg_biped_core::run::{simulate, RunConfig};
 use cpg_biped_core::sim::{Model, StateVector};

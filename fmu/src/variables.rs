@@ -1,0 +1,503 @@
+//! The FMU's variable table: the one source of `modelDescription.xml`, the documentation
+//! page and the value-reference dispatch.
+//!
+//! Value references are numbered per type (Real, Integer, Boolean) in table order.
+
+use cpg_biped_core::actor::ThetaPreset;
+
+/// FMI base type of a variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+}
+
+/// FMI causality.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+/// FMI variability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Set before initialisation only.
+    Fixed,
+    /// May also be set between communication steps.
+    Tunable,
+    Continuous,
+}
+
+/// What a variable reads or writes in the instance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Binding {
+    /// θ1..θ8 (index 0..7) and θ9 (index 8).
+    Theta(usize),
+    U0,
+    SlopeDeg,
+    Seed,
+    PerturbInitialPosture,
+    ActorEnabled,
+    KneeStop,
+    StepSize,
+    StopOnFall,
+    /// u_1..u_6.
+    Input(usize),
+    /// x1, h1, a2..a5 and their rates (MODEL.md section 1).
+    Physical(usize),
+    Omega(usize),
+    NeuronOutput(usize),
+    Torque(usize),
+    /// 0 right, 1 left.
+    Contact(usize),
+    Cost,
+    Fallen,
+    /// Joint j (hip, knee R, knee L, ankle R, ankle L), axis 0 = x, 1 = y.
+    Joint(usize, usize),
+}
+
+/// One row of the table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub var_type: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub binding: Binding,
+    /// Start value (parameters and inputs), as FMI writes it.
+    pub start: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub unit: Option<&'static str>,
+    pub description: String,
+}
+
+/// Units used by the table, with their SI base-unit exponents (kg, m, s, rad).
+pub const UNITS: [(&str, [i32; 4]); 7] = [
+    ("m", [0, 1, 0, 0]),
+    ("s", [0, 0, 1, 0]),
+    ("rad", [0, 0, 0, 1]),
+    ("m/s", [0, 1, -1, 0]),
+    ("rad/s", [0, 0, -1, 1]),
+    ("N.m", [1, 2, -2, 0]),
+    ("1", [0, 0, 0, 0]),
+];
+
+struct Builder(Vec<Variable>);
+
+impl Builder {
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &mut self,
+        name: impl Into<String>,
+        var_type: VarType,
+        causality: Causality,
+        variability: Variability,
+        binding: Binding,
+        start: Option<f64>,
+        unit: Option<&'static str>,
+        description: impl Into<String>,
+    ) -> &mut Variable {
+        self.0.push(Variable {
+            name: name.into(),
+            var_type,
+            causality,
+            variability,
+            binding,
+            start,
+            min: None,
+            max: None,
+            unit,
+            description: description.into(),
+        });
+        self.0.last_mut().unwrap()
+    }
+    fn output(
+        &mut self,
+        name: impl Into<String>,
+        t: VarType,
+        b: Binding,
+        unit: Option<&'static str>,
+        d: impl Into<String>,
+    ) {
+        self.add(
+            name,
+            t,
+            Causality::Output,
+            Variability::Continuous,
+            b,
+            None,
+            unit,
+            d,
+        );
+    }
+}
+
+const PHYSICAL: [(&str, &str, &str); 12] = [
+    ("x1", "m", "hip x (forward)"),
+    ("h1", "m", "hip height (y)"),
+    ("a2", "rad", "right thigh angle from the vertical"),
+    ("a3", "rad", "left thigh angle from the vertical"),
+    ("a4", "rad", "right shank angle from the vertical"),
+    ("a5", "rad", "left shank angle from the vertical"),
+    ("x1_dot", "m/s", "hip x velocity"),
+    ("h1_dot", "m/s", "hip vertical velocity"),
+    ("a2_dot", "rad/s", "right thigh angular velocity"),
+    ("a3_dot", "rad/s", "left thigh angular velocity"),
+    ("a4_dot", "rad/s", "right shank angular velocity"),
+    ("a5_dot", "rad/s", "left shank angular velocity"),
+];
+
+const OMEGA: [(&str, &str); 8] = [
+    ("rad", "a2"),
+    ("rad", "a3"),
+    ("rad", "a4·Ξ4"),
+    ("rad", "a5·Ξ5"),
+    ("1", "Ξ4 (right foot contact)"),
+    ("1", "Ξ5 (left foot contact)"),
+    ("rad/s", "ȧ4·Ξ4, ȧ4 averaged over the last 0.01 s"),
+    ("rad/s", "ȧ5·Ξ5, ȧ5 averaged over the last 0.01 s"),
+];
+
+const JOINTS: [&str; 5] = [
+    "hip",
+    "knee_right",
+    "knee_left",
+    "ankle_right",
+    "ankle_left",
+];
+const TORQUES: [&str; 6] = [
+    "right hip",
+    "left hip",
+    "right knee",
+    "left knee",
+    "right ankle",
+    "left ankle",
+];
+
+/// The table, in the order of `<ModelVariables>`.
+pub fn variables() -> Vec<Variable> {
+    use Binding as B;
+    use Causality::*;
+    use VarType::*;
+    use Variability::*;
+    let mut b = Builder(Vec::new());
+    let ht = ThetaPreset::Ht.weights();
+    for (i, w) in ht.iter().enumerate() {
+        b.add(
+            format!("theta_{}", i + 1),
+            Real,
+            Parameter,
+            Tunable,
+            B::Theta(i),
+            Some(*w),
+            None,
+            format!("feedback weight θ{} of eq. (19); default θ_HT", i + 1),
+        );
+    }
+    b.add(
+        "theta_9",
+        Real,
+        Parameter,
+        Tunable,
+        B::Theta(8),
+        Some(0.0),
+        None,
+        "policy variance θ9 of eq. (20); 0 = deterministic actor",
+    )
+    .min = Some(0.0);
+    b.add(
+        "u0",
+        Real,
+        Parameter,
+        Fixed,
+        B::U0,
+        Some(5.5),
+        None,
+        "tonic drive of the oscillators (gait speed)",
+    );
+    let v = b.add(
+        "slope_deg",
+        Real,
+        Parameter,
+        Fixed,
+        B::SlopeDeg,
+        Some(0.0),
+        None,
+        "terrain slope in degrees from x = 0.5 m; positive = up-slope",
+    );
+    v.min = Some(-44.0);
+    v.max = Some(44.0);
+    b.add(
+        "seed",
+        Integer,
+        Parameter,
+        Fixed,
+        B::Seed,
+        Some(0.0),
+        None,
+        "seed of every random draw (initial perturbation, policy noise)",
+    )
+    .min = Some(0.0);
+    b.add(
+        "perturb_initial_posture",
+        Boolean,
+        Parameter,
+        Fixed,
+        B::PerturbInitialPosture,
+        Some(0.0),
+        None,
+        "randomise the initial leg angles (uniform within ±0.02 rad)",
+    );
+    b.add(
+        "actor_enabled",
+        Boolean,
+        Parameter,
+        Fixed,
+        B::ActorEnabled,
+        Some(1.0),
+        None,
+        "internal θ actor on; off: the master plays the actor through u_1..u_6",
+    );
+    let v = b.add(
+        "knee_stop",
+        Integer,
+        Parameter,
+        Fixed,
+        B::KneeStop,
+        Some(0.0),
+        None,
+        "knee stop S(Δ): 0 = smooth (max(0, Δ)), 1 = as printed (step, needs step_size <= 1e-5)",
+    );
+    v.min = Some(0.0);
+    v.max = Some(1.0);
+    b.add(
+        "step_size",
+        Real,
+        Parameter,
+        Fixed,
+        B::StepSize,
+        Some(1e-4),
+        Some("s"),
+        "internal RK4 step; must divide 0.01 s",
+    )
+    .min = Some(1e-7);
+    b.add(
+        "stop_on_fall",
+        Boolean,
+        Parameter,
+        Fixed,
+        B::StopOnFall,
+        Some(1.0),
+        None,
+        "end the simulation (fmi2Discard, terminated) when the robot falls",
+    );
+    for (k, joint) in TORQUES.iter().enumerate() {
+        b.add(
+            format!("u_{}", k + 1),
+            Real,
+            Input,
+            Continuous,
+            B::Input(k),
+            Some(0.0),
+            None,
+            format!(
+                "indirect control signal of the {} oscillator: added to flexor {}, subtracted from extensor {} (sampled every 0.01 s); added to the internal actor's output when it is enabled",
+                joint,
+                2 * k + 1,
+                2 * k + 2
+            ),
+        );
+    }
+    for (i, (name, unit, d)) in PHYSICAL.iter().enumerate() {
+        b.output(*name, Real, B::Physical(i), Some(unit), *d);
+    }
+    for (i, (unit, d)) in OMEGA.iter().enumerate() {
+        b.output(
+            format!("omega_{}", i + 1),
+            Real,
+            B::Omega(i),
+            Some(unit),
+            format!("sensory feedback ω{}: {d}", i + 1),
+        );
+    }
+    for i in 0..12 {
+        b.output(
+            format!("y_{}", i + 1),
+            Real,
+            B::NeuronOutput(i),
+            None,
+            format!(
+                "output of neuron {} ({})",
+                i + 1,
+                if i % 2 == 0 { "flexor" } else { "extensor" }
+            ),
+        );
+    }
+    for (i, d) in TORQUES.iter().enumerate() {
+        b.output(
+            format!("tau_{}", i + 1),
+            Real,
+            B::Torque(i),
+            Some("N.m"),
+            format!("{d} torque of eq. (18), positive = extensor"),
+        );
+    }
+    b.output(
+        "contact_right",
+        Boolean,
+        B::Contact(0),
+        None,
+        "Ξ4: the right foot's vertical ground force is positive",
+    );
+    b.output(
+        "contact_left",
+        Boolean,
+        B::Contact(1),
+        None,
+        "Ξ5: the left foot's vertical ground force is positive",
+    );
+    b.output(
+        "cost",
+        Real,
+        B::Cost,
+        None,
+        "immediate cost of eq. (21) of the current state",
+    );
+    b.output(
+        "fallen",
+        Boolean,
+        B::Fallen,
+        None,
+        "the hip has dropped below 0.7 m above the terrain",
+    );
+    for (j, name) in JOINTS.iter().enumerate() {
+        for (axis, a) in ["x", "y"].iter().enumerate() {
+            b.output(
+                format!("{name}_{a}"),
+                Real,
+                B::Joint(j, axis),
+                Some("m"),
+                format!("{} {a} position", name.replace('_', " ")),
+            );
+        }
+    }
+    b.0
+}
+
+/// A variable with its value reference.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Indexed {
+    pub vr: u32,
+    pub var: Variable,
+}
+
+/// The table with value references assigned per type.
+pub fn indexed() -> Vec<Indexed> {
+    let mut counters = [0u32; 3];
+    variables()
+        .into_iter()
+        .map(|var| {
+            let c = &mut counters[var.var_type as usize];
+            let vr = *c;
+            *c += 1;
+            Indexed { vr, var }
+        })
+        .collect()
+}
+
+/// Lookup tables from value reference to variable, one per type.
+#[derive(Debug, Clone)]
+pub struct Dispatch {
+    pub reals: Vec<Variable>,
+    pub integers: Vec<Variable>,
+    pub booleans: Vec<Variable>,
+}
+
+impl Dispatch {
+    pub fn new() -> Self {
+        let mut d = Dispatch {
+            reals: Vec::new(),
+            integers: Vec::new(),
+            booleans: Vec::new(),
+        };
+        for iv in indexed() {
+            match iv.var.var_type {
+                VarType::Real => d.reals.push(iv.var),
+                VarType::Integer => d.integers.push(iv.var),
+                VarType::Boolean => d.booleans.push(iv.var),
+            }
+        }
+        d
+    }
+
+    pub fn of(&self, t: VarType) -> &[Variable] {
+        match t {
+            VarType::Real => &self.reals,
+            VarType::Integer => &self.integers,
+            VarType::Boolean => &self.booleans,
+        }
+    }
+}
+
+impl Default for Dispatch {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// The GUID: a hash of the table, so any interface change changes it.
+pub fn guid() -> String {
+    // FNV-1a over every row's name, type, causality and value reference.
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut feed = |bytes: &[u8]| {
+        for b in bytes {
+            h ^= *b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    feed(env!("CARGO_PKG_VERSION").as_bytes());
+    for iv in indexed() {
+        feed(iv.var.name.as_bytes());
+        feed(&[
+            iv.var.var_type as u8,
+            iv.var.causality as u8,
+            iv.var.variability as u8,
+        ]);
+        feed(&iv.vr.to_le_bytes());
+    }
+    let h2 = h.rotate_left(29) ^ 0x9e37_79b9_7f4a_7c15;
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        (h >> 32) as u32,
+        (h >> 16) as u16,
+        h as u16,
+        (h2 >> 48) as u16,
+        h2 & 0xffff_ffff_ffff
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_vrs_dense_per_type() {
+        let all = indexed();
+        let mut names: Vec<&str> = all.iter().map(|v| v.var.name.as_str()).collect();
+        names.sort();
+        let n = names.len();
+        names.dedup();
+        assert_eq!(names.len(), n, "duplicate variable names");
+        let d = Dispatch::new();
+        assert_eq!(d.reals.len() + d.integers.len() + d.booleans.len(), n);
+        // 9 θ + u0 + slope + step_size + 6 inputs + 12 + 8 + 12 + 6 + cost + 10 joints.
+        assert_eq!(d.reals.len(), 9 + 3 + 6 + 12 + 8 + 12 + 6 + 1 + 10);
+        assert_eq!(d.integers.len(), 2);
+        assert_eq!(d.booleans.len(), 6);
+        assert!(guid().starts_with('{') && guid().len() == 38);
+    }
+}
