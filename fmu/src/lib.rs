@@ -6,5 +6,6 @@
 
 pub mod ffi;
 pub mod instance;
+pub mod package;
 pub mod variables;
 pub mod xml;

@@ -1,14 +1,14 @@
 //! The packaged cpg_biped.fmu loaded with rust-fmi's importer (and, for calls the importer
 //! cannot make, with fmi-sys's raw binding).
 
-use cpg_biped::xml::{documentation, model_description, MODEL_IDENTIFIER};
+use cpg_biped::package::write_fmu;
+use cpg_biped::xml::MODEL_IDENTIFIER;
 use cpg_biped_core::{Control, ModelParams, Simulation, ThetaPreset};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::{FmiImport, FmiStatus};
 use fmi_sys::fmi2 as sys;
 use std::ffi::CString;
-use std::io::Write;
 use std::path::PathBuf;
 use std::sync::{Mutex, OnceLock};
 
@@ -42,23 +42,7 @@ fn fmu_path() -> &'static PathBuf {
         let dir = std::env::temp_dir().join(format!("cpg-biped-fmu-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("cpg_biped.fmu");
-        let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
-        let opts = zip::write::SimpleFileOptions::default();
-        for (name, data) in [
-            (
-                "modelDescription.xml".to_string(),
-                model_description().into_bytes(),
-            ),
-            (format!("binaries/linux64/{MODEL_IDENTIFIER}.so"), so),
-            (
-                "documentation/index.html".to_string(),
-                documentation().into_bytes(),
-            ),
-        ] {
-            zip.start_file(name.as_str(), opts).unwrap();
-            zip.write_all(&data).unwrap();
-        }
-        zip.finish().unwrap();
+        write_fmu(&so, &path).unwrap();
         path
     })
 }

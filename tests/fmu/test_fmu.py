@@ -1,0 +1,126 @@
+"""End-to-end tests of the packaged cpg_biped.fmu with fmpy, fmutool and fmugym."""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+
+ROOT = Path(__file__).resolve().parents[2]
+FMU = Path(os.environ.get("CPG_BIPED_FMU", ROOT / "cpg_biped.fmu"))
+sys.path.insert(0, str(ROOT / "examples"))
+import external_actor  # noqa: E402
+
+THETAS = {
+    "ht": [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5],
+    "rl": [0.72, 0.73, 4.5, 1.3, 0.58, 3.7, 5.3, 2.3],
+    "rl-flat": [1.46, 0.96, 1.39, 1.49, 2.73, 1.33, 2.72, 1.23],
+    "rl-slope": [1.51, 1.00, 2.55, 1.51, 1.66, 1.39, 2.87, 1.47],
+}
+BIN = Path(sys.executable).parent
+
+
+def test_fmpy_validate_reports_no_problems():
+    out = subprocess.run([BIN / "fmpy", "validate", str(FMU)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "No problems found" in out.stdout
+
+
+def test_fmutool_check_passes():
+    out = subprocess.run([BIN / "fmutool", "-input", str(FMU), "-check"], capture_output=True, text=True)
+    text = out.stdout + out.stderr
+    assert out.returncode == 0, text
+    assert "compliant with FMI-2.0" in text
+    assert "No semantic error" in text
+
+
+def test_model_description_has_units_and_default_experiment():
+    md = read_model_description(str(FMU))
+    assert float(md.defaultExperiment.stopTime) == 20.0
+    assert float(md.defaultExperiment.stepSize) == 0.01
+    names = {v.name: v for v in md.modelVariables}
+    assert names["x1"].unit == "m" and names["tau_1"].unit == "N.m"
+    assert names["theta_1"].start == "1.5"
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+
+
+@pytest.mark.parametrize("name", list(THETAS))
+def test_fmpy_simulate_paper_theta_walks_20_s(name):
+    start = {f"theta_{i + 1}": v for i, v in enumerate(THETAS[name])}
+    r = simulate_fmu(str(FMU), start_values=start, output=["x1", "fallen"])
+    assert r["time"][-1] == pytest.approx(20.0)
+    assert r["x1"][-1] > 20.0, f"{name} reached {r['x1'][-1]} m"
+    assert not r["fallen"].any()
+
+
+def test_cli_default_run_walks():
+    out = ROOT / "target" / "fmpy-default.csv"
+    subprocess.run([BIN / "fmpy", "simulate", str(FMU), "--output-file", str(out)], check=True)
+    data = np.genfromtxt(out, delimiter=",", names=True)
+    assert data["time"][-1] == pytest.approx(20.0)
+    assert data["x1"][-1] > 20.0
+
+
+def test_uphill_ends_by_a_fall_before_20_s():
+    r = simulate_fmu(str(FMU), start_values={"slope_deg": 2.9}, output=["x1", "fallen"])
+    assert r["time"][-1] < 20.0
+    assert r["fallen"][-1]
+
+
+def test_external_python_actor_reproduces_the_internal_actor():
+    ext = external_actor.run(str(FMU), duration=20.0, external=True, record=("x1", "h1", "a4"))
+    internal = external_actor.run(str(FMU), duration=20.0, external=False, record=("x1", "h1", "a4"))
+    diff = max(abs(a - b) for e, i in zip(ext, internal) for a, b in zip(e[1:], i[1:]))
+    assert diff < 1e-9
+    assert ext[-1][1] > 20.0
+
+
+def test_fmugym_environment_runs_episodes_with_reset():
+    gym = pytest.importorskip("gymnasium")
+    from fmugym import FMUGym, FMUGymConfig, VarSpace
+
+    class BipedEnv(FMUGym):
+        def __init__(self, config):
+            self.init_states = {}
+            self.observation = {}
+            super().__init__(config)
+
+        def compute_reward(self, obs, info):
+            # The paper's cost of eq. (21), negated.
+            return -float(self.fmu.getReal([self.cost_vr])[0])
+
+        def _get_terminated(self):
+            return bool(self.fmu.getBoolean([self.fallen_vr])[0]), False
+
+    inputs = VarSpace("inputs")
+    for k in range(6):
+        inputs.add_var_box(f"u_{k + 1}", -1.0, 1.0)
+    outputs = VarSpace("outputs")
+    for name in ["x1", "h1"] + [f"omega_{i + 1}" for i in range(8)]:
+        outputs.add_var_box(name, -1e3, 1e3)
+    config = FMUGymConfig(fmu_path=str(FMU), start_time=0.0, stop_time=10.0, sim_step_size=0.01,
+                          action_step_size=0.01, inputs=inputs, outputs=outputs,
+                          input_noise=VarSpace("input_noise"), output_noise=VarSpace("output_noise"),
+                          random_vars=VarSpace("random_vars"), terminations=VarSpace("terminations"))
+    env = BipedEnv(config)
+    md = read_model_description(str(FMU))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    env.cost_vr, env.fallen_vr = vr["cost"], vr["fallen"]
+
+    rng = np.random.default_rng(3)
+    actions = rng.uniform(-0.05, 0.05, size=(150, 6))
+    episodes = []
+    for _ in range(2):
+        obs, _ = env.reset()
+        assert obs[0] == pytest.approx(0.0) and obs[1] == pytest.approx(1.09)
+        trace = []
+        for a in actions:
+            obs, reward, terminated, truncated, _ = env.step(a)
+            assert np.isfinite(reward) and not terminated
+            trace.append(obs.copy())
+        episodes.append(np.array(trace))
+    assert episodes[0][-1][0] > 1.0, "the walker should advance in 1.5 s"
+    np.testing.assert_array_equal(episodes[0], episodes[1])
+    env.close()
