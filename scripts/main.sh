@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
-# Builds everything and runs the main job: a 20 s θ_HT walk with its gait summary.
+# Builds everything (CLI, cpg_biped.fmu, web bundle) and runs the main job: a 20 s θ_HT
+# walk with its gait summary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-source scripts/setup.sh
-setup_rust
-cargo build --release --workspace
+bash scripts/build.sh
 ./target/release/cpg-biped simulate --theta ht --duration 20

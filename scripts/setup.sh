@@ -1,6 +1,47 @@
 # Sourced by main.sh and test.sh: installs what a fresh machine lacks, idempotently.
-# Every step checks first, so a second run costs seconds.
+# Each step checks first, so a second run costs seconds.
+
+WASM_BINDGEN_VERSION=0.2.130 # must equal the `=` pin of wasm-bindgen in wasm/Cargo.toml
+ROOT_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+VENV="$ROOT_DIR/tests/.venv"
+
+apt_install() {
+    local missing=()
+    for p in "$@"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+    if [ ${#missing[@]} -gt 0 ]; then
+        echo "setup: apt-get install ${missing[*]}"
+        apt-get update -qq
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null
+    fi
+}
 
 setup_rust() {
-    command -v cargo >/dev/null || { echo "cargo is required (rustup)" >&2; return 1; }
+    command -v cargo >/dev/null || { echo "setup: cargo is required (rustup)" >&2; return 1; }
+    # fmi-sys runs bindgen, which needs libclang.
+    apt_install libclang-dev
+}
+
+setup_wasm() {
+    rustup target list --installed | grep -q '^wasm32-unknown-unknown$' || rustup target add wasm32-unknown-unknown
+    if [ "$(wasm-bindgen --version 2>/dev/null)" != "wasm-bindgen $WASM_BINDGEN_VERSION" ]; then
+        echo "setup: cargo install wasm-bindgen-cli $WASM_BINDGEN_VERSION (about 5 minutes)"
+        cargo install -q wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
+    fi
+}
+
+setup_python() {
+    if [ ! -x "$VENV/bin/python" ]; then
+        python3 -m venv "$VENV"
+    fi
+    if ! "$VENV/bin/python" -c "import fmpy, fmugym, pytest, fmu_manipulation_toolbox" 2>/dev/null; then
+        echo "setup: pip install fmpy fmu-manipulation-toolbox fmugym pytest"
+        "$VENV/bin/pip" install -q -r "$ROOT_DIR/tests/requirements.txt"
+    fi
+}
+
+setup_browser() {
+    apt_install chromium chromium-driver
+    if [ ! -d "$ROOT_DIR/tests/web/node_modules/playwright-core" ]; then
+        (cd "$ROOT_DIR/tests/web" && npm install --no-audit --no-fund --silent)
+    fi
 }

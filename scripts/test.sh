@@ -1,10 +1,22 @@
 #!/usr/bin/env bash
-# Runs every test: crate tests (physics, learner, FMU, wasm bindings) and the end-to-end
-# tests in tests/. Installs what a fresh machine lacks first.
+# Runs every test: format and lint, crate tests (physics, learner, CLI, FMU, wasm
+# bindings), and the end-to-end tests in tests/ (fmpy on the FMU, Chromium on the page).
+# Installs what a fresh machine lacks first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
-setup_rust
+bash scripts/build.sh
 cargo fmt --all -- --check
 cargo clippy --release --workspace --all-targets -q -- -D warnings
 cargo test --release --workspace
+# The bindings in wasm, in Node: bit-identical to the native golden trajectory.
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+    cargo test --release -p cpg-biped-wasm --target wasm32-unknown-unknown
+
+setup_python
+CPG_BIPED_FMU="$PWD/cpg_biped.fmu" "$VENV/bin/python" -m pytest -q tests/fmu
+
+if [ -d tests/web ]; then
+    setup_browser
+    (cd tests/web && node --test)
+fi

@@ -16,6 +16,7 @@ pub mod cost;
 pub mod error;
 pub mod evaluate;
 pub mod gait;
+pub mod golden;
 pub mod learner;
 pub mod oscillator;
 pub mod params;

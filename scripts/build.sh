@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Builds every artefact: the CLI, cpg_biped.fmu (repo root) and, when the wasm crate is
+# present, the web bundle.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/setup.sh
+setup_rust
+cargo build --release --workspace
+./target/release/package-fmu target/release/libcpg_biped.so cpg_biped.fmu
+if [ -d wasm ]; then
+    setup_wasm
+    bash scripts/build-web.sh
+fi

@@ -1,0 +1,248 @@
+//! wasm-bindgen bindings over `cpg_biped_core` for the browser page. No model logic here:
+//! parameters in, core calls, drawing data out. Every fallible call returns a JS exception
+//! with the core's message; inputs are validated so that nothing panics.
+
+use cpg_biped_core::evaluate::{run_test_task, TestTask};
+use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams};
+use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
+use wasm_bindgen::prelude::*;
+
+fn js<E: std::fmt::Display>(e: E) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+/// θ from 9 numbers (θ1..θ8, θ9), checked.
+fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
+    if values.len() != 9 {
+        return Err(JsError::new(&format!(
+            "theta: expected 9 numbers (θ1..θ9), got {}",
+            values.len()
+        )));
+    }
+    let t = Theta(values.try_into().expect("length checked"));
+    t.validate("theta").map_err(js)?;
+    Ok(t)
+}
+
+/// Model parameters of the page: defaults with u0 and slope.
+fn model(u0: f64, slope_deg: f64) -> Result<ModelParams, JsError> {
+    let mut m = ModelParams::default();
+    m.oscillator.u0 = u0;
+    if !slope_deg.is_finite() {
+        return Err(JsError::new(&format!(
+            "slope: must be finite, got {slope_deg}"
+        )));
+    }
+    m.terrain = Terrain::slope(slope_deg);
+    m.validate().map_err(|e| {
+        js(e.to_string()
+            .replace("oscillator.u0", "u0")
+            .replace("terrain.degrees", "slope"))
+    })?;
+    Ok(m)
+}
+
+/// θ1..θ8 of the paper's presets as JSON: {"ht": [...], "rl": [...], ...}.
+#[wasm_bindgen]
+pub fn presets() -> String {
+    let map: serde_json::Map<String, serde_json::Value> = ThetaPreset::ALL
+        .iter()
+        .map(|p| (p.name().to_string(), serde_json::json!(p.weights())))
+        .collect();
+    serde_json::Value::Object(map).to_string()
+}
+
+/// The walker being animated: a core `Simulation` under the θ actor.
+#[wasm_bindgen]
+pub struct Walker {
+    sim: Simulation,
+    theta: Theta,
+}
+
+#[wasm_bindgen]
+impl Walker {
+    /// A walker at the initial posture. `theta` has 9 entries; `perturb` randomises the
+    /// initial leg angles from `seed`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        theta: &[f64],
+        u0: f64,
+        slope_deg: f64,
+        seed: u32,
+        perturb: bool,
+    ) -> Result<Walker, JsError> {
+        let theta = theta_from(theta)?;
+        let mut sim = Simulation::new(model(u0, slope_deg)?, seed as u64).map_err(js)?;
+        sim.reset(Some(seed as u64), perturb);
+        Ok(Walker { sim, theta })
+    }
+
+    /// Changes θ (takes effect at the next control instant).
+    #[wasm_bindgen(js_name = setTheta)]
+    pub fn set_theta(&mut self, theta: &[f64]) -> Result<(), JsError> {
+        self.theta = theta_from(theta)?;
+        Ok(())
+    }
+
+    /// Advances `n` control intervals (0.01 s each); stops early at a non-finite state.
+    pub fn step(&mut self, n: u32) -> Result<(), JsError> {
+        let control = Control::Stochastic(self.theta);
+        for _ in 0..n {
+            self.sim.step(&control).map_err(js)?;
+        }
+        Ok(())
+    }
+
+    /// Model time, s.
+    pub fn time(&self) -> f64 {
+        self.sim.time()
+    }
+    pub fn fallen(&self) -> bool {
+        self.sim.fallen()
+    }
+    /// Time of the fall, or NaN.
+    #[wasm_bindgen(js_name = fallTime)]
+    pub fn fall_time(&self) -> f64 {
+        self.sim.fall().map_or(f64::NAN, |f| f.time_s)
+    }
+    /// Hip, knee R, knee L, ankle R, ankle L as x, y pairs (10 numbers), m.
+    pub fn joints(&self) -> Vec<f64> {
+        self.sim
+            .outputs()
+            .joints
+            .iter()
+            .flatten()
+            .copied()
+            .collect()
+    }
+    /// Ξ4, Ξ5 as 0/1.
+    pub fn contacts(&self) -> Vec<u8> {
+        self.sim
+            .outputs()
+            .contact
+            .iter()
+            .map(|c| *c as u8)
+            .collect()
+    }
+    /// Joint torques (hip R, hip L, knee R, knee L, ankle R, ankle L), N·m.
+    pub fn torques(&self) -> Vec<f64> {
+        self.sim.outputs().torques.to_vec()
+    }
+    /// Neuron outputs y1..y12.
+    pub fn neurons(&self) -> Vec<f64> {
+        self.sim.outputs().neuron_outputs.to_vec()
+    }
+    /// x1, h1, a2..a5 and their rates.
+    pub fn physical(&self) -> Vec<f64> {
+        self.sim.outputs().physical.to_vec()
+    }
+    /// Cost of eq. (21) of the current state.
+    pub fn cost(&self) -> f64 {
+        self.sim.cost()
+    }
+    /// Terrain height at x, m.
+    #[wasm_bindgen(js_name = terrainHeight)]
+    pub fn terrain_height(&self, x: f64) -> f64 {
+        self.sim.params().terrain.height(x)
+    }
+    /// A horizontal push: adds `dv` m/s to the hip's forward velocity.
+    pub fn push(&mut self, dv: f64) -> Result<(), JsError> {
+        if !dv.is_finite() || dv.abs() > 10.0 {
+            return Err(JsError::new(&format!(
+                "push: |dv| must be a finite number up to 10 m/s, got {dv}"
+            )));
+        }
+        self.sim.state_mut().x[6] += dv;
+        Ok(())
+    }
+    /// The whole dynamic state as JSON.
+    pub fn snapshot(&self) -> String {
+        serde_json::to_string(&self.sim.snapshot()).expect("states serialise")
+    }
+    /// Restores a `snapshot`.
+    pub fn restore(&mut self, json: &str) -> Result<(), JsError> {
+        let s = serde_json::from_str(json).map_err(|e| js(format!("snapshot: {e}")))?;
+        self.sim.restore(s).map_err(js)
+    }
+}
+
+/// The CPG-actor-critic learner, for the page's training worker.
+#[wasm_bindgen]
+pub struct Trainer {
+    learner: Learner,
+}
+
+#[wasm_bindgen]
+impl Trainer {
+    /// A learner from `theta` (9 numbers) on a slope, with the default hyper-parameters.
+    #[wasm_bindgen(constructor)]
+    pub fn new(theta: &[f64], u0: f64, slope_deg: f64, seed: u32) -> Result<Trainer, JsError> {
+        let learner = Learner::new(
+            model(u0, slope_deg)?,
+            LearnerParams::default(),
+            theta_from(theta)?,
+            seed as u64,
+        )
+        .map_err(js)?;
+        Ok(Trainer { learner })
+    }
+
+    /// Continues from a checkpoint JSON (as `checkpoint()` or the CLI writes it).
+    #[wasm_bindgen(js_name = fromCheckpoint)]
+    pub fn from_checkpoint(json: &str) -> Result<Trainer, JsError> {
+        let c = Checkpoint::from_json(json).map_err(js)?;
+        Ok(Trainer {
+            learner: c.into_learner().map_err(js)?,
+        })
+    }
+
+    /// Runs `n` episodes; returns their records as a JSON array.
+    #[wasm_bindgen(js_name = runEpisodes)]
+    pub fn run_episodes(&mut self, n: u32) -> Result<String, JsError> {
+        let mut out = Vec::with_capacity(n as usize);
+        for _ in 0..n {
+            out.push(self.learner.run_episode().map_err(js)?);
+        }
+        serde_json::to_string(&out).map_err(js)
+    }
+
+    /// θ1..θ9 now.
+    pub fn theta(&self) -> Vec<f64> {
+        self.learner.theta().0.to_vec()
+    }
+    /// Episodes run so far.
+    pub fn episodes(&self) -> f64 {
+        self.learner.state().episodes as f64
+    }
+    /// Re-training: forget the critic.
+    #[wasm_bindgen(js_name = resetCritic)]
+    pub fn reset_critic(&mut self) {
+        self.learner.reset_critic();
+    }
+    /// The learner's checkpoint as JSON.
+    pub fn checkpoint(&self) -> String {
+        Checkpoint::of(&self.learner).to_json()
+    }
+}
+
+/// The test task: `trials` runs of at most `limit_s` from randomised starts; returns
+/// {"successes", "trials", "mean_walk_time_s"} as JSON.
+#[wasm_bindgen(js_name = testTask)]
+pub fn test_task(
+    theta: &[f64],
+    u0: f64,
+    slope_deg: f64,
+    trials: u32,
+    limit_s: f64,
+    seed: u32,
+) -> Result<String, JsError> {
+    let task = TestTask {
+        theta: theta_from(theta)?,
+        trials,
+        limit_s,
+        seed: seed as u64,
+        perturb: true,
+    };
+    let s = run_test_task(&model(u0, slope_deg)?, &task).map_err(js)?;
+    serde_json::to_string(&s).map_err(js)
+}
