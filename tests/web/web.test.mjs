@@ -1,0 +1,127 @@
+// End-to-end tests of web/index.html in Debian's Chromium (headless), opened from file://
+// and served over http on 127.0.0.1.
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import fs from "node:fs";
+import path from "node:path";
+import { launch, open, serve, WEB, ROOT } from "./browser.mjs";
+
+let browser, server;
+before(async () => {
+  browser = await launch();
+  server = await serve();
+});
+after(async () => {
+  await browser.close();
+  await server.close();
+});
+
+const targets = {
+  "file://": () => "file://" + path.join(WEB, "index.html"),
+  http: () => server.url,
+};
+
+const num = async (page, id) => Number(await page.textContent("#" + id));
+
+async function setRange(page, id, value) {
+  await page.$eval("#" + id, (el, v) => { el.value = String(v); el.dispatchEvent(new Event("input")); }, value);
+}
+
+async function runModelTime(page, seconds) {
+  await page.selectOption("#speed", "max");
+  await page.click("#play");
+  await page.waitForFunction((s) => window.cpgBiped.walkerTime() >= s - 1e-9 || window.cpgBiped.fallen(), seconds, { timeout: 60000 });
+  // Pause, unless a fall already paused it (a click would then start over from a reset).
+  if (!(await page.evaluate(() => window.cpgBiped.fallen()))) await page.click("#play");
+}
+
+for (const [scheme, url] of Object.entries(targets)) {
+  test(`${scheme}: loads without console errors, plays, animates`, async () => {
+    const { page, errors } = await open(browser.context, url());
+    assert.equal(await page.textContent("#status"), "paused");
+    const before = await page.locator("#scene").screenshot();
+    const x0 = await num(page, "distance");
+    await page.click("#play");
+    await page.waitForFunction(() => Number(document.getElementById("distance").textContent) > 0.3, null, { timeout: 10000 });
+    const after = await page.locator("#scene").screenshot();
+    assert.ok((await num(page, "distance")) > x0, "hip x did not increase");
+    assert.notDeepEqual(before, after, "the canvas did not change");
+    if (scheme === "http") {
+      fs.mkdirSync(path.join(ROOT, "target"), { recursive: true });
+      await page.waitForTimeout(1500);
+      await page.screenshot({ path: path.join(ROOT, "target", "page.png") });
+    }
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+
+  test(`${scheme}: θ_HT walks 20 s of model time; +2.9° up-slope makes it fall`, async () => {
+    const { page, errors } = await open(browser.context, url());
+    await page.selectOption("#preset", "ht");
+    await runModelTime(page, 20);
+    assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), false, "θ_HT fell on level ground");
+    assert.ok((await num(page, "time")) >= 20);
+    assert.ok((await num(page, "distance")) > 20);
+
+    await setRange(page, "slope", 2.9);
+    assert.equal(await page.evaluate(() => window.cpgBiped.settings().slope), 2.9);
+    await runModelTime(page, 20);
+    assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), true, "no fall on a 2.9° up-slope");
+    assert.match(await page.textContent("#status"), /fell at t = /);
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+
+  test(`${scheme}: training updates the curves and counter while the UI responds`, async () => {
+    const { page, errors } = await open(browser.context, url());
+    const blank = await page.locator("#curve-steps").screenshot();
+    await page.click("#train-toggle");
+    // Responsive during training: a click is handled within 200 ms.
+    const latencies = [];
+    for (let i = 0; i < 3; i++) {
+      await page.waitForTimeout(300);
+      const t0 = await num(page, "time");
+      const start = Date.now();
+      await page.click("#step");
+      await page.waitForFunction((t) => Number(document.getElementById("time").textContent) > t, t0, { timeout: 2000 });
+      latencies.push(Date.now() - start);
+    }
+    await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 50, null, { timeout: 60000 });
+    await page.click("#train-toggle");
+    assert.ok(Math.max(...latencies) < 200, `click latencies ${latencies} ms`);
+    assert.ok((await num(page, "eps-rate")) > 0);
+    const drawn = await page.locator("#curve-steps").screenshot();
+    assert.notDeepEqual(blank, drawn, "the learning curve was not drawn");
+    // θ follows the learner.
+    const theta = await page.evaluate(() => window.cpgBiped.settings().theta);
+    assert.notDeepEqual(theta.slice(0, 8), [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5]);
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+
+  test(`${scheme}: save then load θ round-trips; malformed JSON is refused visibly`, async () => {
+    const { page, errors } = await open(browser.context, url());
+    await page.selectOption("#preset", "rl-slope");
+    await setRange(page, "theta-9", 0.012);
+    const saved = await page.evaluate(() => window.cpgBiped.settings());
+    const [download] = await Promise.all([page.waitForEvent("download"), page.click("#save-theta")]);
+    const file = await download.path();
+    await page.selectOption("#preset", "zero");
+    assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [0, 0, 0, 0, 0, 0, 0, 0]);
+    await page.setInputFiles("#load-theta", file);
+    await page.waitForFunction((t) => window.cpgBiped.settings().theta[2] === t, saved.theta[2]);
+    const loaded = await page.evaluate(() => window.cpgBiped.settings());
+    assert.deepEqual(loaded.theta, saved.theta);
+    assert.equal(await page.inputValue("#theta-3"), String(saved.theta[2]));
+
+    await page.setInputFiles("#load-theta", { name: "broken.json", mimeType: "application/json", buffer: Buffer.from("{\"theta\": [1, 2,") });
+    await page.waitForSelector("#error:not([hidden])");
+    assert.match(await page.textContent("#error"), /broken\.json: not valid JSON.*nothing was changed/);
+    assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
+    await page.setInputFiles("#load-theta", { name: "wrong.json", mimeType: "application/json", buffer: Buffer.from("{\"theta\": [1, 2]}") });
+    await page.waitForFunction(() => /wrong\.json/.test(document.getElementById("error").textContent));
+    assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+}

@@ -1,0 +1,554 @@
+// cpg-biped page: animation on the main thread, training in a Blob-URL classic worker.
+// Classic scripts only, so the page also works opened from file:// (no ES modules, no
+// fetch): the bundle pkg/cpg_biped.js holds the wasm-bindgen glue as source text and the
+// wasm as base64.
+"use strict";
+
+(function () {
+  const CONTROL_DT = 0.01;
+  const STORAGE_KEY = "cpg-biped:settings";
+  const $ = (id) => document.getElementById(id);
+  const THETA_LABELS = ["θ1", "θ2", "θ3", "θ4", "θ5", "θ6", "θ7", "θ8", "θ9 (variance)"];
+  const THETA_RANGE = { min: -6, max: 6, step: 0.01 };
+
+  let PRESETS = null;
+  let walker = null;
+  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, preset: "ht" };
+  let playing = false;
+  let lastFrame = 0;
+  let owed = 0;
+  let trail = [];
+  let worker = null;
+  let training = false;
+  let trainerFresh = true; // the next start creates a learner from the current θ
+  let curve = []; // {episode, cost, steps, theta}
+  let pendingCheckpoint = null;
+  let epsWindow = [];
+
+  function showError(message) {
+    const box = $("error");
+    box.textContent = message;
+    box.hidden = false;
+    clearTimeout(showError.timer);
+    showError.timer = setTimeout(() => { box.hidden = true; }, 8000);
+  }
+
+  function clearError() { $("error").hidden = true; }
+
+  // ---------- loading the wasm ----------
+  function decodeBase64(b64) {
+    const bin = atob(b64);
+    const bytes = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+    return bytes;
+  }
+
+  async function load() {
+    (0, eval)(CPG_GLUE_SRC + "\n;globalThis.wasm_bindgen = wasm_bindgen;"); // the glue's `let` stays local to eval
+    const module = await WebAssembly.compile(decodeBase64(CPG_WASM_BASE64));
+    await wasm_bindgen({ module_or_path: module });
+    PRESETS = JSON.parse(wasm_bindgen.presets());
+    startWorker(module);
+    return module;
+  }
+
+  // ---------- the training worker ----------
+  function workerMain() {
+    let trainer = null;
+    let running = false;
+    let ready = null;
+    function post(m) { self.postMessage(m); }
+    function fail(e) { running = false; post({ type: "error", message: String(e && e.message || e) }); }
+    function loop() {
+      if (!running || !trainer) return;
+      try {
+        const t0 = performance.now();
+        const records = JSON.parse(trainer.runEpisodes(5));
+        post({ type: "episodes", records, theta: Array.from(trainer.theta()), episodes: trainer.episodes(), ms: performance.now() - t0 });
+      } catch (e) { fail(e); return; }
+      setTimeout(loop, 0);
+    }
+    self.onmessage = async (ev) => {
+      const m = ev.data;
+      try {
+        if (m.type === "init") {
+          ready = wasm_bindgen({ module_or_path: m.module });
+          await ready;
+          post({ type: "ready" });
+        } else if (m.type === "start") {
+          await ready;
+          if (m.checkpoint) trainer = wasm_bindgen.Trainer.fromCheckpoint(m.checkpoint);
+          else if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.u0, m.slope, m.seed);
+          running = true;
+          loop();
+        } else if (m.type === "stop") {
+          running = false;
+          post({ type: "stopped" });
+        } else if (m.type === "resetCritic") {
+          if (trainer) trainer.resetCritic();
+        } else if (m.type === "checkpoint") {
+          post({ type: "checkpoint", json: trainer ? trainer.checkpoint() : null });
+        } else if (m.type === "load") {
+          await ready;
+          trainer = wasm_bindgen.Trainer.fromCheckpoint(m.json);
+          post({ type: "loaded", theta: Array.from(trainer.theta()), episodes: trainer.episodes() });
+        } else if (m.type === "test") {
+          await ready;
+          const t0 = performance.now();
+          const r = JSON.parse(wasm_bindgen.testTask(new Float64Array(m.theta), m.u0, m.slope, m.trials, m.limit, m.seed));
+          post({ type: "test", result: r, ms: performance.now() - t0 });
+        }
+      } catch (e) { fail(e); }
+    };
+  }
+
+  function startWorker(module) {
+    const src = CPG_GLUE_SRC + "\n;(" + workerMain.toString() + ")();\n";
+    const url = URL.createObjectURL(new Blob([src], { type: "text/javascript" }));
+    worker = new Worker(url);
+    worker.onmessage = onWorkerMessage;
+    worker.onerror = (e) => showError("training worker: " + e.message);
+    worker.postMessage({ type: "init", module });
+  }
+
+  function onWorkerMessage(ev) {
+    const m = ev.data;
+    if (m.type === "episodes") {
+      for (const r of m.records) {
+        curve.push({ episode: r.episode, cost: r.mean_cost, steps: r.steps, theta: r.theta });
+      }
+      if (curve.length > 20000) curve = curve.filter((_, i) => i % 2 === 0);
+      $("episodes").textContent = String(m.episodes);
+      const now = performance.now();
+      epsWindow.push({ t: now, n: m.records.length });
+      epsWindow = epsWindow.filter((e) => now - e.t < 3000);
+      const span = Math.max(250, now - epsWindow[0].t);
+      const n = epsWindow.reduce((a, e) => a + e.n, 0);
+      $("eps-rate").textContent = (1000 * n / span).toFixed(0);
+      applyTheta(m.theta, { fromTrainer: true });
+      drawCurves();
+    } else if (m.type === "test") {
+      const r = m.result;
+      $("test-result").textContent = `${r.successes} of ${r.trials} walked 20 s (mean ${r.mean_walk_time_s.toFixed(1)} s)`;
+      $("test").disabled = false;
+    } else if (m.type === "checkpoint") {
+      if (!m.json) { showError("no learner yet: start training first"); return; }
+      download("cpg-biped-checkpoint.json", m.json);
+    } else if (m.type === "loaded") {
+      trainerFresh = false;
+      $("episodes").textContent = String(m.episodes);
+      applyTheta(m.theta, { fromTrainer: true });
+    } else if (m.type === "error") {
+      showError(m.message);
+      setTraining(false);
+      $("test").disabled = false;
+    }
+  }
+
+  // ---------- settings, sliders, persistence ----------
+  function buildSliders() {
+    const box = $("sliders");
+    const rows = THETA_LABELS.map((label, i) => ({ id: "theta-" + (i + 1), label, min: i === 8 ? 0 : THETA_RANGE.min, max: i === 8 ? 0.2 : THETA_RANGE.max, step: i === 8 ? 0.001 : THETA_RANGE.step }));
+    rows.push({ id: "u0", label: "u0 (drive)", min: 0, max: 10, step: 0.05 });
+    rows.push({ id: "slope", label: "slope (°)", min: -6, max: 6, step: 0.1 });
+    for (const r of rows) {
+      const lab = document.createElement("label");
+      lab.htmlFor = r.id;
+      lab.textContent = r.label;
+      const input = document.createElement("input");
+      Object.assign(input, { type: "range", id: r.id, min: r.min, max: r.max, step: r.step });
+      const out = document.createElement("output");
+      out.id = r.id + "-value";
+      input.addEventListener("input", () => onSliderInput(r.id, Number(input.value)));
+      box.append(lab, input, out);
+    }
+  }
+
+  function syncSliders() {
+    settings.theta.forEach((v, i) => setSlider("theta-" + (i + 1), v));
+    setSlider("u0", settings.u0);
+    setSlider("slope", settings.slope);
+    $("preset").value = settings.preset;
+  }
+
+  function setSlider(id, v) {
+    $(id).value = String(v);
+    $(id + "-value").textContent = Number(v).toFixed(id === "theta-9" ? 3 : 2);
+  }
+
+  function onSliderInput(id, v) {
+    if (id === "u0") settings.u0 = v;
+    else if (id === "slope") settings.slope = v;
+    else settings.theta[Number(id.split("-")[1]) - 1] = v;
+    if (id !== "slope" && id !== "u0") settings.preset = "custom";
+    setSlider(id, v);
+    $("preset").value = settings.preset;
+    trainerFresh = true;
+    if (id === "u0" || id === "slope") resetWalker(); else walker.setTheta(new Float64Array(settings.theta));
+    persist();
+  }
+
+  function applyTheta(theta, { fromTrainer = false } = {}) {
+    settings.theta = theta.slice(0, 9);
+    settings.preset = "custom";
+    syncSliders();
+    if (walker) walker.setTheta(new Float64Array(settings.theta));
+    if (!fromTrainer) trainerFresh = true;
+    persist();
+  }
+
+  function persist() {
+    try { localStorage.setItem(STORAGE_KEY, JSON.stringify(settings)); } catch (e) { /* storage may be off */ }
+  }
+
+  function validSettings(s) {
+    return s && Array.isArray(s.theta) && s.theta.length === 9 && s.theta.every(Number.isFinite) && s.theta[8] >= 0
+      && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6;
+  }
+
+  function restoreSettings() {
+    const hash = new URLSearchParams(location.hash.slice(1));
+    if (hash.has("theta")) {
+      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), preset: "custom" };
+      if (s.theta.length === 8) s.theta.push(0);
+      if (validSettings(s)) { settings = s; return; }
+      showError("the link's θ, u0 or slope is not valid; using the defaults");
+    }
+    try {
+      const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
+      if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
+    } catch (e) { /* ignore a corrupt entry */ }
+  }
+
+  // ---------- the walker ----------
+  function resetWalker() {
+    const seed = ($("perturb").checked ? (Date.now() % 100000) : 0) >>> 0;
+    try {
+      walker = new wasm_bindgen.Walker(new Float64Array(settings.theta), settings.u0, settings.slope, seed, $("perturb").checked);
+    } catch (e) { showError(String(e.message || e)); return; }
+    trail = [];
+    owed = 0;
+    updateReadouts();
+    draw();
+  }
+
+  function stepWalker(n) {
+    if (walker.fallen()) return;
+    try { walker.step(n); } catch (e) { showError(String(e.message || e)); setPlaying(false); return; }
+    const t = walker.time();
+    if (trail.length === 0 || t - trail[trail.length - 1].t >= 0.1 - 1e-9) {
+      trail.push({ t, joints: Array.from(walker.joints()) });
+      if (trail.length > 40) trail.shift();
+    }
+  }
+
+  function updateReadouts() {
+    $("time").textContent = walker.time().toFixed(2);
+    $("distance").textContent = walker.joints()[0].toFixed(2);
+    const fallen = walker.fallen();
+    $("status").textContent = fallen ? `fell at t = ${walker.fallTime().toFixed(2)} s` : (playing ? "walking" : "paused");
+    $("status").dataset.fallen = fallen ? "1" : "0";
+  }
+
+  function setPlaying(on) {
+    playing = on;
+    $("play").textContent = on ? "Pause" : "Play";
+    $("play").classList.toggle("playing", on);
+    lastFrame = performance.now();
+    owed = 0;
+    updateReadouts();
+  }
+
+  function frame(now) {
+    if (playing && walker) {
+      const speed = $("speed").value;
+      if (speed === "max") {
+        const until = performance.now() + 12;
+        while (performance.now() < until && !walker.fallen()) stepWalker(5);
+      } else {
+        owed += Math.min(0.25, (now - lastFrame) / 1000) * Number(speed) / CONTROL_DT;
+        const n = Math.floor(owed);
+        owed -= n;
+        for (let i = 0; i < n && !walker.fallen(); i++) stepWalker(1);
+      }
+      if (walker.fallen()) setPlaying(false);
+      updateReadouts();
+      draw();
+    }
+    lastFrame = now;
+    requestAnimationFrame(frame);
+  }
+
+  // ---------- drawing ----------
+  function draw() {
+    const c = $("scene");
+    const ctx = c.getContext("2d");
+    const W = c.width, H = c.height;
+    const scale = 170; // px per m
+    const j = walker.joints();
+    const camX = j[0];
+    const groundY = H - 50;
+    const sx = (x) => W * 0.45 + (x - camX) * scale;
+    const sy = (y) => groundY - y * scale;
+    ctx.clearRect(0, 0, W, H);
+    // sky band and metre ticks
+    ctx.fillStyle = "#eef3fb";
+    ctx.fillRect(0, 0, W, groundY);
+    ctx.strokeStyle = "#c9d3e6";
+    ctx.fillStyle = "#6b768c";
+    ctx.font = "12px sans-serif";
+    const x0 = Math.floor(camX - W / scale), x1 = Math.ceil(camX + W / scale);
+    for (let x = x0; x <= x1; x++) {
+      const y = walker.terrainHeight(x);
+      ctx.beginPath(); ctx.moveTo(sx(x), sy(y)); ctx.lineTo(sx(x), sy(y) + 8); ctx.stroke();
+      ctx.fillText(x + " m", sx(x) + 3, sy(y) + 20);
+    }
+    // ground
+    ctx.beginPath();
+    ctx.moveTo(sx(x0), H);
+    for (let x = x0; x <= x1; x += 0.1) ctx.lineTo(sx(x), sy(walker.terrainHeight(x)));
+    ctx.lineTo(sx(x1), H);
+    ctx.closePath();
+    ctx.fillStyle = "#d9cdb4";
+    ctx.fill();
+    ctx.strokeStyle = "#8a7a5a";
+    ctx.lineWidth = 2;
+    ctx.stroke();
+    // stick-figure trail (paper Fig. 7, 9)
+    trail.forEach((s, k) => {
+      ctx.globalAlpha = 0.08 + 0.25 * (k / trail.length);
+      drawFigure(ctx, s.joints, sx, sy, "#50607a", 1.5, false);
+    });
+    ctx.globalAlpha = 1;
+    drawFigure(ctx, j, sx, sy, null, 5, true);
+    // contact marks
+    const contacts = walker.contacts();
+    [[j[6], j[7]], [j[8], j[9]]].forEach(([x, y], k) => {
+      if (contacts[k]) {
+        ctx.fillStyle = k === 0 ? "#d6452f" : "#2767d6";
+        ctx.beginPath(); ctx.arc(sx(x), sy(y), 6, 0, 2 * Math.PI); ctx.fill();
+      }
+    });
+    ctx.fillStyle = "#1d2330";
+    ctx.font = "14px sans-serif";
+    ctx.fillText(`t = ${walker.time().toFixed(2)} s   x = ${j[0].toFixed(2)} m   slope ${settings.slope}°`, 12, 20);
+    if (walker.fallen()) {
+      ctx.fillStyle = "#8a1c1c";
+      ctx.font = "bold 22px sans-serif";
+      ctx.fillText("fell", W / 2 - 20, 60);
+    }
+  }
+
+  function drawFigure(ctx, j, sx, sy, color, width, detailed) {
+    const seg = (a, b, col) => {
+      ctx.strokeStyle = color || col;
+      ctx.lineWidth = width;
+      ctx.lineCap = "round";
+      ctx.beginPath(); ctx.moveTo(sx(j[2 * a]), sy(j[2 * a + 1])); ctx.lineTo(sx(j[2 * b]), sy(j[2 * b + 1])); ctx.stroke();
+    };
+    // left leg behind, right leg in front
+    seg(0, 2, "#7aa0e0"); seg(2, 4, "#7aa0e0");
+    seg(0, 1, "#d6452f"); seg(1, 3, "#d6452f");
+    if (detailed) {
+      ctx.fillStyle = "#1d2330";
+      ctx.beginPath(); ctx.arc(sx(j[0]), sy(j[1]), 11, 0, 2 * Math.PI); ctx.fill();
+    }
+  }
+
+  function drawCurves() {
+    const block = Math.max(1, Math.floor(curve.length / 300));
+    const pts = [];
+    for (let i = 0; i < curve.length; i += block) {
+      const c = curve.slice(i, i + block);
+      pts.push({
+        e: c[c.length - 1].episode,
+        cost: c.reduce((a, r) => a + r.cost, 0) / c.length,
+        steps: c.reduce((a, r) => a + r.steps, 0) / c.length,
+        theta: c[c.length - 1].theta,
+      });
+    }
+    plot($("curve-cost"), "cost per step", [pts.map((p) => [p.e, p.cost])]);
+    plot($("curve-steps"), "steps until failure", [pts.map((p) => [p.e, p.steps])]);
+    plot($("curve-theta"), "θ", Array.from({ length: 9 }, (_, k) => pts.map((p) => [p.e, p.theta[k]])));
+  }
+
+  const COLORS = ["#d6452f", "#2767d6", "#2b9a48", "#9b4bc4", "#e08a1e", "#1aa3a3", "#7a5230", "#c43d83", "#555"];
+  function plot(canvas, title, series) {
+    const ctx = canvas.getContext("2d");
+    const W = canvas.width, H = canvas.height, L = 46, B = 18, T = 16;
+    ctx.clearRect(0, 0, W, H);
+    const all = series.flat();
+    ctx.fillStyle = "#1d2330";
+    ctx.font = "12px sans-serif";
+    ctx.fillText(title, L, 12);
+    if (all.length < 1) return;
+    let [xmin, xmax] = [all[0][0], all[0][0]], [ymin, ymax] = [all[0][1], all[0][1]];
+    for (const [x, y] of all) { xmin = Math.min(xmin, x); xmax = Math.max(xmax, x); ymin = Math.min(ymin, y); ymax = Math.max(ymax, y); }
+    if (xmax === xmin) xmax = xmin + 1;
+    if (ymax === ymin) { ymax += 0.5; ymin -= 0.5; }
+    const px = (x) => L + (x - xmin) / (xmax - xmin) * (W - L - 8);
+    const py = (y) => H - B - (y - ymin) / (ymax - ymin) * (H - B - T);
+    ctx.strokeStyle = "#aab3c5"; ctx.lineWidth = 1;
+    ctx.strokeRect(L, T, W - L - 8, H - B - T);
+    ctx.fillStyle = "#5c667a";
+    ctx.fillText(ymax.toPrecision(3), 2, T + 10);
+    ctx.fillText(ymin.toPrecision(3), 2, H - B);
+    ctx.fillText(String(xmax), W - 60, H - 4);
+    series.forEach((s, k) => {
+      ctx.strokeStyle = COLORS[k % COLORS.length]; ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      s.forEach(([x, y], i) => (i ? ctx.lineTo(px(x), py(y)) : ctx.moveTo(px(x), py(y))));
+      ctx.stroke();
+    });
+  }
+
+  // ---------- training, test task ----------
+  function setTraining(on) {
+    training = on;
+    $("train-toggle").textContent = on ? "Stop training" : "Start training";
+    $("train-toggle").classList.toggle("running", on);
+  }
+
+  function toggleTraining() {
+    if (!training) {
+      const theta = settings.theta.slice();
+      theta[8] = Math.max(theta[8], 0.02); // the learner explores: θ9 above its floor
+      if (trainerFresh) { curve = []; $("episodes").textContent = "0"; }
+      worker.postMessage({ type: "start", theta, u0: settings.u0, slope: settings.slope, seed: 1, fresh: trainerFresh, checkpoint: pendingCheckpoint });
+      pendingCheckpoint = null;
+      trainerFresh = false;
+      setTraining(true);
+    } else {
+      worker.postMessage({ type: "stop" });
+      setTraining(false);
+    }
+  }
+
+  function runTest() {
+    const trials = Math.round(Number($("trials").value));
+    if (!(trials >= 1 && trials <= 1000)) { showError("trials: enter a whole number from 1 to 1000"); return; }
+    $("test").disabled = true;
+    $("test-result").textContent = "running…";
+    worker.postMessage({ type: "test", theta: settings.theta, u0: settings.u0, slope: settings.slope, trials, limit: 20, seed: 1 });
+  }
+
+  // ---------- files, PNG, link ----------
+  function download(name, text, type = "application/json") {
+    const a = document.createElement("a");
+    a.href = URL.createObjectURL(new Blob([text], { type }));
+    a.download = name;
+    document.body.append(a);
+    a.click();
+    setTimeout(() => { URL.revokeObjectURL(a.href); a.remove(); }, 1000);
+  }
+
+  function readJsonFile(input, onJson) {
+    const file = input.files && input.files[0];
+    if (!file) return;
+    const reader = new FileReader();
+    reader.onload = () => {
+      input.value = "";
+      let json;
+      try { json = JSON.parse(reader.result); } catch (e) { showError(`${file.name}: not valid JSON (${e.message}); nothing was changed`); return; }
+      try { onJson(json, reader.result, file.name); } catch (e) { showError(`${file.name}: ${e.message}; nothing was changed`); }
+    };
+    reader.onerror = () => showError(`${file.name}: could not be read`);
+    reader.readAsText(file);
+  }
+
+  function thetaFromJson(json) {
+    let t = json && (json.theta ?? (json.state && json.state.theta));
+    if (!Array.isArray(t) && Array.isArray(json)) t = json;
+    if (!Array.isArray(t) || (t.length !== 8 && t.length !== 9) || !t.every(Number.isFinite)) {
+      throw new Error("expected {\"theta\": [8 or 9 numbers]} or a learner checkpoint");
+    }
+    t = t.slice();
+    if (t.length === 8) t.push(settings.theta[8]);
+    if (t[8] < 0) throw new Error("θ9 (the variance) must be >= 0");
+    return t;
+  }
+
+  function shareLink() {
+    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}`;
+    history.replaceState(null, "", "#" + hash);
+    const field = $("share-url");
+    field.hidden = false;
+    field.value = location.href;
+    field.select();
+    if (navigator.clipboard) navigator.clipboard.writeText(location.href).catch(() => {});
+  }
+
+  // ---------- wiring ----------
+  function wire() {
+    $("play").onclick = () => { if (walker.fallen()) resetWalker(); setPlaying(!playing); };
+    $("step").onclick = () => { setPlaying(false); stepWalker(1); updateReadouts(); draw(); };
+    $("reset").onclick = () => { resetWalker(); updateReadouts(); };
+    $("push").onclick = () => { try { walker.push(0.5); } catch (e) { showError(e.message); } };
+    $("perturb").onchange = resetWalker;
+    $("preset").onchange = () => {
+      const p = $("preset").value;
+      settings.theta = PRESETS[p].concat([settings.theta[8]]);
+      settings.preset = p;
+      syncSliders();
+      trainerFresh = true;
+      resetWalker();
+      persist();
+    };
+    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope }, null, 2));
+    $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
+      const theta = thetaFromJson(json);
+      const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
+      if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
+      clearError();
+      settings.u0 = u0; settings.slope = slope;
+      applyTheta(theta);
+      resetWalker();
+    });
+    $("save-checkpoint").onclick = () => worker.postMessage({ type: "checkpoint" });
+    $("load-checkpoint").onchange = (ev) => readJsonFile(ev.target, (json, text) => {
+      if (!json || json.format !== "cpg-biped-learner-checkpoint") throw new Error("not a cpg-biped learner checkpoint");
+      if (training) toggleTraining();
+      clearError();
+      worker.postMessage({ type: "load", json: text });
+    });
+    $("train-toggle").onclick = toggleTraining;
+    $("reset-critic").onclick = () => worker.postMessage({ type: "resetCritic" });
+    $("test").onclick = runTest;
+    $("png").onclick = () => $("scene").toBlob((b) => {
+      const a = document.createElement("a");
+      a.href = URL.createObjectURL(b);
+      a.download = `cpg-biped-t${walker.time().toFixed(2)}.png`;
+      a.click();
+    });
+    $("share").onclick = shareLink;
+    document.addEventListener("keydown", (e) => {
+      if (e.target.tagName === "INPUT" && e.target.type !== "range") return;
+      if (e.key === " ") { e.preventDefault(); $("play").click(); }
+      else if (e.key === ".") $("step").click();
+      else if (e.key === "r") $("reset").click();
+      else if (e.key === "p") $("push").click();
+      else if (e.key === "t") $("train-toggle").click();
+    });
+  }
+
+  async function main() {
+    try {
+      await load();
+    } catch (e) {
+      showError("could not start the simulator: " + (e.message || e));
+      $("status").textContent = "failed to load";
+      return;
+    }
+    buildSliders();
+    restoreSettings();
+    syncSliders();
+    wire();
+    resetWalker();
+    $("status").textContent = "paused";
+    drawCurves();
+    requestAnimationFrame(frame);
+    window.cpgBiped = { ready: true, settings: () => JSON.parse(JSON.stringify(settings)), walkerTime: () => walker.time(), fallen: () => walker.fallen() };
+  }
+
+  main();
+})();
