@@ -99,3 +99,107 @@ fn bad_arguments_name_the_argument_and_fail() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("cpg-biped-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn train(args: &[&str]) {
+    let out = cpg_biped(&[&["train", "--quiet", "--checkpoint-every", "7"], args].concat());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn train_resume_is_bit_identical_and_writes_its_files() {
+    let dir = scratch("resume");
+    let (a, b) = (dir.join("a"), dir.join("b"));
+    let (a, b) = (a.to_str().unwrap(), b.to_str().unwrap());
+    train(&[
+        "--from",
+        "ht",
+        "--episodes",
+        "40",
+        "--seed",
+        "5",
+        "--out",
+        a,
+    ]);
+    train(&[
+        "--from",
+        "ht",
+        "--episodes",
+        "15",
+        "--seed",
+        "5",
+        "--out",
+        b,
+    ]);
+    train(&["--resume", b, "--episodes", "25"]);
+    let read = |d: &str, f: &str| std::fs::read_to_string(std::path::Path::new(d).join(f)).unwrap();
+    let state = |d: &str| {
+        let v: serde_json::Value = serde_json::from_str(&read(d, "checkpoint.json")).unwrap();
+        v["state"].clone()
+    };
+    assert_eq!(state(a), state(b));
+    assert_eq!(state(a)["episodes"], 40);
+    assert_eq!(read(a, "curve.csv"), read(b, "curve.csv"));
+    assert_eq!(read(a, "curve.csv").lines().count(), 41);
+    assert!(read(a, "curve.svg").contains("<svg"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn corrupt_or_truncated_checkpoint_is_refused_and_kept() {
+    let dir = scratch("corrupt");
+    let run = dir.join("run");
+    let run_s = run.to_str().unwrap();
+    train(&["--from", "ht", "--episodes", "3", "--out", run_s]);
+    let ck = run.join("checkpoint.json");
+    let full = std::fs::read_to_string(&ck).unwrap();
+    for broken in [
+        &full[..full.len() / 2],
+        "{\"format\": \"something else\"}",
+        "",
+    ] {
+        std::fs::write(&ck, broken).unwrap();
+        let out = cpg_biped(&["train", "--quiet", "--resume", run_s, "--episodes", "2"]);
+        assert!(!out.status.success());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("checkpoint.json"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(
+            std::fs::read_to_string(&ck).unwrap(),
+            broken,
+            "the checkpoint was touched"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn evaluate_json_counts_successes() {
+    let out = cpg_biped(&[
+        "evaluate", "--theta", "ht", "--trials", "6", "--limit", "3", "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["trials"], 6);
+    let s = v["successes"].as_u64().unwrap();
+    assert!(s <= 6);
+    let t = v["mean_walk_time_s"].as_f64().unwrap();
+    assert!(t > 0.0 && t <= 3.0 + 1e-9);
+    let bad = cpg_biped(&["evaluate", "--trials", "0"]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--trials"));
+}
