@@ -563,6 +563,35 @@ pub unsafe extern "C" fn fmi2DoStep(
     })
 }
 
+/// A status kind this FMU answers: the kind, its name, and how to read it.
+type ProvidedStatus<T> = (fmi2StatusKind, &'static str, fn(&Instance) -> T);
+
+/// The fmi2Get*Status functions: `provided` is the one status kind of that type this FMU
+/// answers; any other kind is an error.
+fn get_status<T>(
+    c: fmi2Component,
+    call: &str,
+    kind: fmi2StatusKind,
+    value: *mut T,
+    provided: Option<ProvidedStatus<T>>,
+) -> fmi2Status {
+    with_component(c, call, |comp| {
+        if value.is_null() {
+            return Err("value is NULL".into());
+        }
+        match provided {
+            Some((k, _, read)) if k == kind => {
+                unsafe { *value = read(&comp.instance) };
+                Ok(OK)
+            }
+            Some((_, name, _)) => Err(format!("status kind {kind} is not provided (only {name})")),
+            None => Err(format!(
+                "status kind {kind} is not provided (fmi2DoStep never returns fmi2Pending)"
+            )),
+        }
+    })
+}
+
 /// # Safety
 /// FMI 2.0 arguments.
 #[unsafe(no_mangle)]
@@ -571,14 +600,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     kind: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    with_component(c, "fmi2GetStatus", |_| {
-        if value.is_null() {
-            return Err("value is NULL".into());
-        }
-        Err(format!(
-            "status kind {kind} is not provided (fmi2DoStep never returns fmi2Pending)"
-        ))
-    })
+    get_status(c, "fmi2GetStatus", kind, value, None)
 }
 
 /// # Safety
@@ -589,18 +611,18 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     kind: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    with_component(c, "fmi2GetRealStatus", |comp| {
-        if value.is_null() {
-            return Err("value is NULL".into());
-        }
-        if kind != fmi2StatusKind_fmi2LastSuccessfulTime {
-            return Err(format!(
-                "status kind {kind} is not a Real status (only fmi2LastSuccessfulTime)"
-            ));
-        }
-        unsafe { *value = comp.instance.last_successful_time };
-        Ok(OK)
-    })
+    let last: fn(&Instance) -> fmi2Real = |i| i.last_successful_time;
+    get_status(
+        c,
+        "fmi2GetRealStatus",
+        kind,
+        value,
+        Some((
+            fmi2StatusKind_fmi2LastSuccessfulTime,
+            "fmi2LastSuccessfulTime",
+            last,
+        )),
+    )
 }
 
 /// # Safety
@@ -611,14 +633,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     kind: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    with_component(c, "fmi2GetIntegerStatus", |_| {
-        if value.is_null() {
-            return Err("value is NULL".into());
-        }
-        Err(format!(
-            "status kind {kind} is not an Integer status of this FMU"
-        ))
-    })
+    get_status(c, "fmi2GetIntegerStatus", kind, value, None)
 }
 
 /// # Safety
@@ -629,18 +644,14 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    with_component(c, "fmi2GetBooleanStatus", |comp| {
-        if value.is_null() {
-            return Err("value is NULL".into());
-        }
-        if kind != fmi2StatusKind_fmi2Terminated {
-            return Err(format!(
-                "status kind {kind} is not a Boolean status (only fmi2Terminated)"
-            ));
-        }
-        unsafe { *value = comp.instance.terminated as fmi2Boolean };
-        Ok(OK)
-    })
+    let terminated: fn(&Instance) -> fmi2Boolean = |i| i.terminated as fmi2Boolean;
+    get_status(
+        c,
+        "fmi2GetBooleanStatus",
+        kind,
+        value,
+        Some((fmi2StatusKind_fmi2Terminated, "fmi2Terminated", terminated)),
+    )
 }
 
 /// # Safety
@@ -651,14 +662,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     kind: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    with_component(c, "fmi2GetStringStatus", |_| {
-        if value.is_null() {
-            return Err("value is NULL".into());
-        }
-        Err(format!(
-            "status kind {kind} is not provided (fmi2DoStep never returns fmi2Pending)"
-        ))
-    })
+    get_status(c, "fmi2GetStringStatus", kind, value, None)
 }
 
 /// # Safety
