@@ -251,6 +251,18 @@ fn stop_on_fall_discards_and_reports_termination() {
     assert!(logged("fell"));
     // Only terminate or reset are meaningful now; another step is an error.
     assert!(inst.do_step(last, 0.01, true).is_err());
+    // Reset from the failed-step state starts over (slope back to its start value 0).
+    inst.reset().unwrap();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.exit_initialization_mode().unwrap();
+    let x1 = vr(&imp, "x1");
+    let xs = run(&mut inst, x1, 0.0, 500);
+    assert!(
+        xs[499] > 5.0,
+        "after reset the walker should walk on level ground: {}",
+        xs[499]
+    );
     inst.terminate().unwrap();
 }
 
