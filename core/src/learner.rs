@@ -35,9 +35,14 @@ pub struct LearnerParams {
     pub average_cost_rate: f64,
     /// θ9 is kept at or above this floor while learning.
     pub variance_floor: f64,
-    /// Each actor update changes a θ_i by at most this much (guards against the rare
+    /// Each actor update changes θ1..θ8 by at most this much (guards against the rare
     /// huge Q^r·ψ of a fall; a choice).
     pub max_actor_step: f64,
+    /// Each actor update changes θ9 by at most this fraction of θ9. ψ9 scales as 1/θ9,
+    /// so absolute steps either explode at small variance or stall at large (a choice).
+    pub max_variance_step: f64,
+    /// θ9 is kept at or below this ceiling while learning (a choice).
+    pub variance_ceiling: f64,
     /// Episode length limit, s (the paper: 5 s = 500 control steps).
     pub episode_s: f64,
     /// Randomise the initial leg angles at every episode start.
@@ -56,6 +61,8 @@ impl Default for LearnerParams {
             average_cost_rate: 1e-3,
             variance_floor: 1e-3,
             max_actor_step: 0.01,
+            max_variance_step: 0.001,
+            variance_ceiling: 0.1,
             episode_s: 5.0,
             perturb: true,
             critic_first: true,
@@ -77,6 +84,14 @@ impl LearnerParams {
         }
         check_positive("learner.variance_floor", self.variance_floor)?;
         check_positive("learner.max_actor_step", self.max_actor_step)?;
+        check_positive("learner.max_variance_step", self.max_variance_step)?;
+        check_positive("learner.variance_ceiling", self.variance_ceiling)?;
+        if self.variance_ceiling < self.variance_floor {
+            return Err(invalid(
+                "learner.variance_ceiling",
+                "must be at least learner.variance_floor",
+            ));
+        }
         check_positive("learner.episode_s", self.episode_s)?;
         Ok(())
     }
@@ -140,7 +155,7 @@ impl Learner {
         theta.validate("theta")?;
         let sim = Simulation::new(model, seed)?;
         let mut theta = theta;
-        theta.0[8] = theta.0[8].max(params.variance_floor);
+        theta.0[8] = theta.0[8].clamp(params.variance_floor, params.variance_ceiling);
         Ok(Self {
             params,
             sim,
@@ -298,15 +313,8 @@ impl Learner {
                 p,
             ),
             Phase::Actor => {
-                // θ ← θ − β·Q^r·ψ (eq. 17), each step bounded, θ9 kept above its floor.
-                *theta = actor_update(
-                    theta,
-                    p.actor_rate,
-                    q,
-                    psi,
-                    p.max_actor_step,
-                    p.variance_floor,
-                );
+                // θ ← θ − β·Q^r·ψ (eq. 17), each step bounded, θ9 kept in its range.
+                *theta = actor_update(theta, q, psi, p);
             }
         }
     }
@@ -340,23 +348,22 @@ pub fn critic_update(
     *average_cost += p.average_cost_rate * (cost - *average_cost);
 }
 
-/// θ − β·Q·ψ with each component change clamped to ±`max_step` and θ9 ≥ `floor`.
-pub fn actor_update(
-    theta: &Theta,
-    rate: f64,
-    q: f64,
-    psi: &ParamVector,
-    max_step: f64,
-    floor: f64,
-) -> Theta {
+/// θ − β·Q·ψ (eq. 17) with θ1..θ8 steps clamped to ±`max_actor_step`, the θ9 step to
+/// ±`max_variance_step`·θ9, and θ9 kept within [`variance_floor`, `variance_ceiling`].
+pub fn actor_update(theta: &Theta, q: f64, psi: &ParamVector, p: &LearnerParams) -> Theta {
     let mut out = *theta;
     for i in 0..THETA_DIM {
-        let step = (-rate * q * psi[i]).clamp(-max_step, max_step);
+        let bound = if i == 8 {
+            p.max_variance_step * theta.0[8]
+        } else {
+            p.max_actor_step
+        };
+        let step = (-p.actor_rate * q * psi[i]).clamp(-bound, bound);
         if step.is_finite() {
             out.0[i] += step;
         }
     }
-    out.0[8] = out.0[8].max(floor);
+    out.0[8] = out.0[8].clamp(p.variance_floor, p.variance_ceiling);
     out
 }
 

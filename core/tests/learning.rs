@@ -132,8 +132,14 @@ fn td_lambda_with_average_cost_converges_on_a_markov_chain() {
 fn actor_update_moves_theta_by_beta_q_psi() {
     let theta = ThetaPreset::Ht.theta(0.05);
     let psi = ParamVector::from_fn(|i, _| (i as f64 - 4.0) * 0.3);
-    let (beta, q) = (1e-3, 2.5);
-    let next = actor_update(&theta, beta, q, &psi, 1.0, 1e-3);
+    let (beta, q) = (1e-4, 2.5);
+    let loose = LearnerParams {
+        actor_rate: beta,
+        max_actor_step: 1.0,
+        max_variance_step: 1.0,
+        ..Default::default()
+    };
+    let next = actor_update(&theta, q, &psi, &loose);
     for i in 0..9 {
         let moved = next.0[i] - theta.0[i];
         assert!(
@@ -142,10 +148,16 @@ fn actor_update_moves_theta_by_beta_q_psi() {
             i + 1
         );
     }
-    // The per-step bound and the variance floor hold.
-    let clamped = actor_update(&theta, 1.0, 100.0, &psi, 0.01, 0.04);
-    assert!((clamped.0[0] - theta.0[0] - 0.01).abs() < 1e-15);
-    assert!(clamped.0[8] >= 0.04);
+    // The per-step bounds and the variance range hold.
+    let tight = LearnerParams {
+        actor_rate: 1.0,
+        ..Default::default()
+    };
+    let clamped = actor_update(&theta, 100.0, &psi, &tight);
+    assert!((clamped.0[0] - theta.0[0] - tight.max_actor_step).abs() < 1e-15);
+    assert!((clamped.0[8] - theta.0[8] * (1.0 - tight.max_variance_step)).abs() < 1e-15);
+    let floored = actor_update(&ThetaPreset::Ht.theta(0.001), 100.0, &psi, &tight);
+    assert_eq!(floored.0[8], tight.variance_floor);
 }
 
 fn learner(seed: u64) -> Learner {
