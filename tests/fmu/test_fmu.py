@@ -47,12 +47,14 @@ def test_model_description_has_units_and_default_experiment():
 
 
 @pytest.mark.parametrize("name", list(THETAS))
-def test_fmpy_simulate_paper_theta_walks_20_s(name):
-    start = {f"theta_{i + 1}": v for i, v in enumerate(THETAS[name])}
-    r = simulate_fmu(str(FMU), start_values=start, output=["x1", "fallen"])
+def test_fmpy_simulate_paper_theta_walks_20_s(name, tmp_path):
+    start = [str(x) for i, v in enumerate(THETAS[name]) for x in (f"theta_{i + 1}", v)]
+    out = tmp_path / "result.csv"
+    subprocess.run([BIN / "fmpy", "simulate", str(FMU), "--start-values", *start, "--output-file", str(out)], check=True)
+    r = np.genfromtxt(out, delimiter=",", names=True, dtype=None, encoding="utf-8")
     assert r["time"][-1] == pytest.approx(20.0)
     assert r["x1"][-1] > 20.0, f"{name} reached {r['x1'][-1]} m"
-    assert not r["fallen"].any()
+    assert set(r["fallen"].tolist()) == {False}, "fallen became true"
 
 
 def test_cli_default_run_walks():
