@@ -203,3 +203,73 @@ fn evaluate_json_counts_successes() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--trials"));
 }
+
+#[test]
+fn ctrl_c_writes_a_checkpoint_that_resumes_bit_identically() {
+    let dir = scratch("sigint");
+    let run = dir.join("run");
+    let run_s = run.to_str().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cpg-biped"))
+        .args([
+            "train",
+            "--quiet",
+            "--from",
+            "ht",
+            "--episodes",
+            "100000",
+            "--seed",
+            "9",
+            "--out",
+            run_s,
+        ])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Let it run a few episodes, then interrupt it as Ctrl-C would.
+    let curve = run.join("curve.csv");
+    let started = std::time::Instant::now();
+    while std::fs::read_to_string(&curve).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(started.elapsed().as_secs() < 60, "training did not start");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    assert!(!out.status.success(), "an interrupted run reports it");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
+    let ck: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("checkpoint.json")).unwrap())
+            .unwrap();
+    let done = ck["state"]["episodes"].as_u64().unwrap();
+    assert!(done >= 1);
+    assert_eq!(
+        std::fs::read_to_string(&curve).unwrap().lines().count() as u64,
+        done + 1
+    );
+    // Resume to done + 5 and compare with one uninterrupted run of that length.
+    train(&["--resume", run_s, "--episodes", "5"]);
+    let whole = dir.join("whole");
+    let total = (done + 5).to_string();
+    train(&[
+        "--from",
+        "ht",
+        "--episodes",
+        &total,
+        "--seed",
+        "9",
+        "--out",
+        whole.to_str().unwrap(),
+    ]);
+    let state = |d: &std::path::Path| {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("checkpoint.json")).unwrap())
+                .unwrap();
+        v["state"].clone()
+    };
+    assert_eq!(state(&run), state(&whole));
+    std::fs::remove_dir_all(&dir).ok();
+}
