@@ -263,35 +263,24 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     })
 }
 
-/// # Safety
-/// FMI 2.0 arguments.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    with_component(c, "fmi2EnterInitializationMode", |comp| {
-        comp.instance.enter_initialization()?;
-        Ok(OK)
-    })
+/// A state-machine call with no arguments: `Instance::$method` checks the state.
+macro_rules! transition {
+    ($name:ident, $method:ident) => {
+        /// # Safety
+        /// FMI 2.0 arguments.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(c: fmi2Component) -> fmi2Status {
+            with_component(c, stringify!($name), |comp| {
+                comp.instance.$method()?;
+                Ok(OK)
+            })
+        }
+    };
 }
 
-/// # Safety
-/// FMI 2.0 arguments.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    with_component(c, "fmi2ExitInitializationMode", |comp| {
-        comp.instance.exit_initialization()?;
-        Ok(OK)
-    })
-}
-
-/// # Safety
-/// FMI 2.0 arguments.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    with_component(c, "fmi2Terminate", |comp| {
-        comp.instance.terminate()?;
-        Ok(OK)
-    })
-}
+transition!(fmi2EnterInitializationMode, enter_initialization);
+transition!(fmi2ExitInitializationMode, exit_initialization);
+transition!(fmi2Terminate, terminate);
 
 /// # Safety
 /// FMI 2.0 arguments.
