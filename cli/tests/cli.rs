@@ -209,7 +209,7 @@ fn ctrl_c_writes_a_checkpoint_that_resumes_bit_identically() {
     let dir = scratch("sigint");
     let run = dir.join("run");
     let run_s = run.to_str().unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cpg-biped"))
+    let child = Command::new(env!("CARGO_BIN_EXE_cpg-biped"))
         .args([
             "train",
             "--quiet",
