@@ -363,16 +363,15 @@ setter!(
     |x: fmi2Boolean| if x != 0 { 1.0 } else { 0.0 }
 );
 
-/// # Safety
-/// FMI 2.0 arguments.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetString(
+/// fmi2GetString / fmi2SetString: this FMU has no String variables, so any value
+/// reference is an error and an empty request succeeds.
+fn no_string_variables(
     c: fmi2Component,
+    call: &str,
     vr: *const fmi2ValueReference,
     nvr: usize,
-    _value: *mut fmi2String,
 ) -> fmi2Status {
-    with_component(c, "fmi2GetString", |_| {
+    with_component(c, call, |_| {
         let vrs = unsafe { slice_arg(vr, nvr, "vr") }?;
         match vrs.first() {
             None => Ok(OK),
@@ -386,21 +385,25 @@ pub unsafe extern "C" fn fmi2GetString(
 /// # Safety
 /// FMI 2.0 arguments.
 #[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    no_string_variables(c, "fmi2GetString", vr, nvr)
+}
+
+/// # Safety
+/// FMI 2.0 arguments.
+#[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetString(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     _value: *const fmi2String,
 ) -> fmi2Status {
-    with_component(c, "fmi2SetString", |_| {
-        let vrs = unsafe { slice_arg(vr, nvr, "vr") }?;
-        match vrs.first() {
-            None => Ok(OK),
-            Some(v) => Err(format!(
-                "String value reference {v} does not exist (this FMU has no String variables)"
-            )),
-        }
-    })
+    no_string_variables(c, "fmi2SetString", vr, nvr)
 }
 
 /// # Safety
