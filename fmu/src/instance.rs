@@ -2,8 +2,9 @@
 //! core `Simulation`. No FFI here: `ffi.rs` checks pointers and translates.
 
 use crate::variables::{Binding, Causality, Dispatch, VarType, Variability, Variable};
+use cpg_biped_core::actor::Feedback;
 use cpg_biped_core::actor::Theta;
-use cpg_biped_core::sim::SimState;
+use cpg_biped_core::sim::{Outputs, SimState};
 use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation, Terrain};
 use serde::{Deserialize, Serialize};
 
@@ -137,6 +138,27 @@ pub enum StepResult {
     Fell,
 }
 
+/// The outputs of the current state, computed once per state (a master reads many
+/// variables per communication step).
+#[derive(Debug, Clone, Copy)]
+struct Readings {
+    outputs: Outputs,
+    feedback: Feedback,
+    cost: f64,
+    fallen: bool,
+}
+
+impl Readings {
+    fn of(sim: &Simulation) -> Self {
+        Self {
+            outputs: sim.outputs(),
+            feedback: sim.feedback(),
+            cost: sim.cost(),
+            fallen: sim.fallen(),
+        }
+    }
+}
+
 /// An FMU instance.
 pub struct Instance {
     pub name: String,
@@ -151,6 +173,8 @@ pub struct Instance {
     pub terminated: bool,
     pub last_successful_time: f64,
     pub logging_on: bool,
+    /// Cache of the outputs; cleared whenever the simulation changes.
+    readings: Option<Readings>,
 }
 
 const TIME_TOLERANCE: f64 = 1e-9;
@@ -172,12 +196,19 @@ impl Instance {
             terminated: false,
             last_successful_time: 0.0,
             logging_on,
+            readings: None,
         }
     }
 
     /// Model time, s.
     pub fn time(&self) -> f64 {
         self.start_time + self.sim.as_ref().map_or(0.0, |s| s.time())
+    }
+
+    /// Replaces the simulation and forgets the cached outputs.
+    fn set_sim(&mut self, sim: Option<Simulation>) {
+        self.sim = sim;
+        self.readings = None;
     }
 
     /// Back to the instantiated state with start values (fmi2Reset).
@@ -201,7 +232,7 @@ impl Instance {
         let mut sim =
             Simulation::new(model, self.settings.seed as u64).map_err(|e| e.to_string())?;
         sim.reset(Some(self.settings.seed as u64), self.settings.perturb);
-        self.sim = Some(sim);
+        self.set_sim(Some(sim));
         Ok(())
     }
 
@@ -225,7 +256,7 @@ impl Instance {
     pub fn enter_initialization(&mut self) -> Result<(), String> {
         self.require(&[Phase::Instantiated], "fmi2EnterInitializationMode")?;
         self.phase = Phase::InitializationMode;
-        self.sim = None;
+        self.set_sim(None);
         Ok(())
     }
 
@@ -266,34 +297,40 @@ impl Instance {
             ],
             "fmi2Get*",
         )?;
-        let var = self.variable(t, vr)?.clone();
-        match var.causality {
-            Causality::Parameter => return Ok(self.settings.get(var.binding)),
+        let var = self.variable(t, vr)?;
+        let (binding, causality) = (var.binding, var.causality);
+        match causality {
+            Causality::Parameter => return Ok(self.settings.get(binding)),
             Causality::Input => {
-                if let Binding::Input(k) = var.binding {
+                if let Binding::Input(k) = binding {
                     return Ok(self.inputs[k]);
                 }
             }
             Causality::Output => {}
         }
-        if self.phase == Phase::InitializationMode && self.sim.is_none() {
-            self.build()
-                .map_err(|e| format!("{}: cannot compute while {e}", var.name))?;
+        if self.readings.is_none() {
+            if self.phase == Phase::InitializationMode && self.sim.is_none() {
+                let name = var.name.clone();
+                self.build()
+                    .map_err(|e| format!("{name}: cannot compute while {e}"))?;
+            }
+            let sim = self
+                .sim
+                .as_ref()
+                .ok_or("no simulation to read outputs from")?;
+            self.readings = Some(Readings::of(sim));
         }
-        let sim = self
-            .sim
-            .as_ref()
-            .ok_or_else(|| format!("{}: no simulation", var.name))?;
-        let o = sim.outputs();
+        let r = self.readings.as_ref().expect("just computed");
+        let o = &r.outputs;
         let flag = |b: bool| if b { 1.0 } else { 0.0 };
-        Ok(match var.binding {
+        Ok(match binding {
             Binding::Physical(i) => o.physical[i],
-            Binding::Omega(i) => sim.feedback()[i],
+            Binding::Omega(i) => r.feedback[i],
             Binding::NeuronOutput(i) => o.neuron_outputs[i],
             Binding::Torque(i) => o.torques[i],
             Binding::Contact(i) => flag(o.contact[i]),
-            Binding::Cost => sim.cost(),
-            Binding::Fallen => flag(sim.fallen()),
+            Binding::Cost => r.cost,
+            Binding::Fallen => flag(r.fallen),
             Binding::Joint(j, axis) => o.joints[j][axis],
             other => unreachable!("output binding {other:?}"),
         })
@@ -333,7 +370,7 @@ impl Instance {
             b => {
                 self.settings.set(b, value);
                 if self.phase == Phase::InitializationMode {
-                    self.sim = None; // rebuilt from the new settings on demand
+                    self.set_sim(None); // rebuilt from the new settings on demand
                 }
             }
         }
@@ -370,6 +407,7 @@ impl Instance {
             Control::External(self.inputs)
         };
         let stop_on_fall = self.settings.stop_on_fall;
+        self.readings = None;
         let sim = self.sim.as_mut().ok_or("fmi2DoStep: no simulation")?;
         let spi = sim.model().steps_per_interval as u64;
         let mut left = n as u64;
@@ -421,7 +459,7 @@ impl Instance {
         self.phase = s.phase;
         self.start_time = s.start_time;
         self.stop_time = s.stop_time;
-        self.sim = sim;
+        self.set_sim(sim);
         self.terminated = s.terminated;
         self.last_successful_time = s.last_successful_time;
         Ok(())
