@@ -49,6 +49,17 @@ pub struct LearnerParams {
     pub perturb: bool,
     /// Whether the first episode updates the critic (then the actor, then the critic, ...).
     pub critic_first: bool,
+    /// The first this many episodes of a run update only the critic, so that the actor
+    /// starts from a critic that has seen the policy (a choice; 0 = alternate from the
+    /// start). Counted from the run's first episode, so re-training does not repeat it.
+    pub critic_warmup_episodes: u64,
+    /// Ablation, not the paper: the actor steps along the critic weights, θ ← θ − β·r
+    /// (the natural gradient for the compatible critic; Kakade 2002, Peters & Schaal
+    /// 2008) instead of eq. 17's θ ← θ − β·Q^r·ψ. Same bounds and θ9 range.
+    pub natural_gradient: bool,
+    /// Actor-rate schedule: episode n (0-based, counted over the whole run) uses
+    /// β/(1 + n/N) with N this value; 0 keeps β constant (a choice).
+    pub actor_rate_decay_episodes: u64,
 }
 
 impl Default for LearnerParams {
@@ -66,6 +77,9 @@ impl Default for LearnerParams {
             episode_s: 5.0,
             perturb: true,
             critic_first: true,
+            critic_warmup_episodes: 0,
+            natural_gradient: false,
+            actor_rate_decay_episodes: 0,
         }
     }
 }
@@ -199,6 +213,14 @@ impl Learner {
         self.state.theta
     }
 
+    /// β of the current episode (`actor_rate_decay_episodes`).
+    pub fn actor_rate_now(&self) -> f64 {
+        match self.params.actor_rate_decay_episodes {
+            0 => self.params.actor_rate,
+            n => self.params.actor_rate / (1.0 + self.state.episodes as f64 / n as f64),
+        }
+    }
+
     /// Re-training (Fig. 8): forget the critic (r = 0) and go on from the current actor.
     pub fn reset_critic(&mut self) {
         self.state.critic = ParamVector::zeros();
@@ -206,6 +228,9 @@ impl Learner {
 
     /// The phase of the next episode.
     pub fn next_phase(&self) -> Phase {
+        if self.state.episodes < self.params.critic_warmup_episodes {
+            return Phase::Critic;
+        }
         let even = self.state.episodes.is_multiple_of(2);
         if even == self.params.critic_first {
             Phase::Critic
@@ -301,7 +326,10 @@ impl Learner {
         delta: f64,
         cost: f64,
     ) {
-        let p = &self.params;
+        let p = &LearnerParams {
+            actor_rate: self.actor_rate_now(),
+            ..self.params
+        };
         match phase {
             Phase::Critic => critic_update(
                 &mut self.state.critic,
@@ -312,6 +340,9 @@ impl Learner {
                 cost,
                 p,
             ),
+            Phase::Actor if p.natural_gradient => {
+                *theta = actor_update(theta, 1.0, &self.state.critic, p);
+            }
             Phase::Actor => {
                 // θ ← θ − β·Q^r·ψ (eq. 17), each step bounded, θ9 kept in its range.
                 *theta = actor_update(theta, q, psi, p);

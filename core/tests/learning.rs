@@ -3,7 +3,7 @@
 use cpg_biped_core::actor::{log_policy, score_function, Feedback, Theta};
 use cpg_biped_core::evaluate::{run_test_task, TestTask};
 use cpg_biped_core::learner::{
-    actor_update, critic_update, td_error, Learner, LearnerParams, LearnerState, ParamVector,
+    actor_update, critic_update, td_error, Learner, LearnerParams, LearnerState, ParamVector, Phase,
 };
 use cpg_biped_core::{ModelParams, ThetaPreset};
 use rand::{RngExt, SeedableRng};
@@ -216,4 +216,122 @@ fn evaluation_does_not_depend_on_the_thread_count() {
     assert_eq!(one, two);
     assert_eq!(one.trials, 12);
     assert!(one.mean_walk_time_s > 0.0 && one.mean_walk_time_s <= 4.0);
+}
+
+#[test]
+fn critic_warmup_updates_only_the_critic_then_alternates() {
+    let params = LearnerParams {
+        critic_warmup_episodes: 5,
+        ..LearnerParams::default()
+    };
+    let start = ThetaPreset::Ht.theta(0.02);
+    let mut l = Learner::new(ModelParams::default(), params, start, 3).unwrap();
+    let records: Vec<_> = (0..9).map(|_| l.run_episode().unwrap()).collect();
+    for r in &records[..5] {
+        assert_eq!(r.phase, Phase::Critic, "episode {}", r.episode);
+        assert_eq!(r.theta, start, "the actor moved during the warm-up");
+    }
+    let after: Vec<Phase> = records[5..].iter().map(|r| r.phase).collect();
+    assert_eq!(
+        after,
+        [Phase::Actor, Phase::Critic, Phase::Actor, Phase::Critic]
+    );
+    assert_ne!(
+        records[5].theta, start,
+        "the actor did not learn after the warm-up"
+    );
+    // Re-training does not repeat the warm-up: the count is of the run's episodes.
+    l.reset_critic();
+    assert_eq!(l.next_phase(), Phase::Actor);
+}
+
+#[test]
+fn natural_gradient_ablation_steps_along_the_critic_weights() {
+    let params = LearnerParams {
+        natural_gradient: true,
+        actor_rate: 1e-3,
+        ..LearnerParams::default()
+    };
+    let start = ThetaPreset::Ht.theta(0.02);
+    let critic = ParamVector::from_fn(|i, _| (i as f64 - 3.5) * 1e-3);
+    let state = LearnerState {
+        theta: start,
+        critic,
+        average_cost: 0.5,
+        episodes: 1, // odd: an actor episode (critic first)
+        rng: ChaCha8Rng::seed_from_u64(4),
+    };
+    let mut l = Learner::from_state(ModelParams::default(), params, state).unwrap();
+    let record = l.run_episode().unwrap();
+    assert_eq!(record.phase, Phase::Actor);
+    // One update per learnt transition: steps − 1, plus the terminal one after a fall.
+    let updates = record.steps - 1 + record.fell as u32;
+    for i in 0..8 {
+        let expected = start.0[i] - updates as f64 * params.actor_rate * critic[i];
+        assert!(
+            (record.theta.0[i] - expected).abs() < 1e-12,
+            "θ{}: {} vs {expected}",
+            i + 1,
+            record.theta.0[i]
+        );
+    }
+    assert_eq!(
+        l.state().critic,
+        critic,
+        "the critic learnt in an actor episode"
+    );
+}
+
+#[test]
+fn actor_rate_schedule_decays_as_one_over_episodes() {
+    let params = LearnerParams {
+        actor_rate: 1e-5,
+        actor_rate_decay_episodes: 2,
+        ..LearnerParams::default()
+    };
+    let mut l = Learner::new(
+        ModelParams::default(),
+        params,
+        ThetaPreset::Ht.theta(0.02),
+        5,
+    )
+    .unwrap();
+    assert_eq!(l.actor_rate_now(), 1e-5);
+    l.run_episode().unwrap();
+    l.run_episode().unwrap();
+    assert_eq!(l.actor_rate_now(), 1e-5 / 2.0);
+    l.run_episode().unwrap();
+    l.run_episode().unwrap();
+    assert_eq!(l.actor_rate_now(), 1e-5 / 3.0);
+    // The schedule is what the actor uses: the same episode with β/3 fixed gives the same θ.
+    let fixed = LearnerParams {
+        actor_rate: 1e-5 / 3.0,
+        actor_rate_decay_episodes: 0,
+        ..params
+    };
+    let mut twin = Learner::from_state(ModelParams::default(), fixed, l.state().clone()).unwrap();
+    assert_eq!(l.next_phase(), Phase::Critic);
+    l.run_episode().unwrap();
+    twin.run_episode().unwrap();
+    let (a, b) = (l.run_episode().unwrap(), twin.run_episode().unwrap());
+    assert_eq!(a.phase, Phase::Actor);
+    assert_ne!(a.theta, b.theta, "episode 6 uses β/(1 + 5/2), not β/3");
+    let constant = LearnerParams {
+        actor_rate: 1e-5 / (1.0 + 5.0 / 2.0),
+        actor_rate_decay_episodes: 0,
+        ..params
+    };
+    let mut l2 = Learner::new(
+        ModelParams::default(),
+        params,
+        ThetaPreset::Ht.theta(0.02),
+        5,
+    )
+    .unwrap();
+    for _ in 0..5 {
+        l2.run_episode().unwrap();
+    }
+    let mut twin2 =
+        Learner::from_state(ModelParams::default(), constant, l2.state().clone()).unwrap();
+    assert_eq!(l2.run_episode().unwrap(), twin2.run_episode().unwrap());
 }

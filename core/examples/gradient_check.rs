@@ -1,0 +1,170 @@
+//! Diagnostic: is the actor's update direction a descent direction of the cost?
+//!
+//! At a fixed θ it estimates, over N episodes (episode k on ChaCha stream k):
+//! - J(θ) = E[Σ_t (c_t − α0)], the episodic differential cost the learner's TD targets
+//!   (fall = end, α0 = pooled cost per step at θ), and the mean steps to failure;
+//! - g_MC = E[Σ_t ψ_t·Σ_{k≥t}(c_k − α0)], the likelihood-ratio gradient of J (unbiased);
+//! - d = E[Σ_t (r·ψ_t)·ψ_t], the actor's update direction (eq. 17) with the critic r of a
+//!   checkpoint (if given);
+//! - the finite difference of J along each direction with common random numbers.
+//!
+//! Usage: gradient_check SLOPE_DEG EPISODES H THETA1..THETA9 [CHECKPOINT...] (with several
+//! checkpoints it prints only each critic's cosine with g_MC)
+//! (`cargo run --release -p cpg-biped-core --example gradient_check -- 5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 runs/X/checkpoint.json`)
+use cpg_biped_core::actor::{score_function, Theta, THETA_DIM};
+use cpg_biped_core::learner::{Checkpoint, ParamVector};
+use cpg_biped_core::sim::{Control, Simulation};
+use cpg_biped_core::{ModelParams, Terrain};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+struct Episode {
+    costs: Vec<f64>,
+    psis: Vec<ParamVector>,
+}
+
+fn episode(model: &ModelParams, theta: &Theta, k: u64) -> Episode {
+    let mut sim = Simulation::new(model.clone(), 1).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    rng.set_stream(k);
+    sim.reset_with_rng(rng, true);
+    let control = Control::Stochastic(*theta);
+    let (mut costs, mut psis) = (Vec::new(), Vec::new());
+    for _ in 0..500 {
+        let Ok(o) = sim.step(&control) else { break };
+        costs.push(o.cost);
+        psis.push(score_function(theta, &o.feedback, &o.action));
+        if o.fallen {
+            break;
+        }
+    }
+    Episode { costs, psis }
+}
+
+fn objective(model: &ModelParams, theta: &Theta, n: u64, alpha0: f64) -> (f64, f64) {
+    let (sum, steps) = (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let e = episode(model, theta, k);
+            (
+                e.costs.iter().map(|c| c - alpha0).sum::<f64>(),
+                e.costs.len() as f64,
+            )
+        })
+        .reduce(|| (0.0, 0.0), |a, b| (a.0 + b.0, a.1 + b.1));
+    (sum / n as f64, steps / n as f64)
+}
+
+fn main() {
+    let a: Vec<String> = std::env::args().collect();
+    let slope: f64 = a[1].parse().unwrap();
+    let n: u64 = a[2].parse().unwrap();
+    let h: f64 = a[3].parse().unwrap();
+    let mut th = [0.0; THETA_DIM];
+    for (i, v) in th.iter_mut().enumerate() {
+        *v = a[4 + i].parse().unwrap();
+    }
+    let theta = Theta(th);
+    let critics: Vec<ParamVector> = a[13.min(a.len())..]
+        .iter()
+        .map(|p| {
+            Checkpoint::from_json(&std::fs::read_to_string(p).unwrap())
+                .unwrap()
+                .state
+                .critic
+        })
+        .collect();
+    let critic = critics.first().copied();
+    let mut model = ModelParams::default();
+    model.terrain = Terrain::slope(slope);
+
+    let episodes: Vec<Episode> = (0..n)
+        .into_par_iter()
+        .map(|k| episode(&model, &theta, k))
+        .collect();
+    let total_steps: usize = episodes.iter().map(|e| e.costs.len()).sum();
+    let alpha0 = episodes.iter().flat_map(|e| e.costs.iter()).sum::<f64>() / total_steps as f64;
+    let mut g_mc = ParamVector::zeros();
+    let mut d_actor = ParamVector::zeros();
+    for e in &episodes {
+        let mut tail = 0.0;
+        for t in (0..e.costs.len()).rev() {
+            tail += e.costs[t] - alpha0;
+            g_mc += e.psis[t] * tail;
+            if let Some(r) = &critic {
+                d_actor += e.psis[t] * r.dot(&e.psis[t]);
+            }
+        }
+    }
+    g_mc /= n as f64;
+    d_actor /= n as f64;
+    // With several checkpoints: the cosine of each one's actor direction with g_MC.
+    if critics.len() > 1 {
+        for (path, r) in a[13..].iter().zip(&critics) {
+            let mut d = ParamVector::zeros();
+            for e in &episodes {
+                for psi in &e.psis {
+                    d += psi * r.dot(psi);
+                }
+            }
+            let (g8, d8) = (g_mc.rows(0, 8), d.rows(0, 8));
+            println!(
+                "cos(g_MC, d) = {:+.3}  {path}",
+                g8.dot(&d8) / (g8.norm() * d8.norm())
+            );
+        }
+        return;
+    }
+    let (j0, s0) = objective(&model, &theta, n, alpha0);
+    println!("θ = {th:?}\nα0 = {alpha0:.5}, J = {j0:.4}, steps = {s0:.1}");
+    let show = |v: &ParamVector| {
+        v.iter()
+            .map(|x| format!("{x:+.3e}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    println!("g_MC    = {}", show(&g_mc));
+    if critic.is_some() {
+        println!("d_actor = {}", show(&d_actor));
+        let (g8, d8) = (g_mc.rows(0, 8), d_actor.rows(0, 8));
+        println!(
+            "cos(g_MC, d_actor) over θ1..θ8 = {:+.3}, θ9 signs {:+e} {:+e}",
+            g8.dot(&d8) / (g8.norm() * d8.norm()),
+            g_mc[8],
+            d_actor[8]
+        );
+    }
+    // Finite differences of J along θ1..θ8 directions (θ9 fixed); GC_NO_FD=1 skips them.
+    if std::env::var_os("GC_NO_FD").is_some() {
+        return;
+    }
+    let mut dirs: Vec<(String, ParamVector)> = vec![("g_MC".into(), g_mc)];
+    if critic.is_some() {
+        dirs.push(("d_actor".into(), d_actor));
+    }
+    for i in 0..8 {
+        let mut e = ParamVector::zeros();
+        e[i] = 1.0;
+        dirs.push((format!("e{}", i + 1), e));
+    }
+    for (name, mut v) in dirs {
+        v[8] = 0.0;
+        let v = v / v.norm();
+        let shift = |s: f64| {
+            let mut t = theta;
+            for i in 0..8 {
+                t.0[i] += s * h * v[i];
+            }
+            t
+        };
+        let (jp, sp) = objective(&model, &shift(1.0), n, alpha0);
+        let (jm, sm) = objective(&model, &shift(-1.0), n, alpha0);
+        println!(
+            "{name:>8}: dJ/dv FD = {:+.3e} (g_MC·v = {:+.3e}), d steps/dv = {:+.2}",
+            (jp - jm) / (2.0 * h),
+            g_mc.rows(0, 8).dot(&v.rows(0, 8)),
+            (sp - sm) / (2.0 * h)
+        );
+    }
+}

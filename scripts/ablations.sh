@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The learner ablations of docs/results.md §3.4–3.5. Long (≈ 1 h on 2 cores): run on an idle
+# machine after scripts/main.sh. Outputs in runs/ablations/; one summary line per run in
+# runs/ablations/summary.txt.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+B=./target/release/cpg-biped
+OUT=runs/ablations
+mkdir -p "$OUT"
+FIX='"variance_floor":0.01,"variance_ceiling":0.01'
+
+# slope NAME SEED JSON: 15,000 episodes from θ_HT on the 5.7° up-slope, then the test tasks.
+slope() {
+  local d="$OUT/slope-$1-seed$2"
+  mkdir -p "$d" && echo "{$3}" > "$d/learner.json"
+  $B train --from ht --variance 0.01 --slope 5.7 --episodes 15000 --seed "$2" --out "$d" \
+    --learner "$d/learner.json" --quiet
+  local line="slope $1 seed $2:"
+  for s in 0 5.7 -5.7; do
+    line="$line $s°=$($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --slope $s --json \
+      | python3 -c 'import json,sys; print(json.load(sys.stdin)["successes"])')"
+  done
+  echo "$line" | tee -a "$OUT/summary.txt"
+}
+# zero NAME JSON [SEED] [EPISODES]: from θ ≈ 0 (default 50,000 episodes), then the 1000 s test.
+zero() {
+  local d="$OUT/zero-$1"
+  mkdir -p "$d" && echo "{$2}" > "$d/learner.json"
+  $B train --from random --episodes "${4:-50000}" --seed "${3:-1}" --out "$d" \
+    --learner "$d/learner.json" --quiet
+  echo "zero $1: $($B evaluate --theta "$d/checkpoint.json" --limit 1000 --json)" | tee -a "$OUT/summary.txt"
+}
+
+slope b1e-5 1 "$FIX"
+slope b3e-6 1 "$FIX,\"actor_rate\":3e-6"
+slope b1e-6 1 "$FIX,\"actor_rate\":1e-6"
+slope l98 1 "$FIX,\"trace_decay\":0.98"
+for seed in 1 2 3 4; do slope warmup3k "$seed" "$FIX,\"critic_warmup_episodes\":3000"; done
+slope warmup3k-b3e-6 1 "$FIX,\"critic_warmup_episodes\":3000,\"actor_rate\":3e-6"
+for seed in 1 2; do
+  slope warmup5k-g01-b3e-6 "$seed" "$FIX,\"critic_warmup_episodes\":5000,\"critic_rate\":0.01,\"actor_rate\":3e-6"
+done
+slope warmup3k-theta9-learnt 1 '"critic_warmup_episodes":3000'
+for seed in 1 2; do
+  slope theta9-01-warmup3k "$seed" '"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":3000'
+done
+zero warmup3k '"critic_warmup_episodes":3000'
+zero fixed002-warmup3k '"critic_warmup_episodes":3000,"variance_floor":0.02,"variance_ceiling":0.02'
+zero fixed01-b1e-4 '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":1e-4'
+zero fixed01-b1e-3 '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":1e-3'
+zero fixed01-b1e-4-seed2 '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":1e-4' 2
+zero fixed01-b1e-4-decay25k '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":1e-4,"actor_rate_decay_episodes":25000' 1 100000
+for seed in 1 2; do
+  zero fixed01-b1e-4-step1e-3-seed$seed '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":1e-4,"max_actor_step":1e-3' $seed
+done
+zero natural-b1e-3 '"natural_gradient":true,"actor_rate":0.001'
+zero default-seed2 '' 2
+
+# §3.4: the gradient check at θ_HT on the slope, with a critic trained at fixed θ.
+d="$OUT/critic-ht-slope"
+mkdir -p "$d" && echo "{$FIX,\"actor_rate\":0.0}" > "$d/learner.json"
+$B train --from ht --variance 0.01 --slope 5.7 --episodes 6000 --seed 1 --out "$d" \
+  --learner "$d/learner.json" --quiet
+cargo run --release -q -p cpg-biped-core --example gradient_check -- \
+  5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 "$d/checkpoint.json" | tee "$OUT/gradient-check.txt"
