@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.5. Long (≈ 1 h on 2 cores): run on an idle
+# The learner ablations of docs/results.md §3.4–3.5. Long (≈ 1.5 h on 2 cores): run on an idle
 # machine after scripts/main.sh. Outputs in runs/ablations/; one summary line per run in
 # runs/ablations/summary.txt.
 set -euo pipefail
@@ -63,3 +63,22 @@ $B train --from ht --variance 0.01 --slope 5.7 --episodes 6000 --seed 1 --out "$
   --learner "$d/learner.json" --quiet
 cargo run --release -q -p cpg-biped-core --example gradient_check -- \
   5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 "$d/checkpoint.json" | tee "$OUT/gradient-check.txt"
+
+# §3.4: critics trained at fixed θ_HT (3,000 critic-only episodes), two seeds per setting,
+# and each one's cosine with the likelihood-ratio gradient.
+CRIT=()
+for setting in "l90g05:" "l90g01:,\"critic_rate\":0.01" "l90g002:,\"critic_rate\":0.002" \
+  "l99:,\"trace_decay\":0.99" "l100:,\"trace_decay\":1.0" "value:,\"value_baseline\":true" \
+  "value-l99:,\"value_baseline\":true,\"trace_decay\":0.99" \
+  "value-l100:,\"value_baseline\":true,\"trace_decay\":1.0"; do
+  for seed in 2 3; do
+    d="$OUT/critic-${setting%%:*}-seed$seed"
+    mkdir -p "$d"
+    echo "{$FIX,\"actor_rate\":0.0,\"critic_warmup_episodes\":1000000${setting#*:}}" > "$d/learner.json"
+    $B train --from ht --variance 0.01 --slope 5.7 --episodes 3000 --seed $seed --out "$d" \
+      --learner "$d/learner.json" --quiet
+    CRIT+=("$d/checkpoint.json")
+  done
+done
+GC_NO_FD=1 cargo run --release -q -p cpg-biped-core --example gradient_check -- \
+  5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 "${CRIT[@]}" | tee "$OUT/critic-cosines.txt"

@@ -60,6 +60,11 @@ pub struct LearnerParams {
     /// Actor-rate schedule: episode n (0-based, counted over the whole run) uses
     /// β/(1 + n/N) with N this value; 0 keeps β constant (a choice).
     pub actor_rate_decay_episodes: u64,
+    /// Ablation, not the paper: the critic also learns a state value w·φ(s) on
+    /// [`VALUE_FEATURES`] simple state features (hip height and velocity, leg angles,
+    /// contacts), Q(s, u) = r·ψ + w·φ (Konda's critic may span more than ψ). TD uses the
+    /// whole Q; the actor still uses only Q^r = r·ψ. Its own normalised step γ/(1 + Z_φ·Z_φ).
+    pub value_baseline: bool,
 }
 
 impl Default for LearnerParams {
@@ -80,6 +85,7 @@ impl Default for LearnerParams {
             critic_warmup_episodes: 0,
             natural_gradient: false,
             actor_rate_decay_episodes: 0,
+            value_baseline: false,
         }
     }
 }
@@ -152,6 +158,37 @@ pub struct LearnerState {
     /// Episodes completed.
     pub episodes: u64,
     pub rng: ChaCha8Rng,
+    /// State-value weights w (only with `value_baseline`).
+    #[serde(default)]
+    pub value_weights: [f64; VALUE_FEATURES],
+}
+
+/// Number of state features φ(s) of the `value_baseline` ablation.
+pub const VALUE_FEATURES: usize = 12;
+
+/// φ(s): 1, h1 − 1 m, ẋ1 − 1 m/s, ḣ1, a2..a5, Ξ4, Ξ5, ȧ2/10, ȧ3/10.
+fn value_features(sim: &Simulation) -> [f64; VALUE_FEATURES] {
+    let o = sim.outputs();
+    let x = &o.physical;
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
+    [
+        1.0,
+        o.hip_height - 1.0,
+        x[6] - 1.0,
+        x[7],
+        x[2],
+        x[3],
+        x[4],
+        x[5],
+        flag(o.contact[0]),
+        flag(o.contact[1]),
+        0.1 * x[8],
+        0.1 * x[9],
+    ]
+}
+
+fn dot(a: &[f64; VALUE_FEATURES], b: &[f64; VALUE_FEATURES]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// The CPG-actor-critic learner on one terrain.
@@ -179,6 +216,7 @@ impl Learner {
                 average_cost: 0.0,
                 episodes: 0,
                 rng: ChaCha8Rng::seed_from_u64(seed),
+                value_weights: [0.0; VALUE_FEATURES],
             },
         })
     }
@@ -191,7 +229,10 @@ impl Learner {
     ) -> Result<Self> {
         params.validate()?;
         state.theta.validate("checkpoint.theta")?;
-        if state.critic.iter().any(|v| !v.is_finite()) || !state.average_cost.is_finite() {
+        if state.critic.iter().any(|v| !v.is_finite())
+            || state.value_weights.iter().any(|v| !v.is_finite())
+            || !state.average_cost.is_finite()
+        {
             return Err(Error::InvalidState(
                 "checkpoint critic is not finite".into(),
             ));
@@ -224,6 +265,7 @@ impl Learner {
     /// Re-training (Fig. 8): forget the critic (r = 0) and go on from the current actor.
     pub fn reset_critic(&mut self) {
         self.state.critic = ParamVector::zeros();
+        self.state.value_weights = [0.0; VALUE_FEATURES];
     }
 
     /// The phase of the next episode.
@@ -249,12 +291,21 @@ impl Learner {
         let mut trace = ParamVector::zeros();
         let mut theta = self.state.theta;
         let mut previous: Option<(ParamVector, f64, f64)> = None; // (ψ_t, Q_t, c_{t+1})
+                                                                  // The value_baseline ablation: φ(s_t), w·φ(s_t) and the trace Z_φ.
+        let mut value_trace = [0.0; VALUE_FEATURES];
+        let mut previous_value = ([0.0; VALUE_FEATURES], 0.0);
         let (mut cost_sum, mut critic_sum) = (0.0, 0.0);
         let (mut td_sum, mut td_sq_sum, mut td_count) = (0.0, 0.0, 0u32);
         let mut steps = 0;
         let mut fell = false;
 
         while steps < max_steps {
+            let phi = if p.value_baseline {
+                value_features(&self.sim)
+            } else {
+                [0.0; VALUE_FEATURES]
+            };
+            let value = dot(&self.state.value_weights, &phi);
             let control = Control::Stochastic(theta);
             let outcome = match self.sim.step(&control) {
                 Ok(o) => o,
@@ -271,7 +322,13 @@ impl Learner {
             cost_sum += outcome.cost;
             // TD error of the previous transition, now that Q(s_{t+1}, u_{t+1}) is known (eq. 15).
             if let Some((psi_prev, q_prev, c_prev)) = previous {
-                let delta = td_error(c_prev, q, q_prev, self.state.average_cost);
+                let delta = td_error(
+                    c_prev,
+                    q + value,
+                    q_prev + previous_value.1,
+                    self.state.average_cost,
+                );
+                self.learn_value(phase, &mut value_trace, &previous_value.0, delta);
                 self.learn(
                     phase, &mut trace, &mut theta, &psi_prev, q_prev, delta, c_prev,
                 );
@@ -280,6 +337,7 @@ impl Learner {
                 td_count += 1;
             }
             previous = Some((psi, q, outcome.cost));
+            previous_value = (phi, value);
             if outcome.fallen {
                 fell = true;
                 break;
@@ -288,7 +346,13 @@ impl Learner {
         // A fall ends the process: the last transition has no successor (Q = 0).
         // A time-limit end is a truncation: its last transition is not learnt from.
         if let (true, Some((psi_prev, q_prev, c_prev))) = (fell, previous) {
-            let delta = td_error(c_prev, 0.0, q_prev, self.state.average_cost);
+            let delta = td_error(
+                c_prev,
+                0.0,
+                q_prev + previous_value.1,
+                self.state.average_cost,
+            );
+            self.learn_value(phase, &mut value_trace, &previous_value.0, delta);
             self.learn(
                 phase, &mut trace, &mut theta, &psi_prev, q_prev, delta, c_prev,
             );
@@ -312,6 +376,26 @@ impl Learner {
             average_cost: self.state.average_cost,
             theta,
         })
+    }
+
+    /// The value_baseline ablation's critic step: Z_φ ← λZ_φ + φ, w ← w + γδZ_φ/(1 + Z_φ·Z_φ).
+    fn learn_value(
+        &mut self,
+        phase: Phase,
+        trace: &mut [f64; VALUE_FEATURES],
+        phi: &[f64; VALUE_FEATURES],
+        delta: f64,
+    ) {
+        if phase != Phase::Critic || !self.params.value_baseline {
+            return;
+        }
+        for (z, f) in trace.iter_mut().zip(phi) {
+            *z = *z * self.params.trace_decay + f;
+        }
+        let rate = self.params.critic_rate / (1.0 + dot(trace, trace));
+        for (w, z) in self.state.value_weights.iter_mut().zip(trace.iter()) {
+            *w += rate * delta * z;
+        }
     }
 
     /// One update from the transition (s_t, u_t) → c_{t+1} with TD error `delta`.

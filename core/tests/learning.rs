@@ -260,6 +260,7 @@ fn natural_gradient_ablation_steps_along_the_critic_weights() {
         average_cost: 0.5,
         episodes: 1, // odd: an actor episode (critic first)
         rng: ChaCha8Rng::seed_from_u64(4),
+        value_weights: [0.0; 12],
     };
     let mut l = Learner::from_state(ModelParams::default(), params, state).unwrap();
     let record = l.run_episode().unwrap();
@@ -334,4 +335,34 @@ fn actor_rate_schedule_decays_as_one_over_episodes() {
     let mut twin2 =
         Learner::from_state(ModelParams::default(), constant, l2.state().clone()).unwrap();
     assert_eq!(l2.run_episode().unwrap(), twin2.run_episode().unwrap());
+}
+
+#[test]
+fn value_baseline_ablation_learns_w_in_critic_episodes_only() {
+    let params = LearnerParams {
+        value_baseline: true,
+        ..LearnerParams::default()
+    };
+    let mut l = Learner::new(
+        ModelParams::default(),
+        params,
+        ThetaPreset::Ht.theta(0.02),
+        6,
+    )
+    .unwrap();
+    assert_eq!(l.run_episode().unwrap().phase, Phase::Critic);
+    let w = l.state().value_weights;
+    assert!(w.iter().any(|v| *v != 0.0) && w.iter().all(|v| v.is_finite()));
+    assert_eq!(l.run_episode().unwrap().phase, Phase::Actor);
+    assert_eq!(l.state().value_weights, w, "w moved in an actor episode");
+    // It is part of the saved state, and a critic reset forgets it.
+    let saved: LearnerState =
+        serde_json::from_str(&serde_json::to_string(l.state()).unwrap()).unwrap();
+    assert_eq!(saved.value_weights, w);
+    l.reset_critic();
+    assert_eq!(l.state().value_weights, [0.0; 12]);
+    // Off (the default), w stays zero.
+    let mut off = learner(6);
+    off.run_episode().unwrap();
+    assert_eq!(off.state().value_weights, [0.0; 12]);
 }
