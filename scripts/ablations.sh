@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.5. Long (≈ 1.5 h on 2 cores): run on an idle
+# The learner ablations of docs/results.md §3.4–3.5. Long (≈ 2 h on 2 cores): run on an idle
 # machine after scripts/main.sh. Outputs in runs/ablations/; one summary line per run in
 # runs/ablations/summary.txt.
 set -euo pipefail
@@ -52,6 +52,9 @@ zero fixed01-b1e-4-seed2 '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rat
 zero fixed01-b1e-4-decay25k '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":1e-4,"actor_rate_decay_episodes":25000' 1 100000
 for seed in 1 2; do
   zero fixed01-b1e-4-step1e-3-seed$seed '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":1e-4,"max_actor_step":1e-3' $seed
+done
+for seed in 1 2; do
+  zero fixed01-b3e-5-100k-seed$seed '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":3e-5' $seed 100000
 done
 zero natural-b1e-3 '"natural_gradient":true,"actor_rate":0.001'
 zero default-seed2 '' 2
