@@ -161,9 +161,14 @@ fn actor_update_moves_theta_by_beta_q_psi() {
 }
 
 fn learner(seed: u64) -> Learner {
+    learner_with(LearnerParams::default(), seed)
+}
+
+/// A learner on level ground from θ_HT with θ9 = 0.02.
+fn learner_with(params: LearnerParams, seed: u64) -> Learner {
     Learner::new(
         ModelParams::default(),
-        LearnerParams::default(),
+        params,
         ThetaPreset::Ht.theta(0.02),
         seed,
     )
@@ -290,13 +295,7 @@ fn actor_rate_schedule_decays_as_one_over_episodes() {
         actor_rate_decay_episodes: 2,
         ..LearnerParams::default()
     };
-    let mut l = Learner::new(
-        ModelParams::default(),
-        params,
-        ThetaPreset::Ht.theta(0.02),
-        5,
-    )
-    .unwrap();
+    let mut l = learner_with(params, 5);
     assert_eq!(l.actor_rate_now(), 1e-5);
     l.run_episode().unwrap();
     l.run_episode().unwrap();
@@ -322,13 +321,7 @@ fn actor_rate_schedule_decays_as_one_over_episodes() {
         actor_rate_decay_episodes: 0,
         ..params
     };
-    let mut l2 = Learner::new(
-        ModelParams::default(),
-        params,
-        ThetaPreset::Ht.theta(0.02),
-        5,
-    )
-    .unwrap();
+    let mut l2 = learner_with(params, 5);
     for _ in 0..5 {
         l2.run_episode().unwrap();
     }
@@ -343,13 +336,7 @@ fn value_baseline_ablation_learns_w_in_critic_episodes_only() {
         value_baseline: true,
         ..LearnerParams::default()
     };
-    let mut l = Learner::new(
-        ModelParams::default(),
-        params,
-        ThetaPreset::Ht.theta(0.02),
-        6,
-    )
-    .unwrap();
+    let mut l = learner_with(params, 6);
     assert_eq!(l.run_episode().unwrap().phase, Phase::Critic);
     let w = l.state().value_weights;
     assert!(w.iter().any(|v| *v != 0.0) && w.iter().all(|v| v.is_finite()));
