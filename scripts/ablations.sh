@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.5. Long (≈ 2 h on 2 cores): run on an idle
+# The learner ablations of docs/results.md §3.4–3.5. Long (≈ 2.5 h on 2 cores): run on an idle
 # machine after scripts/main.sh. Outputs in runs/ablations/; one summary line per run in
 # runs/ablations/summary.txt.
 set -euo pipefail
@@ -55,6 +55,11 @@ for seed in 1 2; do
 done
 for seed in 1 2; do
   zero fixed01-b3e-5-100k-seed$seed '"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":3e-5' $seed 100000
+  d="$OUT/zero-fixed01-b3e-5-200k-seed$seed"
+  rm -rf "$d" && cp -r "$OUT/zero-fixed01-b3e-5-100k-seed$seed" "$d"
+  $B train --resume "$d" --episodes 100000 --quiet
+  echo "zero fixed01-b3e-5-200k-seed$seed: $($B evaluate --theta "$d/checkpoint.json" --limit 1000 --json)" \
+    | tee -a "$OUT/summary.txt"
 done
 zero natural-b1e-3 '"natural_gradient":true,"actor_rate":0.001'
 zero default-seed2 '' 2
