@@ -12,11 +12,10 @@
 //! checkpoints it prints only each critic's cosine with g_MC)
 //! (`cargo run --release -p cpg-biped-core --example gradient_check -- 5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 runs/X/checkpoint.json`)
 use cpg_biped_core::actor::{score_function, Theta, THETA_DIM};
+use cpg_biped_core::evaluate::trial_start;
 use cpg_biped_core::learner::{Checkpoint, ParamVector};
-use cpg_biped_core::sim::{Control, Simulation};
+use cpg_biped_core::sim::Control;
 use cpg_biped_core::{ModelParams, Terrain};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 struct Episode {
@@ -25,10 +24,7 @@ struct Episode {
 }
 
 fn episode(model: &ModelParams, theta: &Theta, k: u64) -> Episode {
-    let mut sim = Simulation::new(model.clone(), 1).unwrap();
-    let mut rng = ChaCha8Rng::seed_from_u64(1);
-    rng.set_stream(k);
-    sim.reset_with_rng(rng, true);
+    let mut sim = trial_start(model, 1, k, true).unwrap();
     let control = Control::Stochastic(*theta);
     let (mut costs, mut psis) = (Vec::new(), Vec::new());
     for _ in 0..500 {
@@ -40,6 +36,16 @@ fn episode(model: &ModelParams, theta: &Theta, k: u64) -> Episode {
         }
     }
     Episode { costs, psis }
+}
+
+/// d = E[Σ_t (r·ψ_t)·ψ_t], the actor's direction of eq. 17 under critic `r`.
+fn actor_direction(episodes: &[Episode], r: &ParamVector) -> ParamVector {
+    let sum: ParamVector = episodes
+        .iter()
+        .flat_map(|e| &e.psis)
+        .map(|psi| psi * r.dot(psi))
+        .sum();
+    sum / episodes.len() as f64
 }
 
 fn objective(model: &ModelParams, theta: &Theta, n: u64, alpha0: f64) -> (f64, f64) {
@@ -86,28 +92,18 @@ fn main() {
     let total_steps: usize = episodes.iter().map(|e| e.costs.len()).sum();
     let alpha0 = episodes.iter().flat_map(|e| e.costs.iter()).sum::<f64>() / total_steps as f64;
     let mut g_mc = ParamVector::zeros();
-    let mut d_actor = ParamVector::zeros();
     for e in &episodes {
         let mut tail = 0.0;
         for t in (0..e.costs.len()).rev() {
             tail += e.costs[t] - alpha0;
             g_mc += e.psis[t] * tail;
-            if let Some(r) = &critic {
-                d_actor += e.psis[t] * r.dot(&e.psis[t]);
-            }
         }
     }
     g_mc /= n as f64;
-    d_actor /= n as f64;
     // With several checkpoints: the cosine of each one's actor direction with g_MC.
     if critics.len() > 1 {
         for (path, r) in a[13..].iter().zip(&critics) {
-            let mut d = ParamVector::zeros();
-            for e in &episodes {
-                for psi in &e.psis {
-                    d += psi * r.dot(psi);
-                }
-            }
+            let d = actor_direction(&episodes, r);
             let (g8, d8) = (g_mc.rows(0, 8), d.rows(0, 8));
             println!(
                 "cos(g_MC, d) = {:+.3}  {path}",
@@ -116,7 +112,14 @@ fn main() {
         }
         return;
     }
-    let (j0, s0) = objective(&model, &theta, n, alpha0);
+    let d_actor = critic.map_or(ParamVector::zeros(), |r| actor_direction(&episodes, &r));
+    let j0 = episodes
+        .iter()
+        .flat_map(|e| &e.costs)
+        .map(|c| c - alpha0)
+        .sum::<f64>()
+        / n as f64;
+    let s0 = total_steps as f64 / n as f64;
     println!("θ = {th:?}\nα0 = {alpha0:.5}, J = {j0:.4}, steps = {s0:.1}");
     let show = |v: &ParamVector| {
         v.iter()

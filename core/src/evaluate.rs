@@ -48,12 +48,24 @@ impl TestTask {
     }
 }
 
+/// The simulation at the start of trial `index` of a run seeded with `seed`: every draw of
+/// the trial comes from ChaCha8 stream `index` of that seed.
+pub fn trial_start(
+    model: &ModelParams,
+    seed: u64,
+    index: u64,
+    perturb: bool,
+) -> Result<Simulation> {
+    let mut sim = Simulation::new(model.clone(), seed)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(index);
+    sim.reset_with_rng(rng, perturb);
+    Ok(sim)
+}
+
 /// Runs trial `index` of `task`.
 pub fn run_trial(model: &ModelParams, task: &TestTask, index: u32) -> Result<TrialResult> {
-    let mut sim = Simulation::new(model.clone(), task.seed)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(task.seed);
-    rng.set_stream(index as u64);
-    sim.reset_with_rng(rng, task.perturb);
+    let mut sim = trial_start(model, task.seed, index as u64, task.perturb)?;
     let control = Control::Stochastic(task.theta);
     let steps = (task.limit_s / model.timing.control_interval).round() as u64;
     for _ in 0..steps {

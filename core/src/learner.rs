@@ -17,6 +17,12 @@ use serde::{Deserialize, Serialize};
 /// ψ, r and Z live in the span of the nine policy parameters.
 pub type ParamVector = SVector<f64, THETA_DIM>;
 
+/// Number of state features φ(s) of the `value_baseline` ablation.
+pub const VALUE_FEATURES: usize = 12;
+
+/// φ(s), w and Z_φ of the `value_baseline` ablation.
+pub type ValueVector = SVector<f64, VALUE_FEATURES>;
+
 /// Hyper-parameters of the learner. The paper gives none of them; these defaults are
 /// choices (see docs/results.md for why).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -159,19 +165,16 @@ pub struct LearnerState {
     pub episodes: u64,
     pub rng: ChaCha8Rng,
     /// State-value weights w (only with `value_baseline`).
-    #[serde(default)]
-    pub value_weights: [f64; VALUE_FEATURES],
+    #[serde(default = "ValueVector::zeros")]
+    pub value_weights: ValueVector,
 }
 
-/// Number of state features φ(s) of the `value_baseline` ablation.
-pub const VALUE_FEATURES: usize = 12;
-
 /// φ(s): 1, h1 − 1 m, ẋ1 − 1 m/s, ḣ1, a2..a5, Ξ4, Ξ5, ȧ2/10, ȧ3/10.
-fn value_features(sim: &Simulation) -> [f64; VALUE_FEATURES] {
+fn value_features(sim: &Simulation) -> ValueVector {
     let o = sim.outputs();
     let x = &o.physical;
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    [
+    ValueVector::from([
         1.0,
         o.hip_height - 1.0,
         x[6] - 1.0,
@@ -184,11 +187,24 @@ fn value_features(sim: &Simulation) -> [f64; VALUE_FEATURES] {
         flag(o.contact[1]),
         0.1 * x[8],
         0.1 * x[9],
-    ]
+    ])
 }
 
-fn dot(a: &[f64; VALUE_FEATURES], b: &[f64; VALUE_FEATURES]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// What a control step leaves for the update of its transition (s_t, u_t) → c_{t+1}.
+struct Transition {
+    psi: ParamVector,
+    /// Q^r(s_t, u_t) = r·ψ, the part the actor uses.
+    q: f64,
+    /// φ(s_t) and w·φ(s_t) (zero unless `value_baseline`).
+    phi: ValueVector,
+    value: f64,
+    cost: f64,
+}
+
+/// The eligibility traces of one episode: Z for r, Z_φ for w.
+struct Traces {
+    psi: ParamVector,
+    phi: ValueVector,
 }
 
 /// The CPG-actor-critic learner on one terrain.
@@ -216,7 +232,7 @@ impl Learner {
                 average_cost: 0.0,
                 episodes: 0,
                 rng: ChaCha8Rng::seed_from_u64(seed),
-                value_weights: [0.0; VALUE_FEATURES],
+                value_weights: ValueVector::zeros(),
             },
         })
     }
@@ -265,7 +281,7 @@ impl Learner {
     /// Re-training (Fig. 8): forget the critic (r = 0) and go on from the current actor.
     pub fn reset_critic(&mut self) {
         self.state.critic = ParamVector::zeros();
-        self.state.value_weights = [0.0; VALUE_FEATURES];
+        self.state.value_weights = ValueVector::zeros();
     }
 
     /// The phase of the next episode.
@@ -284,16 +300,20 @@ impl Learner {
     /// Runs one learning episode and returns its record.
     pub fn run_episode(&mut self) -> Result<EpisodeRecord> {
         let phase = self.next_phase();
-        let p = self.params;
+        // This episode's parameters: β as scheduled.
+        let p = LearnerParams {
+            actor_rate: self.actor_rate_now(),
+            ..self.params
+        };
         self.sim.reset_with_rng(self.state.rng.clone(), p.perturb);
         let max_steps = (p.episode_s / self.sim.params().timing.control_interval).round() as u32;
 
-        let mut trace = ParamVector::zeros();
+        let mut traces = Traces {
+            psi: ParamVector::zeros(),
+            phi: ValueVector::zeros(),
+        };
         let mut theta = self.state.theta;
-        let mut previous: Option<(ParamVector, f64, f64)> = None; // (ψ_t, Q_t, c_{t+1})
-                                                                  // The value_baseline ablation: φ(s_t), w·φ(s_t) and the trace Z_φ.
-        let mut value_trace = [0.0; VALUE_FEATURES];
-        let mut previous_value = ([0.0; VALUE_FEATURES], 0.0);
+        let mut previous: Option<Transition> = None;
         let (mut cost_sum, mut critic_sum) = (0.0, 0.0);
         let (mut td_sum, mut td_sq_sum, mut td_count) = (0.0, 0.0, 0u32);
         let mut steps = 0;
@@ -303,9 +323,9 @@ impl Learner {
             let phi = if p.value_baseline {
                 value_features(&self.sim)
             } else {
-                [0.0; VALUE_FEATURES]
+                ValueVector::zeros()
             };
-            let value = dot(&self.state.value_weights, &phi);
+            let value = self.state.value_weights.dot(&phi);
             let control = Control::Stochastic(theta);
             let outcome = match self.sim.step(&control) {
                 Ok(o) => o,
@@ -321,23 +341,25 @@ impl Learner {
             critic_sum += q;
             cost_sum += outcome.cost;
             // TD error of the previous transition, now that Q(s_{t+1}, u_{t+1}) is known (eq. 15).
-            if let Some((psi_prev, q_prev, c_prev)) = previous {
+            if let Some(prev) = &previous {
                 let delta = td_error(
-                    c_prev,
+                    prev.cost,
                     q + value,
-                    q_prev + previous_value.1,
+                    prev.q + prev.value,
                     self.state.average_cost,
                 );
-                self.learn_value(phase, &mut value_trace, &previous_value.0, delta);
-                self.learn(
-                    phase, &mut trace, &mut theta, &psi_prev, q_prev, delta, c_prev,
-                );
+                self.learn(phase, &p, &mut traces, &mut theta, prev, delta);
                 td_sum += delta;
                 td_sq_sum += delta * delta;
                 td_count += 1;
             }
-            previous = Some((psi, q, outcome.cost));
-            previous_value = (phi, value);
+            previous = Some(Transition {
+                psi,
+                q,
+                phi,
+                value,
+                cost: outcome.cost,
+            });
             if outcome.fallen {
                 fell = true;
                 break;
@@ -345,17 +367,9 @@ impl Learner {
         }
         // A fall ends the process: the last transition has no successor (Q = 0).
         // A time-limit end is a truncation: its last transition is not learnt from.
-        if let (true, Some((psi_prev, q_prev, c_prev))) = (fell, previous) {
-            let delta = td_error(
-                c_prev,
-                0.0,
-                q_prev + previous_value.1,
-                self.state.average_cost,
-            );
-            self.learn_value(phase, &mut value_trace, &previous_value.0, delta);
-            self.learn(
-                phase, &mut trace, &mut theta, &psi_prev, q_prev, delta, c_prev,
-            );
+        if let (true, Some(prev)) = (fell, &previous) {
+            let delta = td_error(prev.cost, 0.0, prev.q + prev.value, self.state.average_cost);
+            self.learn(phase, &p, &mut traces, &mut theta, prev, delta);
             td_sum += delta;
             td_sq_sum += delta * delta;
             td_count += 1;
@@ -378,58 +392,46 @@ impl Learner {
         })
     }
 
-    /// The value_baseline ablation's critic step: Z_φ ← λZ_φ + φ, w ← w + γδZ_φ/(1 + Z_φ·Z_φ).
-    fn learn_value(
-        &mut self,
-        phase: Phase,
-        trace: &mut [f64; VALUE_FEATURES],
-        phi: &[f64; VALUE_FEATURES],
-        delta: f64,
-    ) {
-        if phase != Phase::Critic || !self.params.value_baseline {
-            return;
-        }
-        for (z, f) in trace.iter_mut().zip(phi) {
-            *z = *z * self.params.trace_decay + f;
-        }
-        let rate = self.params.critic_rate / (1.0 + dot(trace, trace));
-        for (w, z) in self.state.value_weights.iter_mut().zip(trace.iter()) {
-            *w += rate * delta * z;
-        }
-    }
-
-    /// One update from the transition (s_t, u_t) → c_{t+1} with TD error `delta`.
-    #[allow(clippy::too_many_arguments)]
+    /// One update from `transition` with TD error `delta`: the critic (r, α and, with
+    /// `value_baseline`, w) or the actor, as `phase` says.
     fn learn(
         &mut self,
         phase: Phase,
-        trace: &mut ParamVector,
+        p: &LearnerParams,
+        traces: &mut Traces,
         theta: &mut Theta,
-        psi: &ParamVector,
-        q: f64,
+        transition: &Transition,
         delta: f64,
-        cost: f64,
     ) {
-        let p = &LearnerParams {
-            actor_rate: self.actor_rate_now(),
-            ..self.params
-        };
         match phase {
-            Phase::Critic => critic_update(
-                &mut self.state.critic,
-                &mut self.state.average_cost,
-                trace,
-                psi,
-                delta,
-                cost,
-                p,
-            ),
+            Phase::Critic => {
+                critic_update(
+                    &mut self.state.critic,
+                    &mut self.state.average_cost,
+                    &mut traces.psi,
+                    &transition.psi,
+                    delta,
+                    transition.cost,
+                    p,
+                );
+                if p.value_baseline {
+                    // w has its own normalised step (ψ9 would dwarf φ in one norm).
+                    td_lambda_step(
+                        &mut self.state.value_weights,
+                        &mut traces.phi,
+                        &transition.phi,
+                        delta,
+                        p,
+                        true,
+                    );
+                }
+            }
             Phase::Actor if p.natural_gradient => {
                 *theta = actor_update(theta, 1.0, &self.state.critic, p);
             }
             Phase::Actor => {
                 // θ ← θ − β·Q^r·ψ (eq. 17), each step bounded, θ9 kept in its range.
-                *theta = actor_update(theta, q, psi, p);
+                *theta = actor_update(theta, transition.q, &transition.psi, p);
             }
         }
     }
@@ -453,14 +455,28 @@ pub fn critic_update(
     cost: f64,
     p: &LearnerParams,
 ) {
-    *trace = *trace * p.trace_decay + psi;
-    let rate = if p.normalize_critic {
+    td_lambda_step(critic, trace, psi, delta, p, p.normalize_critic);
+    *average_cost += p.average_cost_rate * (cost - *average_cost);
+}
+
+/// One TD(λ) step of linear weights: Z ← λZ + f, w ← w + γδZ, with γ divided by 1 + Z·Z
+/// when `normalize`.
+#[inline]
+fn td_lambda_step<const N: usize>(
+    weights: &mut SVector<f64, N>,
+    trace: &mut SVector<f64, N>,
+    features: &SVector<f64, N>,
+    delta: f64,
+    p: &LearnerParams,
+    normalize: bool,
+) {
+    *trace = *trace * p.trace_decay + features;
+    let rate = if normalize {
         p.critic_rate / (1.0 + trace.norm_squared())
     } else {
         p.critic_rate
     };
-    *critic += *trace * (rate * delta);
-    *average_cost += p.average_cost_rate * (cost - *average_cost);
+    *weights += *trace * (rate * delta);
 }
 
 /// θ − β·Q·ψ (eq. 17) with θ1..θ8 steps clamped to ±`max_actor_step`, the θ9 step to

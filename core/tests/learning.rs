@@ -3,7 +3,8 @@
 use cpg_biped_core::actor::{log_policy, score_function, Feedback, Theta};
 use cpg_biped_core::evaluate::{run_test_task, TestTask};
 use cpg_biped_core::learner::{
-    actor_update, critic_update, td_error, Learner, LearnerParams, LearnerState, ParamVector, Phase,
+    actor_update, critic_update, td_error, Learner, LearnerParams, LearnerState, ParamVector,
+    Phase, ValueVector,
 };
 use cpg_biped_core::{ModelParams, ThetaPreset};
 use rand::{RngExt, SeedableRng};
@@ -265,7 +266,7 @@ fn natural_gradient_ablation_steps_along_the_critic_weights() {
         average_cost: 0.5,
         episodes: 1, // odd: an actor episode (critic first)
         rng: ChaCha8Rng::seed_from_u64(4),
-        value_weights: [0.0; 12],
+        value_weights: ValueVector::zeros(),
     };
     let mut l = Learner::from_state(ModelParams::default(), params, state).unwrap();
     let record = l.run_episode().unwrap();
@@ -347,9 +348,9 @@ fn value_baseline_ablation_learns_w_in_critic_episodes_only() {
         serde_json::from_str(&serde_json::to_string(l.state()).unwrap()).unwrap();
     assert_eq!(saved.value_weights, w);
     l.reset_critic();
-    assert_eq!(l.state().value_weights, [0.0; 12]);
+    assert_eq!(l.state().value_weights, ValueVector::zeros());
     // Off (the default), w stays zero.
     let mut off = learner(6);
     off.run_episode().unwrap();
-    assert_eq!(off.state().value_weights, [0.0; 12]);
+    assert_eq!(off.state().value_weights, ValueVector::zeros());
 }
