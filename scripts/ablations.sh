@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.5. Long (≈ 2.5 h on 2 cores): run on an idle
+# The learner ablations of docs/results.md §3.4–3.6 and the slope-start rows of §2. Long (≈ 2.5 h on 2 cores): run on an idle
 # machine after scripts/main.sh. Outputs in runs/ablations/; one summary line per run in
 # runs/ablations/summary.txt.
 set -euo pipefail
@@ -62,6 +62,8 @@ for seed in 1 2; do
     | tee -a "$OUT/summary.txt"
 done
 zero natural-b1e-3 '"natural_gradient":true,"actor_rate":0.001'
+zero natural-fixed01-b1e-3 '"natural_gradient":true,"actor_rate":0.001,"variance_floor":0.1,"variance_ceiling":0.1'
+zero natural-fixed01-b3e-4 '"natural_gradient":true,"actor_rate":0.0003,"variance_floor":0.1,"variance_ceiling":0.1'
 zero default-seed2 '' 2
 
 # §3.4: the gradient check at θ_HT on the slope, with a critic trained at fixed θ.
@@ -90,3 +92,19 @@ for setting in "l90g05:" "l90g01:,\"critic_rate\":0.01" "l90g002:,\"critic_rate\
 done
 GC_NO_FD=1 cargo run --release -q -p cpg-biped-core --example gradient_check -- \
   5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 "${CRIT[@]}" | tee "$OUT/critic-cosines.txt"
+
+# §3.6: the average cost along straight lines in θ.
+Z="0 0 0 0 0 0 0 0" RL="0.72 0.73 4.5 1.3 0.58 3.7 5.3 2.3" HT="1.5 1 1.5 1.5 3 1.5 3 1.5"
+{
+  echo "0 -> rl"; bash scripts/cost_line.sh "$Z" "$RL" 0.01 400 0 11
+  echo "0 -> ht"; bash scripts/cost_line.sh "$Z" "$HT" 0.01 400 0 11
+  echo "200k seed 2 -> rl"; bash scripts/cost_line.sh "0.33 1.54 0.15 0.75 0.45 0.74 0.34 3.02" "$RL" 0.01 400 0 5
+  echo "default seed 1 -> rl"; bash scripts/cost_line.sh "2.34 2.48 -0.37 2.22 -1.16 1.22 0.01 1.74" "$RL" 0.01 400 0 5
+} | tee "$OUT/cost-lines.txt"
+
+# §2: Tables 1 and 2 with the slope starting further ahead.
+for xs in 0.5 2 4 8; do
+  for t in 1 2; do
+    echo "slope start $xs m, table $t: $($B evaluate --table $t --slope-start $xs --json)"
+  done
+done | tee "$OUT/slope-start.txt"

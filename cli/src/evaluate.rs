@@ -1,9 +1,10 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
 use crate::files::read_theta;
+use crate::terrain_args::{slope_terrain, SLOPE_START_DEFAULT};
 use clap::Args;
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
-use cpg_biped_core::{ModelParams, Terrain, Theta, ThetaPreset};
+use cpg_biped_core::{ModelParams, Theta, ThetaPreset};
 
 #[derive(Args, Debug)]
 pub struct EvaluateArgs {
@@ -27,6 +28,9 @@ pub struct EvaluateArgs {
         conflicts_with = "table"
     )]
     slope: f64,
+    /// Where the slope begins, m of x (the hip starts at x = 0).
+    #[arg(long, default_value_t = SLOPE_START_DEFAULT, allow_negative_numbers = true)]
+    slope_start: f64,
     /// Half-width of the initial leg-angle perturbation, rad [default: posture.perturbation].
     #[arg(long, allow_negative_numbers = true)]
     perturbation: Option<f64>,
@@ -41,13 +45,10 @@ pub struct EvaluateArgs {
     json: bool,
 }
 
-fn model(slope: f64, perturbation: Option<f64>) -> Result<ModelParams, String> {
-    if !slope.is_finite() {
-        return Err(format!("--slope: must be finite, got {slope}"));
-    }
+fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
-    m.terrain = Terrain::slope(slope);
-    if let Some(p) = perturbation {
+    m.terrain = slope_terrain(slope, args.slope_start)?;
+    if let Some(p) = args.perturbation {
         m.posture.perturbation = p;
     }
     m.validate().map_err(|e| {
@@ -78,7 +79,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
         args.variance.or(file_variance).unwrap_or(TEST_VARIANCE),
     );
     theta.validate("--variance").map_err(|e| e.to_string())?;
-    let m = model(args.slope, args.perturbation)?;
+    let m = model(args.slope, &args)?;
     let task = TestTask {
         theta,
         trials: args.trials,
@@ -96,6 +97,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             "mean_walk_time_s": s.mean_walk_time_s,
             "theta": theta.0,
             "slope_deg": args.slope,
+            "slope_start_m": args.slope_start,
             "limit_s": args.limit,
             "perturbation_rad": m.posture.perturbation,
             "seed": args.seed,
@@ -123,7 +125,7 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
     let mut rows = Vec::new();
     let started = std::time::Instant::now();
     for (name, slope, paper_ht, paper_rl) in table.rows {
-        let m = model(slope, args.perturbation)?;
+        let m = model(slope, args)?;
         let mut ours = [0u32; 2];
         for (k, preset) in [ThetaPreset::Ht, table.learned].into_iter().enumerate() {
             let task = TestTask {

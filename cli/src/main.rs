@@ -4,6 +4,7 @@ mod evaluate;
 mod files;
 mod plot;
 mod simulate;
+mod terrain_args;
 mod train;
 
 use clap::{Parser, Subcommand};

@@ -1,9 +1,10 @@
 //! `cpg-biped simulate`.
 
+use crate::terrain_args::{slope_terrain, SLOPE_START_DEFAULT};
 use clap::Args;
 use cpg_biped_core::actor::parse_theta_weights;
 use cpg_biped_core::run::{simulate_with, RunConfig};
-use cpg_biped_core::{KneeStop, ModelParams, Terrain, Theta};
+use cpg_biped_core::{KneeStop, ModelParams, Theta};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -19,9 +20,12 @@ pub struct SimulateArgs {
     /// Tonic drive u0 of the oscillators.
     #[arg(long, default_value_t = 5.5, allow_negative_numbers = true)]
     u0: f64,
-    /// Terrain slope in degrees (positive = up-slope), starting 0.5 m ahead of the hip.
+    /// Terrain slope in degrees (positive = up-slope).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     slope: f64,
+    /// Where the slope begins, m of x (the hip starts at x = 0).
+    #[arg(long, default_value_t = SLOPE_START_DEFAULT, allow_negative_numbers = true)]
+    slope_start: f64,
     /// Model time to simulate, s.
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     duration: f64,
@@ -55,10 +59,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     params.oscillator.u0 = args.u0;
     params.timing.dt = args.dt;
     params.passive.knee_stop = args.knee_stop;
-    if !args.slope.is_finite() {
-        return Err(format!("--slope: must be finite, got {}", args.slope));
-    }
-    params.terrain = Terrain::slope(args.slope);
+    params.terrain = slope_terrain(args.slope, args.slope_start)?;
     params.validate().map_err(|e| format!("{e}"))?;
     let theta = Theta::new(args.theta, args.variance);
     theta

@@ -2,9 +2,10 @@
 
 use crate::files::{read_checkpoint, read_theta, write_atomic};
 use crate::plot::plot_curve;
+use crate::terrain_args::{slope_terrain, SLOPE_START_DEFAULT};
 use clap::Args;
 use cpg_biped_core::learner::{Checkpoint, EpisodeRecord, Learner, LearnerParams, Phase};
-use cpg_biped_core::{ModelParams, Terrain, Theta};
+use cpg_biped_core::{ModelParams, Theta};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -26,6 +27,9 @@ pub struct TrainArgs {
     /// Terrain slope in degrees (positive = up-slope).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     slope: f64,
+    /// Where the slope begins, m of x (the hip starts at x = 0).
+    #[arg(long, default_value_t = SLOPE_START_DEFAULT, allow_negative_numbers = true)]
+    slope_start: f64,
     /// Seed of every random draw of the run.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -36,7 +40,7 @@ pub struct TrainArgs {
     #[arg(long, default_value = "runs/train")]
     out: PathBuf,
     /// Continue the run saved in this folder (bit-identically); writes there.
-    #[arg(long, conflicts_with_all = ["from", "slope", "variance"])]
+    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "variance"])]
     resume: Option<PathBuf>,
     /// Re-training: forget the critic (r = 0) before the first episode.
     #[arg(long)]
@@ -141,11 +145,8 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
 }
 
 fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
-    if !args.slope.is_finite() {
-        return Err(format!("--slope: must be finite, got {}", args.slope));
-    }
     let mut model = ModelParams::default();
-    model.terrain = Terrain::slope(args.slope);
+    model.terrain = slope_terrain(args.slope, args.slope_start)?;
     model.validate().map_err(|e| e.to_string())?;
     let params = match &args.learner {
         Some(path) => {

@@ -50,6 +50,27 @@ fn simulate_reports_a_fall_uphill() {
 }
 
 #[test]
+fn slope_start_moves_where_the_slope_begins() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["simulate", "--duration", "10", "--json"];
+        args.extend_from_slice(extra);
+        let out = cpg_biped(&args);
+        assert!(out.status.success(), "{extra:?}");
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let level = run(&[]);
+    // Beyond the 10 s walk (≈ 13 m) the slope is never reached: the run is level ground's.
+    let far = run(&["--slope", "5.7", "--slope-start", "30"]);
+    assert_eq!(far, level);
+    // θ_HT falls at 2.9 s on a 5.7° up-slope from x = 0.5 m; from x = 4 m it meets it ≈ 3 s later.
+    let near = run(&["--slope", "5.7"])["fall_time_s"].as_f64().unwrap();
+    let later = run(&["--slope", "5.7", "--slope-start", "4"])["fall_time_s"]
+        .as_f64()
+        .unwrap();
+    assert!(near < 3.5 && later > near + 2.0, "{near} {later}");
+}
+
+#[test]
 fn csv_has_one_row_per_control_step() {
     let dir = std::env::temp_dir().join(format!("cpg-biped-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -80,13 +101,18 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 8] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--theta", "1,2,3"], "--theta"),
         (&["simulate", "--theta", "1,2,3,4,5,6,7,x"], "theta_8"),
         (&["simulate", "--variance", "-1"], "theta_9"),
         (&["simulate", "--duration", "-2"], "--duration"),
         (&["simulate", "--knee-stop", "soft"], "--knee-stop"),
+        (&["simulate", "--slope-start", "nan"], "--slope-start"),
+        (
+            &["evaluate", "--slope-start", "inf", "--trials", "1"],
+            "--slope-start",
+        ),
     ];
     for (args, needle) in cases {
         let out = cpg_biped(args);

@@ -22,13 +22,15 @@ pub const DEFAULT_SLOPE_START_X: f64 = 0.5;
 impl Terrain {
     /// A slope of `degrees` starting at the default x_s = 0.5 m; 0° is `Level`.
     pub fn slope(degrees: f64) -> Self {
+        Self::slope_from(degrees, DEFAULT_SLOPE_START_X)
+    }
+
+    /// A slope of `degrees` starting at x = `start_x`, m; 0° is `Level`.
+    pub fn slope_from(degrees: f64, start_x: f64) -> Self {
         if degrees == 0.0 {
             Terrain::Level
         } else {
-            Terrain::Slope {
-                degrees,
-                start_x: DEFAULT_SLOPE_START_X,
-            }
+            Terrain::Slope { degrees, start_x }
         }
     }
 

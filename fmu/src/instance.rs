@@ -26,6 +26,7 @@ pub struct Settings {
     pub theta: [f64; 9],
     pub u0: f64,
     pub slope_deg: f64,
+    pub slope_start: f64,
     pub seed: i32,
     pub perturb: bool,
     pub actor_enabled: bool,
@@ -41,6 +42,7 @@ impl Settings {
             theta: [0.0; 9],
             u0: 0.0,
             slope_deg: 0.0,
+            slope_start: 0.0,
             seed: 0,
             perturb: false,
             actor_enabled: false,
@@ -61,6 +63,7 @@ impl Settings {
             Binding::Theta(i) => self.theta[i] = v,
             Binding::U0 => self.u0 = v,
             Binding::SlopeDeg => self.slope_deg = v,
+            Binding::SlopeStart => self.slope_start = v,
             Binding::Seed => self.seed = v as i32,
             Binding::PerturbInitialPosture => self.perturb = v != 0.0,
             Binding::ActorEnabled => self.actor_enabled = v != 0.0,
@@ -77,6 +80,7 @@ impl Settings {
             Binding::Theta(i) => self.theta[i],
             Binding::U0 => self.u0,
             Binding::SlopeDeg => self.slope_deg,
+            Binding::SlopeStart => self.slope_start,
             Binding::Seed => self.seed as f64,
             Binding::PerturbInitialPosture => flag(self.perturb),
             Binding::ActorEnabled => flag(self.actor_enabled),
@@ -91,7 +95,7 @@ impl Settings {
     pub fn model(&self) -> Result<ModelParams, String> {
         let mut m = ModelParams::default();
         m.oscillator.u0 = self.u0;
-        m.terrain = Terrain::slope(self.slope_deg);
+        m.terrain = Terrain::slope_from(self.slope_deg, self.slope_start);
         m.timing.dt = self.step_size;
         m.passive.knee_stop = match self.knee_stop {
             0 => KneeStop::Smooth,
@@ -111,6 +115,7 @@ impl Settings {
             e.to_string()
                 .replace("`oscillator.u0`", "`u0`")
                 .replace("`terrain.degrees`", "`slope_deg`")
+                .replace("`terrain.start_x`", "`slope_start`")
                 .replace("`timing.dt`", "`step_size`")
         })?;
         Ok(m)

@@ -4,6 +4,7 @@
 //! Value references are numbered per type (Real, Integer, Boolean) in table order.
 
 use cpg_biped_core::actor::ThetaPreset;
+use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 
 /// FMI base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,6 +39,7 @@ pub enum Binding {
     Theta(usize),
     U0,
     SlopeDeg,
+    SlopeStart,
     Seed,
     PerturbInitialPosture,
     ActorEnabled,
@@ -227,10 +229,20 @@ pub fn variables() -> Vec<Variable> {
         B::SlopeDeg,
         Some(0.0),
         None,
-        "terrain slope in degrees from x = 0.5 m; positive = up-slope",
+        "terrain slope in degrees from x = slope_start; positive = up-slope",
     );
     v.min = Some(-44.0);
     v.max = Some(44.0);
+    b.add(
+        "slope_start",
+        Real,
+        Parameter,
+        Fixed,
+        B::SlopeStart,
+        Some(DEFAULT_SLOPE_START_X),
+        Some("m"),
+        "x at which the slope begins (the hip starts at x = 0)",
+    );
     b.add(
         "seed",
         Integer,
@@ -494,8 +506,8 @@ mod tests {
         assert_eq!(names.len(), n, "duplicate variable names");
         let d = Dispatch::new();
         assert_eq!(d.reals.len() + d.integers.len() + d.booleans.len(), n);
-        // 9 θ + u0 + slope + step_size + 6 inputs + 12 + 8 + 12 + 6 + cost + 10 joints.
-        assert_eq!(d.reals.len(), 9 + 3 + 6 + 12 + 8 + 12 + 6 + 1 + 10);
+        // 9 θ + u0 + slope + slope start + step_size + 6 inputs + 12 + 8 + 12 + 6 + cost + 10 joints.
+        assert_eq!(d.reals.len(), 9 + 4 + 6 + 12 + 8 + 12 + 6 + 1 + 10);
         assert_eq!(d.integers.len(), 2);
         assert_eq!(d.booleans.len(), 6);
         assert!(guid().starts_with('{') && guid().len() == 38);

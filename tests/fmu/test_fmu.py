@@ -71,6 +71,18 @@ def test_uphill_ends_by_a_fall_before_20_s():
     assert r["fallen"][-1]
 
 
+def test_slope_start_moves_the_slope():
+    level = simulate_fmu(str(FMU), stop_time=10.0, output=["x1", "fallen"])
+    far = simulate_fmu(str(FMU), stop_time=10.0, start_values={"slope_deg": 5.7, "slope_start": 30.0},
+                       output=["x1", "fallen"])
+    assert np.array_equal(far["x1"], level["x1"]), "a slope beyond the walk changed the run"
+    near = simulate_fmu(str(FMU), stop_time=10.0, start_values={"slope_deg": 5.7}, output=["x1", "fallen"])
+    later = simulate_fmu(str(FMU), stop_time=10.0, start_values={"slope_deg": 5.7, "slope_start": 4.0},
+                         output=["x1", "fallen"])
+    assert near["fallen"][-1] and later["fallen"][-1]
+    assert later["time"][-1] > near["time"][-1] + 2.0
+
+
 def test_external_python_actor_reproduces_the_internal_actor():
     ext = external_actor.run(str(FMU), duration=20.0, external=True, record=("x1", "h1", "a4"))
     internal = external_actor.run(str(FMU), duration=20.0, external=False, record=("x1", "h1", "a4"))
