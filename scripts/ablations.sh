@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.6 and the slope-start rows of §2. Long (≈ 2.5 h on 2 cores): run on an idle
-# machine after scripts/main.sh. Outputs in runs/ablations/; one summary line per run in
-# runs/ablations/summary.txt.
+# The learner ablations of docs/results.md §3.4–3.7 and the slope-start rows of §2. Long (≈ 3 h
+# on 2 cores): run on an idle machine after scripts/main.sh. Outputs in runs/ablations/; one
+# summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=./target/release/cpg-biped
@@ -64,6 +64,18 @@ done
 zero natural-b1e-3 '"natural_gradient":true,"actor_rate":0.001'
 zero natural-fixed01-b1e-3 '"natural_gradient":true,"actor_rate":0.001,"variance_floor":0.1,"variance_ceiling":0.1'
 zero natural-fixed01-b3e-4 '"natural_gradient":true,"actor_rate":0.0003,"variance_floor":0.1,"variance_ceiling":0.1'
+F01='"variance_floor":0.1,"variance_ceiling":0.1'
+zero fall10 '"fall_penalty":10' 1 48600
+zero fall10-fixed01-b3e-5 "\"fall_penalty\":10,$F01,\"actor_rate\":3e-5"
+zero fall10-fixed01-b1e-4 "\"fall_penalty\":10,$F01,\"actor_rate\":1e-4" 1 36000
+LSTD='"lstd_critic":true,"trace_decay":0.99'
+zero lstd-fixed01-b3e-5 "$LSTD,$F01,\"critic_warmup_episodes\":500,\"actor_rate\":3e-5"
+zero lstd-fixed01-b3e-4 "$LSTD,$F01,\"critic_warmup_episodes\":500,\"actor_rate\":3e-4"
+# §3.7: the LSTD critic in the loop on the slope.
+slope lstd 1 "$FIX,$LSTD"
+slope lstd 2 "$FIX,$LSTD"
+slope lstd-warmup500 1 "$FIX,$LSTD,\"critic_warmup_episodes\":500"
+slope lstd-warmup500-b1e-6 1 "$FIX,$LSTD,\"critic_warmup_episodes\":500,\"actor_rate\":1e-6"
 zero default-seed2 '' 2
 
 # §3.4: the gradient check at θ_HT on the slope, with a critic trained at fixed θ.
@@ -73,6 +85,9 @@ $B train --from ht --variance 0.01 --slope 5.7 --episodes 6000 --seed 1 --out "$
   --learner "$d/learner.json" --quiet
 cargo run --release -q -p cpg-biped-core --example gradient_check -- \
   5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 "$d/checkpoint.json" | tee "$OUT/gradient-check.txt"
+# §3.7: the least-squares critic of the same episodes.
+GC_LSTD=1 cargo run --release -q -p cpg-biped-core --example gradient_check -- \
+  5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 | tee "$OUT/lstd-check.txt"
 
 # §3.4: critics trained at fixed θ_HT (3,000 critic-only episodes), two seeds per setting,
 # and each one's cosine with the likelihood-ratio gradient.

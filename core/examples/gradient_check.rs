@@ -6,14 +6,17 @@
 //! - g_MC = E[Σ_t ψ_t·Σ_{k≥t}(c_k − α0)], the likelihood-ratio gradient of J (unbiased);
 //! - d = E[Σ_t (r·ψ_t)·ψ_t], the actor's update direction (eq. 17) with the critic r of a
 //!   checkpoint (if given);
-//! - the finite difference of J along each direction with common random numbers.
+//! - the finite difference of J along each direction with common random numbers;
+//! - with `GC_LSTD=1`: the least-squares TD(λ) critic of the same episodes (LSTD, the fixed
+//!   point the TD critic of eq. 14 tends to), for λ = 0.9, 0.99, 1, and how its actor
+//!   direction and g_MC agree between the two halves of the episodes.
 //!
 //! Usage: gradient_check SLOPE_DEG EPISODES H THETA1..THETA9 [CHECKPOINT...] (with several
 //! checkpoints it prints only each critic's cosine with g_MC)
 //! (`cargo run --release -p cpg-biped-core --example gradient_check -- 5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 runs/X/checkpoint.json`)
 use cpg_biped_core::actor::{score_function, Theta, THETA_DIM};
 use cpg_biped_core::evaluate::trial_start;
-use cpg_biped_core::learner::{Checkpoint, ParamVector};
+use cpg_biped_core::learner::{lstd_accumulate, solve_lstd, Checkpoint, ParamMatrix, ParamVector};
 use cpg_biped_core::sim::Control;
 use cpg_biped_core::{ModelParams, Terrain};
 use rayon::prelude::*;
@@ -21,21 +24,67 @@ use rayon::prelude::*;
 struct Episode {
     costs: Vec<f64>,
     psis: Vec<ParamVector>,
+    fell: bool,
 }
 
 fn episode(model: &ModelParams, theta: &Theta, k: u64) -> Episode {
     let mut sim = trial_start(model, 1, k, true).unwrap();
     let control = Control::Stochastic(*theta);
-    let (mut costs, mut psis) = (Vec::new(), Vec::new());
+    let (mut costs, mut psis, mut fell) = (Vec::new(), Vec::new(), false);
     for _ in 0..500 {
-        let Ok(o) = sim.step(&control) else { break };
+        let Ok(o) = sim.step(&control) else {
+            fell = true;
+            break;
+        };
         costs.push(o.cost);
         psis.push(score_function(theta, &o.feedback, &o.action));
         if o.fallen {
+            fell = true;
             break;
         }
     }
-    Episode { costs, psis }
+    Episode { costs, psis, fell }
+}
+
+/// g_MC = E[Σ_t ψ_t·Σ_{k≥t}(c_k − α0)] over `episodes`.
+fn likelihood_ratio_gradient(episodes: &[Episode], alpha0: f64) -> ParamVector {
+    let mut g = ParamVector::zeros();
+    for e in episodes {
+        let mut tail = 0.0;
+        for t in (0..e.costs.len()).rev() {
+            tail += e.costs[t] - alpha0;
+            g += e.psis[t] * tail;
+        }
+    }
+    g / episodes.len() as f64
+}
+
+/// The LSTD(λ) solution r = A⁻¹b (with the learner's tiny ridge) of the compatible critic, A = Σ z_t(ψ_t − ψ_{t+1})ᵀ,
+/// b = Σ z_t(c_t − α0), z_t = λz_{t−1} + ψ_t; a fall is terminal (ψ_{t+1} = 0), a
+/// time-limit end a truncation (its last transition is left out), as in the learner.
+fn lstd_critic(episodes: &[Episode], alpha0: f64, lambda: f64) -> Option<ParamVector> {
+    let (mut a, mut b) = (ParamMatrix::zeros(), ParamVector::zeros());
+    for e in episodes {
+        let mut z = ParamVector::zeros();
+        let n = e.costs.len();
+        for t in 0..n {
+            let next = if t + 1 < n {
+                e.psis[t + 1]
+            } else if e.fell {
+                ParamVector::zeros()
+            } else {
+                break;
+            };
+            let c = e.costs[t] - alpha0;
+            lstd_accumulate(&mut a, &mut b, &mut z, &e.psis[t], &next, c, lambda);
+        }
+    }
+    solve_lstd(&a, &b)
+}
+
+fn cos8(u: &ParamVector, v: &ParamVector) -> f64 {
+    let (u8, v8) = (u.rows(0, 8), v.rows(0, 8));
+    u8.dot(&v8) / (u8.norm() * v8.norm())
 }
 
 /// d = E[Σ_t (r·ψ_t)·ψ_t], the actor's direction of eq. 17 under critic `r`.
@@ -91,24 +140,40 @@ fn main() {
         .collect();
     let total_steps: usize = episodes.iter().map(|e| e.costs.len()).sum();
     let alpha0 = episodes.iter().flat_map(|e| e.costs.iter()).sum::<f64>() / total_steps as f64;
-    let mut g_mc = ParamVector::zeros();
-    for e in &episodes {
-        let mut tail = 0.0;
-        for t in (0..e.costs.len()).rev() {
-            tail += e.costs[t] - alpha0;
-            g_mc += e.psis[t] * tail;
+    let g_mc = likelihood_ratio_gradient(&episodes, alpha0);
+    if std::env::var_os("GC_LSTD").is_some() {
+        let (first, second) = episodes.split_at(episodes.len() / 2);
+        let (g1, g2) = (
+            likelihood_ratio_gradient(first, alpha0),
+            likelihood_ratio_gradient(second, alpha0),
+        );
+        println!(
+            "α0 = {alpha0:.5}; g_MC: cos(half 1, half 2) = {:+.3}",
+            cos8(&g1, &g2)
+        );
+        for lambda in [0.9, 0.99, 1.0] {
+            let direction = |eps: &[Episode]| {
+                lstd_critic(eps, alpha0, lambda).map(|r| actor_direction(eps, &r))
+            };
+            match (direction(&episodes), direction(first), direction(second)) {
+                (Some(d), Some(d1), Some(d2)) => println!(
+                    "LSTD λ = {lambda}: cos(g_MC, d) = {:+.3}; halves: cos(g_MC1, d1) = {:+.3}, \
+                     cos(g_MC2, d2) = {:+.3}, cos(d1, d2) = {:+.3}",
+                    cos8(&g_mc, &d),
+                    cos8(&g1, &d1),
+                    cos8(&g2, &d2),
+                    cos8(&d1, &d2)
+                ),
+                _ => println!("LSTD λ = {lambda}: singular"),
+            }
         }
+        return;
     }
-    g_mc /= n as f64;
     // With several checkpoints: the cosine of each one's actor direction with g_MC.
     if critics.len() > 1 {
         for (path, r) in a[13..].iter().zip(&critics) {
             let d = actor_direction(&episodes, r);
-            let (g8, d8) = (g_mc.rows(0, 8), d.rows(0, 8));
-            println!(
-                "cos(g_MC, d) = {:+.3}  {path}",
-                g8.dot(&d8) / (g8.norm() * d8.norm())
-            );
+            println!("cos(g_MC, d) = {:+.3}  {path}", cos8(&g_mc, &d));
         }
         return;
     }
@@ -130,10 +195,9 @@ fn main() {
     println!("g_MC    = {}", show(&g_mc));
     if critic.is_some() {
         println!("d_actor = {}", show(&d_actor));
-        let (g8, d8) = (g_mc.rows(0, 8), d_actor.rows(0, 8));
         println!(
             "cos(g_MC, d_actor) over θ1..θ8 = {:+.3}, θ9 signs {:+e} {:+e}",
-            g8.dot(&d8) / (g8.norm() * d8.norm()),
+            cos8(&g_mc, &d_actor),
             g_mc[8],
             d_actor[8]
         );

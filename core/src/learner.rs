@@ -9,13 +9,15 @@ use crate::actor::{score_function, Theta, THETA_DIM};
 use crate::error::{check_non_negative, check_positive, invalid, Error, Result};
 use crate::params::ModelParams;
 use crate::sim::{Control, Simulation};
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 /// ψ, r and Z live in the span of the nine policy parameters.
 pub type ParamVector = SVector<f64, THETA_DIM>;
+/// A 9×9 matrix over the score features (the LSTD critic's A).
+pub type ParamMatrix = SMatrix<f64, THETA_DIM, THETA_DIM>;
 
 /// Number of state features φ(s) of the `value_baseline` ablation.
 pub const VALUE_FEATURES: usize = 12;
@@ -71,6 +73,21 @@ pub struct LearnerParams {
     /// contacts), Q(s, u) = r·ψ + w·φ (Konda's critic may span more than ψ). TD uses the
     /// whole Q; the actor still uses only Q^r = r·ψ. Its own normalised step γ/(1 + Z_φ·Z_φ).
     pub value_baseline: bool,
+    /// Ablation, not the paper: a one-off cost K added to the transition that ends in a
+    /// fall (learnt by the critic and α like any cost; the recorded eq. 21 cost per step
+    /// leaves it out). 0 = eq. 21 as printed. With restarts from the standing posture the
+    /// printed cost is cheapest at the start, so without K falling at once can cost less
+    /// per step than stumbling longer (docs/results.md §3.6).
+    pub fall_penalty: f64,
+    /// Ablation, not the paper's update: the same linear critic Q^r = r·ψ, but r is the
+    /// least-squares TD(λ) fixed point (LSTD; Bradtke & Barto 1996, Boyan 2002) of the
+    /// critic episodes so far, r = A⁻¹b with A = Σ z(ψ_t − ψ_{t+1})ᵀ, b = Σ z(c − α),
+    /// z ← λz + ψ, solved after each critic episode, instead of eq. 14's stochastic steps.
+    /// `critic_rate` and `normalize_critic` are then unused.
+    pub lstd_critic: bool,
+    /// With `lstd_critic`: A and b are multiplied by this before each critic episode
+    /// (forgetting old θ; 0.999 ≈ a memory of 1,000 critic episodes).
+    pub lstd_forgetting: f64,
 }
 
 impl Default for LearnerParams {
@@ -92,6 +109,9 @@ impl Default for LearnerParams {
             natural_gradient: false,
             actor_rate_decay_episodes: 0,
             value_baseline: false,
+            fall_penalty: 0.0,
+            lstd_critic: false,
+            lstd_forgetting: 0.999,
         }
     }
 }
@@ -119,6 +139,17 @@ impl LearnerParams {
             ));
         }
         check_positive("learner.episode_s", self.episode_s)?;
+        check_non_negative("learner.fall_penalty", self.fall_penalty)?;
+        check_positive("learner.lstd_forgetting", self.lstd_forgetting)?;
+        if self.lstd_forgetting > 1.0 {
+            return Err(invalid("learner.lstd_forgetting", "must lie in (0, 1]"));
+        }
+        if self.lstd_critic && self.value_baseline {
+            return Err(invalid(
+                "learner.lstd_critic",
+                "cannot be combined with learner.value_baseline",
+            ));
+        }
         Ok(())
     }
 }
@@ -167,6 +198,11 @@ pub struct LearnerState {
     /// State-value weights w (only with `value_baseline`).
     #[serde(default = "ValueVector::zeros")]
     pub value_weights: ValueVector,
+    /// The LSTD critic's sums A and b (only with `lstd_critic`).
+    #[serde(default = "ParamMatrix::zeros")]
+    pub lstd_a: ParamMatrix,
+    #[serde(default = "ParamVector::zeros")]
+    pub lstd_b: ParamVector,
 }
 
 /// φ(s): 1, h1 − 1 m, ẋ1 − 1 m/s, ḣ1, a2..a5, Ξ4, Ξ5, ȧ2/10, ȧ3/10.
@@ -191,6 +227,7 @@ fn value_features(sim: &Simulation) -> ValueVector {
 }
 
 /// What a control step leaves for the update of its transition (s_t, u_t) → c_{t+1}.
+#[derive(Clone, Copy)]
 struct Transition {
     psi: ParamVector,
     /// Q^r(s_t, u_t) = r·ψ, the part the actor uses.
@@ -233,6 +270,8 @@ impl Learner {
                 episodes: 0,
                 rng: ChaCha8Rng::seed_from_u64(seed),
                 value_weights: ValueVector::zeros(),
+                lstd_a: ParamMatrix::zeros(),
+                lstd_b: ParamVector::zeros(),
             },
         })
     }
@@ -247,6 +286,11 @@ impl Learner {
         state.theta.validate("checkpoint.theta")?;
         if state.critic.iter().any(|v| !v.is_finite())
             || state.value_weights.iter().any(|v| !v.is_finite())
+            || state
+                .lstd_a
+                .iter()
+                .chain(&state.lstd_b)
+                .any(|v| !v.is_finite())
             || !state.average_cost.is_finite()
         {
             return Err(Error::InvalidState(
@@ -282,6 +326,8 @@ impl Learner {
     pub fn reset_critic(&mut self) {
         self.state.critic = ParamVector::zeros();
         self.state.value_weights = ValueVector::zeros();
+        self.state.lstd_a = ParamMatrix::zeros();
+        self.state.lstd_b = ParamVector::zeros();
     }
 
     /// The phase of the next episode.
@@ -307,6 +353,11 @@ impl Learner {
         };
         self.sim.reset_with_rng(self.state.rng.clone(), p.perturb);
         let max_steps = (p.episode_s / self.sim.params().timing.control_interval).round() as u32;
+        let lstd = p.lstd_critic && phase == Phase::Critic;
+        if lstd {
+            self.state.lstd_a *= p.lstd_forgetting;
+            self.state.lstd_b *= p.lstd_forgetting;
+        }
 
         let mut traces = Traces {
             psi: ParamVector::zeros(),
@@ -348,7 +399,7 @@ impl Learner {
                     prev.q + prev.value,
                     self.state.average_cost,
                 );
-                self.learn(phase, &p, &mut traces, &mut theta, prev, delta);
+                self.learn(phase, &p, &mut traces, &mut theta, prev, &psi, delta);
                 td_sum += delta;
                 td_sq_sum += delta * delta;
                 td_count += 1;
@@ -365,14 +416,25 @@ impl Learner {
                 break;
             }
         }
-        // A fall ends the process: the last transition has no successor (Q = 0).
-        // A time-limit end is a truncation: its last transition is not learnt from.
-        if let (true, Some(prev)) = (fell, &previous) {
-            let delta = td_error(prev.cost, 0.0, prev.q + prev.value, self.state.average_cost);
-            self.learn(phase, &p, &mut traces, &mut theta, prev, delta);
+        // A fall ends the process: the last transition has no successor (Q = 0) and costs
+        // the fall penalty on top. A time-limit end is a truncation: its last transition is
+        // not learnt from.
+        if let (true, Some(prev)) = (fell, previous) {
+            let last = Transition {
+                cost: prev.cost + p.fall_penalty,
+                ..prev
+            };
+            let delta = td_error(last.cost, 0.0, last.q + last.value, self.state.average_cost);
+            let end = ParamVector::zeros();
+            self.learn(phase, &p, &mut traces, &mut theta, &last, &end, delta);
             td_sum += delta;
             td_sq_sum += delta * delta;
             td_count += 1;
+        }
+        if lstd {
+            if let Some(r) = solve_lstd(&self.state.lstd_a, &self.state.lstd_b) {
+                self.state.critic = r;
+            }
         }
         self.state.theta = theta;
         self.state.rng = self.sim.state().rng.clone();
@@ -392,8 +454,10 @@ impl Learner {
         })
     }
 
-    /// One update from `transition` with TD error `delta`: the critic (r, α and, with
-    /// `value_baseline`, w) or the actor, as `phase` says.
+    /// One update from `transition` (followed by score `next_psi`, 0 after a fall) with TD
+    /// error `delta`: the critic (r, α and, with `value_baseline`, w; with `lstd_critic`
+    /// the sums A and b) or the actor, as `phase` says.
+    #[allow(clippy::too_many_arguments)]
     fn learn(
         &mut self,
         phase: Phase,
@@ -401,9 +465,22 @@ impl Learner {
         traces: &mut Traces,
         theta: &mut Theta,
         transition: &Transition,
+        next_psi: &ParamVector,
         delta: f64,
     ) {
         match phase {
+            Phase::Critic if p.lstd_critic => {
+                lstd_accumulate(
+                    &mut self.state.lstd_a,
+                    &mut self.state.lstd_b,
+                    &mut traces.psi,
+                    &transition.psi,
+                    next_psi,
+                    transition.cost - self.state.average_cost,
+                    p.trace_decay,
+                );
+                average_cost_step(&mut self.state.average_cost, transition.cost, p);
+            }
             Phase::Critic => {
                 critic_update(
                     &mut self.state.critic,
@@ -437,6 +514,31 @@ impl Learner {
     }
 }
 
+/// One LSTD(λ) transition: z ← λz + ψ, A += z(ψ − ψ')ᵀ, b += z·(c − α), with ψ' the
+/// successor's score (0 after a fall).
+#[inline]
+pub fn lstd_accumulate(
+    a: &mut ParamMatrix,
+    b: &mut ParamVector,
+    trace: &mut ParamVector,
+    psi: &ParamVector,
+    next_psi: &ParamVector,
+    differential_cost: f64,
+    lambda: f64,
+) {
+    *trace = *trace * lambda + psi;
+    *a += *trace * (psi - next_psi).transpose();
+    *b += *trace * differential_cost;
+}
+
+/// r = (A + μI)⁻¹b with a small ridge μ = 1e-6·|tr A|/9 (A is singular until the critic
+/// has seen the policy); `None` if that fails or is not finite.
+pub fn solve_lstd(a: &ParamMatrix, b: &ParamVector) -> Option<ParamVector> {
+    let ridge = 1e-6 * a.trace().abs() / THETA_DIM as f64;
+    let r = (a + ParamMatrix::identity() * ridge).lu().solve(b)?;
+    r.iter().all(|v| v.is_finite()).then_some(r)
+}
+
 /// δ = c_{t+1} + Q(s_{t+1}, u_{t+1}) − Q(s_t, u_t) − α (eq. 15).
 #[inline]
 pub fn td_error(cost: f64, q_next: f64, q: f64, average_cost: f64) -> f64 {
@@ -456,6 +558,12 @@ pub fn critic_update(
     p: &LearnerParams,
 ) {
     td_lambda_step(critic, trace, psi, delta, p, p.normalize_critic);
+    average_cost_step(average_cost, cost, p);
+}
+
+/// α ← α + κ(c − α), the average-cost estimate of eq. 15.
+#[inline]
+fn average_cost_step(average_cost: &mut f64, cost: f64, p: &LearnerParams) {
     *average_cost += p.average_cost_rate * (cost - *average_cost);
 }
 

@@ -3,8 +3,8 @@
 use cpg_biped_core::actor::{log_policy, score_function, Feedback, Theta};
 use cpg_biped_core::evaluate::{run_test_task, TestTask};
 use cpg_biped_core::learner::{
-    actor_update, critic_update, td_error, Learner, LearnerParams, LearnerState, ParamVector,
-    Phase, ValueVector,
+    actor_update, critic_update, lstd_accumulate, solve_lstd, td_error, Checkpoint, Learner,
+    LearnerParams, LearnerState, ParamMatrix, ParamVector, Phase, ValueVector,
 };
 use cpg_biped_core::{ModelParams, ThetaPreset};
 use rand::{RngExt, SeedableRng};
@@ -49,10 +49,17 @@ fn score_function_is_the_gradient_of_log_policy() {
     }
 }
 
-/// A 3-state chain with one-hot features. The average cost ᾱ and the differential values
-/// h solve h(s) = c(s) − ᾱ + Σ P(s'|s) h(s') in closed form.
-#[test]
-fn td_lambda_with_average_cost_converges_on_a_markov_chain() {
+/// A 3-state chain: transition matrix P, costs c, average cost ᾱ and the differential
+/// values h1, h2 (with h0 = 0) that solve h(s) = c(s) − ᾱ + Σ P(s'|s) h(s') in closed form.
+struct Chain {
+    p: [[f64; 3]; 3],
+    c: [f64; 3],
+    avg: f64,
+    h1: f64,
+    h2: f64,
+}
+
+fn chain() -> Chain {
     let p = [[0.1, 0.6, 0.3], [0.5, 0.2, 0.3], [0.3, 0.3, 0.4]];
     let c = [1.0, 0.0, 3.0];
     // Stationary distribution: solve ηP = η by power iteration.
@@ -69,8 +76,45 @@ fn td_lambda_with_average_cost_converges_on_a_markov_chain() {
     let (a11, a12, b1) = (p[0][1], p[0][2], avg - c[0]);
     let (a21, a22, b2) = (p[1][1] - 1.0, p[1][2], avg - c[1]);
     let det = a11 * a22 - a12 * a21;
-    let h1 = (b1 * a22 - a12 * b2) / det;
-    let h2 = (a11 * b2 - b1 * a21) / det;
+    Chain {
+        p,
+        c,
+        avg,
+        h1: (b1 * a22 - a12 * b2) / det,
+        h2: (a11 * b2 - b1 * a21) / det,
+    }
+}
+
+/// The next state of `chain` from `s`.
+fn chain_step(p: &[[f64; 3]; 3], s: usize, rng: &mut ChaCha8Rng) -> usize {
+    let x: f64 = rng.random();
+    if x < p[s][0] {
+        0
+    } else if x < p[s][0] + p[s][1] {
+        1
+    } else {
+        2
+    }
+}
+
+fn one_hot(s: usize) -> ParamVector {
+    let mut f = ParamVector::zeros();
+    f[s] = 1.0;
+    f
+}
+
+/// r's differences r_s − r_0 are the chain's differential values h1, h2 (to 0.05).
+fn assert_differential_values(r: &ParamVector, h1: f64, h2: f64) {
+    for (s, h) in [(1, h1), (2, h2)] {
+        let got = r[s] - r[0];
+        assert!((got - h).abs() < 0.05, "h{s}: {got} vs {h}");
+    }
+}
+
+/// TD(λ) with one-hot features on `chain` learns ᾱ and h.
+#[test]
+fn td_lambda_with_average_cost_converges_on_a_markov_chain() {
+    let Chain { p, c, avg, h1, h2 } = chain();
 
     let params = LearnerParams {
         critic_rate: 0.002,
@@ -79,31 +123,19 @@ fn td_lambda_with_average_cost_converges_on_a_markov_chain() {
         normalize_critic: false,
         ..Default::default()
     };
-    let feature = |s: usize| {
-        let mut f = ParamVector::zeros();
-        f[s] = 1.0;
-        f
-    };
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let (mut r, mut alpha, mut z) = (ParamVector::zeros(), 0.0, ParamVector::zeros());
     let mut s = 0;
     let (mut sum_r, mut sum_alpha, mut n) = (ParamVector::zeros(), 0.0, 0.0);
     for step in 0..400_000 {
-        let x: f64 = rng.random();
-        let next = if x < p[s][0] {
-            0
-        } else if x < p[s][0] + p[s][1] {
-            1
-        } else {
-            2
-        };
-        let (q, q_next) = (r.dot(&feature(s)), r.dot(&feature(next)));
+        let next = chain_step(&p, s, &mut rng);
+        let (q, q_next) = (r.dot(&one_hot(s)), r.dot(&one_hot(next)));
         let delta = td_error(c[s], q_next, q, alpha);
         critic_update(
             &mut r,
             &mut alpha,
             &mut z,
-            &feature(s),
+            &one_hot(s),
             delta,
             c[s],
             &params,
@@ -117,16 +149,90 @@ fn td_lambda_with_average_cost_converges_on_a_markov_chain() {
     }
     let (r, alpha) = (sum_r / n, sum_alpha / n);
     assert!((alpha - avg).abs() < 0.02, "α = {alpha}, ᾱ = {avg}");
-    assert!(
-        ((r[1] - r[0]) - h1).abs() < 0.05,
-        "h1: {} vs {h1}",
-        r[1] - r[0]
+    assert_differential_values(&r, h1, h2);
+}
+
+/// The LSTD(λ) sums of the learner's `lstd_critic`, solved, give the same h on `chain`.
+#[test]
+fn lstd_critic_solves_the_markov_chain() {
+    let Chain { p, c, avg, h1, h2 } = chain();
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let (mut a, mut b, mut z) = (
+        ParamMatrix::zeros(),
+        ParamVector::zeros(),
+        ParamVector::zeros(),
     );
-    assert!(
-        ((r[2] - r[0]) - h2).abs() < 0.05,
-        "h2: {} vs {h2}",
-        r[2] - r[0]
+    let mut alpha = 0.0;
+    let mut s = 0;
+    for _ in 0..200_000 {
+        let next = chain_step(&p, s, &mut rng);
+        lstd_accumulate(
+            &mut a,
+            &mut b,
+            &mut z,
+            &one_hot(s),
+            &one_hot(next),
+            c[s] - alpha,
+            0.5,
+        );
+        alpha += 0.002 * (c[s] - alpha);
+        s = next;
+    }
+    let r = solve_lstd(&a, &b).expect("LSTD solve");
+    // α's noise moves all r alike (one-hot features sum to 1): the differences are h.
+    assert!((alpha - avg).abs() < 0.15, "α = {alpha}, ᾱ = {avg}");
+    assert_differential_values(&r, h1, h2);
+}
+
+#[test]
+fn lstd_critic_learner_solves_after_each_critic_episode_and_resets() {
+    let params = LearnerParams {
+        lstd_critic: true,
+        trace_decay: 0.99,
+        critic_warmup_episodes: 3,
+        ..LearnerParams::default()
+    };
+    let start = ThetaPreset::Ht.theta(0.02);
+    let mut l = Learner::new(ModelParams::default(), params, start, 8).unwrap();
+    let mut critics = vec![];
+    for _ in 0..3 {
+        let rec = l.run_episode().unwrap();
+        assert_eq!((rec.phase, rec.theta), (Phase::Critic, start));
+        let st = l.state();
+        assert_eq!(Some(st.critic), solve_lstd(&st.lstd_a, &st.lstd_b));
+        critics.push(st.critic);
+    }
+    assert!(critics[0] != ParamVector::zeros() && critics[1] != critics[0]);
+    // The actor then moves θ with this critic; A and b are part of the saved state.
+    let rec = l.run_episode().unwrap();
+    assert_eq!(rec.phase, Phase::Actor);
+    assert_ne!(rec.theta, start);
+    let saved = Checkpoint::of(&l).to_json();
+    let mut resumed = Checkpoint::from_json(&saved)
+        .unwrap()
+        .into_learner()
+        .unwrap();
+    for _ in 0..4 {
+        assert_eq!(l.run_episode().unwrap(), resumed.run_episode().unwrap());
+    }
+    assert_eq!(l.state(), resumed.state());
+    l.reset_critic();
+    let st = l.state();
+    assert_eq!(
+        (st.critic, st.lstd_a, st.lstd_b),
+        (
+            ParamVector::zeros(),
+            ParamMatrix::zeros(),
+            ParamVector::zeros()
+        )
     );
+    let bad = LearnerParams {
+        lstd_critic: true,
+        value_baseline: true,
+        ..LearnerParams::default()
+    };
+    let err = Learner::new(ModelParams::default(), bad, start, 8).expect_err("accepted");
+    assert!(err.to_string().contains("learner.lstd_critic"), "{err}");
 }
 
 #[test]
@@ -267,6 +373,8 @@ fn natural_gradient_ablation_steps_along_the_critic_weights() {
         episodes: 1, // odd: an actor episode (critic first)
         rng: ChaCha8Rng::seed_from_u64(4),
         value_weights: ValueVector::zeros(),
+        lstd_a: ParamMatrix::zeros(),
+        lstd_b: ParamVector::zeros(),
     };
     let mut l = Learner::from_state(ModelParams::default(), params, state).unwrap();
     let record = l.run_episode().unwrap();
@@ -353,4 +461,51 @@ fn value_baseline_ablation_learns_w_in_critic_episodes_only() {
     let mut off = learner(6);
     off.run_episode().unwrap();
     assert_eq!(off.state().value_weights, ValueVector::zeros());
+}
+
+#[test]
+fn fall_penalty_ablation_costs_only_the_falling_transition() {
+    let penalty = 10.0;
+    let with = LearnerParams {
+        fall_penalty: penalty,
+        ..LearnerParams::default()
+    };
+    let learner_from = |params, preset: ThetaPreset| {
+        Learner::new(ModelParams::default(), params, preset.theta(0.02), 5).unwrap()
+    };
+    // θ = 0 falls within 0.3 s: the first (critic) episode ends in a fall.
+    let mut plain = learner_from(LearnerParams::default(), ThetaPreset::Zero);
+    let mut penalised = learner_from(with, ThetaPreset::Zero);
+    let (a, b) = (
+        plain.run_episode().unwrap(),
+        penalised.run_episode().unwrap(),
+    );
+    assert!(a.fell && a.phase == Phase::Critic);
+    assert_eq!(
+        (a.steps, a.mean_cost),
+        (b.steps, b.mean_cost),
+        "eq. 21 as recorded"
+    );
+    let kappa = LearnerParams::default().average_cost_rate;
+    let d_alpha = b.average_cost - a.average_cost;
+    assert!((d_alpha - kappa * penalty).abs() < 1e-12, "Δα = {d_alpha}");
+    assert_ne!(plain.state().critic, penalised.state().critic);
+    // θ_HT walks the full 5 s: no fall, no penalty, bit-identical.
+    let mut plain = learner_from(LearnerParams::default(), ThetaPreset::Ht);
+    let mut penalised = learner_from(with, ThetaPreset::Ht);
+    let (a, b) = (
+        plain.run_episode().unwrap(),
+        penalised.run_episode().unwrap(),
+    );
+    assert!(!a.fell);
+    assert_eq!(a, b);
+    assert_eq!(plain.state().critic, penalised.state().critic);
+    // A negative penalty is refused by name.
+    let bad = LearnerParams {
+        fall_penalty: -1.0,
+        ..LearnerParams::default()
+    };
+    let err = Learner::new(ModelParams::default(), bad, ThetaPreset::Ht.theta(0.02), 5)
+        .expect_err("a negative fall penalty was accepted");
+    assert!(err.to_string().contains("learner.fall_penalty"), "{err}");
 }
