@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.7 and the slope-start rows of §2. Long (≈ 3 h
+# The learner ablations of docs/results.md §3.4–3.8 and the slope-start rows of §2. Long (≈ 4 h
 # on 2 cores): run on an idle machine after scripts/main.sh. Outputs in runs/ablations/; one
 # summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -123,3 +123,26 @@ for xs in 0.5 2 4 8; do
     echo "slope start $xs m, table $t: $($B evaluate --table $t --slope-start $xs --json)"
   done
 done | tee "$OUT/slope-start.txt"
+
+# §3.8: from θ_1.9, the end of the 200,000-episode run above (walks 1.9 s, the paper's start).
+THETA19=0.33,1.54,0.15,0.75,0.45,0.74,0.34,3.02
+from19() {
+  local d="$OUT/from19-$1-seed$2"
+  mkdir -p "$d" && echo "{$3}" > "$d/learner.json"
+  $B train --from "$THETA19" --variance 0.1 --episodes 50000 --seed "$2" --out "$d" \
+    --learner "$d/learner.json" --quiet
+  echo "from19 $1 seed $2: $($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --limit 1000 --json)" \
+    | tee -a "$OUT/summary.txt"
+}
+W1K='"critic_warmup_episodes":1000,"actor_rate":3e-5'
+for seed in 1 2 3; do from19 lstd "$seed" "$LSTD,$F01,$W1K"; done
+from19 td 1 "$F01,$W1K"
+# §3.8: the same second stage from the 200,000-episode run's own checkpoint.
+for seed in 1 2 3; do
+  d="$OUT/chain-lstd-seed$seed"
+  mkdir -p "$d" && echo "{$LSTD,$F01,$W1K}" > "$d/learner.json"
+  $B train --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
+    --episodes 50000 --seed "$seed" --out "$d" --learner "$d/learner.json" --quiet
+  echo "chain lstd seed $seed: $($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --limit 1000 --json)" \
+    | tee -a "$OUT/summary.txt"
+done
