@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.8 and the slope-start rows of §2. Long (≈ 4 h
+# The learner ablations of docs/results.md §3.4–3.8 and the slope-start rows of §2. Long (≈ 5 h
 # on 2 cores): run on an idle machine after scripts/main.sh. Outputs in runs/ablations/; one
 # summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -135,8 +135,8 @@ from19() {
     | tee -a "$OUT/summary.txt"
 }
 W1K='"critic_warmup_episodes":1000,"actor_rate":3e-5'
-for seed in 1 2 3; do from19 lstd "$seed" "$LSTD,$F01,$W1K"; done
-from19 td 1 "$F01,$W1K"
+for seed in 1 2 3 4 5; do from19 lstd "$seed" "$LSTD,$F01,$W1K"; done
+for seed in 1 2 3; do from19 td "$seed" "$F01,$W1K"; done
 # §3.8: the same second stage from the 200,000-episode run's own checkpoint.
 for seed in 1 2 3; do
   d="$OUT/chain-lstd-seed$seed"
