@@ -6,6 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 from=($1) to=($2) variance=${3:-0.01} episodes=${4:-400} slope=${5:-0} points=${6:-5}
 [ ${#from[@]} -eq 8 ] && [ ${#to[@]} -eq 8 ] || { echo "cost_line: θ_A and θ_B need 8 numbers each" >&2; exit 2; }
+[ "$points" -ge 2 ] 2>/dev/null || { echo "cost_line: POINTS must be an integer >= 2, got $points" >&2; exit 2; }
 cargo build -q --release -p cpg-biped-core --example gradient_check
 echo "t alpha steps"
 for ((p = 0; p < points; p++)); do

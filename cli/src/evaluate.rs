@@ -1,9 +1,10 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
 use crate::files::read_theta;
-use crate::terrain_args::{slope_terrain, SLOPE_START_DEFAULT};
+use crate::terrain_args::slope_terrain;
 use clap::Args;
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
+use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 use cpg_biped_core::{ModelParams, Theta, ThetaPreset};
 
 #[derive(Args, Debug)]
@@ -29,7 +30,7 @@ pub struct EvaluateArgs {
     )]
     slope: f64,
     /// Where the slope begins, m of x (the hip starts at x = 0).
-    #[arg(long, default_value_t = SLOPE_START_DEFAULT, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
     slope_start: f64,
     /// Half-width of the initial leg-angle perturbation, rad [default: posture.perturbation].
     #[arg(long, allow_negative_numbers = true)]

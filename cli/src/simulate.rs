@@ -1,9 +1,10 @@
 //! `cpg-biped simulate`.
 
-use crate::terrain_args::{slope_terrain, SLOPE_START_DEFAULT};
+use crate::terrain_args::slope_terrain;
 use clap::Args;
 use cpg_biped_core::actor::parse_theta_weights;
 use cpg_biped_core::run::{simulate_with, RunConfig};
+use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 use cpg_biped_core::{KneeStop, ModelParams, Theta};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -24,7 +25,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     slope: f64,
     /// Where the slope begins, m of x (the hip starts at x = 0).
-    #[arg(long, default_value_t = SLOPE_START_DEFAULT, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
     slope_start: f64,
     /// Model time to simulate, s.
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]

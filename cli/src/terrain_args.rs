@@ -1,9 +1,6 @@
 //! The terrain options shared by `simulate`, `train` and `evaluate`.
 
-use cpg_biped_core::terrain::{Terrain, DEFAULT_SLOPE_START_X};
-
-/// Default of `--slope-start`, m (MODEL.md section 3, x_s).
-pub const SLOPE_START_DEFAULT: f64 = DEFAULT_SLOPE_START_X;
+use cpg_biped_core::terrain::Terrain;
 
 /// The terrain of `--slope DEG --slope-start M`: level for 0°, else a slope from x = M.
 pub fn slope_terrain(slope_deg: f64, slope_start_m: f64) -> Result<Terrain, String> {

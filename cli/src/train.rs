@@ -2,9 +2,10 @@
 
 use crate::files::{read_checkpoint, read_theta, write_atomic};
 use crate::plot::plot_curve;
-use crate::terrain_args::{slope_terrain, SLOPE_START_DEFAULT};
+use crate::terrain_args::slope_terrain;
 use clap::Args;
 use cpg_biped_core::learner::{Checkpoint, EpisodeRecord, Learner, LearnerParams, Phase};
+use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 use cpg_biped_core::{ModelParams, Theta};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{RngExt, SeedableRng};
@@ -28,7 +29,7 @@ pub struct TrainArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     slope: f64,
     /// Where the slope begins, m of x (the hip starts at x = 0).
-    #[arg(long, default_value_t = SLOPE_START_DEFAULT, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
     slope_start: f64,
     /// Seed of every random draw of the run.
     #[arg(long, default_value_t = 0)]

@@ -193,7 +193,7 @@ fn lstd_critic_learner_solves_after_each_critic_episode_and_resets() {
         ..LearnerParams::default()
     };
     let start = ThetaPreset::Ht.theta(0.02);
-    let mut l = Learner::new(ModelParams::default(), params, start, 8).unwrap();
+    let mut l = learner_with(params, 8);
     let mut critics = vec![];
     for _ in 0..3 {
         let rec = l.run_episode().unwrap();
@@ -273,13 +273,12 @@ fn learner(seed: u64) -> Learner {
 
 /// A learner on level ground from θ_HT with θ9 = 0.02.
 fn learner_with(params: LearnerParams, seed: u64) -> Learner {
-    Learner::new(
-        ModelParams::default(),
-        params,
-        ThetaPreset::Ht.theta(0.02),
-        seed,
-    )
-    .unwrap()
+    learner_from(params, ThetaPreset::Ht, seed)
+}
+
+/// A learner on level ground from `preset` with θ9 = 0.02.
+fn learner_from(params: LearnerParams, preset: ThetaPreset, seed: u64) -> Learner {
+    Learner::new(ModelParams::default(), params, preset.theta(0.02), seed).unwrap()
 }
 
 #[test]
@@ -470,12 +469,9 @@ fn fall_penalty_ablation_costs_only_the_falling_transition() {
         fall_penalty: penalty,
         ..LearnerParams::default()
     };
-    let learner_from = |params, preset: ThetaPreset| {
-        Learner::new(ModelParams::default(), params, preset.theta(0.02), 5).unwrap()
-    };
     // θ = 0 falls within 0.3 s: the first (critic) episode ends in a fall.
-    let mut plain = learner_from(LearnerParams::default(), ThetaPreset::Zero);
-    let mut penalised = learner_from(with, ThetaPreset::Zero);
+    let mut plain = learner_from(LearnerParams::default(), ThetaPreset::Zero, 5);
+    let mut penalised = learner_from(with, ThetaPreset::Zero, 5);
     let (a, b) = (
         plain.run_episode().unwrap(),
         penalised.run_episode().unwrap(),
@@ -491,8 +487,8 @@ fn fall_penalty_ablation_costs_only_the_falling_transition() {
     assert!((d_alpha - kappa * penalty).abs() < 1e-12, "Δα = {d_alpha}");
     assert_ne!(plain.state().critic, penalised.state().critic);
     // θ_HT walks the full 5 s: no fall, no penalty, bit-identical.
-    let mut plain = learner_from(LearnerParams::default(), ThetaPreset::Ht);
-    let mut penalised = learner_from(with, ThetaPreset::Ht);
+    let mut plain = learner_with(LearnerParams::default(), 5);
+    let mut penalised = learner_with(with, 5);
     let (a, b) = (
         plain.run_episode().unwrap(),
         penalised.run_episode().unwrap(),
