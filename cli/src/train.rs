@@ -1,9 +1,11 @@
-//! `cpg-biped train`: the CPG-actor-critic with curve.csv, checkpoint.json and curve.svg.
+//! `cpg-biped train`: the CPG-actor-critic with curve.csv, checkpoint.json, curve.svg and
+//! best.json.
 
 use crate::files::{read_checkpoint, read_theta, write_atomic};
 use crate::plot::plot_curve;
 use crate::terrain_args::slope_terrain;
 use clap::Args;
+use cpg_biped_core::best_window::lowest_cost_window;
 use cpg_biped_core::learner::{Checkpoint, EpisodeRecord, Learner, LearnerParams, Phase};
 use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 use cpg_biped_core::{ModelParams, Theta};
@@ -37,7 +39,7 @@ pub struct TrainArgs {
     /// Initial policy variance θ9 (raised to the learner's floor).
     #[arg(long, default_value_t = 0.02)]
     variance: f64,
-    /// Output folder for curve.csv, checkpoint.json and curve.svg.
+    /// Output folder for curve.csv, checkpoint.json, curve.svg and best.json.
     #[arg(long, default_value = "runs/train")]
     out: PathBuf,
     /// Continue the run saved in this folder (bit-identically); writes there.
@@ -49,6 +51,10 @@ pub struct TrainArgs {
     /// Write the checkpoint every this many episodes.
     #[arg(long, default_value_t = 500)]
     checkpoint_every: u64,
+    /// best.json holds θ at the end of the window of this many consecutive episodes with
+    /// the lowest pooled cost per step (written once the run is that long).
+    #[arg(long, default_value_t = 1000)]
+    best_window: usize,
     /// Learner hyper-parameters as a JSON file (LearnerParams); defaults otherwise.
     #[arg(long)]
     learner: Option<PathBuf>,
@@ -65,6 +71,9 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
     }
     if args.checkpoint_every == 0 {
         return Err("--checkpoint-every: must be at least 1".into());
+    }
+    if args.best_window == 0 {
+        return Err("--best-window: must be at least 1".into());
     }
     let (mut learner, out) = match &args.resume {
         Some(dir) => {
@@ -100,7 +109,7 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
     let started = std::time::Instant::now();
     for i in 0..args.episodes {
         if interrupted.load(Ordering::SeqCst) {
-            save(&learner, &out, &mut curve, &history)?;
+            save(&learner, &out, &mut curve, &history, args.best_window)?;
             bar.abandon_with_message("interrupted: checkpoint written");
             return Err(format!(
                 "interrupted after {} episodes; resume with --resume {}",
@@ -109,15 +118,17 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
             ));
         }
         let record = learner.run_episode().map_err(|e| e.to_string())?;
-        writeln!(curve, "{}", curve_row(&record))
-            .map_err(|e| format!("{}: {e}", curve_path.display()))?;
-        history.push(record);
+        let row = curve_row(&record);
+        writeln!(curve, "{row}").map_err(|e| format!("{}: {e}", curve_path.display()))?;
+        // The history holds what curve.csv holds, so a resumed run, which reads it back,
+        // picks the same best window as an uninterrupted one.
+        history.push(parse_curve_row(&row).expect("a row this function just wrote"));
         recent.push_back(record);
         if recent.len() > 100 {
             recent.pop_front();
         }
         if (i + 1) % args.checkpoint_every == 0 {
-            save(&learner, &out, &mut curve, &history)?;
+            save(&learner, &out, &mut curve, &history, args.best_window)?;
         }
         if i % 20 == 0 || i + 1 == args.episodes {
             let n = recent.len() as f64;
@@ -128,7 +139,7 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
         bar.inc(1);
     }
     bar.finish();
-    save(&learner, &out, &mut curve, &history)?;
+    save(&learner, &out, &mut curve, &history, args.best_window)?;
     let secs = started.elapsed().as_secs_f64();
     let theta = learner.theta();
     println!(
@@ -139,8 +150,13 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
     );
     println!("θ = {:?}", theta.0);
     println!(
-        "wrote {}/{{curve.csv,checkpoint.json,curve.svg}}",
-        out.display()
+        "wrote {}/{{curve.csv,checkpoint.json,curve.svg{}}}",
+        out.display(),
+        if history.len() >= args.best_window {
+            ",best.json"
+        } else {
+            ""
+        }
     );
     Ok(())
 }
@@ -180,12 +196,25 @@ fn save(
     out: &Path,
     curve: &mut fs::File,
     history: &[EpisodeRecord],
+    best_window: usize,
 ) -> Result<(), String> {
     curve.sync_data().map_err(|e| format!("curve.csv: {e}"))?;
     write_atomic(
         &out.join("checkpoint.json"),
         Checkpoint::of(learner).to_json().as_bytes(),
     )?;
+    if let Some(best) = lowest_cost_window(history, best_window) {
+        let json = serde_json::json!({
+            "theta": best.theta.0,
+            "episode": best.last_episode,
+            "window_episodes": best.window,
+            "cost_per_step": best.cost_per_step,
+            "mean_steps_to_failure": best.mean_steps,
+            "selected_by": "lowest pooled cost per step (eq. 21) over a window of consecutive episodes; θ after its last episode",
+        });
+        let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
+        write_atomic(&out.join("best.json"), text.as_bytes())?;
+    }
     plot_curve(&out.join("curve.svg"), history)
 }
 
@@ -219,37 +248,46 @@ fn load_curve(path: &Path, episodes: u64) -> Result<Vec<EpisodeRecord>, String> 
     let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut out = Vec::new();
     for (n, line) in text.lines().enumerate().skip(1) {
-        let f: Vec<&str> = line.split(',').collect();
-        let bad = || format!("{}: line {} is not a curve row", path.display(), n + 1);
-        if f.len() != 17 {
-            return Err(bad());
-        }
-        let num = |i: usize| f[i].parse::<f64>().map_err(|_| bad());
-        let episode: u64 = f[0].parse().map_err(|_| bad())?;
-        if episode > episodes {
+        let record = parse_curve_row(line)
+            .ok_or_else(|| format!("{}: line {} is not a curve row", path.display(), n + 1))?;
+        if record.episode > episodes {
             break;
         }
-        let mut theta = [0.0; 9];
-        for (k, t) in theta.iter_mut().enumerate() {
-            *t = num(8 + k)?;
-        }
-        out.push(EpisodeRecord {
-            episode,
-            phase: if f[1] == "actor" {
-                Phase::Actor
-            } else {
-                Phase::Critic
-            },
-            steps: f[2].parse().map_err(|_| bad())?,
-            fell: f[3] == "1",
-            mean_cost: num(4)?,
-            mean_critic: num(5)?,
-            td_variance: num(6)?,
-            average_cost: num(7)?,
-            theta: Theta(theta),
-        });
+        out.push(record);
     }
     Ok(out)
+}
+
+/// One row of curve.csv back into a record; `None` if it is not one.
+fn parse_curve_row(line: &str) -> Option<EpisodeRecord> {
+    let f: Vec<&str> = line.split(',').collect();
+    if f.len() != 17 {
+        return None;
+    }
+    let num = |i: usize| f[i].parse::<f64>().ok();
+    let mut theta = [0.0; 9];
+    for (k, t) in theta.iter_mut().enumerate() {
+        *t = num(8 + k)?;
+    }
+    Some(EpisodeRecord {
+        episode: f[0].parse().ok()?,
+        phase: match f[1] {
+            "actor" => Phase::Actor,
+            "critic" => Phase::Critic,
+            _ => return None,
+        },
+        steps: f[2].parse().ok()?,
+        fell: match f[3] {
+            "1" => true,
+            "0" => false,
+            _ => return None,
+        },
+        mean_cost: num(4)?,
+        mean_critic: num(5)?,
+        td_variance: num(6)?,
+        average_cost: num(7)?,
+        theta: Theta(theta),
+    })
 }
 
 /// Rewrites curve.csv with `history` and opens it for appending.

@@ -101,7 +101,7 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 8] = [
+    let cases: [(&[&str], &str); 9] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--theta", "1,2,3"], "--theta"),
         (&["simulate", "--theta", "1,2,3,4,5,6,7,x"], "theta_8"),
@@ -112,6 +112,10 @@ fn bad_arguments_name_the_argument_and_fail() {
         (
             &["evaluate", "--slope-start", "inf", "--trials", "1"],
             "--slope-start",
+        ),
+        (
+            &["train", "--episodes", "1", "--best-window", "0"],
+            "--best-window",
         ),
     ];
     for (args, needle) in cases {
@@ -156,6 +160,8 @@ fn train_resume_is_bit_identical_and_writes_its_files() {
         "5",
         "--out",
         a,
+        "--best-window",
+        "10",
     ]);
     train(&[
         "--from",
@@ -166,8 +172,10 @@ fn train_resume_is_bit_identical_and_writes_its_files() {
         "5",
         "--out",
         b,
+        "--best-window",
+        "10",
     ]);
-    train(&["--resume", b, "--episodes", "25"]);
+    train(&["--resume", b, "--episodes", "25", "--best-window", "10"]);
     let read = |d: &str, f: &str| std::fs::read_to_string(std::path::Path::new(d).join(f)).unwrap();
     let state = |d: &str| {
         let v: serde_json::Value = serde_json::from_str(&read(d, "checkpoint.json")).unwrap();
@@ -178,6 +186,45 @@ fn train_resume_is_bit_identical_and_writes_its_files() {
     assert_eq!(read(a, "curve.csv"), read(b, "curve.csv"));
     assert_eq!(read(a, "curve.csv").lines().count(), 41);
     assert!(read(a, "curve.svg").contains("<svg"));
+    // best.json: the same after resuming, and the lowest-cost window of curve.csv.
+    assert_eq!(read(a, "best.json"), read(b, "best.json"));
+    let best: serde_json::Value = serde_json::from_str(&read(a, "best.json")).unwrap();
+    let rows: Vec<Vec<f64>> = read(a, "curve.csv")
+        .lines()
+        .skip(1)
+        .map(|l| {
+            l.split(',')
+                .enumerate()
+                .map(|(i, f)| if i == 1 { 0.0 } else { f.parse().unwrap() })
+                .collect()
+        })
+        .collect();
+    let pooled = |end: usize| {
+        let w = &rows[end - 10..end];
+        w.iter().map(|r| r[4] * r[2]).sum::<f64>() / w.iter().map(|r| r[2]).sum::<f64>()
+    };
+    let lowest = (10..=40).map(pooled).fold(f64::INFINITY, f64::min);
+    let episode = best["episode"].as_u64().unwrap() as usize;
+    assert!((pooled(episode) - lowest).abs() < 1e-12);
+    assert!((best["cost_per_step"].as_f64().unwrap() - lowest).abs() < 1e-12);
+    let theta: Vec<f64> = serde_json::from_value(best["theta"].clone()).unwrap();
+    assert_eq!(theta, rows[episode - 1][8..17]);
+    let best_path = std::path::Path::new(a).join("best.json");
+    let out = cpg_biped(&[
+        "evaluate",
+        "--theta",
+        best_path.to_str().unwrap(),
+        "--trials",
+        "2",
+        "--limit",
+        "1",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -7,9 +7,12 @@
 //! Modules are named after what they hold: [`body`] (linkage dynamics), [`contact`]
 //! (ground), [`terrain`], [`oscillator`] (basic CPG and torques), [`actor`] (feedback,
 //! policy), [`cost`], [`sim`] (the coupled system, RK4, control), [`gait`] (metrics),
-//! [`run`] (whole runs). No I/O happens here; everything builds for wasm32.
+//! [`run`] (whole runs), [`learner`] (the CPG-actor-critic), [`evaluate`] (test tasks),
+//! [`best_window`] (the best stretch of a learning curve). No I/O happens here; everything
+//! builds for wasm32.
 
 pub mod actor;
+pub mod best_window;
 pub mod body;
 pub mod contact;
 pub mod cost;
