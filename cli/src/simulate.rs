@@ -130,7 +130,9 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
             args.theta, args.variance, args.slope, args.u0
         );
         match summary.fall_time_s {
-            Some(t) => println!("  FELL at t = {t:.3} s"),
+            Some(t) => {
+                println!("  FELL at t = {t:.3} s (the figures below are of the walk until then)")
+            }
             None => println!("  walked {:.1} s without falling", summary.duration_s),
         }
         println!("  distance        {:.3} m", summary.distance_m);

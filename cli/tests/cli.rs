@@ -46,7 +46,33 @@ fn simulate_reports_a_fall_uphill() {
     assert!(out.status.success());
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["fell"], true);
-    assert!(v["fall_time_s"].as_f64().unwrap() < 10.0);
+    let fall = v["fall_time_s"].as_f64().unwrap();
+    assert!(fall < 10.0);
+    // The summary describes the walk until the fall, whether or not the run goes on.
+    let stopped = cpg_biped(&[
+        "simulate",
+        "--slope",
+        "5.7",
+        "--duration",
+        "10",
+        "--json",
+        "--stop-on-fall",
+    ]);
+    let w: serde_json::Value = serde_json::from_slice(&stopped.stdout).unwrap();
+    assert!((w["duration_s"].as_f64().unwrap() - fall).abs() < 0.011);
+    assert_eq!(v["duration_s"], 10.0);
+    for key in [
+        "distance_m",
+        "mean_hip_height_m",
+        "mean_cost",
+        "fall_time_s",
+    ] {
+        assert_eq!(v[key], w[key], "{key}");
+    }
+    let hip = v["mean_hip_height_m"].as_f64().unwrap();
+    assert!(hip > 0.7 && hip < 1.1, "{hip}");
+    let distance = v["distance_m"].as_f64().unwrap();
+    assert!(distance > 1.0 && distance < 1.5 * fall, "{distance}");
 }
 
 #[test]

@@ -9,7 +9,8 @@
 //! - the finite difference of J along each direction with common random numbers;
 //! - with `GC_LSTD=1`: the least-squares TD(λ) critic of the same episodes (LSTD, the fixed
 //!   point the TD critic of eq. 14 tends to), for λ = 0.9, 0.99, 1, and how its actor
-//!   direction and g_MC agree between the two halves of the episodes.
+//!   direction and g_MC agree between the two halves of the episodes;
+//! - with `GC_FALL_HEIGHT=H`: a fall at a hip height of H m instead of MODEL.md's 0.7 m.
 //!
 //! Usage: gradient_check SLOPE_DEG EPISODES H THETA1..THETA9 [CHECKPOINT...] (with several
 //! checkpoints it prints only each critic's cosine with g_MC)
@@ -133,6 +134,10 @@ fn main() {
     let critic = critics.first().copied();
     let mut model = ModelParams::default();
     model.terrain = Terrain::slope(slope);
+    if let Some(h) = std::env::var_os("GC_FALL_HEIGHT") {
+        model.fall.min_hip_height = h.to_str().and_then(|h| h.parse().ok()).unwrap();
+        model.validate().unwrap();
+    }
 
     let episodes: Vec<Episode> = (0..n)
         .into_par_iter()

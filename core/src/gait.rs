@@ -3,23 +3,25 @@
 use crate::sim::{StepOutcome, Touchdown};
 use serde::{Deserialize, Serialize};
 
-/// Summary of a simulated run (the CLI's `--json` keys).
+/// Summary of a simulated run (the CLI's `--json` keys). After a fall the run may go on
+/// (the body then sinks through the ground, which has no contact but the feet); the walk
+/// metrics cover the walk only, from the start to the fall.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
     pub fell: bool,
     pub fall_time_s: Option<f64>,
     pub duration_s: f64,
-    /// Hip x at the end, m.
+    /// Hip x at the end of the walk (at the fall, if any), m.
     pub distance_m: f64,
-    /// Mean interval between successive right-foot touch-downs in the second half, s.
+    /// Mean interval between successive right-foot touch-downs in the walk's second half, s.
     pub stride_period_s: Option<f64>,
     /// Mean right-ankle advance between those touch-downs, m.
     pub stride_length_m: Option<f64>,
     /// stride_length / stride_period, m/s.
     pub speed_mps: Option<f64>,
-    /// Mean hip height above the terrain over the second half, m.
+    /// Mean hip height above the terrain over the walk's second half, m.
     pub mean_hip_height_m: f64,
-    /// Mean cost of eq. (21) per control step over the run.
+    /// Mean cost of eq. (21) per control step over the walk.
     pub mean_cost: f64,
     /// Number of strides the averages use.
     pub strides: usize,
@@ -49,15 +51,16 @@ impl GaitRecorder {
         self.steps += 1;
     }
 
-    /// Strides are averaged over touch-downs in the second half of `[0, duration]`;
-    /// fewer than 3 strides there give `None`.
+    /// Strides are averaged over touch-downs in the second half of the recorded walk
+    /// (`[0, last recorded step]`); fewer than 3 strides there give `None`. `duration_s`
+    /// is the simulated time, which may go on past the walk.
     pub fn summary(
         &self,
         duration_s: f64,
         distance_m: f64,
         fall_time_s: Option<f64>,
     ) -> RunSummary {
-        let half = duration_s / 2.0;
+        let half = self.hip_heights.last().map_or(duration_s, |h| h.0) / 2.0;
         let late: Vec<&Touchdown> = self
             .right_touchdowns
             .iter()

@@ -36,19 +36,26 @@ pub fn simulate_with(
     };
     let steps = (config.duration_s / params.timing.control_interval).round() as u64;
     let mut gait = GaitRecorder::new();
+    // The summary describes the walk: it stops at the fall, while the run may go on.
+    let mut walk_end_x = None;
     for _ in 0..steps {
         let outcome = match sim.step(&control) {
             Ok(o) => o,
             Err(crate::Error::NonFinite { .. }) => break,
             Err(e) => return Err(e),
         };
-        gait.push(&outcome, sim.model().hip_height(&sim.state().x));
+        if walk_end_x.is_none() {
+            gait.push(&outcome, sim.model().hip_height(&sim.state().x));
+            if outcome.fallen {
+                walk_end_x = Some(sim.state().x[crate::body::HIP_X]);
+            }
+        }
         on_step(&sim, &outcome);
         if outcome.fallen && config.stop_on_fall {
             break;
         }
     }
-    let x = sim.state().x[crate::body::HIP_X];
+    let x = walk_end_x.unwrap_or(sim.state().x[crate::body::HIP_X]);
     Ok(gait.summary(sim.time(), x, sim.fall().map(|f| f.time_s)))
 }
 
