@@ -1,6 +1,7 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
 use crate::files::read_theta;
+use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::slope_terrain;
 use clap::Args;
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
@@ -32,6 +33,10 @@ pub struct EvaluateArgs {
     /// Where the slope begins, m of x (the hip starts at x = 0).
     #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
     slope_start: f64,
+    /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
+    /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
+    #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
+    leg_offsets: Option<[f64; 2]>,
     /// Half-width of the initial leg-angle perturbation, rad [default: posture.perturbation].
     #[arg(long, allow_negative_numbers = true)]
     perturbation: Option<f64>,
@@ -49,6 +54,7 @@ pub struct EvaluateArgs {
 fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
     m.terrain = slope_terrain(slope, args.slope_start)?;
+    offset_legs(&mut m, args.leg_offsets);
     if let Some(p) = args.perturbation {
         m.posture.perturbation = p;
     }
@@ -101,6 +107,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             "slope_start_m": args.slope_start,
             "limit_s": args.limit,
             "perturbation_rad": m.posture.perturbation,
+            "leg_offsets_rad": args.leg_offsets,
             "seed": args.seed,
             "wall_time_s": secs,
         });

@@ -3,6 +3,7 @@
 mod evaluate;
 mod files;
 mod plot;
+mod posture_args;
 mod simulate;
 mod terrain_args;
 mod train;

@@ -1,5 +1,6 @@
 //! `cpg-biped simulate`.
 
+use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::slope_terrain;
 use clap::Args;
 use cpg_biped_core::actor::parse_theta_weights;
@@ -27,6 +28,10 @@ pub struct SimulateArgs {
     /// Where the slope begins, m of x (the hip starts at x = 0).
     #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
     slope_start: f64,
+    /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
+    /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
+    #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
+    leg_offsets: Option<[f64; 2]>,
     /// Model time to simulate, s.
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     duration: f64,
@@ -61,6 +66,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     params.timing.dt = args.dt;
     params.passive.knee_stop = args.knee_stop;
     params.terrain = slope_terrain(args.slope, args.slope_start)?;
+    offset_legs(&mut params, args.leg_offsets);
     params.validate().map_err(|e| format!("{e}"))?;
     let theta = Theta::new(args.theta, args.variance);
     theta

@@ -3,6 +3,7 @@
 
 use crate::files::{read_checkpoint, read_theta, write_atomic};
 use crate::plot::plot_curve;
+use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::slope_terrain;
 use clap::Args;
 use cpg_biped_core::best_window::lowest_cost_window;
@@ -33,6 +34,10 @@ pub struct TrainArgs {
     /// Where the slope begins, m of x (the hip starts at x = 0).
     #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
     slope_start: f64,
+    /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
+    /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
+    #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
+    leg_offsets: Option<[f64; 2]>,
     /// Seed of every random draw of the run.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -43,7 +48,7 @@ pub struct TrainArgs {
     #[arg(long, default_value = "runs/train")]
     out: PathBuf,
     /// Continue the run saved in this folder (bit-identically); writes there.
-    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "variance"])]
+    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "leg_offsets", "variance"])]
     resume: Option<PathBuf>,
     /// Re-training: forget the critic (r = 0) before the first episode.
     #[arg(long)]
@@ -164,6 +169,7 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
 fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
     let mut model = ModelParams::default();
     model.terrain = slope_terrain(args.slope, args.slope_start)?;
+    offset_legs(&mut model, args.leg_offsets);
     model.validate().map_err(|e| e.to_string())?;
     let params = match &args.learner {
         Some(path) => {

@@ -127,7 +127,7 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 11] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--theta", "1,2,3"], "--theta"),
         (&["simulate", "--theta", "1,2,3,4,5,6,7,x"], "theta_8"),
@@ -143,6 +143,8 @@ fn bad_arguments_name_the_argument_and_fail() {
             &["train", "--episodes", "1", "--best-window", "0"],
             "--best-window",
         ),
+        (&["evaluate", "--leg-offsets", "0.6,0"], "--leg-offsets"),
+        (&["simulate", "--leg-offsets", "0.1"], "--leg-offsets"),
     ];
     for (args, needle) in cases {
         let out = cpg_biped(args);
@@ -279,6 +281,73 @@ fn corrupt_or_truncated_checkpoint_is_refused_and_kept() {
             "the checkpoint was touched"
         );
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn leg_offsets_move_the_initial_posture() {
+    // θ_RL^flat walks from a start with the legs turned forward (docs/results.md §2) far more
+    // often than from MODEL.md's posture.
+    let successes = |extra: &[&str]| {
+        let args = [
+            &["evaluate", "--theta", "rl-flat", "--trials", "20", "--json"],
+            extra,
+        ]
+        .concat();
+        let out = cpg_biped(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["successes"].as_u64().unwrap()
+    };
+    let (taga, turned) = (successes(&[]), successes(&["--leg-offsets=-0.08,-0.04"]));
+    assert!(turned >= taga + 6, "{taga} -> {turned}");
+    // The posture itself: the first CSV row has the turned legs and the hip lowered so the
+    // lower ankle (now the left one) keeps the right ankle's clearance of MODEL.md's posture.
+    let dir = scratch("legs");
+    let row = |extra: &[&str], name: &str| {
+        let csv = dir.join(name);
+        let args = [
+            &[
+                "simulate",
+                "--duration",
+                "0.01",
+                "--csv",
+                csv.to_str().unwrap(),
+            ],
+            extra,
+        ]
+        .concat();
+        assert!(cpg_biped(&args).status.success());
+        let text = std::fs::read_to_string(csv).unwrap();
+        let fields: Vec<f64> = text
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(|f| f.parse().unwrap())
+            .collect();
+        fields
+    };
+    let (a, b) = (
+        row(&[], "a.csv"),
+        row(&["--leg-offsets=-0.08,-0.04"], "b.csv"),
+    );
+    // a2 (column 3) and a3 after one control step: within a few mrad of the offsets.
+    assert!((b[3] - a[3] + 0.08).abs() < 5e-3, "{} {}", a[3], b[3]);
+    assert!((b[4] - a[4] + 0.04).abs() < 5e-3, "{} {}", a[4], b[4]);
+    let (pi, leg) = (std::f64::consts::PI, 1.1f64);
+    let turned_lowest = (0.45 * pi - 0.08).sin().max((0.57 * pi - 0.04).sin());
+    let expected_drop = leg * ((0.45 * pi).sin() - turned_lowest);
+    assert!(
+        (a[2] - b[2] - expected_drop).abs() < 2e-3,
+        "{} {}",
+        a[2],
+        b[2]
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

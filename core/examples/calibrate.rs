@@ -1,6 +1,7 @@
 //! Grid over the two open test-task choices (MODEL.md section 8): perturbation range and θ9.
-//! Usage: calibrate PERTURB,... VARIANCE,... [SLOPE]
+//! Usage: calibrate PERTURB,... VARIANCE,... [SLOPE] [SHAPE: segments (default) | legs]
 use cpg_biped_core::evaluate::{run_test_task, TestTask};
+use cpg_biped_core::params::PerturbationShape;
 use cpg_biped_core::{ModelParams, Terrain, ThetaPreset};
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -10,10 +11,16 @@ fn main() {
             .collect::<Vec<_>>()
     };
     let slope: f64 = args.get(3).map_or(0.0, |s| s.parse().unwrap());
+    let shape = match args.get(4).map(String::as_str) {
+        None | Some("segments") => PerturbationShape::Segments,
+        Some("legs") => PerturbationShape::Legs,
+        Some(other) => panic!("SHAPE: segments or legs, got {other}"),
+    };
     for p in list(&args[1]) {
         for v in list(&args[2]) {
             let mut m = ModelParams::default();
             m.posture.perturbation = p;
+            m.posture.perturbation_shape = shape;
             m.terrain = Terrain::slope(slope);
             let mut line = format!("perturb {p:<6} var {v:<7} slope {slope:<5}");
             for preset in [ThetaPreset::Ht, ThetaPreset::RlFlat, ThetaPreset::RlSlope] {

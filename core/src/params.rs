@@ -202,6 +202,19 @@ impl TimingParams {
     }
 }
 
+/// How the initial leg angles are perturbed (MODEL.md section 8, a choice: the paper says
+/// only that "the angles of the legs were selected randomly within a small range").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PerturbationShape {
+    /// Each of φ2..φ5 on its own draw: the knees start slightly bent or hyperextended
+    /// (default).
+    #[default]
+    Segments,
+    /// One draw per leg, added to its thigh and shank alike: the legs stay straight.
+    Legs,
+}
+
 /// Initial posture and its random perturbation (MODEL.md section 8).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -217,6 +230,8 @@ pub struct PostureParams {
     /// Half-width of the uniform perturbation of each φ when perturbing, rad (a choice,
     /// calibrated with the test-task θ9 on the paper's level-ground cells; docs/results.md).
     pub perturbation: f64,
+    /// Per segment or per leg (a choice).
+    pub perturbation_shape: PerturbationShape,
 }
 
 impl Default for PostureParams {
@@ -227,6 +242,24 @@ impl Default for PostureParams {
             right_leg_angle: 0.45 * PI,
             left_leg_angle: 0.57 * PI,
             perturbation: 0.02,
+            perturbation_shape: PerturbationShape::Segments,
+        }
+    }
+}
+
+impl PostureParams {
+    /// The same posture with the right and left legs at `right` and `left` rad (each leg
+    /// straight, φ_thigh = φ_shank) and the hip raised or lowered so that the lower ankle
+    /// keeps this posture's clearance above level ground.
+    pub fn with_leg_angles(self, right: f64, left: f64, body: &BodyParams) -> Self {
+        let leg = body.thigh_length + body.shank_length;
+        let lowest = |r: f64, l: f64| leg * r.sin().max(l.sin());
+        let clearance = self.hip_height - lowest(self.right_leg_angle, self.left_leg_angle);
+        Self {
+            right_leg_angle: right,
+            left_leg_angle: left,
+            hip_height: clearance + lowest(right, left),
+            ..self
         }
     }
 }

@@ -16,7 +16,7 @@ use crate::error::{invalid, Error, Result};
 use crate::oscillator::{
     action_to_inputs, joint_torques, NeuronVector, Oscillator, JOINTS, NEURONS,
 };
-use crate::params::{KneeStop, ModelParams};
+use crate::params::{KneeStop, ModelParams, PerturbationShape};
 use nalgebra::{SVector, Vector2, Vector6};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -157,8 +157,9 @@ impl Model {
         })
     }
 
-    /// The initial posture of MODEL.md section 8, each φ perturbed uniformly within
-    /// ±`posture.perturbation` when `perturb` is set; neurons zero, at rest.
+    /// The initial posture of MODEL.md section 8, perturbed uniformly within
+    /// ±`posture.perturbation` per segment or per leg (`posture.perturbation_shape`) when
+    /// `perturb` is set; neurons zero, at rest.
     pub fn initial_state(&self, perturb: bool, rng: &mut ChaCha8Rng) -> StateVector {
         let p = &self.params.posture;
         let mut x = StateVector::zeros();
@@ -169,8 +170,19 @@ impl Model {
         x[Leg::Left.thigh()] = p.left_leg_angle;
         x[Leg::Left.shank()] = p.left_leg_angle;
         if perturb && p.perturbation > 0.0 {
-            for i in 2..6 {
-                x[i] += rng.random_range(-p.perturbation..=p.perturbation);
+            match p.perturbation_shape {
+                PerturbationShape::Segments => {
+                    for i in 2..6 {
+                        x[i] += rng.random_range(-p.perturbation..=p.perturbation);
+                    }
+                }
+                PerturbationShape::Legs => {
+                    for leg in [Leg::Right, Leg::Left] {
+                        let d = rng.random_range(-p.perturbation..=p.perturbation);
+                        x[leg.thigh()] += d;
+                        x[leg.shank()] += d;
+                    }
+                }
             }
         }
         x
