@@ -11,7 +11,12 @@ use cpg_biped_core::{ModelParams, Theta, ThetaPreset};
 #[derive(Args, Debug)]
 pub struct EvaluateArgs {
     /// θ1..θ8: a preset (ht, rl, rl-flat, rl-slope, zero), eight numbers, or a θ/checkpoint file.
-    #[arg(long, default_value = "ht", conflicts_with = "table")]
+    #[arg(
+        long,
+        default_value = "ht",
+        conflicts_with = "table",
+        allow_hyphen_values = true
+    )]
     theta: String,
     /// Test-time policy variance θ9 [default: the file's θ9, else the calibrated 0.01].
     #[arg(long, allow_negative_numbers = true)]

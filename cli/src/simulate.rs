@@ -14,7 +14,7 @@ use std::path::PathBuf;
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
     /// θ1..θ8: a preset (ht, rl, rl-flat, rl-slope, zero) or eight comma-separated numbers.
-    #[arg(long, default_value = "ht", value_parser = parse_theta_weights)]
+    #[arg(long, default_value = "ht", value_parser = parse_theta_weights, allow_hyphen_values = true)]
     theta: [f64; 8],
     /// θ9, the policy variance; 0 is the deterministic controller.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]

@@ -23,7 +23,7 @@ use std::sync::Arc;
 #[derive(Args, Debug)]
 pub struct TrainArgs {
     /// Initial actor: ht, zero, random (θ1..θ8 uniform in ±0.1), a preset, or a θ/checkpoint file.
-    #[arg(long, default_value = "ht")]
+    #[arg(long, default_value = "ht", allow_hyphen_values = true)]
     from: String,
     /// Episodes to run in this invocation.
     #[arg(long)]

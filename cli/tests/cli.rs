@@ -367,6 +367,24 @@ fn evaluate_json_counts_successes() {
     assert!(s <= 6);
     let t = v["mean_walk_time_s"].as_f64().unwrap();
     assert!(t > 0.0 && t <= 3.0 + 1e-9);
+    // θ may start with a negative number.
+    let negative = cpg_biped(&[
+        "evaluate",
+        "--theta",
+        "-0.5,1,1.5,1.5,3,1.5,3,1.5",
+        "--trials",
+        "2",
+        "--limit",
+        "1",
+        "--json",
+    ]);
+    assert!(
+        negative.status.success(),
+        "{}",
+        String::from_utf8_lossy(&negative.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&negative.stdout).unwrap();
+    assert_eq!(v["theta"][0], -0.5);
     let bad = cpg_biped(&["evaluate", "--trials", "0"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--trials"));
