@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.8 and the slope-start rows of §2. Long (≈ 5 h
-# on 2 cores): run on an idle machine after scripts/main.sh. Outputs in runs/ablations/; one
-# summary line per run in runs/ablations/summary.txt.
+# The learner ablations of docs/results.md §3.4–3.10 and the slope-start and posture rows of
+# §2. Long (≈ 9 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
+# runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=./target/release/cpg-biped
@@ -137,12 +137,33 @@ from19() {
 W1K='"critic_warmup_episodes":1000,"actor_rate":3e-5'
 for seed in 1 2 3 4 5; do from19 lstd "$seed" "$LSTD,$F01,$W1K"; done
 for seed in 1 2 3; do from19 td "$seed" "$F01,$W1K"; done
-# §3.8: the same second stage from the 200,000-episode run's own checkpoint.
-for seed in 1 2 3; do
+# §3.8: the same second stage from the 200,000-episode run's own checkpoint; §3.9: the best
+# window of each run (best.json) beside its last θ.
+for seed in 1 2 3 4 5 6 7 8 9 10 11; do
   d="$OUT/chain-lstd-seed$seed"
   mkdir -p "$d" && echo "{$LSTD,$F01,$W1K}" > "$d/learner.json"
   $B train --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
     --episodes 50000 --seed "$seed" --out "$d" --learner "$d/learner.json" --quiet
   echo "chain lstd seed $seed: $($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --limit 1000 --json)" \
+    | tee -a "$OUT/summary.txt"
+  echo "chain lstd seed $seed best window: $($B evaluate --theta "$d/best.json" --variance 0.01 --limit 1000 --json)" \
+    | tee -a "$OUT/summary.txt"
+done
+# §3.10: re-training (Fig. 8) with a fresh critic from the walkers of §3.8.
+retrain() {
+  local d="$OUT/retrain-$1"
+  mkdir -p "$d" && echo "{$LSTD,$F01,$W1K}" > "$d/learner.json"
+  $B train --from "$2/checkpoint.json" --variance 0.1 --episodes "$3" --seed 1 --out "$d" \
+    --learner "$d/learner.json" --quiet
+  for f in checkpoint best; do
+    echo "retrain $1 $f: $($B evaluate --theta "$d/$f.json" --variance 0.01 --limit 1000 --json)" \
+      | tee -a "$OUT/summary.txt"
+  done
+}
+retrain from19-seed1 "$OUT/from19-lstd-seed1" 150000
+retrain chain-seed7 "$OUT/chain-lstd-seed7" 100000
+# §2: Tables 1 and 2 from the turned posture.
+for t in 1 2; do
+  echo "turned posture, table $t: $($B evaluate --table $t --leg-offsets=-0.08,-0.04 --json)" \
     | tee -a "$OUT/summary.txt"
 done

@@ -238,22 +238,22 @@ fn train_resume_is_bit_identical_and_writes_its_files() {
     let theta: Vec<f64> = serde_json::from_value(best["theta"].clone()).unwrap();
     assert_eq!(theta, rows[episode - 1][8..17]);
     let best_path = std::path::Path::new(a).join("best.json");
+    let tested = evaluate_briefly(best_path.to_str().unwrap());
+    assert_eq!(tested["theta"][0].as_f64().unwrap(), theta[0]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `evaluate --theta THETA` over 2 trials of 1 s; asserts success and returns the JSON.
+fn evaluate_briefly(theta: &str) -> serde_json::Value {
     let out = cpg_biped(&[
-        "evaluate",
-        "--theta",
-        best_path.to_str().unwrap(),
-        "--trials",
-        "2",
-        "--limit",
-        "1",
-        "--json",
+        "evaluate", "--theta", theta, "--trials", "2", "--limit", "1", "--json",
     ]);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    std::fs::remove_dir_all(&dir).ok();
+    serde_json::from_slice(&out.stdout).unwrap()
 }
 
 #[test]
@@ -368,23 +368,8 @@ fn evaluate_json_counts_successes() {
     let t = v["mean_walk_time_s"].as_f64().unwrap();
     assert!(t > 0.0 && t <= 3.0 + 1e-9);
     // θ may start with a negative number.
-    let negative = cpg_biped(&[
-        "evaluate",
-        "--theta",
-        "-0.5,1,1.5,1.5,3,1.5,3,1.5",
-        "--trials",
-        "2",
-        "--limit",
-        "1",
-        "--json",
-    ]);
-    assert!(
-        negative.status.success(),
-        "{}",
-        String::from_utf8_lossy(&negative.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&negative.stdout).unwrap();
-    assert_eq!(v["theta"][0], -0.5);
+    let negative = evaluate_briefly("-0.5,1,1.5,1.5,3,1.5,3,1.5");
+    assert_eq!(negative["theta"][0], -0.5);
     let bad = cpg_biped(&["evaluate", "--trials", "0"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--trials"));
