@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.10 and the slope-start and posture rows of
-# §2. Long (≈ 9 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
+# The learner ablations of docs/results.md §3.4–3.11 and the slope-start and posture rows of
+# §2. Long (≈ 10 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
 # runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -166,4 +166,30 @@ retrain chain-seed7 "$OUT/chain-lstd-seed7" 100000
 for t in 1 2; do
   echo "turned posture, table $t: $($B evaluate --table $t --leg-offsets=-0.08,-0.04 --json)" \
     | tee -a "$OUT/summary.txt"
+done
+# §3.11: the paper's runs from θ_HT (θ_RL^slope: 15,000 episodes on 5.7°; θ_RL^flat: 50,000 on
+# level ground) with §3.8's learner, from MODEL.md's posture and from the turned one of §2;
+# every walker tested on level ground and on ±2.9° and ±5.7° (100 trials, 20 s, θ9 = 0.01).
+terrains() {
+  for sl in 0 2.9 -2.9 5.7 -5.7; do
+    echo "$1 slope $sl: $($B evaluate --theta "$2" --variance 0.01 --slope "$sl" "${@:3}" --json)" \
+      | tee -a "$OUT/summary.txt"
+  done
+}
+TURNED=--leg-offsets=-0.08,-0.04
+fromht() {
+  local d="$OUT/fromht-$1-seed$2"
+  mkdir -p "$d" && echo "{$LSTD,$F01,$W1K}" > "$d/learner.json"
+  $B train --from ht --variance 0.1 --slope "$3" --episodes "$4" --seed "$2" --out "$d" \
+    --learner "$d/learner.json" --quiet "${@:5}"
+  for f in checkpoint best; do terrains "fromht $1 seed $2 $f" "$d/$f.json" "${@:5}"; done
+}
+for seed in 1 2 3; do fromht slope "$seed" 5.7 15000; done
+for seed in 1 2 3 4 5 6 7 8 9 10; do fromht slope-turned "$seed" 5.7 15000 "$TURNED"; done
+fromht flat 1 0 50000
+fromht flat-turned 1 0 50000 "$TURNED"
+for t in ht rl rl-flat rl-slope; do terrains "$t" "$t"; terrains "$t turned" "$t" "$TURNED"; done
+for w in "$OUT/chain-lstd-seed9/checkpoint.json" "$OUT/chain-lstd-seed11/checkpoint.json" \
+  "$OUT/retrain-from19-seed1/checkpoint.json" "$OUT/retrain-chain-seed7/best.json"; do
+  terrains "$w" "$w"
 done
