@@ -59,7 +59,7 @@ pub struct EvaluateArgs {
 fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
     m.terrain = slope_terrain(slope, args.slope_start)?;
-    offset_legs(&mut m, args.leg_offsets);
+    offset_legs(&mut m, args.leg_offsets)?;
     if let Some(p) = args.perturbation {
         m.posture.perturbation = p;
     }

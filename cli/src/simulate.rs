@@ -66,7 +66,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     params.timing.dt = args.dt;
     params.passive.knee_stop = args.knee_stop;
     params.terrain = slope_terrain(args.slope, args.slope_start)?;
-    offset_legs(&mut params, args.leg_offsets);
+    offset_legs(&mut params, args.leg_offsets)?;
     params.validate().map_err(|e| format!("{e}"))?;
     let theta = Theta::new(args.theta, args.variance);
     theta

@@ -169,7 +169,7 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
 fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
     let mut model = ModelParams::default();
     model.terrain = slope_terrain(args.slope, args.slope_start)?;
-    offset_legs(&mut model, args.leg_offsets);
+    offset_legs(&mut model, args.leg_offsets)?;
     model.validate().map_err(|e| e.to_string())?;
     let params = match &args.learner {
         Some(path) => {

@@ -247,7 +247,41 @@ impl Default for PostureParams {
     }
 }
 
+/// Largest turn of a leg from MODEL.md's posture that [`PostureParams::with_leg_offsets`]
+/// accepts, rad (either sign).
+pub const MAX_LEG_OFFSET: f64 = 0.5;
+
+/// Rejects a leg offset that is non-finite or beyond ±[`MAX_LEG_OFFSET`]; `field` names it.
+pub fn check_leg_offset(field: &str, offset: f64) -> Result<()> {
+    check_finite(field, offset)?;
+    if offset.abs() > MAX_LEG_OFFSET {
+        return Err(invalid(
+            field,
+            format!("must lie within ±{MAX_LEG_OFFSET} rad, got {offset}"),
+        ));
+    }
+    Ok(())
+}
+
 impl PostureParams {
+    /// This posture with the right (front) and left (rear) legs turned by `offsets` rad
+    /// (negative = forward) through [`Self::with_leg_angles`] (docs/results.md §2).
+    /// `fields` name the two offsets in errors.
+    pub fn with_leg_offsets(
+        self,
+        offsets: [f64; 2],
+        fields: [&str; 2],
+        body: &BodyParams,
+    ) -> Result<Self> {
+        check_leg_offset(fields[0], offsets[0])?;
+        check_leg_offset(fields[1], offsets[1])?;
+        Ok(self.with_leg_angles(
+            self.right_leg_angle + offsets[0],
+            self.left_leg_angle + offsets[1],
+            body,
+        ))
+    }
+
     /// The same posture with the right and left legs at `right` and `left` rad (each leg
     /// straight, φ_thigh = φ_shank) and the hip raised or lowered so that the lower ankle
     /// keeps this posture's clearance above level ground.

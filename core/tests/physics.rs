@@ -4,6 +4,8 @@ use cpg_biped_core::run::{simulate, RunConfig};
 use cpg_biped_core::sim::{Model, StateVector};
 use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use nalgebra::Vector2;
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 const G: f64 = 9.8;
 
@@ -294,6 +296,39 @@ fn invalid_parameters_name_their_field() {
         .step(&Control::External([0.0, 0.0, f64::NAN, 0.0, 0.0, 0.0]))
         .unwrap_err();
     assert!(err.to_string().contains("action[2]"), "{err}");
+}
+
+#[test]
+fn leg_offsets_turn_straight_legs_and_are_bounded_by_name() {
+    let p = ModelParams::default();
+    let turned = p
+        .posture
+        .with_leg_offsets([-0.08, -0.04], ["right", "left"], &p.body)
+        .unwrap();
+    assert_eq!(turned.right_leg_angle, p.posture.right_leg_angle - 0.08);
+    assert_eq!(turned.left_leg_angle, p.posture.left_leg_angle - 0.04);
+    // The lower ankle keeps its clearance above level ground.
+    let model = |posture| {
+        let mut q = p.clone();
+        q.posture = posture;
+        Model::new(q).unwrap()
+    };
+    let lowest = |m: &Model| {
+        let x = m.initial_state(false, &mut ChaCha8Rng::seed_from_u64(0));
+        let [r, l] = m.ankles(&x);
+        r.y.min(l.y)
+    };
+    let (before, after) = (lowest(&model(p.posture)), lowest(&model(turned)));
+    assert!((before - after).abs() < 1e-12, "{before} vs {after}");
+    assert!(before > 0.0 && before < 0.01, "{before}");
+    for (offsets, field) in [([0.6, 0.0], "right"), ([0.0, f64::NAN], "left")] {
+        let err = p
+            .posture
+            .with_leg_offsets(offsets, ["right", "left"], &p.body)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(&format!("`{field}`")), "{err}");
+    }
 }
 
 #[test]

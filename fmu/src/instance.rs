@@ -33,6 +33,9 @@ pub struct Settings {
     pub knee_stop: i32,
     pub step_size: f64,
     pub stop_on_fall: bool,
+    /// Right and left leg offsets of the initial posture, rad.
+    #[serde(default)]
+    pub leg_offsets: [f64; 2],
 }
 
 impl Settings {
@@ -49,6 +52,7 @@ impl Settings {
             knee_stop: 0,
             step_size: 0.0,
             stop_on_fall: false,
+            leg_offsets: [0.0; 2],
         };
         for v in d.reals.iter().chain(&d.integers).chain(&d.booleans) {
             if v.causality == Causality::Parameter {
@@ -70,6 +74,7 @@ impl Settings {
             Binding::KneeStop => self.knee_stop = v as i32,
             Binding::StepSize => self.step_size = v,
             Binding::StopOnFall => self.stop_on_fall = v != 0.0,
+            Binding::LegOffset(leg) => self.leg_offsets[leg] = v,
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -87,6 +92,7 @@ impl Settings {
             Binding::KneeStop => self.knee_stop as f64,
             Binding::StepSize => self.step_size,
             Binding::StopOnFall => flag(self.stop_on_fall),
+            Binding::LegOffset(leg) => self.leg_offsets[leg],
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -108,6 +114,16 @@ impl Settings {
         };
         if self.seed < 0 {
             return Err(format!("seed: must be >= 0, got {}", self.seed));
+        }
+        if self.leg_offsets != [0.0; 2] {
+            m.posture = m
+                .posture
+                .with_leg_offsets(
+                    self.leg_offsets,
+                    ["leg_offset_right", "leg_offset_left"],
+                    &m.body,
+                )
+                .map_err(|e| e.to_string())?;
         }
         let t = Theta(self.theta);
         t.validate("theta").map_err(|e| e.to_string())?;

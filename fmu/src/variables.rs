@@ -4,6 +4,7 @@
 //! Value references are numbered per type (Real, Integer, Boolean) in table order.
 
 use cpg_biped_core::actor::ThetaPreset;
+use cpg_biped_core::params::MAX_LEG_OFFSET;
 use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 
 /// FMI base type of a variable.
@@ -46,6 +47,8 @@ pub enum Binding {
     KneeStop,
     StepSize,
     StopOnFall,
+    /// Turn of the initial posture's right (0) or left (1) leg, rad.
+    LegOffset(usize),
     /// u_1..u_6.
     Input(usize),
     /// x1, h1, a2..a5 and their rates (MODEL.md section 1).
@@ -397,6 +400,29 @@ pub fn variables() -> Vec<Variable> {
             );
         }
     }
+    // Appended last so that the value references of the earlier rows stay as they were.
+    for (leg, (name, which)) in [
+        ("leg_offset_right", "right (front)"),
+        ("leg_offset_left", "left (rear)"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let v = b.add(
+            name,
+            Real,
+            Parameter,
+            Fixed,
+            B::LegOffset(leg),
+            Some(0.0),
+            Some("rad"),
+            format!(
+                "turn of the initial posture's {which} leg from MODEL.md's, negative = forward; the leg stays straight and the hip keeps the lower ankle's clearance (docs/results.md §2 calibrates -0.08 right, -0.04 left)"
+            ),
+        );
+        v.min = Some(-MAX_LEG_OFFSET);
+        v.max = Some(MAX_LEG_OFFSET);
+    }
     b.0
 }
 
@@ -506,8 +532,12 @@ mod tests {
         assert_eq!(names.len(), n, "duplicate variable names");
         let d = Dispatch::new();
         assert_eq!(d.reals.len() + d.integers.len() + d.booleans.len(), n);
-        // 9 θ + u0 + slope + slope start + step_size + 6 inputs + 12 + 8 + 12 + 6 + cost + 10 joints.
-        assert_eq!(d.reals.len(), 9 + 4 + 6 + 12 + 8 + 12 + 6 + 1 + 10);
+        // 9 θ + u0 + slope + slope start + step_size + 6 inputs + 12 + 8 + 12 + 6 + cost
+        // + 10 joints + 2 leg offsets.
+        assert_eq!(d.reals.len(), 9 + 4 + 6 + 12 + 8 + 12 + 6 + 1 + 10 + 2);
+        // The leg offsets come last, after the joints, so earlier value references are kept.
+        let joint_vr = |name: &str| all.iter().find(|v| v.var.name == name).unwrap().vr;
+        assert_eq!(joint_vr("leg_offset_right"), joint_vr("ankle_left_y") + 1);
         assert_eq!(d.integers.len(), 2);
         assert_eq!(d.booleans.len(), 6);
         assert!(guid().starts_with('{') && guid().len() == 38);

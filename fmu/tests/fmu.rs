@@ -266,6 +266,55 @@ fn stop_on_fall_discards_and_reports_termination() {
     inst.terminate().unwrap();
 }
 
+#[test]
+fn leg_offsets_turn_the_initial_posture_as_the_core() {
+    let imp = import();
+    let offsets = [vr(&imp, "leg_offset_right"), vr(&imp, "leg_offset_left")];
+    let (x1, h1, a2, a5) = (
+        vr(&imp, "x1"),
+        vr(&imp, "h1"),
+        vr(&imp, "a2"),
+        vr(&imp, "a5"),
+    );
+    let mut inst = imp.instantiate_cs("turned", false, true).unwrap();
+    inst.setup_experiment(None, 0.0, None).unwrap();
+    // Beyond ±0.5 rad is refused by name and leaves the start value in place.
+    assert!(inst.set_real(&offsets[..1], &[0.6]).is_err());
+    assert!(logged("leg_offset_right: 0.6 is above its maximum 0.5"));
+    inst.set_real(&offsets, &[-0.08, -0.04]).unwrap();
+    inst.enter_initialization_mode().unwrap();
+    inst.exit_initialization_mode().unwrap();
+    let taga = ModelParams::default();
+    let mut turned = taga.clone();
+    turned.posture = taga
+        .posture
+        .with_leg_offsets([-0.08, -0.04], ["right", "left"], &taga.body)
+        .unwrap();
+    let right = turned.posture.right_leg_angle - std::f64::consts::FRAC_PI_2;
+    let left = turned.posture.left_leg_angle - std::f64::consts::FRAC_PI_2;
+    assert!((real(&mut inst, a2) - right).abs() < 1e-12);
+    assert!((real(&mut inst, a5) - left).abs() < 1e-12);
+    assert!(
+        (right - (0.45 * std::f64::consts::PI - std::f64::consts::FRAC_PI_2 - 0.08)).abs() < 1e-12
+    );
+    // The rear leg, now the more upright one, sets the hip 4 mm lower.
+    let h = real(&mut inst, h1);
+    assert!(
+        (h - turned.posture.hip_height).abs() < 1e-12,
+        "hip at {h} m"
+    );
+    assert!(h < taga.posture.hip_height - 0.003, "hip at {h} m");
+    // The same trajectory as the core from the turned posture, bit for bit.
+    let xs = run(&mut inst, x1, 0.0, 300);
+    let mut sim = Simulation::new(turned, 0).unwrap();
+    let c = Control::StochasticWithOffset(ThetaPreset::Ht.theta(0.0), [0.0; 6]);
+    for _ in 0..300 {
+        sim.step(&c).unwrap();
+    }
+    assert_eq!(xs[299].to_bits(), sim.state().x[0].to_bits());
+    inst.terminate().unwrap();
+}
+
 /// Raw calls the importer does not offer: NULL arrays, wrong GUID, bad sequences.
 #[test]
 fn bad_calls_return_error_and_log_never_crash() {

@@ -83,6 +83,18 @@ def test_slope_start_moves_the_slope():
     assert later["time"][-1] > near["time"][-1] + 2.0
 
 
+def test_leg_offsets_turn_the_initial_posture():
+    turned = simulate_fmu(str(FMU), stop_time=1.0, output=["a2", "a5", "h1"],
+                          start_values={"leg_offset_right": -0.08, "leg_offset_left": -0.04})
+    level = simulate_fmu(str(FMU), stop_time=1.0, output=["a2", "a5", "h1"])
+    assert turned["a2"][0] == pytest.approx(0.45 * np.pi - np.pi / 2 - 0.08, abs=1e-12)
+    assert turned["a5"][0] == pytest.approx(0.57 * np.pi - np.pi / 2 - 0.04, abs=1e-12)
+    assert level["a2"][0] == pytest.approx(0.45 * np.pi - np.pi / 2, abs=1e-12)
+    assert turned["h1"][0] < level["h1"][0] - 0.003
+    with pytest.raises(Exception, match="fmi2SetReal"):
+        simulate_fmu(str(FMU), stop_time=1.0, start_values={"leg_offset_right": 0.6})
+
+
 def test_external_python_actor_reproduces_the_internal_actor():
     ext = external_actor.run(str(FMU), duration=20.0, external=True, record=("x1", "h1", "a4"))
     internal = external_actor.run(str(FMU), duration=20.0, external=False, record=("x1", "h1", "a4"))
