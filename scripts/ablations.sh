@@ -186,6 +186,19 @@ fromht() {
 }
 for seed in 1 2 3; do fromht slope "$seed" 5.7 15000; done
 for seed in 1 2 3 4 5 6 7 8 9 10; do fromht slope-turned "$seed" 5.7 15000 "$TURNED"; done
+# The same from the turned posture with eq. 14's TD critic: the default learner, and θ9 fixed
+# at 0.1 with the warm-up.
+for seed in 1 2 3; do
+  d="$OUT/fromht-slope-turned-td-default-seed$seed"
+  $B train --from ht --variance 0.01 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
+    --quiet "$TURNED"
+  for f in checkpoint best; do terrains "fromht slope turned td default seed $seed $f" "$d/$f.json" "$TURNED"; done
+  d="$OUT/fromht-slope-turned-td-seed$seed"
+  mkdir -p "$d" && echo "{$F01,$W1K}" > "$d/learner.json"
+  $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
+    --learner "$d/learner.json" --quiet "$TURNED"
+  for f in checkpoint best; do terrains "fromht slope turned td seed $seed $f" "$d/$f.json" "$TURNED"; done
+done
 fromht flat 1 0 50000
 fromht flat-turned 1 0 50000 "$TURNED"
 for t in ht rl rl-flat rl-slope; do terrains "$t" "$t"; terrains "$t turned" "$t" "$TURNED"; done
