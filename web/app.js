@@ -10,10 +10,11 @@
   const $ = (id) => document.getElementById(id);
   const THETA_LABELS = ["θ1", "θ2", "θ3", "θ4", "θ5", "θ6", "θ7", "θ8", "θ9 (variance)"];
   const THETA_RANGE = { min: -6, max: 6, step: 0.01 };
+  const POSTURES = ["taga", "turned"]; // values of the #posture select
 
   let PRESETS = null;
   let walker = null;
-  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, preset: "ht" };
+  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, posture: "taga", preset: "ht" };
   let playing = false;
   let lastFrame = 0;
   let owed = 0;
@@ -78,7 +79,7 @@
         } else if (m.type === "start") {
           await ready;
           if (m.checkpoint) trainer = wasm_bindgen.Trainer.fromCheckpoint(m.checkpoint);
-          else if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.u0, m.slope, m.seed);
+          else if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.u0, m.slope, new Float64Array(m.legs), m.seed);
           running = true;
           loop();
         } else if (m.type === "stop") {
@@ -95,7 +96,7 @@
         } else if (m.type === "test") {
           await ready;
           const t0 = performance.now();
-          const r = JSON.parse(wasm_bindgen.testTask(new Float64Array(m.theta), m.u0, m.slope, m.trials, m.limit, m.seed));
+          const r = JSON.parse(wasm_bindgen.testTask(new Float64Array(m.theta), m.u0, m.slope, new Float64Array(m.legs), m.trials, m.limit, m.seed));
           post({ type: "test", result: r, ms: performance.now() - t0 });
         }
       } catch (e) { fail(e); }
@@ -203,28 +204,36 @@
 
   function validSettings(s) {
     return s && Array.isArray(s.theta) && s.theta.length === 9 && s.theta.every(Number.isFinite) && s.theta[8] >= 0
-      && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6;
+      && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6
+      && POSTURES.includes(s.posture);
   }
 
   function restoreSettings() {
     const hash = new URLSearchParams(location.hash.slice(1));
     if (hash.has("theta")) {
-      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), preset: "custom" };
+      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), posture: hash.get("posture") ?? "taga", preset: "custom" };
       if (s.theta.length === 8) s.theta.push(0);
       if (validSettings(s)) { settings = s; return; }
-      showError("the link's θ, u0 or slope is not valid; using the defaults");
+      showError("the link's θ, u0, slope or posture is not valid; using the defaults");
     }
     try {
       const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
+      if (s && s.posture === undefined) s.posture = "taga"; // saved before the posture choice
       if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
     } catch (e) { /* ignore a corrupt entry */ }
   }
 
   // ---------- the walker ----------
+  /** Leg offsets (right, left; rad) of the chosen initial posture: MODEL.md's, or turned as
+   * calibrated in docs/results.md §2 (the values come from the core). */
+  function legOffsets() {
+    return settings.posture === "turned" ? wasm_bindgen.calibratedLegOffsets() : new Float64Array(2);
+  }
+
   function resetWalker() {
     const seed = ($("perturb").checked ? (Date.now() % 100000) : 0) >>> 0;
     try {
-      walker = new wasm_bindgen.Walker(new Float64Array(settings.theta), settings.u0, settings.slope, seed, $("perturb").checked);
+      walker = new wasm_bindgen.Walker(new Float64Array(settings.theta), settings.u0, settings.slope, legOffsets(), seed, $("perturb").checked);
     } catch (e) { showError(String(e.message || e)); return; }
     trail = [];
     owed = 0;
@@ -414,7 +423,7 @@
       const theta = settings.theta.slice();
       theta[8] = Math.max(theta[8], 0.02); // the learner explores: θ9 above its floor
       if (trainerFresh) { curve = []; $("episodes").textContent = "0"; }
-      worker.postMessage({ type: "start", theta, u0: settings.u0, slope: settings.slope, seed: 1, fresh: trainerFresh, checkpoint: pendingCheckpoint });
+      worker.postMessage({ type: "start", theta, u0: settings.u0, slope: settings.slope, legs: Array.from(legOffsets()), seed: 1, fresh: trainerFresh, checkpoint: pendingCheckpoint });
       pendingCheckpoint = null;
       trainerFresh = false;
       setTraining(true);
@@ -429,7 +438,7 @@
     if (!(trials >= 1 && trials <= 1000)) { showError("trials: enter a whole number from 1 to 1000"); return; }
     $("test").disabled = true;
     $("test-result").textContent = "running…";
-    worker.postMessage({ type: "test", theta: settings.theta, u0: settings.u0, slope: settings.slope, trials, limit: 20, seed: 1 });
+    worker.postMessage({ type: "test", theta: settings.theta, u0: settings.u0, slope: settings.slope, legs: Array.from(legOffsets()), trials, limit: 20, seed: 1 });
   }
 
   // ---------- files, PNG, link ----------
@@ -469,7 +478,7 @@
   }
 
   function shareLink() {
-    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}`;
+    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&posture=${settings.posture}`;
     history.replaceState(null, "", "#" + hash);
     const field = $("share-url");
     field.hidden = false;
@@ -485,6 +494,12 @@
     $("reset").onclick = () => { resetWalker(); updateReadouts(); };
     $("push").onclick = () => { try { walker.push(0.5); } catch (e) { showError(e.message); } };
     $("perturb").onchange = resetWalker;
+    $("posture").onchange = () => {
+      settings.posture = $("posture").value;
+      trainerFresh = true;
+      resetWalker();
+      persist();
+    };
     $("preset").onchange = () => {
       const p = $("preset").value;
       settings.theta = PRESETS[p].concat([settings.theta[8]]);
@@ -542,12 +557,13 @@
     buildSliders();
     restoreSettings();
     syncSliders();
+    $("posture").value = settings.posture;
     wire();
     resetWalker();
     $("status").textContent = "paused";
     drawCurves();
     requestAnimationFrame(frame);
-    window.cpgBiped = { ready: true, settings: () => JSON.parse(JSON.stringify(settings)), walkerTime: () => walker.time(), fallen: () => walker.fallen() };
+    window.cpgBiped = { ready: true, settings: () => JSON.parse(JSON.stringify(settings)), walkerTime: () => walker.time(), fallen: () => walker.fallen(), physical: () => Array.from(walker.physical()) };
   }
 
   main();

@@ -247,6 +247,10 @@ impl Default for PostureParams {
     }
 }
 
+/// The leg offsets (right, left), rad, calibrated on the paper's level-ground cells
+/// (docs/results.md §2): the front leg 0.08 rad and the rear leg 0.04 rad further forward.
+pub const CALIBRATED_LEG_OFFSETS: [f64; 2] = [-0.08, -0.04];
+
 /// Largest turn of a leg from MODEL.md's posture that [`PostureParams::with_leg_offsets`]
 /// accepts, rad (either sign).
 pub const MAX_LEG_OFFSET: f64 = 0.5;
@@ -266,7 +270,7 @@ pub fn check_leg_offset(field: &str, offset: f64) -> Result<()> {
 impl PostureParams {
     /// This posture with the right (front) and left (rear) legs turned by `offsets` rad
     /// (negative = forward) through [`Self::with_leg_angles`] (docs/results.md §2).
-    /// `fields` name the two offsets in errors.
+    /// `fields` name the two offsets in errors. Zero offsets return this posture exactly.
     pub fn with_leg_offsets(
         self,
         offsets: [f64; 2],
@@ -275,6 +279,9 @@ impl PostureParams {
     ) -> Result<Self> {
         check_leg_offset(fields[0], offsets[0])?;
         check_leg_offset(fields[1], offsets[1])?;
+        if offsets == [0.0; 2] {
+            return Ok(self);
+        }
         Ok(self.with_leg_angles(
             self.right_leg_angle + offsets[0],
             self.left_leg_angle + offsets[1],

@@ -307,6 +307,11 @@ fn leg_offsets_turn_straight_legs_and_are_bounded_by_name() {
         .unwrap();
     assert_eq!(turned.right_leg_angle, p.posture.right_leg_angle - 0.08);
     assert_eq!(turned.left_leg_angle, p.posture.left_leg_angle - 0.04);
+    // Zero offsets are MODEL.md's posture exactly (the hip height is not recomputed).
+    let same = p
+        .posture
+        .with_leg_offsets([0.0; 2], ["right", "left"], &p.body);
+    assert_eq!(same.unwrap(), p.posture);
     // The lower ankle keeps its clearance above level ground.
     let model = |posture| {
         let mut q = p.clone();

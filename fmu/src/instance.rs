@@ -115,16 +115,14 @@ impl Settings {
         if self.seed < 0 {
             return Err(format!("seed: must be >= 0, got {}", self.seed));
         }
-        if self.leg_offsets != [0.0; 2] {
-            m.posture = m
-                .posture
-                .with_leg_offsets(
-                    self.leg_offsets,
-                    ["leg_offset_right", "leg_offset_left"],
-                    &m.body,
-                )
-                .map_err(|e| e.to_string())?;
-        }
+        m.posture = m
+            .posture
+            .with_leg_offsets(
+                self.leg_offsets,
+                ["leg_offset_right", "leg_offset_left"],
+                &m.body,
+            )
+            .map_err(|e| e.to_string())?;
         let t = Theta(self.theta);
         t.validate("theta").map_err(|e| e.to_string())?;
         m.validate().map_err(|e| {

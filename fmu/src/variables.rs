@@ -4,7 +4,7 @@
 //! Value references are numbered per type (Real, Integer, Boolean) in table order.
 
 use cpg_biped_core::actor::ThetaPreset;
-use cpg_biped_core::params::MAX_LEG_OFFSET;
+use cpg_biped_core::params::{CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
 use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 
 /// FMI base type of a variable.
@@ -417,7 +417,8 @@ pub fn variables() -> Vec<Variable> {
             Some(0.0),
             Some("rad"),
             format!(
-                "turn of the initial posture's {which} leg from MODEL.md's, negative = forward; the leg stays straight and the hip keeps the lower ankle's clearance (docs/results.md §2 calibrates -0.08 right, -0.04 left)"
+                "turn of the initial posture's {which} leg from MODEL.md's, negative = forward; the leg stays straight and the hip keeps the lower ankle's clearance (docs/results.md §2 calibrates {} right, {} left)",
+                CALIBRATED_LEG_OFFSETS[0], CALIBRATED_LEG_OFFSETS[1]
             ),
         );
         v.min = Some(-MAX_LEG_OFFSET);

@@ -3,6 +3,7 @@
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
+import { execFileSync } from "node:child_process";
 import path from "node:path";
 import { launch, open, serve, WEB, ROOT } from "./browser.mjs";
 
@@ -125,3 +126,37 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.close();
   });
 }
+
+// The start-posture choice reaches the walker, the learner and the test task, and the page's
+// test task (wasm) counts exactly what the CLI (native) counts, for both postures.
+test("http: the start posture turns the legs; the test task matches the CLI's", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await page.selectOption("#preset", "rl-flat");
+  await setRange(page, "theta-9", 0.01);
+  await setRange(page, "slope", 0); // earlier tests on this origin left a slope in storage
+  await page.fill("#trials", "20");
+  const testTask = async () => {
+    await page.evaluate(() => { document.getElementById("test-result").textContent = ""; });
+    await page.click("#test");
+    await page.waitForFunction(() => /of 20 walked/.test(document.getElementById("test-result").textContent), null, { timeout: 60000 });
+    return Number((await page.textContent("#test-result")).split(" ")[0]);
+  };
+  const cli = (extra) => JSON.parse(execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
+    ["evaluate", "--theta", "rl-flat", "--variance", "0.01", "--trials", "20", "--seed", "1", "--json", ...extra])).successes;
+  const taga = await page.evaluate(() => window.cpgBiped.physical());
+  const tagaCount = await testTask();
+  await page.selectOption("#posture", "turned");
+  assert.equal(await page.evaluate(() => window.cpgBiped.settings().posture), "turned");
+  const turned = await page.evaluate(() => window.cpgBiped.physical());
+  // x1, h1, a2 (right thigh), a3 (left thigh): the right leg 0.08 rad and the left 0.04 rad
+  // further forward, the hip lower.
+  assert.ok(Math.abs(turned[2] - (taga[2] - 0.08)) < 1e-12 && Math.abs(turned[3] - (taga[3] - 0.04)) < 1e-12);
+  assert.ok(turned[1] < taga[1] - 0.003, `hip ${taga[1]} -> ${turned[1]}`);
+  const turnedCount = await testTask();
+  assert.equal(tagaCount, cli([]), "MODEL.md's posture: page and CLI differ");
+  assert.equal(turnedCount, cli(["--leg-offsets=-0.08,-0.04"]), "turned posture: page and CLI differ");
+  assert.ok(turnedCount >= tagaCount + 6, `${tagaCount} -> ${turnedCount}`);
+  assert.match(await page.evaluate(() => { document.getElementById("share").click(); return location.hash; }), /posture=turned/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -4,6 +4,7 @@
 
 use cpg_biped_core::evaluate::{run_test_task, TestTask};
 use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams};
+use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use wasm_bindgen::prelude::*;
 
@@ -24,10 +25,25 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
     Ok(t)
 }
 
-/// Model parameters of the page: defaults with u0 and slope.
-fn model(u0: f64, slope_deg: f64) -> Result<ModelParams, JsError> {
+/// Model parameters of the page: defaults with u0, slope and the legs of the initial
+/// posture turned by `leg_offsets` (right, left; rad).
+fn model(u0: f64, slope_deg: f64, leg_offsets: &[f64]) -> Result<ModelParams, JsError> {
     let mut m = ModelParams::default();
     m.oscillator.u0 = u0;
+    let [right, left] = leg_offsets[..] else {
+        return Err(JsError::new(&format!(
+            "legOffsets: expected 2 numbers (right, left), got {}",
+            leg_offsets.len()
+        )));
+    };
+    m.posture = m
+        .posture
+        .with_leg_offsets(
+            [right, left],
+            ["legOffsets[0] (right leg)", "legOffsets[1] (left leg)"],
+            &m.body,
+        )
+        .map_err(js)?;
     if !slope_deg.is_finite() {
         return Err(JsError::new(&format!(
             "slope: must be finite, got {slope_deg}"
@@ -52,6 +68,12 @@ pub fn presets() -> String {
     serde_json::Value::Object(map).to_string()
 }
 
+/// The leg offsets (right, left; rad) calibrated on the paper's level-ground cells.
+#[wasm_bindgen(js_name = calibratedLegOffsets)]
+pub fn calibrated_leg_offsets() -> Vec<f64> {
+    CALIBRATED_LEG_OFFSETS.to_vec()
+}
+
 /// The walker being animated: a core `Simulation` under the θ actor.
 #[wasm_bindgen]
 pub struct Walker {
@@ -61,18 +83,21 @@ pub struct Walker {
 
 #[wasm_bindgen]
 impl Walker {
-    /// A walker at the initial posture. `theta` has 9 entries; `perturb` randomises the
+    /// A walker at the initial posture, its legs turned by `leg_offsets` (right, left; rad;
+    /// `[0, 0]` is MODEL.md's posture). `theta` has 9 entries; `perturb` randomises the
     /// initial leg angles from `seed`.
     #[wasm_bindgen(constructor)]
     pub fn new(
         theta: &[f64],
         u0: f64,
         slope_deg: f64,
+        leg_offsets: &[f64],
         seed: u32,
         perturb: bool,
     ) -> Result<Walker, JsError> {
         let theta = theta_from(theta)?;
-        let mut sim = Simulation::new(model(u0, slope_deg)?, seed as u64).map_err(js)?;
+        let mut sim =
+            Simulation::new(model(u0, slope_deg, leg_offsets)?, seed as u64).map_err(js)?;
         sim.reset(Some(seed as u64), perturb);
         Ok(Walker { sim, theta })
     }
@@ -174,11 +199,18 @@ pub struct Trainer {
 
 #[wasm_bindgen]
 impl Trainer {
-    /// A learner from `theta` (9 numbers) on a slope, with the default hyper-parameters.
+    /// A learner from `theta` (9 numbers) on a slope, from the posture of `leg_offsets`
+    /// (as for `Walker`), with the default hyper-parameters.
     #[wasm_bindgen(constructor)]
-    pub fn new(theta: &[f64], u0: f64, slope_deg: f64, seed: u32) -> Result<Trainer, JsError> {
+    pub fn new(
+        theta: &[f64],
+        u0: f64,
+        slope_deg: f64,
+        leg_offsets: &[f64],
+        seed: u32,
+    ) -> Result<Trainer, JsError> {
         let learner = Learner::new(
-            model(u0, slope_deg)?,
+            model(u0, slope_deg, leg_offsets)?,
             LearnerParams::default(),
             theta_from(theta)?,
             seed as u64,
@@ -225,13 +257,15 @@ impl Trainer {
     }
 }
 
-/// The test task: `trials` runs of at most `limit_s` from randomised starts; returns
+/// The test task: `trials` runs of at most `limit_s` from randomised starts around the
+/// posture of `leg_offsets` (as for `Walker`); returns
 /// {"successes", "trials", "mean_walk_time_s"} as JSON.
 #[wasm_bindgen(js_name = testTask)]
 pub fn test_task(
     theta: &[f64],
     u0: f64,
     slope_deg: f64,
+    leg_offsets: &[f64],
     trials: u32,
     limit_s: f64,
     seed: u32,
@@ -243,6 +277,6 @@ pub fn test_task(
         seed: seed as u64,
         perturb: true,
     };
-    let s = run_test_task(&model(u0, slope_deg)?, &task).map_err(js)?;
+    let s = run_test_task(&model(u0, slope_deg, leg_offsets)?, &task).map_err(js)?;
     serde_json::to_string(&s).map_err(js)
 }
