@@ -184,8 +184,8 @@ fromht() {
     --learner "$d/learner.json" --quiet "${@:5}"
   for f in checkpoint best; do terrains "fromht $1 seed $2 $f" "$d/$f.json" "${@:5}"; done
 }
-for seed in 1 2 3; do fromht slope "$seed" 5.7 15000; done
-for seed in 1 2 3 4 5 6 7 8 9 10; do fromht slope-turned "$seed" 5.7 15000 "$TURNED"; done
+for seed in 1 2 3 4 5 6; do fromht slope "$seed" 5.7 15000; done
+for seed in 1 2 3 4 5 6 7 8 9 10 11 12 13; do fromht slope-turned "$seed" 5.7 15000 "$TURNED"; done
 # The same from the turned posture with eq. 14's TD critic: the default learner, and θ9 fixed
 # at 0.1 with the warm-up.
 for seed in 1 2 3; do
