@@ -31,9 +31,10 @@ fn main() {
             .map(|&dr| {
                 let mut m = ModelParams::default();
                 m.terrain = Terrain::slope(slope);
-                let p = m.posture;
-                m.posture =
-                    p.with_leg_angles(p.right_leg_angle + dr, p.left_leg_angle + dl, &m.body);
+                m.posture = m
+                    .posture
+                    .with_leg_offsets([dr, dl], ["dR", "dL"], &m.body)
+                    .unwrap();
                 let task = TestTask {
                     theta: preset.theta(variance),
                     trials: if variance > 0.0 { trials } else { 1 },
