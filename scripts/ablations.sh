@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.11 and the slope-start and posture rows of
-# §2. Long (≈ 10 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
+# The learner ablations of docs/results.md §3.4–3.12 and the slope-start and posture rows of
+# §2. Long (≈ 11 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
 # runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -205,4 +205,33 @@ for t in ht rl rl-flat rl-slope; do terrains "$t" "$t"; terrains "$t turned" "$t
 for w in "$OUT/chain-lstd-seed9/checkpoint.json" "$OUT/chain-lstd-seed11/checkpoint.json" \
   "$OUT/retrain-from19-seed1/checkpoint.json" "$OUT/retrain-chain-seed7/best.json"; do
   terrains "$w" "$w"
+done
+# §3.12: eq. 14's TD(λ) critic with iterate averaging (the actor reads r̄, the mean of r over
+# the last 1,000 critic episodes): replayed at fixed θ against g_MC, then in the loop in
+# place of the least-squares critic (the chain's second stage and the 5.7° up-slope).
+for at in "5.7 8000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.1" \
+  "0 8000 0.05 0.33 1.54 0.15 0.75 0.45 0.74 0.34 3.02 0.1"; do
+  # shellcheck disable=SC2086
+  for m in GC_LSTD GC_TD; do
+    env "$m=1" cargo run --release -q -p cpg-biped-core --example gradient_check -- $at \
+      | tee -a "$OUT/td-averaging-check.txt"
+  done
+done
+AVG='"trace_decay":0.99,"critic_rate":0.01,"critic_averaging_episodes":1000'
+for seed in 1 2 3 4 5 6 7 8; do
+  d="$OUT/chain-td-averaged-seed$seed"
+  mkdir -p "$d" && echo "{$AVG,$F01,$W1K}" > "$d/learner.json"
+  $B train --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
+    --episodes 50000 --seed "$seed" --out "$d" --learner "$d/learner.json" --quiet
+  for f in checkpoint best; do
+    echo "chain td averaged seed $seed $f: $($B evaluate --theta "$d/$f.json" --variance 0.01 --limit 1000 --json)" \
+      | tee -a "$OUT/summary.txt"
+  done
+done
+for seed in 1 2 3 4 5 6; do
+  d="$OUT/fromht-slope-td-averaged-seed$seed"
+  mkdir -p "$d" && echo "{$AVG,$F01,$W1K}" > "$d/learner.json"
+  $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
+    --learner "$d/learner.json" --quiet
+  for f in checkpoint best; do terrains "fromht slope td averaged seed $seed $f" "$d/$f.json"; done
 done

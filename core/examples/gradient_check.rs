@@ -10,6 +10,9 @@
 //! - with `GC_LSTD=1`: the least-squares TD(λ) critic of the same episodes (LSTD, the fixed
 //!   point the TD critic of eq. 14 tends to), for λ = 0.9, 0.99, 1, and how its actor
 //!   direction and g_MC agree between the two halves of the episodes;
+//! - with `GC_TD=1`: the episodes replayed in order through eq. 14's TD(λ) critic for several
+//!   step sizes, and the actor direction of its last r and of r averaged over the last
+//!   250, 1,000 and 4,000 episodes, against g_MC (the critic averaging of §3.12);
 //! - with `GC_FALL_HEIGHT=H`: a fall at a hip height of H m instead of MODEL.md's 0.7 m.
 //!
 //! Usage: gradient_check SLOPE_DEG EPISODES H THETA1..THETA9 [CHECKPOINT...] (with several
@@ -81,6 +84,69 @@ fn lstd_critic(episodes: &[Episode], alpha0: f64, lambda: f64) -> Option<ParamVe
         }
     }
     solve_lstd(&a, &b)
+}
+
+/// Replays the episodes in order through eq. 14's TD(λ) critic (α learnt from 0 as in the
+/// learner) for several step sizes, and prints the cosine with g_MC of the actor direction
+/// of the last r and of r averaged per episode with a memory of M episodes
+/// (r̄ ← r̄ + (r − r̄)/min(k, M)), after 1,000, 2,000, 4,000, … episodes.
+fn td_replay(episodes: &[Episode], g_mc: &ParamVector) {
+    let configs: &[(f64, f64, bool)] = &[
+        (0.9, 0.05, true),
+        (0.99, 0.05, true),
+        (0.99, 0.01, true),
+        (0.99, 0.002, true),
+        (1.0, 0.01, true),
+        (0.99, 1e-5, false),
+        (0.99, 1e-6, false),
+    ];
+    const MEMORIES: [f64; 3] = [250.0, 1000.0, 4000.0];
+    for &(lambda, rate, normalize) in configs {
+        let (mut r, mut alpha) = (ParamVector::zeros(), 0.0);
+        let mut r_mean = [ParamVector::zeros(); 3];
+        let mut line = format!("TD λ = {lambda}, γ = {rate:e}, normalised {normalize}:");
+        for (k, e) in episodes.iter().enumerate() {
+            let mut z = ParamVector::zeros();
+            let len = e.costs.len();
+            for t in 0..len {
+                let next = if t + 1 < len {
+                    e.psis[t + 1]
+                } else if e.fell {
+                    ParamVector::zeros()
+                } else {
+                    break;
+                };
+                let delta = e.costs[t] + r.dot(&next) - r.dot(&e.psis[t]) - alpha;
+                z = z * lambda + e.psis[t];
+                let step = if normalize {
+                    rate / (1.0 + z.norm_squared())
+                } else {
+                    rate
+                };
+                r += z * (step * delta);
+                alpha += 1e-3 * (e.costs[t] - alpha);
+            }
+            if !r.iter().all(|v| v.is_finite()) {
+                line += " diverged";
+                break;
+            }
+            for (mean, memory) in r_mean.iter_mut().zip(MEMORIES) {
+                *mean += (r - *mean) / memory.min(k as f64 + 1.0);
+            }
+            let seen = k + 1;
+            if seen % 1000 == 0 && (seen / 1000).is_power_of_two() {
+                let cos = |r: &ParamVector| cos8(g_mc, &actor_direction(episodes, r));
+                line += &format!(
+                    " | {seen}: last {:+.2}, M250 {:+.2}, M1000 {:+.2}, M4000 {:+.2}",
+                    cos(&r),
+                    cos(&r_mean[0]),
+                    cos(&r_mean[1]),
+                    cos(&r_mean[2])
+                );
+            }
+        }
+        println!("{line}");
+    }
 }
 
 fn cos8(u: &ParamVector, v: &ParamVector) -> f64 {
@@ -172,6 +238,10 @@ fn main() {
                 _ => println!("LSTD λ = {lambda}: singular"),
             }
         }
+        return;
+    }
+    if std::env::var_os("GC_TD").is_some() {
+        td_replay(&episodes, &g_mc);
         return;
     }
     // With several checkpoints: the cosine of each one's actor direction with g_MC.

@@ -88,6 +88,12 @@ pub struct LearnerParams {
     /// With `lstd_critic`: A and b are multiplied by this before each critic episode
     /// (forgetting old θ; 0.999 ≈ a memory of 1,000 critic episodes).
     pub lstd_forgetting: f64,
+    /// Iterate averaging (Polyak & Juditsky 1992), not in the paper: r still follows eq. 14
+    /// step by step, but after each critic episode r̄ ← r̄ + (r − r̄)/min(k, M), k the critic
+    /// episodes since the critic started, M this value, and the actor uses Q = r̄·ψ in eq. 17.
+    /// 0 = the actor uses r itself (the paper). TD's last r scatters around its fixed point;
+    /// r̄ is close to it (docs/results.md §3.12).
+    pub critic_averaging_episodes: u64,
 }
 
 impl Default for LearnerParams {
@@ -112,6 +118,7 @@ impl Default for LearnerParams {
             fall_penalty: 0.0,
             lstd_critic: false,
             lstd_forgetting: 0.999,
+            critic_averaging_episodes: 0,
         }
     }
 }
@@ -143,6 +150,12 @@ impl LearnerParams {
         check_positive("learner.lstd_forgetting", self.lstd_forgetting)?;
         if self.lstd_forgetting > 1.0 {
             return Err(invalid("learner.lstd_forgetting", "must lie in (0, 1]"));
+        }
+        if self.lstd_critic && self.critic_averaging_episodes > 0 {
+            return Err(invalid(
+                "learner.critic_averaging_episodes",
+                "cannot be combined with learner.lstd_critic",
+            ));
         }
         if self.lstd_critic && self.value_baseline {
             return Err(invalid(
@@ -203,6 +216,12 @@ pub struct LearnerState {
     pub lstd_a: ParamMatrix,
     #[serde(default = "ParamVector::zeros")]
     pub lstd_b: ParamVector,
+    /// r̄, the averaged critic the actor uses (only with `critic_averaging_episodes`).
+    #[serde(default = "ParamVector::zeros")]
+    pub critic_mean: ParamVector,
+    /// Critic episodes averaged into r̄ since the critic started.
+    #[serde(default)]
+    pub critic_mean_episodes: u64,
 }
 
 /// φ(s): 1, h1 − 1 m, ẋ1 − 1 m/s, ḣ1, a2..a5, Ξ4, Ξ5, ȧ2/10, ȧ3/10.
@@ -272,6 +291,8 @@ impl Learner {
                 value_weights: ValueVector::zeros(),
                 lstd_a: ParamMatrix::zeros(),
                 lstd_b: ParamVector::zeros(),
+                critic_mean: ParamVector::zeros(),
+                critic_mean_episodes: 0,
             },
         })
     }
@@ -290,6 +311,7 @@ impl Learner {
                 .lstd_a
                 .iter()
                 .chain(&state.lstd_b)
+                .chain(&state.critic_mean)
                 .any(|v| !v.is_finite())
             || !state.average_cost.is_finite()
         {
@@ -328,6 +350,8 @@ impl Learner {
         self.state.value_weights = ValueVector::zeros();
         self.state.lstd_a = ParamMatrix::zeros();
         self.state.lstd_b = ParamVector::zeros();
+        self.state.critic_mean = ParamVector::zeros();
+        self.state.critic_mean_episodes = 0;
     }
 
     /// The phase of the next episode.
@@ -354,6 +378,12 @@ impl Learner {
         self.sim.reset_with_rng(self.state.rng.clone(), p.perturb);
         let max_steps = (p.episode_s / self.sim.params().timing.control_interval).round() as u32;
         let lstd = p.lstd_critic && phase == Phase::Critic;
+        // The critic the actor reads: r̄ with iterate averaging, else r.
+        let actor_critic = if phase == Phase::Actor && p.critic_averaging_episodes > 0 {
+            self.state.critic_mean
+        } else {
+            self.state.critic
+        };
         if lstd {
             self.state.lstd_a *= p.lstd_forgetting;
             self.state.lstd_b *= p.lstd_forgetting;
@@ -388,7 +418,11 @@ impl Learner {
             };
             steps += 1;
             let psi = score_function(&theta, &outcome.feedback, &outcome.action);
-            let q = self.state.critic.dot(&psi);
+            let q = if phase == Phase::Actor {
+                actor_critic.dot(&psi)
+            } else {
+                self.state.critic.dot(&psi)
+            };
             critic_sum += q;
             cost_sum += outcome.cost;
             // TD error of the previous transition, now that Q(s_{t+1}, u_{t+1}) is known (eq. 15).
@@ -435,6 +469,12 @@ impl Learner {
             if let Some(r) = solve_lstd(&self.state.lstd_a, &self.state.lstd_b) {
                 self.state.critic = r;
             }
+        }
+        if phase == Phase::Critic && p.critic_averaging_episodes > 0 {
+            let s = &mut self.state;
+            s.critic_mean_episodes += 1;
+            let k = s.critic_mean_episodes.min(p.critic_averaging_episodes) as f64;
+            s.critic_mean += (s.critic - s.critic_mean) / k;
         }
         self.state.theta = theta;
         self.state.rng = self.sim.state().rng.clone();
@@ -504,7 +544,12 @@ impl Learner {
                 }
             }
             Phase::Actor if p.natural_gradient => {
-                *theta = actor_update(theta, 1.0, &self.state.critic, p);
+                let r = if p.critic_averaging_episodes > 0 {
+                    &self.state.critic_mean
+                } else {
+                    &self.state.critic
+                };
+                *theta = actor_update(theta, 1.0, r, p);
             }
             Phase::Actor => {
                 // θ ← θ − β·Q^r·ψ (eq. 17), each step bounded, θ9 kept in its range.

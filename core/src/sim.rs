@@ -280,7 +280,10 @@ impl Model {
     /// foot in the air at the step's start state gets its anchor moved to its ankle, then
     /// all four stages use the same anchors. Returns which feet touched the ground at the
     /// start state.
-    #[inline]
+    ///
+    /// Always inlined: in the FMU's shared library the compiler otherwise kept it a separate
+    /// function and copied the state in and out with memcpy, 25 % slower than in the core.
+    #[inline(always)]
     pub fn rk4_step(
         &self,
         x: &mut StateVector,

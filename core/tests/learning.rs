@@ -236,6 +236,118 @@ fn lstd_critic_learner_solves_after_each_critic_episode_and_resets() {
 }
 
 #[test]
+fn critic_averaging_keeps_eq14_and_feeds_the_actor_the_mean() {
+    const MEMORY: u64 = 3;
+    let params = LearnerParams {
+        critic_averaging_episodes: MEMORY,
+        critic_warmup_episodes: 5,
+        ..LearnerParams::default()
+    };
+    let mut averaged = learner_with(params, 9);
+    let mut plain = learner_with(
+        LearnerParams {
+            critic_averaging_episodes: 0,
+            ..params
+        },
+        9,
+    );
+    // r itself follows eq. 14 exactly as without averaging; r̄ is the running mean of the r
+    // after each critic episode, then exponential with memory M.
+    let mut expected_mean = ParamVector::zeros();
+    for k in 1..=5u64 {
+        let (a, b) = (
+            averaged.run_episode().unwrap(),
+            plain.run_episode().unwrap(),
+        );
+        assert_eq!((a, averaged.state().critic), (b, plain.state().critic));
+        let r = averaged.state().critic;
+        expected_mean += (r - expected_mean) / k.min(MEMORY) as f64;
+        let st = averaged.state();
+        assert_eq!(st.critic_mean_episodes, k);
+        assert!((st.critic_mean - expected_mean).norm() <= 1e-15 * expected_mean.norm());
+    }
+    assert!(averaged.state().critic_mean != averaged.state().critic);
+    // An actor episode reads r̄: with r = 0 and r̄ ≠ 0 it moves θ; without averaging r = 0
+    // leaves θ exactly in place. Natural gradient: θ moves by exactly β·r̄ per update.
+    let start = ThetaPreset::Ht.theta(0.02);
+    let mean = ParamVector::from_fn(|i, _| (i as f64 - 3.5) * 1e-3);
+    let actor_episode = |params: LearnerParams| {
+        let state = LearnerState {
+            theta: start,
+            critic: ParamVector::zeros(),
+            average_cost: 0.5,
+            episodes: 7, // odd: an actor episode (critic first)
+            rng: ChaCha8Rng::seed_from_u64(4),
+            value_weights: ValueVector::zeros(),
+            lstd_a: ParamMatrix::zeros(),
+            lstd_b: ParamVector::zeros(),
+            critic_mean: mean,
+            critic_mean_episodes: 2,
+        };
+        let mut l = Learner::from_state(ModelParams::default(), params, state).unwrap();
+        let record = l.run_episode().unwrap();
+        assert_eq!(record.phase, Phase::Actor);
+        assert_eq!(l.state().critic_mean, mean, "an actor episode changed r̄");
+        record
+    };
+    let base = LearnerParams {
+        actor_rate: 1e-3,
+        ..LearnerParams::default()
+    };
+    assert_eq!(actor_episode(base).theta, start);
+    let moved = actor_episode(LearnerParams {
+        critic_averaging_episodes: MEMORY,
+        ..base
+    });
+    assert!(
+        (0..8).all(|i| moved.theta.0[i] != start.0[i]),
+        "{:?}",
+        moved.theta
+    );
+    let natural = LearnerParams {
+        critic_averaging_episodes: MEMORY,
+        natural_gradient: true,
+        ..base
+    };
+    let record = actor_episode(natural);
+    let updates = record.steps - 1 + record.fell as u32;
+    for i in 0..8 {
+        let expected = start.0[i] - updates as f64 * base.actor_rate * mean[i];
+        assert!((record.theta.0[i] - expected).abs() < 1e-12, "θ{}", i + 1);
+    }
+    // Saved and resumed bit-identically, forgotten on re-training, refused with LSTD.
+    let saved = Checkpoint::of(&averaged).to_json();
+    let mut resumed = Checkpoint::from_json(&saved)
+        .unwrap()
+        .into_learner()
+        .unwrap();
+    for _ in 0..4 {
+        assert_eq!(
+            averaged.run_episode().unwrap(),
+            resumed.run_episode().unwrap()
+        );
+    }
+    assert_eq!(averaged.state(), resumed.state());
+    averaged.reset_critic();
+    let st = averaged.state();
+    assert_eq!(
+        (st.critic_mean, st.critic_mean_episodes),
+        (ParamVector::zeros(), 0)
+    );
+    let bad = LearnerParams {
+        lstd_critic: true,
+        critic_averaging_episodes: 10,
+        ..LearnerParams::default()
+    };
+    let err = Learner::new(ModelParams::default(), bad, start, 8).expect_err("accepted");
+    assert!(
+        err.to_string()
+            .contains("learner.critic_averaging_episodes"),
+        "{err}"
+    );
+}
+
+#[test]
 fn actor_update_moves_theta_by_beta_q_psi() {
     let theta = ThetaPreset::Ht.theta(0.05);
     let psi = ParamVector::from_fn(|i, _| (i as f64 - 4.0) * 0.3);
@@ -374,6 +486,8 @@ fn natural_gradient_ablation_steps_along_the_critic_weights() {
         value_weights: ValueVector::zeros(),
         lstd_a: ParamMatrix::zeros(),
         lstd_b: ParamVector::zeros(),
+        critic_mean: ParamVector::zeros(),
+        critic_mean_episodes: 0,
     };
     let mut l = Learner::from_state(ModelParams::default(), params, state).unwrap();
     let record = l.run_episode().unwrap();

@@ -1,5 +1,6 @@
-//! 20 s of θ_HT walking through the packaged FMU's fmi2DoStep (0.01 s steps) against the
-//! core's own control step loop.
+//! 20 s of θ_HT walking through the packaged FMU's fmi2DoStep (0.01 s steps), through the
+//! same `Instance` linked as an rlib (no dlopen, one 20 s step), and in the core's own control
+//! step loop. The first against the second isolates what the shared-library build costs.
 
 use cpg_biped::package::write_fmu;
 use cpg_biped_core::{Control, ModelParams, Simulation, ThetaPreset};
@@ -31,6 +32,15 @@ fn bench(c: &mut Criterion) {
             for i in 0..2000 {
                 inst.do_step(i as f64 * 0.01, 0.01, true).unwrap();
             }
+        })
+    });
+    group.bench_function("instance_rlib", |b| {
+        b.iter(|| {
+            let mut inst = cpg_biped::instance::Instance::new("bench", false);
+            inst.setup_experiment(0.0, None).unwrap();
+            inst.enter_initialization().unwrap();
+            inst.exit_initialization().unwrap();
+            inst.do_step(0.0, 20.0).unwrap();
         })
     });
     group.bench_function("core_step", |b| {

@@ -104,15 +104,21 @@ for (const [scheme, url] of Object.entries(targets)) {
     const { page, errors } = await open(browser.context, url());
     await page.selectOption("#preset", "rl-slope");
     await setRange(page, "theta-9", 0.012);
+    await page.selectOption("#posture", "turned");
     const saved = await page.evaluate(() => window.cpgBiped.settings());
+    assert.equal(saved.posture, "turned");
     const [download] = await Promise.all([page.waitForEvent("download"), page.click("#save-theta")]);
     const file = await download.path();
+    assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).posture, "turned");
     await page.selectOption("#preset", "zero");
+    await page.selectOption("#posture", "taga");
     assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [0, 0, 0, 0, 0, 0, 0, 0]);
     await page.setInputFiles("#load-theta", file);
     await page.waitForFunction((t) => window.cpgBiped.settings().theta[2] === t, saved.theta[2]);
     const loaded = await page.evaluate(() => window.cpgBiped.settings());
     assert.deepEqual(loaded.theta, saved.theta);
+    assert.equal(loaded.posture, "turned", "the θ file's posture was not restored");
+    assert.equal(await page.inputValue("#posture"), "turned");
     assert.equal(await page.inputValue("#theta-3"), String(saved.theta[2]));
 
     await page.setInputFiles("#load-theta", { name: "broken.json", mimeType: "application/json", buffer: Buffer.from("{\"theta\": [1, 2,") });
@@ -121,6 +127,10 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
     await page.setInputFiles("#load-theta", { name: "wrong.json", mimeType: "application/json", buffer: Buffer.from("{\"theta\": [1, 2]}") });
     await page.waitForFunction(() => /wrong\.json/.test(document.getElementById("error").textContent));
+    assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
+    const badPosture = JSON.stringify({ theta: saved.theta, posture: "sideways" });
+    await page.setInputFiles("#load-theta", { name: "posture.json", mimeType: "application/json", buffer: Buffer.from(badPosture) });
+    await page.waitForFunction(() => /posture\.json.*posture must be one of taga, turned/.test(document.getElementById("error").textContent));
     assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
     assert.deepEqual(errors, []);
     await page.close();
@@ -134,6 +144,7 @@ test("http: the start posture turns the legs; the test task matches the CLI's", 
   await page.selectOption("#preset", "rl-flat");
   await setRange(page, "theta-9", 0.01);
   await setRange(page, "slope", 0); // earlier tests on this origin left a slope in storage
+  await page.selectOption("#posture", "taga"); // and a posture (the θ file round trip)
   await page.fill("#trials", "20");
   const testTask = async () => {
     await page.evaluate(() => { document.getElementById("test-result").textContent = ""; });
