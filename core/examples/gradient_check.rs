@@ -63,6 +63,21 @@ fn likelihood_ratio_gradient(episodes: &[Episode], alpha0: f64) -> ParamVector {
     g / episodes.len() as f64
 }
 
+/// The learnt transitions of an episode, (ψ_t, ψ_{t+1}, c_t): after a fall the last one has
+/// ψ_{t+1} = 0 (terminal); at the time limit it is left out (truncation), as in the learner.
+fn transitions(e: &Episode) -> impl Iterator<Item = (&ParamVector, ParamVector, f64)> + '_ {
+    let n = e.costs.len();
+    let learnt = if e.fell { n } else { n.saturating_sub(1) };
+    (0..learnt).map(move |t| {
+        let next = e
+            .psis
+            .get(t + 1)
+            .copied()
+            .unwrap_or_else(ParamVector::zeros);
+        (&e.psis[t], next, e.costs[t])
+    })
+}
+
 /// The LSTD(λ) solution r = A⁻¹b (with the learner's tiny ridge) of the compatible critic, A = Σ z_t(ψ_t − ψ_{t+1})ᵀ,
 /// b = Σ z_t(c_t − α0), z_t = λz_{t−1} + ψ_t; a fall is terminal (ψ_{t+1} = 0), a
 /// time-limit end a truncation (its last transition is left out), as in the learner.
@@ -70,17 +85,8 @@ fn lstd_critic(episodes: &[Episode], alpha0: f64, lambda: f64) -> Option<ParamVe
     let (mut a, mut b) = (ParamMatrix::zeros(), ParamVector::zeros());
     for e in episodes {
         let mut z = ParamVector::zeros();
-        let n = e.costs.len();
-        for t in 0..n {
-            let next = if t + 1 < n {
-                e.psis[t + 1]
-            } else if e.fell {
-                ParamVector::zeros()
-            } else {
-                break;
-            };
-            let c = e.costs[t] - alpha0;
-            lstd_accumulate(&mut a, &mut b, &mut z, &e.psis[t], &next, c, lambda);
+        for (psi, next, cost) in transitions(e) {
+            lstd_accumulate(&mut a, &mut b, &mut z, psi, &next, cost - alpha0, lambda);
         }
     }
     solve_lstd(&a, &b)
@@ -107,24 +113,16 @@ fn td_replay(episodes: &[Episode], g_mc: &ParamVector) {
         let mut line = format!("TD λ = {lambda}, γ = {rate:e}, normalised {normalize}:");
         for (k, e) in episodes.iter().enumerate() {
             let mut z = ParamVector::zeros();
-            let len = e.costs.len();
-            for t in 0..len {
-                let next = if t + 1 < len {
-                    e.psis[t + 1]
-                } else if e.fell {
-                    ParamVector::zeros()
-                } else {
-                    break;
-                };
-                let delta = e.costs[t] + r.dot(&next) - r.dot(&e.psis[t]) - alpha;
-                z = z * lambda + e.psis[t];
+            for (psi, next, cost) in transitions(e) {
+                let delta = cost + r.dot(&next) - r.dot(psi) - alpha;
+                z = z * lambda + psi;
                 let step = if normalize {
                     rate / (1.0 + z.norm_squared())
                 } else {
                     rate
                 };
                 r += z * (step * delta);
-                alpha += 1e-3 * (e.costs[t] - alpha);
+                alpha += 1e-3 * (cost - alpha);
             }
             if !r.iter().all(|v| v.is_finite()) {
                 line += " diverged";

@@ -184,6 +184,20 @@ fn lstd_critic_solves_the_markov_chain() {
     assert_differential_values(&r, h1, h2);
 }
 
+/// Saves `l` as a checkpoint, reloads it, and checks that the next `episodes` episodes and
+/// the final states of both agree exactly.
+fn assert_resumes_bit_identically(l: &mut Learner, episodes: usize) {
+    let saved = Checkpoint::of(l).to_json();
+    let mut resumed = Checkpoint::from_json(&saved)
+        .unwrap()
+        .into_learner()
+        .unwrap();
+    for _ in 0..episodes {
+        assert_eq!(l.run_episode().unwrap(), resumed.run_episode().unwrap());
+    }
+    assert_eq!(l.state(), resumed.state());
+}
+
 #[test]
 fn lstd_critic_learner_solves_after_each_critic_episode_and_resets() {
     let params = LearnerParams {
@@ -207,15 +221,7 @@ fn lstd_critic_learner_solves_after_each_critic_episode_and_resets() {
     let rec = l.run_episode().unwrap();
     assert_eq!(rec.phase, Phase::Actor);
     assert_ne!(rec.theta, start);
-    let saved = Checkpoint::of(&l).to_json();
-    let mut resumed = Checkpoint::from_json(&saved)
-        .unwrap()
-        .into_learner()
-        .unwrap();
-    for _ in 0..4 {
-        assert_eq!(l.run_episode().unwrap(), resumed.run_episode().unwrap());
-    }
-    assert_eq!(l.state(), resumed.state());
+    assert_resumes_bit_identically(&mut l, 4);
     l.reset_critic();
     let st = l.state();
     assert_eq!(
@@ -316,18 +322,7 @@ fn critic_averaging_keeps_eq14_and_feeds_the_actor_the_mean() {
         assert!((record.theta.0[i] - expected).abs() < 1e-12, "θ{}", i + 1);
     }
     // Saved and resumed bit-identically, forgotten on re-training, refused with LSTD.
-    let saved = Checkpoint::of(&averaged).to_json();
-    let mut resumed = Checkpoint::from_json(&saved)
-        .unwrap()
-        .into_learner()
-        .unwrap();
-    for _ in 0..4 {
-        assert_eq!(
-            averaged.run_episode().unwrap(),
-            resumed.run_episode().unwrap()
-        );
-    }
-    assert_eq!(averaged.state(), resumed.state());
+    assert_resumes_bit_identically(&mut averaged, 4);
     averaged.reset_critic();
     let st = averaged.state();
     assert_eq!(
