@@ -217,21 +217,32 @@ for at in "5.7 8000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.1" \
       | tee -a "$OUT/td-averaging-check.txt"
   done
 done
-AVG='"trace_decay":0.99,"critic_rate":0.01,"critic_averaging_episodes":1000'
-for seed in 1 2 3 4 5 6 7 8; do
-  d="$OUT/chain-td-averaged-seed$seed"
-  mkdir -p "$d" && echo "{$AVG,$F01,$W1K}" > "$d/learner.json"
-  $B train --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
-    --episodes 50000 --seed "$seed" --out "$d" --learner "$d/learner.json" --quiet
-  for f in checkpoint best; do
-    echo "chain td averaged seed $seed $f: $($B evaluate --theta "$d/$f.json" --variance 0.01 --limit 1000 --json)" \
-      | tee -a "$OUT/summary.txt"
+for m in 1000 4000; do
+  AVG="\"trace_decay\":0.99,\"critic_rate\":0.01,\"critic_averaging_episodes\":$m"
+  for seed in 1 2 3 4 5 6 7 8; do
+    [ "$m" = 4000 ] && [ "$seed" -gt 6 ] && continue
+    d="$OUT/chain-td-averaged$m-seed$seed"
+    mkdir -p "$d" && echo "{$AVG,$F01,$W1K}" > "$d/learner.json"
+    $B train --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
+      --episodes 50000 --seed "$seed" --out "$d" --learner "$d/learner.json" --quiet
+    for f in checkpoint best; do
+      echo "chain td averaged $m seed $seed $f: $($B evaluate --theta "$d/$f.json" --variance 0.01 --limit 1000 --json)" \
+        | tee -a "$OUT/summary.txt"
+    done
+  done
+  for seed in 1 2 3 4 5 6; do
+    d="$OUT/fromht-slope-td-averaged$m-seed$seed"
+    mkdir -p "$d" && echo "{$AVG,$F01,$W1K}" > "$d/learner.json"
+    $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
+      --learner "$d/learner.json" --quiet
+    for f in checkpoint best; do terrains "fromht slope td averaged $m seed $seed $f" "$d/$f.json"; done
   done
 done
+# The control: the same TD critic, the actor reading r itself.
 for seed in 1 2 3 4 5 6; do
-  d="$OUT/fromht-slope-td-averaged-seed$seed"
-  mkdir -p "$d" && echo "{$AVG,$F01,$W1K}" > "$d/learner.json"
+  d="$OUT/fromht-slope-td99-seed$seed"
+  mkdir -p "$d" && echo "{\"trace_decay\":0.99,\"critic_rate\":0.01,$F01,$W1K}" > "$d/learner.json"
   $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
     --learner "$d/learner.json" --quiet
-  for f in checkpoint best; do terrains "fromht slope td averaged seed $seed $f" "$d/$f.json"; done
+  for f in checkpoint best; do terrains "fromht slope td99 seed $seed $f" "$d/$f.json"; done
 done
