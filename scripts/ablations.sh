@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.12 and the slope-start and posture rows of
-# §2. Long (≈ 11 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
+# §2. Long (≈ 12.5 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
 # runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
