@@ -139,16 +139,19 @@ for seed in 1 2 3 4 5; do from19 lstd "$seed" "$LSTD,$F01,$W1K"; done
 for seed in 1 2 3; do from19 td "$seed" "$F01,$W1K"; done
 # §3.8: the same second stage from the 200,000-episode run's own checkpoint; §3.9: the best
 # window of each run (best.json) beside its last θ.
-for seed in 1 2 3 4 5 6 7 8 9 10 11; do
-  d="$OUT/chain-lstd-seed$seed"
-  mkdir -p "$d" && echo "{$LSTD,$F01,$W1K}" > "$d/learner.json"
+# chain NAME SEED CRITIC: the second stage with the critic options CRITIC (JSON members),
+# θ9 fixed at 0.1 and the warm-up; test tasks of its last θ and its best window.
+chain() {
+  local d="$OUT/chain-$1-seed$2"
+  mkdir -p "$d" && echo "{$3,$F01,$W1K}" > "$d/learner.json"
   $B train --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
-    --episodes 50000 --seed "$seed" --out "$d" --learner "$d/learner.json" --quiet
-  echo "chain lstd seed $seed: $($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --limit 1000 --json)" \
+    --episodes 50000 --seed "$2" --out "$d" --learner "$d/learner.json" --quiet
+  echo "chain $1 seed $2: $($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --limit 1000 --json)" \
     | tee -a "$OUT/summary.txt"
-  echo "chain lstd seed $seed best window: $($B evaluate --theta "$d/best.json" --variance 0.01 --limit 1000 --json)" \
+  echo "chain $1 seed $2 best window: $($B evaluate --theta "$d/best.json" --variance 0.01 --limit 1000 --json)" \
     | tee -a "$OUT/summary.txt"
-done
+}
+for seed in 1 2 3 4 5 6 7 8 9 10 11; do chain lstd "$seed" "$LSTD"; done
 # §3.10: re-training (Fig. 8) with a fresh critic from the walkers of §3.8.
 retrain() {
   local d="$OUT/retrain-$1"
@@ -177,9 +180,11 @@ terrains() {
   done
 }
 TURNED=--leg-offsets=-0.08,-0.04
+# fromht NAME SEED SLOPE EPISODES [ARGS...]: from θ_HT with the critic options $CRITIC
+# (default: LSTD), θ9 fixed at 0.1 and the warm-up; every test terrain.
 fromht() {
   local d="$OUT/fromht-$1-seed$2"
-  mkdir -p "$d" && echo "{$LSTD,$F01,$W1K}" > "$d/learner.json"
+  mkdir -p "$d" && echo "{${CRITIC:-$LSTD},$F01,$W1K}" > "$d/learner.json"
   $B train --from ht --variance 0.1 --slope "$3" --episodes "$4" --seed "$2" --out "$d" \
     --learner "$d/learner.json" --quiet "${@:5}"
   for f in checkpoint best; do terrains "fromht $1 seed $2 $f" "$d/$f.json" "${@:5}"; done
@@ -221,28 +226,11 @@ for m in 1000 4000; do
   AVG="\"trace_decay\":0.99,\"critic_rate\":0.01,\"critic_averaging_episodes\":$m"
   for seed in 1 2 3 4 5 6 7 8; do
     [ "$m" = 4000 ] && [ "$seed" -gt 6 ] && continue
-    d="$OUT/chain-td-averaged$m-seed$seed"
-    mkdir -p "$d" && echo "{$AVG,$F01,$W1K}" > "$d/learner.json"
-    $B train --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
-      --episodes 50000 --seed "$seed" --out "$d" --learner "$d/learner.json" --quiet
-    for f in checkpoint best; do
-      echo "chain td averaged $m seed $seed $f: $($B evaluate --theta "$d/$f.json" --variance 0.01 --limit 1000 --json)" \
-        | tee -a "$OUT/summary.txt"
-    done
+    chain "td-averaged$m" "$seed" "$AVG"
   done
-  for seed in 1 2 3 4 5 6; do
-    d="$OUT/fromht-slope-td-averaged$m-seed$seed"
-    mkdir -p "$d" && echo "{$AVG,$F01,$W1K}" > "$d/learner.json"
-    $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
-      --learner "$d/learner.json" --quiet
-    for f in checkpoint best; do terrains "fromht slope td averaged $m seed $seed $f" "$d/$f.json"; done
-  done
+  for seed in 1 2 3 4 5 6; do CRITIC="$AVG" fromht "slope-td-averaged$m" "$seed" 5.7 15000; done
 done
 # The control: the same TD critic, the actor reading r itself.
 for seed in 1 2 3 4 5 6; do
-  d="$OUT/fromht-slope-td99-seed$seed"
-  mkdir -p "$d" && echo "{\"trace_decay\":0.99,\"critic_rate\":0.01,$F01,$W1K}" > "$d/learner.json"
-  $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
-    --learner "$d/learner.json" --quiet
-  for f in checkpoint best; do terrains "fromht slope td99 seed $seed $f" "$d/$f.json"; done
+  CRITIC='"trace_decay":0.99,"critic_rate":0.01' fromht slope-td99 "$seed" 5.7 15000
 done

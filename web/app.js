@@ -170,6 +170,7 @@
     setSlider("u0", settings.u0);
     setSlider("slope", settings.slope);
     $("preset").value = settings.preset;
+    $("posture").value = settings.posture;
   }
 
   function setSlider(id, v) {
@@ -519,8 +520,7 @@
       if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
       clearError();
       settings.u0 = u0; settings.slope = slope; settings.posture = posture;
-      $("posture").value = posture;
-      applyTheta(theta);
+      applyTheta(theta); // syncs the controls, posture included
       resetWalker();
     });
     $("save-checkpoint").onclick = () => worker.postMessage({ type: "checkpoint" });
@@ -561,7 +561,6 @@
     buildSliders();
     restoreSettings();
     syncSliders();
-    $("posture").value = settings.posture;
     wire();
     resetWalker();
     $("status").textContent = "paused";

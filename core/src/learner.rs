@@ -344,6 +344,15 @@ impl Learner {
         }
     }
 
+    /// The critic weights the actor uses: r̄ with `critic_averaging_episodes`, else r.
+    fn actor_critic(&self) -> &ParamVector {
+        if self.params.critic_averaging_episodes > 0 {
+            &self.state.critic_mean
+        } else {
+            &self.state.critic
+        }
+    }
+
     /// Re-training (Fig. 8): forget the critic (r = 0) and go on from the current actor.
     pub fn reset_critic(&mut self) {
         self.state.critic = ParamVector::zeros();
@@ -378,12 +387,6 @@ impl Learner {
         self.sim.reset_with_rng(self.state.rng.clone(), p.perturb);
         let max_steps = (p.episode_s / self.sim.params().timing.control_interval).round() as u32;
         let lstd = p.lstd_critic && phase == Phase::Critic;
-        // The critic the actor reads: r̄ with iterate averaging, else r.
-        let actor_critic = if phase == Phase::Actor && p.critic_averaging_episodes > 0 {
-            self.state.critic_mean
-        } else {
-            self.state.critic
-        };
         if lstd {
             self.state.lstd_a *= p.lstd_forgetting;
             self.state.lstd_b *= p.lstd_forgetting;
@@ -418,10 +421,10 @@ impl Learner {
             };
             steps += 1;
             let psi = score_function(&theta, &outcome.feedback, &outcome.action);
-            let q = if phase == Phase::Actor {
-                actor_critic.dot(&psi)
-            } else {
-                self.state.critic.dot(&psi)
+            // The actor reads r̄ with iterate averaging; TD (eq. 15) needs the live r.
+            let q = match phase {
+                Phase::Actor => self.actor_critic().dot(&psi),
+                Phase::Critic => self.state.critic.dot(&psi),
             };
             critic_sum += q;
             cost_sum += outcome.cost;
@@ -544,12 +547,7 @@ impl Learner {
                 }
             }
             Phase::Actor if p.natural_gradient => {
-                let r = if p.critic_averaging_episodes > 0 {
-                    &self.state.critic_mean
-                } else {
-                    &self.state.critic
-                };
-                *theta = actor_update(theta, 1.0, r, p);
+                *theta = actor_update(theta, 1.0, self.actor_critic(), p);
             }
             Phase::Actor => {
                 // θ ← θ − β·Q^r·ψ (eq. 17), each step bounded, θ9 kept in its range.
