@@ -1,0 +1,54 @@
+// Benchmark (not a test): the wasm build's speed in headless Chromium, for the README.
+// `node tests/web/speed.mjs` after scripts/build-web.sh. Prints three figures:
+// - raw: `Walker.step` in a loop on the page's main thread (θ_HT, level ground), simulated s per s;
+// - page: the page playing at speed "max" (stepping, trail, drawing), simulated s per s;
+// - training: the page's worker training from θ_HT, episodes per s (5 s episodes, one core).
+import { launch, open, serve } from "./browser.mjs";
+
+const WALL_S = Number(process.env.SPEED_WALL_S || 10);
+
+const browser = await launch();
+const server = await serve();
+try {
+  const { page, errors } = await open(browser.context, server.url);
+  await page.selectOption("#posture", "taga");
+
+  const raw = await page.evaluate((wallS) => {
+    const ht = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0];
+    let simulated = 0;
+    const t0 = performance.now();
+    while (performance.now() - t0 < wallS * 1000) {
+      const w = new wasm_bindgen.Walker(new Float64Array(ht), 5.5, 0, new Float64Array([0, 0]), 1, false);
+      w.step(2000); // 20 s of model time
+      simulated += w.time();
+      w.free();
+    }
+    return simulated / ((performance.now() - t0) / 1000);
+  }, WALL_S);
+
+  await page.selectOption("#speed", "max");
+  await page.click("#play");
+  const t0 = await page.evaluate(() => [performance.now(), window.cpgBiped.walkerTime()]);
+  await page.waitForTimeout(WALL_S * 1000);
+  const t1 = await page.evaluate(() => [performance.now(), window.cpgBiped.walkerTime()]);
+  if (await page.evaluate(() => window.cpgBiped.fallen())) throw new Error("the walker fell while playing");
+  await page.click("#play");
+  const pageRate = (t1[1] - t0[1]) / ((t1[0] - t0[0]) / 1000);
+
+  const episodes = async () => Number(await page.textContent("#episodes"));
+  await page.click("#train-toggle");
+  await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) > 0, null, { timeout: 30000 });
+  const e0 = [Date.now(), await episodes()];
+  await page.waitForTimeout(WALL_S * 1000);
+  const e1 = [Date.now(), await episodes()];
+  await page.click("#train-toggle");
+  const training = (e1[1] - e0[1]) / ((e1[0] - e0[0]) / 1000);
+
+  if (errors.length) throw new Error("console errors: " + errors.join("; "));
+  console.log(`raw Walker.step: ${raw.toFixed(0)} simulated s per s`);
+  console.log(`page at speed max: ${pageRate.toFixed(0)} simulated s per s`);
+  console.log(`training in the worker: ${training.toFixed(1)} episodes per s`);
+} finally {
+  await browser.close();
+  await server.close();
+}
