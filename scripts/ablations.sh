@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.12 and the slope-start and posture rows of
-# §2. Long (≈ 12.5 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
+# The learner ablations of docs/results.md §3.4–3.13 and the slope-start and posture rows of
+# §2. Long (≈ 16 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
 # runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -135,15 +135,17 @@ from19() {
     | tee -a "$OUT/summary.txt"
 }
 W1K='"critic_warmup_episodes":1000,"actor_rate":3e-5'
+# warmup: W1K with the warm-up length $WARMUP (default 1,000 episodes).
+warmup() { echo "\"critic_warmup_episodes\":${WARMUP:-1000},\"actor_rate\":3e-5"; }
 for seed in 1 2 3 4 5; do from19 lstd "$seed" "$LSTD,$F01,$W1K"; done
 for seed in 1 2 3; do from19 td "$seed" "$F01,$W1K"; done
 # §3.8: the same second stage from the 200,000-episode run's own checkpoint; §3.9: the best
 # window of each run (best.json) beside its last θ.
 # chain NAME SEED CRITIC: the second stage with the critic options CRITIC (JSON members),
-# θ9 fixed at 0.1 and the warm-up; test tasks of its last θ and its best window.
+# θ9 fixed at 0.1 and the warm-up ($WARMUP); test tasks of its last θ and its best window.
 chain() {
   local d="$OUT/chain-$1-seed$2"
-  mkdir -p "$d" && echo "{$3,$F01,$W1K}" > "$d/learner.json"
+  mkdir -p "$d" && echo "{$3,$F01,$(warmup)}" > "$d/learner.json"
   $B train --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
     --episodes 50000 --seed "$2" --out "$d" --learner "$d/learner.json" --quiet
   echo "chain $1 seed $2: $($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --limit 1000 --json)" \
@@ -153,18 +155,19 @@ chain() {
 }
 for seed in 1 2 3 4 5 6 7 8 9 10 11; do chain lstd "$seed" "$LSTD"; done
 # §3.10: re-training (Fig. 8) with a fresh critic from the walkers of §3.8.
+# retrain NAME THETA_FILE EPISODES: with the critic options $CRITIC (default: LSTD), $WARMUP.
 retrain() {
   local d="$OUT/retrain-$1"
-  mkdir -p "$d" && echo "{$LSTD,$F01,$W1K}" > "$d/learner.json"
-  $B train --from "$2/checkpoint.json" --variance 0.1 --episodes "$3" --seed 1 --out "$d" \
+  mkdir -p "$d" && echo "{${CRITIC:-$LSTD},$F01,$(warmup)}" > "$d/learner.json"
+  $B train --from "$2" --variance 0.1 --episodes "$3" --seed 1 --out "$d" \
     --learner "$d/learner.json" --quiet
   for f in checkpoint best; do
     echo "retrain $1 $f: $($B evaluate --theta "$d/$f.json" --variance 0.01 --limit 1000 --json)" \
       | tee -a "$OUT/summary.txt"
   done
 }
-retrain from19-seed1 "$OUT/from19-lstd-seed1" 150000
-retrain chain-seed7 "$OUT/chain-lstd-seed7" 100000
+retrain from19-seed1 "$OUT/from19-lstd-seed1/checkpoint.json" 150000
+retrain chain-seed7 "$OUT/chain-lstd-seed7/checkpoint.json" 100000
 # §2: Tables 1 and 2 from the turned posture.
 for t in 1 2; do
   echo "turned posture, table $t: $($B evaluate --table $t --leg-offsets=-0.08,-0.04 --json)" \
@@ -184,7 +187,7 @@ TURNED=--leg-offsets=-0.08,-0.04
 # (default: LSTD), θ9 fixed at 0.1 and the warm-up; every test terrain.
 fromht() {
   local d="$OUT/fromht-$1-seed$2"
-  mkdir -p "$d" && echo "{${CRITIC:-$LSTD},$F01,$W1K}" > "$d/learner.json"
+  mkdir -p "$d" && echo "{${CRITIC:-$LSTD},$F01,$(warmup)}" > "$d/learner.json"
   $B train --from ht --variance 0.1 --slope "$3" --episodes "$4" --seed "$2" --out "$d" \
     --learner "$d/learner.json" --quiet "${@:5}"
   for f in checkpoint best; do terrains "fromht $1 seed $2 $f" "$d/$f.json" "${@:5}"; done
@@ -224,8 +227,8 @@ for at in "5.7 8000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.1" \
 done
 for m in 1000 4000; do
   AVG="\"trace_decay\":0.99,\"critic_rate\":0.01,\"critic_averaging_episodes\":$m"
-  for seed in 1 2 3 4 5 6 7 8; do
-    [ "$m" = 4000 ] && [ "$seed" -gt 6 ] && continue
+  for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
+    [ "$m" = 1000 ] && [ "$seed" -gt 8 ] && continue
     chain "td-averaged$m" "$seed" "$AVG"
   done
   for seed in 1 2 3 4 5 6; do CRITIC="$AVG" fromht "slope-td-averaged$m" "$seed" 5.7 15000; done
@@ -234,3 +237,15 @@ done
 for seed in 1 2 3 4 5 6; do
   CRITIC='"trace_decay":0.99,"critic_rate":0.01' fromht slope-td99 "$seed" 5.7 15000
 done
+# §3.13: the averaged TD critic (M = 4,000) with a 4,000-episode warm-up on the chain and the
+# slope, on the flat 50,000-episode run, and re-training (Fig. 8) from two of its walkers.
+AVG4K='"trace_decay":0.99,"critic_rate":0.01,"critic_averaging_episodes":4000'
+for seed in 1 2 3 4 5 6 7 8 9 10; do WARMUP=4000 chain td-averaged4000-warmup4000 "$seed" "$AVG4K"; done
+for seed in 1 2 3 4 5 6; do
+  CRITIC="$AVG4K" WARMUP=4000 fromht slope-td-averaged4000-warmup4000 "$seed" 5.7 15000
+done
+CRITIC="$AVG4K" fromht flat-td-averaged4000 1 0 50000
+CRITIC="$AVG4K" WARMUP=4000 retrain td-averaged4000-chain-seed6 \
+  "$OUT/chain-td-averaged4000-seed6/checkpoint.json" 50000
+CRITIC="$AVG4K" WARMUP=4000 retrain td-averaged4000-warmup4000-chain-seed4 \
+  "$OUT/chain-td-averaged4000-warmup4000-seed4/best.json" 50000
