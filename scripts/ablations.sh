@@ -155,11 +155,12 @@ chain() {
 }
 for seed in 1 2 3 4 5 6 7 8 9 10 11; do chain lstd "$seed" "$LSTD"; done
 # §3.10: re-training (Fig. 8) with a fresh critic from the walkers of §3.8.
-# retrain NAME THETA_FILE EPISODES: with the critic options $CRITIC (default: LSTD), $WARMUP.
+# retrain NAME THETA_FILE EPISODES [SEED]: with the critic options $CRITIC (default: LSTD),
+# $WARMUP; seed 1 unless given.
 retrain() {
   local d="$OUT/retrain-$1"
   mkdir -p "$d" && echo "{${CRITIC:-$LSTD},$F01,$(warmup)}" > "$d/learner.json"
-  $B train --from "$2" --variance 0.1 --episodes "$3" --seed 1 --out "$d" \
+  $B train --from "$2" --variance 0.1 --episodes "$3" --seed "${4:-1}" --out "$d" \
     --learner "$d/learner.json" --quiet
   for f in checkpoint best; do
     echo "retrain $1 $f: $($B evaluate --theta "$d/$f.json" --variance 0.01 --limit 1000 --json)" \
@@ -245,7 +246,11 @@ for seed in 1 2 3 4 5 6; do
   CRITIC="$AVG4K" WARMUP=4000 fromht slope-td-averaged4000-warmup4000 "$seed" 5.7 15000
 done
 CRITIC="$AVG4K" fromht flat-td-averaged4000 1 0 50000
-CRITIC="$AVG4K" WARMUP=4000 retrain td-averaged4000-chain-seed6 \
-  "$OUT/chain-td-averaged4000-seed6/checkpoint.json" 50000
+for seed in 1 2; do
+  CRITIC="$AVG4K" WARMUP=4000 retrain "td-averaged4000-chain-seed6-seed$seed" \
+    "$OUT/chain-td-averaged4000-seed6/checkpoint.json" 50000 "$seed"
+done
+CRITIC="$AVG4K" WARMUP=4000 retrain td-averaged4000-chain-seed11-best \
+  "$OUT/chain-td-averaged4000-seed11/best.json" 50000
 CRITIC="$AVG4K" WARMUP=4000 retrain td-averaged4000-warmup4000-chain-seed4 \
   "$OUT/chain-td-averaged4000-warmup4000-seed4/best.json" 50000
