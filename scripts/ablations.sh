@@ -134,11 +134,10 @@ from19() {
   echo "from19 $1 seed $2: $($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --limit 1000 --json)" \
     | tee -a "$OUT/summary.txt"
 }
-W1K='"critic_warmup_episodes":1000,"actor_rate":3e-5'
-# warmup: W1K with the warm-up length $WARMUP (default 1,000 episodes).
+# warmup: the warm-up of $WARMUP critic-only episodes (default 1,000) and β = 3e-5.
 warmup() { echo "\"critic_warmup_episodes\":${WARMUP:-1000},\"actor_rate\":3e-5"; }
-for seed in 1 2 3 4 5; do from19 lstd "$seed" "$LSTD,$F01,$W1K"; done
-for seed in 1 2 3; do from19 td "$seed" "$F01,$W1K"; done
+for seed in 1 2 3 4 5; do from19 lstd "$seed" "$LSTD,$F01,$(warmup)"; done
+for seed in 1 2 3; do from19 td "$seed" "$F01,$(warmup)"; done
 # §3.8: the same second stage from the 200,000-episode run's own checkpoint; §3.9: the best
 # window of each run (best.json) beside its last θ.
 # chain NAME SEED CRITIC: the second stage with the critic options CRITIC (JSON members),
@@ -203,7 +202,7 @@ for seed in 1 2 3; do
     --quiet "$TURNED"
   for f in checkpoint best; do terrains "fromht slope turned td default seed $seed $f" "$d/$f.json" "$TURNED"; done
   d="$OUT/fromht-slope-turned-td-seed$seed"
-  mkdir -p "$d" && echo "{$F01,$W1K}" > "$d/learner.json"
+  mkdir -p "$d" && echo "{$F01,$(warmup)}" > "$d/learner.json"
   $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
     --learner "$d/learner.json" --quiet "$TURNED"
   for f in checkpoint best; do terrains "fromht slope turned td seed $seed $f" "$d/$f.json" "$TURNED"; done
@@ -226,8 +225,10 @@ for at in "5.7 8000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.1" \
       | tee -a "$OUT/td-averaging-check.txt"
   done
 done
+# averaged M: eq. 14's critic at λ = 0.99, γ = 0.01, the actor reading r̄ over M critic episodes.
+averaged() { echo "\"trace_decay\":0.99,\"critic_rate\":0.01,\"critic_averaging_episodes\":$1"; }
 for m in 1000 4000; do
-  AVG="\"trace_decay\":0.99,\"critic_rate\":0.01,\"critic_averaging_episodes\":$m"
+  AVG=$(averaged "$m")
   for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
     [ "$m" = 1000 ] && [ "$seed" -gt 8 ] && continue
     chain "td-averaged$m" "$seed" "$AVG"
@@ -240,7 +241,7 @@ for seed in 1 2 3 4 5 6; do
 done
 # §3.13: the averaged TD critic (M = 4,000) with a 4,000-episode warm-up on the chain and the
 # slope, on the flat 50,000-episode run, and re-training (Fig. 8) from two of its walkers.
-AVG4K='"trace_decay":0.99,"critic_rate":0.01,"critic_averaging_episodes":4000'
+AVG4K=$(averaged 4000)
 for seed in 1 2 3 4 5 6 7 8 9 10; do WARMUP=4000 chain td-averaged4000-warmup4000 "$seed" "$AVG4K"; done
 for seed in 1 2 3 4 5 6; do
   CRITIC="$AVG4K" WARMUP=4000 fromht slope-td-averaged4000-warmup4000 "$seed" 5.7 15000
