@@ -14,7 +14,7 @@ try {
   await page.selectOption("#posture", "taga");
 
   const raw = await page.evaluate((wallS) => {
-    const ht = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0];
+    const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]); // θ9 = 0: deterministic
     let simulated = 0;
     const t0 = performance.now();
     while (performance.now() - t0 < wallS * 1000) {
