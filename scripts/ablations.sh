@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.13 and the slope-start and posture rows of
-# §2. Long (≈ 16 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
+# The learner ablations of docs/results.md §3.4–3.14 and the slope-start and posture rows of
+# §2. Long (≈ 18 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
 # runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -242,16 +242,55 @@ done
 # §3.13: the averaged TD critic (M = 4,000) with a 4,000-episode warm-up on the chain and the
 # slope, on the flat 50,000-episode run, and re-training (Fig. 8) from two of its walkers.
 AVG4K=$(averaged 4000)
+# retrain_w NAME THETA_FILE EPISODES [SEED]: retrain with "W", the averaged critic (M = 4,000)
+# and 4,000 warm-up episodes.
+retrain_w() { CRITIC="$AVG4K" WARMUP=4000 retrain "$@"; }
 for seed in 1 2 3 4 5 6 7 8 9 10; do WARMUP=4000 chain td-averaged4000-warmup4000 "$seed" "$AVG4K"; done
 for seed in 1 2 3 4 5 6; do
   CRITIC="$AVG4K" WARMUP=4000 fromht slope-td-averaged4000-warmup4000 "$seed" 5.7 15000
 done
 CRITIC="$AVG4K" fromht flat-td-averaged4000 1 0 50000
 for seed in 1 2; do
-  CRITIC="$AVG4K" WARMUP=4000 retrain "td-averaged4000-chain-seed6-seed$seed" \
+  retrain_w "td-averaged4000-chain-seed6-seed$seed" \
     "$OUT/chain-td-averaged4000-seed6/checkpoint.json" 50000 "$seed"
 done
-CRITIC="$AVG4K" WARMUP=4000 retrain td-averaged4000-chain-seed11-best \
+retrain_w td-averaged4000-chain-seed11-best \
   "$OUT/chain-td-averaged4000-seed11/best.json" 50000
-CRITIC="$AVG4K" WARMUP=4000 retrain td-averaged4000-warmup4000-chain-seed4 \
+retrain_w td-averaged4000-warmup4000-chain-seed4 \
   "$OUT/chain-td-averaged4000-warmup4000-seed4/best.json" 50000
+# §3.14: re-training seed 2 of chain seed 6 continued to the paper's 150,000 episodes; a third
+# re-training seed and its best window re-trained again; the re-trained seed-4 window
+# re-trained again (two seeds); the W chain's seed 6 re-trained, and its best window again (two
+# seeds); 10 s episodes on the W chain;
+# one stage of the averaged learner from θ ≈ 0.
+d="$OUT/retrain-td-averaged4000-chain-seed6-seed2"
+rm -rf "$d-150k" && cp -r "$d" "$d-150k" && $B train --resume "$d-150k" --episodes 100000 --quiet
+for f in checkpoint best; do
+  echo "retrain td-averaged4000-chain-seed6-seed2-150k $f: $($B evaluate --theta "$d-150k/$f.json" \
+    --variance 0.01 --limit 1000 --json)" | tee -a "$OUT/summary.txt"
+done
+retrain_w td-averaged4000-chain-seed6-seed3 \
+  "$OUT/chain-td-averaged4000-seed6/checkpoint.json" 50000 3
+retrain_w td-averaged4000-chain-seed6-seed3-twice \
+  "$OUT/retrain-td-averaged4000-chain-seed6-seed3/best.json" 50000
+for seed in 1 2; do
+  retrain_w "td-averaged4000-warmup4000-chain-seed4-twice-seed$seed" \
+    "$OUT/retrain-td-averaged4000-warmup4000-chain-seed4/best.json" 50000 "$seed"
+done
+retrain_w td-averaged4000-warmup4000-chain-seed6 \
+  "$OUT/chain-td-averaged4000-warmup4000-seed6/checkpoint.json" 50000
+for seed in 1 2; do
+  retrain_w "td-averaged4000-warmup4000-chain-seed6-twice-seed$seed" \
+    "$OUT/retrain-td-averaged4000-warmup4000-chain-seed6/best.json" 50000 "$seed"
+done
+for seed in 1 2; do
+  WARMUP=4000 chain td-averaged4000-warmup4000-episode10s "$seed" "$AVG4K,\"episode_s\":10"
+done
+for seed in 1 2; do
+  zero "td-averaged4000-seed$seed" "$AVG4K,$F01,$(warmup)" "$seed" 150000
+  for f in checkpoint best; do
+    echo "zero td-averaged4000-seed$seed $f, θ9 = 0.01: $($B evaluate --theta \
+      "$OUT/zero-td-averaged4000-seed$seed/$f.json" --variance 0.01 --limit 1000 --json)" \
+      | tee -a "$OUT/summary.txt"
+  done
+done
