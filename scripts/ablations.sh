@@ -258,8 +258,8 @@ retrain_w td-averaged4000-chain-seed11-best \
   "$OUT/chain-td-averaged4000-seed11/best.json" 50000
 retrain_w td-averaged4000-warmup4000-chain-seed4 \
   "$OUT/chain-td-averaged4000-warmup4000-seed4/best.json" 50000
-# §3.14: re-training seed 2 of chain seed 6 continued to the paper's 150,000 episodes; a third
-# re-training seed and its best window re-trained again; the re-trained seed-4 window
+# §3.14: re-training seed 2 of chain seed 6 continued to the paper's 150,000 episodes; re-training
+# seeds 3 and 4, and seed 3's best window re-trained again; the re-trained seed-4 window
 # re-trained again (two seeds); the W chain's seed 6 re-trained, and its best window again (two
 # seeds); 10 s episodes on the W chain;
 # one stage of the averaged learner from θ ≈ 0.
@@ -269,8 +269,10 @@ for f in checkpoint best; do
   echo "retrain td-averaged4000-chain-seed6-seed2-150k $f: $($B evaluate --theta "$d-150k/$f.json" \
     --variance 0.01 --limit 1000 --json)" | tee -a "$OUT/summary.txt"
 done
-retrain_w td-averaged4000-chain-seed6-seed3 \
-  "$OUT/chain-td-averaged4000-seed6/checkpoint.json" 50000 3
+for seed in 3 4; do
+  retrain_w "td-averaged4000-chain-seed6-seed$seed" \
+    "$OUT/chain-td-averaged4000-seed6/checkpoint.json" 50000 "$seed"
+done
 retrain_w td-averaged4000-chain-seed6-seed3-twice \
   "$OUT/retrain-td-averaged4000-chain-seed6-seed3/best.json" 50000
 for seed in 1 2; do

@@ -27,6 +27,9 @@ case "$critic" in
     retrain_warmup=4000 ;;
   *) echo "CRITIC must be lstd or td-averaged, not '$critic'" >&2; exit 2 ;;
 esac
+case "$retrain" in
+  '' | *[!0-9]*) echo "RETRAIN must be a whole number of episodes, not '$retrain'" >&2; exit 2 ;;
+esac
 cargo build -q --release -p cpg-biped-cli
 mkdir -p "$out"
 echo "{$held}" > "$out/stage1.json"
