@@ -153,6 +153,14 @@ chain() {
     | tee -a "$OUT/summary.txt"
 }
 for seed in 1 2 3 4 5 6 7 8 9 10 11; do chain lstd "$seed" "$LSTD"; done
+# walk1000 LABEL DIR: the 1000 s test task (θ9 = 0.01) of DIR's last θ and of its best window,
+# one summary line each ("LABEL checkpoint: …", "LABEL best: …").
+walk1000() {
+  for f in checkpoint best; do
+    echo "$1 $f: $($B evaluate --theta "$2/$f.json" --variance 0.01 --limit 1000 --json)" \
+      | tee -a "$OUT/summary.txt"
+  done
+}
 # §3.10: re-training (Fig. 8) with a fresh critic from the walkers of §3.8.
 # retrain NAME THETA_FILE EPISODES [SEED]: with the critic options $CRITIC (default: LSTD),
 # $WARMUP; seed 1 unless given.
@@ -161,10 +169,7 @@ retrain() {
   mkdir -p "$d" && echo "{${CRITIC:-$LSTD},$F01,$(warmup)}" > "$d/learner.json"
   $B train --from "$2" --variance 0.1 --episodes "$3" --seed "${4:-1}" --out "$d" \
     --learner "$d/learner.json" --quiet
-  for f in checkpoint best; do
-    echo "retrain $1 $f: $($B evaluate --theta "$d/$f.json" --variance 0.01 --limit 1000 --json)" \
-      | tee -a "$OUT/summary.txt"
-  done
+  walk1000 "retrain $1" "$d"
 }
 retrain from19-seed1 "$OUT/from19-lstd-seed1/checkpoint.json" 150000
 retrain chain-seed7 "$OUT/chain-lstd-seed7/checkpoint.json" 100000
@@ -265,10 +270,7 @@ retrain_w td-averaged4000-warmup4000-chain-seed4 \
 # one stage of the averaged learner from θ ≈ 0.
 d="$OUT/retrain-td-averaged4000-chain-seed6-seed2"
 rm -rf "$d-150k" && cp -r "$d" "$d-150k" && $B train --resume "$d-150k" --episodes 100000 --quiet
-for f in checkpoint best; do
-  echo "retrain td-averaged4000-chain-seed6-seed2-150k $f: $($B evaluate --theta "$d-150k/$f.json" \
-    --variance 0.01 --limit 1000 --json)" | tee -a "$OUT/summary.txt"
-done
+walk1000 "retrain td-averaged4000-chain-seed6-seed2-150k" "$d-150k"
 for seed in 3 4; do
   retrain_w "td-averaged4000-chain-seed6-seed$seed" \
     "$OUT/chain-td-averaged4000-seed6/checkpoint.json" 50000 "$seed"
@@ -290,9 +292,5 @@ for seed in 1 2; do
 done
 for seed in 1 2; do
   zero "td-averaged4000-seed$seed" "$AVG4K,$F01,$(warmup)" "$seed" 150000
-  for f in checkpoint best; do
-    echo "zero td-averaged4000-seed$seed $f, θ9 = 0.01: $($B evaluate --theta \
-      "$OUT/zero-td-averaged4000-seed$seed/$f.json" --variance 0.01 --limit 1000 --json)" \
-      | tee -a "$OUT/summary.txt"
-  done
+  walk1000 "zero td-averaged4000-seed$seed, θ9 = 0.01," "$OUT/zero-td-averaged4000-seed$seed"
 done
