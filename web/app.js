@@ -13,8 +13,9 @@
   const POSTURES = ["taga", "turned"]; // values of the #posture select
 
   let PRESETS = null;
+  let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
   let walker = null;
-  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, posture: "taga", preset: "ht" };
+  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, posture: "taga", preset: "ht", learner: "default" };
   let playing = false;
   let lastFrame = 0;
   let owed = 0;
@@ -49,6 +50,7 @@
     const module = await WebAssembly.compile(decodeBase64(CPG_WASM_BASE64));
     await wasm_bindgen({ module_or_path: module });
     PRESETS = JSON.parse(wasm_bindgen.presets());
+    LEARNERS = JSON.parse(wasm_bindgen.learnerPresets());
     startWorker(module);
     return module;
   }
@@ -79,7 +81,7 @@
         } else if (m.type === "start") {
           await ready;
           if (m.checkpoint) trainer = wasm_bindgen.Trainer.fromCheckpoint(m.checkpoint);
-          else if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.u0, m.slope, new Float64Array(m.legs), m.seed);
+          else if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.u0, m.slope, new Float64Array(m.legs), m.seed, m.learner);
           running = true;
           loop();
         } else if (m.type === "stop") {
@@ -92,7 +94,7 @@
         } else if (m.type === "load") {
           await ready;
           trainer = wasm_bindgen.Trainer.fromCheckpoint(m.json);
-          post({ type: "loaded", theta: Array.from(trainer.theta()), episodes: trainer.episodes() });
+          post({ type: "loaded", theta: Array.from(trainer.theta()), episodes: trainer.episodes(), learner: JSON.parse(m.json).learner });
         } else if (m.type === "test") {
           await ready;
           const t0 = performance.now();
@@ -137,6 +139,7 @@
       download("cpg-biped-checkpoint.json", m.json);
     } else if (m.type === "loaded") {
       trainerFresh = false;
+      showLearner(m.learner);
       $("episodes").textContent = String(m.episodes);
       applyTheta(m.theta, { fromTrainer: true });
     } else if (m.type === "error") {
@@ -147,6 +150,30 @@
   }
 
   // ---------- settings, sliders, persistence ----------
+  /** Shows a loaded checkpoint's hyper-parameters in the learner choice: its preset, or "checkpoint". */
+  function showLearner(params) {
+    const text = JSON.stringify(params);
+    const same = (a) => Object.keys(a).length === Object.keys(params).length && Object.keys(a).every((k) => a[k] === params[k]);
+    let name = Object.keys(LEARNERS).find((n) => same(LEARNERS[n]));
+    if (!name) {
+      name = "checkpoint";
+      if (!(name in LEARNERS)) $("learner").append(Object.assign(document.createElement("option"), { value: name, textContent: "the checkpoint's" }));
+      LEARNERS[name] = params;
+      $("learner").querySelector('option[value="checkpoint"]').title = text;
+    }
+    settings.learner = name;
+    $("learner").value = name;
+    persist();
+  }
+
+  function buildLearnerChoice() {
+    for (const [name, params] of Object.entries(LEARNERS)) {
+      const option = document.createElement("option");
+      Object.assign(option, { value: name, textContent: name, title: JSON.stringify(params) });
+      $("learner").append(option);
+    }
+  }
+
   function buildSliders() {
     const box = $("sliders");
     const rows = THETA_LABELS.map((label, i) => ({ id: "theta-" + (i + 1), label, min: i === 8 ? 0 : THETA_RANGE.min, max: i === 8 ? 0.2 : THETA_RANGE.max, step: i === 8 ? 0.001 : THETA_RANGE.step }));
@@ -171,6 +198,7 @@
     setSlider("slope", settings.slope);
     $("preset").value = settings.preset;
     $("posture").value = settings.posture;
+    $("learner").value = settings.learner;
   }
 
   function setSlider(id, v) {
@@ -212,7 +240,7 @@
   function restoreSettings() {
     const hash = new URLSearchParams(location.hash.slice(1));
     if (hash.has("theta")) {
-      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), posture: hash.get("posture") ?? "taga", preset: "custom" };
+      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), posture: hash.get("posture") ?? "taga", preset: "custom", learner: "default" };
       if (s.theta.length === 8) s.theta.push(0);
       if (validSettings(s)) { settings = s; return; }
       showError("the link's θ, u0, slope or posture is not valid; using the defaults");
@@ -221,6 +249,7 @@
       const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
       if (s && s.posture === undefined) s.posture = "taga"; // saved before the posture choice
       if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
+      if (!(settings.learner in LEARNERS)) settings.learner = "default"; // saved before the learner choice
     } catch (e) { /* ignore a corrupt entry */ }
   }
 
@@ -424,7 +453,7 @@
       const theta = settings.theta.slice();
       theta[8] = Math.max(theta[8], 0.02); // the learner explores: θ9 above its floor
       if (trainerFresh) { curve = []; $("episodes").textContent = "0"; }
-      worker.postMessage({ type: "start", theta, u0: settings.u0, slope: settings.slope, legs: Array.from(legOffsets()), seed: 1, fresh: trainerFresh, checkpoint: pendingCheckpoint });
+      worker.postMessage({ type: "start", theta, u0: settings.u0, slope: settings.slope, legs: Array.from(legOffsets()), seed: 1, learner: JSON.stringify(LEARNERS[settings.learner]), fresh: trainerFresh, checkpoint: pendingCheckpoint });
       pendingCheckpoint = null;
       trainerFresh = false;
       setTraining(true);
@@ -501,6 +530,11 @@
       resetWalker();
       persist();
     };
+    $("learner").onchange = () => {
+      settings.learner = $("learner").value;
+      trainerFresh = true;
+      persist();
+    };
     $("preset").onchange = () => {
       const p = $("preset").value;
       settings.theta = PRESETS[p].concat([settings.theta[8]]);
@@ -559,6 +593,7 @@
       return;
     }
     buildSliders();
+    buildLearnerChoice();
     restoreSettings();
     syncSliders();
     wire();

@@ -7,7 +7,9 @@ use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::slope_terrain;
 use clap::Args;
 use cpg_biped_core::best_window::lowest_cost_window;
-use cpg_biped_core::learner::{Checkpoint, EpisodeRecord, Learner, LearnerParams, Phase};
+use cpg_biped_core::learner::{
+    Checkpoint, EpisodeRecord, Learner, LearnerParams, LearnerPreset, Phase,
+};
 use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 use cpg_biped_core::{ModelParams, Theta};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -60,9 +62,11 @@ pub struct TrainArgs {
     /// the lowest pooled cost per step (written once the run is that long).
     #[arg(long, default_value_t = 1000)]
     best_window: usize,
-    /// Learner hyper-parameters as a JSON file (LearnerParams); defaults otherwise.
-    #[arg(long)]
-    learner: Option<PathBuf>,
+    /// Learner hyper-parameters: a preset (default, averaged-td) or a JSON file
+    /// (LearnerParams; members left out keep their defaults). A preset name wins over a
+    /// file of that name.
+    #[arg(long, value_name = "PRESET|FILE")]
+    learner: Option<String>,
     /// No progress bar (for logs).
     #[arg(long)]
     quiet: bool,
@@ -171,17 +175,12 @@ fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
     model.terrain = slope_terrain(args.slope, args.slope_start)?;
     offset_legs(&mut model, args.leg_offsets)?;
     model.validate().map_err(|e| e.to_string())?;
-    let params = match &args.learner {
-        Some(path) => {
-            let text = fs::read_to_string(path)
-                .map_err(|e| format!("--learner {}: {e}", path.display()))?;
-            let p: LearnerParams = serde_json::from_str(&text)
-                .map_err(|e| format!("--learner {}: {e}", path.display()))?;
-            p.validate()
-                .map_err(|e| format!("--learner {}: {e}", path.display()))?;
-            p
-        }
+    let params = match args.learner.as_deref() {
         None => LearnerParams::default(),
+        Some(name) => match name.parse::<LearnerPreset>() {
+            Ok(preset) => preset.params(),
+            Err(_) => read_learner_file(name)?,
+        },
     };
     let (weights, file_variance) = if args.from == "random" {
         let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
@@ -195,6 +194,21 @@ fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
         .validate("--from/--variance")
         .map_err(|e| e.to_string())?;
     Learner::new(model, params, theta, args.seed).map_err(|e| e.to_string())
+}
+
+/// `--learner FILE`: LearnerParams as JSON, validated.
+fn read_learner_file(path: &str) -> Result<LearnerParams, String> {
+    let text = fs::read_to_string(path).map_err(|e| {
+        format!(
+            "--learner {path}: neither a preset (default, averaged-td) nor a readable file: {e}"
+        )
+    })?;
+    let params: LearnerParams =
+        serde_json::from_str(&text).map_err(|e| format!("--learner {path}: {e}"))?;
+    params
+        .validate()
+        .map_err(|e| format!("--learner {path}: {e}"))?;
+    Ok(params)
 }
 
 fn save(

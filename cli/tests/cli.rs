@@ -127,7 +127,7 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 11] = [
+    let cases: [(&[&str], &str); 12] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--theta", "1,2,3"], "--theta"),
         (&["simulate", "--theta", "1,2,3,4,5,6,7,x"], "theta_8"),
@@ -145,6 +145,10 @@ fn bad_arguments_name_the_argument_and_fail() {
         ),
         (&["evaluate", "--leg-offsets", "0.6,0"], "--leg-offsets"),
         (&["simulate", "--leg-offsets", "0.1"], "--leg-offsets"),
+        (
+            &["train", "--episodes", "1", "--learner", "avg"],
+            "--learner avg",
+        ),
     ];
     for (args, needle) in cases {
         let out = cpg_biped(args);
@@ -240,6 +244,38 @@ fn train_resume_is_bit_identical_and_writes_its_files() {
     let best_path = std::path::Path::new(a).join("best.json");
     let tested = evaluate_briefly(best_path.to_str().unwrap());
     assert_eq!(tested["theta"][0].as_f64().unwrap(), theta[0]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn train_learner_takes_a_preset_name_or_a_file() {
+    let dir = scratch("learner");
+    let (preset, file) = (dir.join("preset"), dir.join("file"));
+    let learner_file = dir.join("learner.json");
+    std::fs::write(&learner_file, r#"{"critic_warmup_episodes": 2}"#).unwrap();
+    let run = |out: &std::path::Path, learner: &str| {
+        let (out, learner) = (out.to_str().unwrap(), learner);
+        train(&[
+            "--from",
+            "ht",
+            "--episodes",
+            "3",
+            "--out",
+            out,
+            "--learner",
+            learner,
+        ]);
+        let text = std::fs::read_to_string(out.to_string() + "/checkpoint.json").unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["learner"].clone()
+    };
+    let averaged = run(&preset, "averaged-td");
+    assert_eq!(averaged["critic_averaging_episodes"], 4000);
+    assert_eq!(averaged["critic_warmup_episodes"], 4000);
+    assert_eq!(averaged["trace_decay"], 0.99);
+    let from_file = run(&file, learner_file.to_str().unwrap());
+    assert_eq!(from_file["critic_warmup_episodes"], 2);
+    assert_eq!(from_file["critic_averaging_episodes"], 0);
     std::fs::remove_dir_all(&dir).ok();
 }
 

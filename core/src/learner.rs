@@ -167,6 +167,56 @@ impl LearnerParams {
     }
 }
 
+/// Named hyper-parameter sets, as `train --learner` and the page spell them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LearnerPreset {
+    /// [`LearnerParams::default()`]: MODEL.md section 10 with this project's defaults.
+    Default,
+    /// docs/results.md §3.13's "W", the learner that re-trained our walkers from θ ≈ 0 to
+    /// 1000 s (§3.13–3.14): eq. 14's critic with λ = 0.99 and γ = 0.01, the actor reading
+    /// its r averaged over 4,000 critic episodes (§3.12), β = 3e-5, θ9 held at 0.1, and
+    /// 4,000 critic-only episodes first.
+    AveragedTd,
+}
+
+impl LearnerPreset {
+    pub const ALL: [LearnerPreset; 2] = [LearnerPreset::Default, LearnerPreset::AveragedTd];
+    /// The preset's name as the CLI and the page spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            LearnerPreset::Default => "default",
+            LearnerPreset::AveragedTd => "averaged-td",
+        }
+    }
+    pub fn params(self) -> LearnerParams {
+        match self {
+            LearnerPreset::Default => LearnerParams::default(),
+            LearnerPreset::AveragedTd => LearnerParams {
+                trace_decay: 0.99,
+                critic_rate: 0.01,
+                critic_averaging_episodes: 4000,
+                variance_floor: 0.1,
+                variance_ceiling: 0.1,
+                critic_warmup_episodes: 4000,
+                actor_rate: 3e-5,
+                ..LearnerParams::default()
+            },
+        }
+    }
+}
+
+impl std::str::FromStr for LearnerPreset {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        LearnerPreset::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| {
+                format!("unknown learner preset `{s}` (expected default or averaged-td)")
+            })
+    }
+}
+
 /// Which part learned in an episode.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

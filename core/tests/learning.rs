@@ -4,7 +4,7 @@ use cpg_biped_core::actor::{log_policy, score_function, Feedback, Theta};
 use cpg_biped_core::evaluate::{run_test_task, TestTask};
 use cpg_biped_core::learner::{
     actor_update, critic_update, lstd_accumulate, solve_lstd, td_error, Checkpoint, Learner,
-    LearnerParams, LearnerState, ParamMatrix, ParamVector, Phase, ValueVector,
+    LearnerParams, LearnerPreset, LearnerState, ParamMatrix, ParamVector, Phase, ValueVector,
 };
 use cpg_biped_core::{ModelParams, ThetaPreset};
 use rand::{RngExt, SeedableRng};
@@ -434,6 +434,29 @@ fn evaluation_does_not_depend_on_the_thread_count() {
     assert_eq!(one, two);
     assert_eq!(one.trials, 12);
     assert!(one.mean_walk_time_s > 0.0 && one.mean_walk_time_s <= 4.0);
+}
+
+#[test]
+fn learner_presets_parse_by_name_and_validate() {
+    for p in LearnerPreset::ALL {
+        assert_eq!(p.name().parse::<LearnerPreset>(), Ok(p));
+        p.params().validate().unwrap();
+    }
+    assert_eq!(LearnerPreset::Default.params(), LearnerParams::default());
+    let err = "averaged".parse::<LearnerPreset>().unwrap_err();
+    assert!(
+        err.contains("`averaged`") && err.contains("averaged-td"),
+        "{err}"
+    );
+    // "averaged-td" starts with critic-only episodes and keeps θ9 at 0.1.
+    let start = ThetaPreset::Ht.theta(0.1);
+    let params = LearnerPreset::AveragedTd.params();
+    let mut l = Learner::new(ModelParams::default(), params, start, 4).unwrap();
+    for _ in 0..3 {
+        let r = l.run_episode().unwrap();
+        assert_eq!((r.phase, r.theta), (Phase::Critic, start));
+    }
+    assert!(l.state().critic.norm() > 0.0);
 }
 
 #[test]

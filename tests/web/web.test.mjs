@@ -171,3 +171,37 @@ test("http: the start posture turns the legs; the test task matches the CLI's", 
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+// The learner choice reaches the worker's learner, its checkpoint keeps it, and loading a
+// checkpoint shows its hyper-parameters in the choice.
+test("http: the learner choice reaches the learner and its checkpoint", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await page.selectOption("#preset", "ht");
+  await page.selectOption("#learner", "averaged-td");
+  await page.click("#train-toggle");
+  await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 20, null, { timeout: 60000 });
+  await page.click("#train-toggle");
+  // "averaged-td" trains only the critic for its first 4,000 episodes, with θ9 held at 0.1.
+  const theta = await page.evaluate(() => window.cpgBiped.settings().theta);
+  assert.deepEqual(theta, [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.1]);
+  const [download] = await Promise.all([page.waitForEvent("download"), page.click("#save-checkpoint")]);
+  const checkpoint = JSON.parse(fs.readFileSync(await download.path(), "utf8"));
+  assert.equal(checkpoint.learner.critic_averaging_episodes, 4000);
+  assert.ok(checkpoint.state.episodes >= 20 && checkpoint.state.critic.some((r) => r !== 0));
+  // Loading shows the checkpoint's learner: its preset, or "the checkpoint's" for others.
+  await page.selectOption("#learner", "default");
+  await page.setInputFiles("#load-checkpoint", { name: "a.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(checkpoint)) });
+  await page.waitForFunction(() => document.getElementById("learner").value === "averaged-td");
+  checkpoint.learner.actor_rate = 2e-5;
+  await page.setInputFiles("#load-checkpoint", { name: "b.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify(checkpoint)) });
+  await page.waitForFunction(() => document.getElementById("learner").value === "checkpoint");
+  // A new learner with the checkpoint's hyper-parameters (θ changed, so a fresh one starts).
+  await page.selectOption("#preset", "rl");
+  await page.click("#train-toggle");
+  await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 5, null, { timeout: 60000 });
+  await page.click("#train-toggle");
+  assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [0.72, 0.73, 4.5, 1.3, 0.58, 3.7, 5.3, 2.3]);
+  await page.selectOption("#learner", "default"); // later runs on this origin start from the default
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -3,7 +3,7 @@
 //! with the core's message; inputs are validated so that nothing panics.
 
 use cpg_biped_core::evaluate::{run_test_task, TestTask};
-use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams};
+use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset};
 use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use wasm_bindgen::prelude::*;
@@ -64,6 +64,19 @@ pub fn presets() -> String {
     let map: serde_json::Map<String, serde_json::Value> = ThetaPreset::ALL
         .iter()
         .map(|p| (p.name().to_string(), serde_json::json!(p.weights())))
+        .collect();
+    serde_json::Value::Object(map).to_string()
+}
+
+/// The learner presets' hyper-parameters as JSON: {"default": {...}, "averaged-td": {...}}.
+#[wasm_bindgen(js_name = learnerPresets)]
+pub fn learner_presets() -> String {
+    let map: serde_json::Map<String, serde_json::Value> = LearnerPreset::ALL
+        .iter()
+        .map(|p| {
+            let params = serde_json::to_value(p.params()).expect("parameters serialise");
+            (p.name().to_string(), params)
+        })
         .collect();
     serde_json::Value::Object(map).to_string()
 }
@@ -200,7 +213,8 @@ pub struct Trainer {
 #[wasm_bindgen]
 impl Trainer {
     /// A learner from `theta` (9 numbers) on a slope, from the posture of `leg_offsets`
-    /// (as for `Walker`), with the default hyper-parameters.
+    /// (as for `Walker`), with the hyper-parameters `learner` (LearnerParams as JSON, for
+    /// example one of `learnerPresets`; members left out keep their defaults).
     #[wasm_bindgen(constructor)]
     pub fn new(
         theta: &[f64],
@@ -208,10 +222,14 @@ impl Trainer {
         slope_deg: f64,
         leg_offsets: &[f64],
         seed: u32,
+        learner: &str,
     ) -> Result<Trainer, JsError> {
+        let params: LearnerParams =
+            serde_json::from_str(learner).map_err(|e| js(format!("learner: {e}")))?;
+        params.validate().map_err(js)?;
         let learner = Learner::new(
             model(u0, slope_deg, leg_offsets)?,
-            LearnerParams::default(),
+            params,
             theta_from(theta)?,
             seed as u64,
         )

@@ -2,7 +2,7 @@
 //! wasm-bindgen tests of the bindings (run in Node by wasm-bindgen-test-runner).
 
 use cpg_biped_core::golden::{ht_5s_trajectory, to_hex_json};
-use cpg_biped_wasm::{calibrated_leg_offsets, presets, Trainer, Walker};
+use cpg_biped_wasm::{calibrated_leg_offsets, learner_presets, presets, Trainer, Walker};
 use wasm_bindgen_test::*;
 
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
@@ -62,6 +62,7 @@ fn trainer_runs_episodes_and_checkpoints() {
         0.0,
         &[0.0, 0.0],
         1,
+        "{}",
     )
     .unwrap();
     let records: serde_json::Value = serde_json::from_str(&t.run_episodes(4).unwrap()).unwrap();
@@ -69,6 +70,29 @@ fn trainer_runs_episodes_and_checkpoints() {
     let again = Trainer::from_checkpoint(&t.checkpoint()).unwrap();
     assert_eq!(again.theta(), t.theta());
     assert_eq!(again.episodes(), 4.0);
+}
+
+#[wasm_bindgen_test]
+fn trainer_takes_the_learner_presets_hyper_parameters() {
+    let presets: serde_json::Value = serde_json::from_str(&learner_presets()).unwrap();
+    assert_eq!(presets["default"]["critic_averaging_episodes"], 0);
+    let averaged = &presets["averaged-td"];
+    assert_eq!(averaged["critic_warmup_episodes"], 4000);
+    let start = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.1];
+    let json = averaged.to_string();
+    let mut t = Trainer::new(&start, 5.5, 0.0, &[0.0, 0.0], 1, &json).unwrap();
+    t.run_episodes(2).unwrap();
+    assert_eq!(t.theta(), start, "the actor moved during the warm-up");
+    let checkpoint: serde_json::Value = serde_json::from_str(&t.checkpoint()).unwrap();
+    assert_eq!(&checkpoint["learner"], averaged);
+    let json = presets["default"].to_string();
+    let mut d = Trainer::new(&start, 5.5, 0.0, &[0.0, 0.0], 1, &json).unwrap();
+    d.run_episodes(2).unwrap();
+    assert_ne!(
+        d.theta(),
+        start,
+        "the default learner alternates from episode 2"
+    );
 }
 
 #[wasm_bindgen_test]
@@ -99,4 +123,8 @@ fn bad_input_is_an_error_not_a_panic() {
     assert!(w.restore("{not json").is_err());
     assert!(w.push(f64::NAN).is_err());
     assert!(Trainer::from_checkpoint("{}").is_err());
+    // Learner hyper-parameters: JSON of LearnerParams, validated.
+    assert!(Trainer::new(&HT, 5.5, 0.0, &[0.0, 0.0], 0, "averaged-td").is_err());
+    assert!(Trainer::new(&HT, 5.5, 0.0, &[0.0, 0.0], 0, r#"{"critic_rte": 1}"#).is_err());
+    assert!(Trainer::new(&HT, 5.5, 0.0, &[0.0, 0.0], 0, r#"{"trace_decay": 2}"#).is_err());
 }
