@@ -152,14 +152,14 @@
   // ---------- settings, sliders, persistence ----------
   /** Shows a loaded checkpoint's hyper-parameters in the learner choice: its preset, or "checkpoint". */
   function showLearner(params) {
-    const text = JSON.stringify(params);
     const same = (a) => Object.keys(a).length === Object.keys(params).length && Object.keys(a).every((k) => a[k] === params[k]);
     let name = Object.keys(LEARNERS).find((n) => same(LEARNERS[n]));
     if (!name) {
       name = "checkpoint";
-      if (!(name in LEARNERS)) $("learner").append(Object.assign(document.createElement("option"), { value: name, textContent: "the checkpoint's" }));
+      let option = $("learner").querySelector('option[value="checkpoint"]');
+      if (!option) $("learner").append(option = Object.assign(document.createElement("option"), { value: name, textContent: "the checkpoint's" }));
+      option.title = JSON.stringify(params);
       LEARNERS[name] = params;
-      $("learner").querySelector('option[value="checkpoint"]').title = text;
     }
     settings.learner = name;
     $("learner").value = name;

@@ -179,7 +179,7 @@ fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
         None => LearnerParams::default(),
         Some(name) => match name.parse::<LearnerPreset>() {
             Ok(preset) => preset.params(),
-            Err(_) => read_learner_file(name)?,
+            Err(not_a_preset) => read_learner_file(name, &not_a_preset)?,
         },
     };
     let (weights, file_variance) = if args.from == "random" {
@@ -196,13 +196,11 @@ fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
     Learner::new(model, params, theta, args.seed).map_err(|e| e.to_string())
 }
 
-/// `--learner FILE`: LearnerParams as JSON, validated.
-fn read_learner_file(path: &str) -> Result<LearnerParams, String> {
-    let text = fs::read_to_string(path).map_err(|e| {
-        format!(
-            "--learner {path}: neither a preset (default, averaged-td) nor a readable file: {e}"
-        )
-    })?;
+/// `--learner FILE`: LearnerParams as JSON, validated. `not_a_preset` is why `path` is not
+/// a preset name, for the error when it is not a file either.
+fn read_learner_file(path: &str, not_a_preset: &str) -> Result<LearnerParams, String> {
+    let text = fs::read_to_string(path)
+        .map_err(|e| format!("--learner {path}: {not_a_preset}, and not a readable file: {e}"))?;
     let params: LearnerParams =
         serde_json::from_str(&text).map_err(|e| format!("--learner {path}: {e}"))?;
     params

@@ -212,7 +212,11 @@ impl std::str::FromStr for LearnerPreset {
             .into_iter()
             .find(|p| p.name() == s)
             .ok_or_else(|| {
-                format!("unknown learner preset `{s}` (expected default or averaged-td)")
+                let names: Vec<&str> = LearnerPreset::ALL.iter().map(|p| p.name()).collect();
+                format!(
+                    "unknown learner preset `{s}` (expected one of {})",
+                    names.join(", ")
+                )
             })
     }
 }
