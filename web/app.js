@@ -24,7 +24,6 @@
   let training = false;
   let trainerFresh = true; // the next start creates a learner from the current θ
   let curve = []; // {episode, cost, steps, theta}
-  let pendingCheckpoint = null;
   let epsWindow = [];
 
   function showError(message) {
@@ -80,8 +79,7 @@
           post({ type: "ready" });
         } else if (m.type === "start") {
           await ready;
-          if (m.checkpoint) trainer = wasm_bindgen.Trainer.fromCheckpoint(m.checkpoint);
-          else if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.u0, m.slope, new Float64Array(m.legs), m.seed, m.learner);
+          if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.u0, m.slope, new Float64Array(m.legs), m.seed, m.learner);
           running = true;
           loop();
         } else if (m.type === "stop") {
@@ -453,8 +451,7 @@
       const theta = settings.theta.slice();
       theta[8] = Math.max(theta[8], 0.02); // the learner explores: θ9 above its floor
       if (trainerFresh) { curve = []; $("episodes").textContent = "0"; }
-      worker.postMessage({ type: "start", theta, u0: settings.u0, slope: settings.slope, legs: Array.from(legOffsets()), seed: 1, learner: JSON.stringify(LEARNERS[settings.learner]), fresh: trainerFresh, checkpoint: pendingCheckpoint });
-      pendingCheckpoint = null;
+      worker.postMessage({ type: "start", theta, u0: settings.u0, slope: settings.slope, legs: Array.from(legOffsets()), seed: 1, learner: JSON.stringify(LEARNERS[settings.learner]), fresh: trainerFresh });
       trainerFresh = false;
       setTraining(true);
     } else {

@@ -42,13 +42,14 @@ pub fn read_checkpoint(path: &Path) -> Result<Checkpoint, String> {
 /// θ from a preset name, eight numbers, or a JSON file: a checkpoint, `{"theta": [..9]}`
 /// or a bare array of 8 or 9 numbers. Returns θ1..θ8 and θ9 if the source has one.
 pub fn read_theta(spec: &str) -> Result<([f64; 8], Option<f64>), String> {
-    if let Ok(w) = parse_theta_weights(spec) {
-        return Ok((w, None));
-    }
+    let not_weights = match parse_theta_weights(spec) {
+        Ok(w) => return Ok((w, None)),
+        Err(e) => e,
+    };
     let path = Path::new(spec);
     if !path.exists() {
         return Err(format!(
-            "--theta: `{spec}` is neither a preset (ht, rl, rl-flat, rl-slope, zero), 8 numbers, nor an existing file"
+            "--theta {spec}: {not_weights}, and not an existing file"
         ));
     }
     let text = fs::read_to_string(path).map_err(|e| format!("--theta {spec}: {e}"))?;

@@ -127,10 +127,18 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 12] = [
+    let cases: [(&[&str], &str); 14] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--theta", "1,2,3"], "--theta"),
         (&["simulate", "--theta", "1,2,3,4,5,6,7,x"], "theta_8"),
+        (
+            &["evaluate", "--theta", "1,2,3,4,5,6,7,x", "--trials", "1"],
+            "theta_8",
+        ),
+        (
+            &["evaluate", "--theta", "hx", "--trials", "1"],
+            "--theta hx: expected a preset (ht, rl, rl-flat, rl-slope, zero)",
+        ),
         (&["simulate", "--variance", "-1"], "theta_9"),
         (&["simulate", "--duration", "-2"], "--duration"),
         (&["simulate", "--knee-stop", "soft"], "--knee-stop"),

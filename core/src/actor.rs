@@ -199,6 +199,10 @@ impl ThetaPreset {
     pub fn theta(self, variance: f64) -> Theta {
         Theta::new(self.weights(), variance)
     }
+    /// Every preset name, comma-separated, for error messages.
+    pub fn names() -> String {
+        ThetaPreset::ALL.map(ThetaPreset::name).join(", ")
+    }
 }
 
 impl std::str::FromStr for ThetaPreset {
@@ -208,7 +212,10 @@ impl std::str::FromStr for ThetaPreset {
             .into_iter()
             .find(|p| p.name() == s)
             .ok_or_else(|| {
-                format!("unknown θ preset `{s}` (expected ht, rl, rl-flat, rl-slope or zero)")
+                format!(
+                    "unknown θ preset `{s}` (expected one of {})",
+                    ThetaPreset::names()
+                )
             })
     }
 }
@@ -221,7 +228,8 @@ pub fn parse_theta_weights(s: &str) -> std::result::Result<[f64; 8], String> {
     let parts: Vec<&str> = s.split(',').map(str::trim).collect();
     if parts.len() != 8 {
         return Err(format!(
-            "expected a preset (ht, rl, rl-flat, rl-slope, zero) or 8 comma-separated numbers, got `{s}`"
+            "expected a preset ({}) or 8 comma-separated numbers, got `{s}`",
+            ThetaPreset::names()
         ));
     }
     let mut w = [0.0; 8];

@@ -188,6 +188,10 @@ impl LearnerPreset {
             LearnerPreset::AveragedTd => "averaged-td",
         }
     }
+    /// Every preset name, comma-separated, for error messages.
+    pub fn names() -> String {
+        LearnerPreset::ALL.map(LearnerPreset::name).join(", ")
+    }
     pub fn params(self) -> LearnerParams {
         match self {
             LearnerPreset::Default => LearnerParams::default(),
@@ -212,10 +216,9 @@ impl std::str::FromStr for LearnerPreset {
             .into_iter()
             .find(|p| p.name() == s)
             .ok_or_else(|| {
-                let names: Vec<&str> = LearnerPreset::ALL.iter().map(|p| p.name()).collect();
                 format!(
                     "unknown learner preset `{s}` (expected one of {})",
-                    names.join(", ")
+                    LearnerPreset::names()
                 )
             })
     }
