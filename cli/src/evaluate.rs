@@ -1,12 +1,14 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
-use crate::files::read_theta;
+use crate::files::{read_theta, write_atomic};
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::slope_terrain;
+use crate::train::load_curve;
 use clap::Args;
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
 use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 use cpg_biped_core::{ModelParams, Theta, ThetaPreset};
+use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 pub struct EvaluateArgs {
@@ -14,10 +16,18 @@ pub struct EvaluateArgs {
     #[arg(
         long,
         default_value = "ht",
-        conflicts_with = "table",
+        conflicts_with_all = ["table", "along"],
         allow_hyphen_values = true
     )]
     theta: String,
+    /// Test θ1..θ8 along the training run in DIR instead (its curve.csv, every --every
+    /// episodes and the last) and write the longest walker to DIR/tested.json. Choose a
+    /// --seed other than the one of the final test, so that the choice is not fitted to it.
+    #[arg(long, value_name = "DIR", conflicts_with = "table")]
+    along: Option<PathBuf>,
+    /// With --along: test θ after every this many episodes.
+    #[arg(long, default_value_t = 1000, requires = "along")]
+    every: u64,
     /// Test-time policy variance θ9 [default: the file's θ9, else the calibrated 0.01].
     #[arg(long, allow_negative_numbers = true)]
     variance: Option<f64>,
@@ -84,6 +94,9 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
     }
     if let Some(n) = args.table {
         return run_table(n, &args);
+    }
+    if let Some(dir) = &args.along {
+        return run_along(dir, &args);
     }
     let (weights, file_variance) = read_theta(&args.theta)?;
     let theta = Theta::new(
@@ -186,6 +199,115 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
             );
         }
         println!("({secs:.1} s)");
+    }
+    Ok(())
+}
+
+/// One θ of a run tested by `--along`.
+struct Screened {
+    episode: u64,
+    theta: Theta,
+    successes: u32,
+    mean_walk_time_s: f64,
+}
+
+/// `evaluate --along DIR`: the test task for θ after every `--every` episodes of the run
+/// and after its last; DIR/tested.json gets the longest mean walking time (ties: the
+/// earlier episode).
+fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
+    if args.every == 0 {
+        return Err("--every: must be at least 1".into());
+    }
+    let curve_path = dir.join("curve.csv");
+    if !curve_path.is_file() {
+        return Err(format!(
+            "--along {}: no curve.csv there (not a training run's folder)",
+            dir.display()
+        ));
+    }
+    let history = load_curve(&curve_path, u64::MAX).map_err(|e| format!("--along: {e}"))?;
+    let Some(last) = history.last().map(|r| r.episode) else {
+        return Err(format!(
+            "--along {}: curve.csv has no episodes",
+            curve_path.display()
+        ));
+    };
+    let variance = args.variance.unwrap_or(TEST_VARIANCE);
+    let m = model(args.slope, args)?;
+    let started = std::time::Instant::now();
+    let mut screened: Vec<Screened> = Vec::new();
+    for record in history
+        .iter()
+        .filter(|r| r.episode % args.every == 0 || r.episode == last)
+    {
+        let theta = Theta::new(record.theta.0[..8].try_into().unwrap(), variance);
+        theta.validate("--variance").map_err(|e| e.to_string())?;
+        let task = TestTask {
+            theta,
+            trials: args.trials,
+            limit_s: args.limit,
+            seed: args.seed,
+            perturb: true,
+        };
+        let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
+        if !args.json {
+            println!(
+                "episode {}: {} of {} trials walked {} s (mean walking time {:.2} s)",
+                record.episode, s.successes, s.trials, args.limit, s.mean_walk_time_s
+            );
+        }
+        screened.push(Screened {
+            episode: record.episode,
+            theta,
+            successes: s.successes,
+            mean_walk_time_s: s.mean_walk_time_s,
+        });
+    }
+    let best = screened
+        .iter()
+        .reduce(|a, b| {
+            if b.mean_walk_time_s > a.mean_walk_time_s {
+                b
+            } else {
+                a
+            }
+        })
+        .expect("the last episode is always tested");
+    let tested = serde_json::json!({
+        "theta": best.theta.0,
+        "episode": best.episode,
+        "successes": best.successes,
+        "trials": args.trials,
+        "mean_walk_time_s": best.mean_walk_time_s,
+        "limit_s": args.limit,
+        "seed": args.seed,
+        "slope_deg": args.slope,
+        "slope_start_m": args.slope_start,
+        "leg_offsets_rad": args.leg_offsets,
+        "perturbation_rad": m.posture.perturbation,
+        "selected_by": format!("longest mean walking time of the test task after every {} episodes and the last; θ9 is the test's", args.every),
+    });
+    let text = serde_json::to_string_pretty(&tested).map_err(|e| e.to_string())?;
+    let tested_path = dir.join("tested.json");
+    write_atomic(&tested_path, text.as_bytes())?;
+    let secs = started.elapsed().as_secs_f64();
+    if args.json {
+        let rows: Vec<_> = screened
+            .iter()
+            .map(|s| serde_json::json!({"episode": s.episode, "successes": s.successes, "mean_walk_time_s": s.mean_walk_time_s}))
+            .collect();
+        println!(
+            "{}",
+            serde_json::json!({"screened": rows, "tested": tested, "wall_time_s": secs})
+        );
+    } else {
+        println!(
+            "wrote {}: episode {} ({:.2} s mean walking time; {} θ tested in {secs:.1} s)",
+            tested_path.display(),
+            best.episode,
+            best.mean_walk_time_s,
+            screened.len()
+        );
     }
     Ok(())
 }

@@ -259,7 +259,7 @@ fn curve_row(r: &EpisodeRecord) -> String {
 
 /// Reads the rows of an existing curve up to `episodes` (rows past the checkpoint are
 /// from an interrupted stretch that the resumed run repeats).
-fn load_curve(path: &Path, episodes: u64) -> Result<Vec<EpisodeRecord>, String> {
+pub(crate) fn load_curve(path: &Path, episodes: u64) -> Result<Vec<EpisodeRecord>, String> {
     if episodes == 0 || !path.exists() {
         return Ok(Vec::new());
     }

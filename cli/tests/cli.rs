@@ -396,6 +396,100 @@ fn leg_offsets_move_the_initial_posture() {
 }
 
 #[test]
+fn evaluate_along_a_run_writes_its_longest_walker() {
+    let dir = scratch("along");
+    let run = dir.join("run");
+    let run_str = run.to_str().unwrap();
+    // From θ_RL^flat with a wide policy the three θ tested walk 2.92, 2.90 and 2.90 s.
+    train(&[
+        "--from",
+        "rl-flat",
+        "--variance",
+        "0.3",
+        "--episodes",
+        "50",
+        "--seed",
+        "3",
+        "--out",
+        run_str,
+    ]);
+    let screen = |extra: &[&str]| {
+        let out = cpg_biped(
+            &[
+                &["evaluate", "--along", run_str, "--every", "20"],
+                extra,
+                &["--trials", "3", "--limit", "3", "--seed", "11"],
+            ]
+            .concat(),
+        );
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out.stdout
+    };
+    let v: serde_json::Value = serde_json::from_slice(&screen(&["--json"])).unwrap();
+    let screened = v["screened"].as_array().unwrap();
+    let episodes: Vec<u64> = screened
+        .iter()
+        .map(|s| s["episode"].as_u64().unwrap())
+        .collect();
+    assert_eq!(episodes, [20, 40, 50], "every 20th episode and the last");
+    let times: Vec<f64> = screened
+        .iter()
+        .map(|s| s["mean_walk_time_s"].as_f64().unwrap())
+        .collect();
+    let longest = times.iter().cloned().fold(f64::MIN, f64::max);
+    let first_longest = episodes[times.iter().position(|&t| t == longest).unwrap()];
+    let tested: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("tested.json")).unwrap()).unwrap();
+    assert_eq!(tested, v["tested"]);
+    assert_eq!(tested["episode"].as_u64().unwrap(), first_longest);
+    assert_eq!(tested["mean_walk_time_s"].as_f64().unwrap(), longest);
+    // Its θ1..θ8 are the curve's after that episode, its θ9 the test's.
+    let curve = std::fs::read_to_string(run.join("curve.csv")).unwrap();
+    let row: Vec<f64> = curve
+        .lines()
+        .find(|l| l.starts_with(&format!("{first_longest},")))
+        .unwrap()
+        .split(',')
+        .skip(8)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let theta: Vec<f64> = tested["theta"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(theta[..8], row[..8]);
+    assert_eq!(theta[8], 0.01);
+    // Testing tested.json alone gives the same walking time.
+    let tested_path = run.join("tested.json");
+    let again = cpg_biped(&[
+        "evaluate",
+        "--theta",
+        tested_path.to_str().unwrap(),
+        "--trials",
+        "3",
+        "--limit",
+        "3",
+        "--seed",
+        "11",
+        "--json",
+    ]);
+    let again: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
+    assert_eq!(again["mean_walk_time_s"].as_f64().unwrap(), longest);
+    // Errors name the argument.
+    let missing = cpg_biped(&["evaluate", "--along", dir.join("none").to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("--along"));
+    let zero = cpg_biped(&["evaluate", "--along", run_str, "--every", "0"]);
+    assert!(String::from_utf8_lossy(&zero.stderr).contains("--every"));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn evaluate_json_counts_successes() {
     let out = cpg_biped(&[
         "evaluate", "--theta", "ht", "--trials", "6", "--limit", "3", "--json",
