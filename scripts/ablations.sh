@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.15 and the slope-start and posture rows of
-# §2. Long (≈ 20 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
+# The learner ablations of docs/results.md §3.4–3.16 and the slope-start and posture rows of
+# §2. Long (≈ 23 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
 # runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -294,11 +294,25 @@ for seed in 1 2; do
   zero "td-averaged4000-seed$seed" "$AVG4K,$F01,$(warmup)" "$seed" 150000
   walk1000 "zero td-averaged4000-seed$seed, θ9 = 0.01," "$OUT/zero-td-averaged4000-seed$seed"
 done
-# §3.15: every chain seed §3.14 did not re-train, re-trained once from its best window with W
-# (seed 1), and the first nine of them again with seed 2.
+# §3.15: every chain seed §3.14 did not re-train, re-trained from its best window with W
+# (seed 1, then seed 2).
 # retrain_best CHAIN SEED RETRAIN_SEED: CHAIN is td-averaged4000 or td-averaged4000-warmup4000.
 retrain_best() { retrain_w "$1-chain-seed$2-best-seed$3" "$OUT/chain-$1-seed$2/best.json" 50000 "$3"; }
 for seed in 1 2 3 5 7 8 9 10; do retrain_best td-averaged4000-warmup4000 "$seed" 1; done
 for seed in 1 2 3 4 5 7 8 9 10 12; do retrain_best td-averaged4000 "$seed" 1; done
-for seed in 1 2 3 5 7; do retrain_best td-averaged4000-warmup4000 "$seed" 2; done
-for seed in 1 2 3 4; do retrain_best td-averaged4000 "$seed" 2; done
+for seed in 1 2 3 5 7 8 9 10; do retrain_best td-averaged4000-warmup4000 "$seed" 2; done
+for seed in 1 2 3 4 5 7 8 9 10 12; do retrain_best td-averaged4000 "$seed" 2; done
+# §3.16: the test task along each chain run and each §3.15 re-training (20 trials, 100 s, seed
+# 11, every 1,000 episodes), then the 1000 s test (seed 1) of the θ it picks.
+along() {
+  $B evaluate --along "$1" --every 1000 --trials 20 --limit 100 --seed 11 > "$1/along.txt"
+  echo "along $1: $($B evaluate --theta "$1/tested.json" --limit 1000 --json)" \
+    | tee -a "$OUT/summary.txt"
+}
+for chain in td-averaged4000-warmup4000 td-averaged4000; do
+  for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
+    for d in "$OUT/chain-$chain-seed$seed" "$OUT/retrain-$chain-chain-seed$seed-best-seed"{1,2}; do
+      if [ -d "$d" ]; then along "$d"; fi
+    done
+  done
+done
