@@ -82,6 +82,17 @@ fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
     Ok(m)
 }
 
+/// The test task of `theta` with the trials, limit and seed of `args`.
+fn test_task(theta: Theta, args: &EvaluateArgs) -> TestTask {
+    TestTask {
+        theta,
+        trials: args.trials,
+        limit_s: args.limit,
+        seed: args.seed,
+        perturb: true,
+    }
+}
+
 pub fn run(args: EvaluateArgs) -> Result<(), String> {
     if args.trials == 0 {
         return Err("--trials: must be at least 1".into());
@@ -105,13 +116,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
     );
     theta.validate("--variance").map_err(|e| e.to_string())?;
     let m = model(args.slope, &args)?;
-    let task = TestTask {
-        theta,
-        trials: args.trials,
-        limit_s: args.limit,
-        seed: args.seed,
-        perturb: true,
-    };
+    let task = test_task(theta, &args);
     let started = std::time::Instant::now();
     let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
     let secs = started.elapsed().as_secs_f64();
@@ -154,13 +159,7 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
         let m = model(slope, args)?;
         let mut ours = [0u32; 2];
         for (k, preset) in [ThetaPreset::Ht, table.learned].into_iter().enumerate() {
-            let task = TestTask {
-                theta: preset.theta(variance),
-                trials: args.trials,
-                limit_s: args.limit,
-                seed: args.seed,
-                perturb: true,
-            };
+            let task = test_task(preset.theta(variance), args);
             ours[k] = run_test_task(&m, &task)
                 .map_err(|e| e.to_string())?
                 .successes;
@@ -242,13 +241,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
     {
         let theta = Theta::new(record.theta.0[..8].try_into().unwrap(), variance);
         theta.validate("--variance").map_err(|e| e.to_string())?;
-        let task = TestTask {
-            theta,
-            trials: args.trials,
-            limit_s: args.limit,
-            seed: args.seed,
-            perturb: true,
-        };
+        let task = test_task(theta, args);
         let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
         if !args.json {
             println!(
