@@ -413,23 +413,16 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
         "--out",
         run_str,
     ]);
-    let screen = |extra: &[&str]| {
-        let out = cpg_biped(
-            &[
-                &["evaluate", "--along", run_str, "--every", "20"],
-                extra,
-                &["--trials", "3", "--limit", "3", "--seed", "11"],
-            ]
-            .concat(),
-        );
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        out.stdout
-    };
-    let v: serde_json::Value = serde_json::from_slice(&screen(&["--json"])).unwrap();
+    let out = cpg_biped(&[
+        "evaluate", "--along", run_str, "--every", "20", "--json", "--trials", "3", "--limit", "3",
+        "--seed", "11",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let screened = v["screened"].as_array().unwrap();
     let episodes: Vec<u64> = screened
         .iter()
