@@ -22,9 +22,11 @@ critic=${CRITIC:-lstd} retrain=${RETRAIN:-0} retrain_seed=${RETRAIN_SEED:-1}
 B=./target/release/cpg-biped
 held='"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":3e-5'
 case "$critic" in
-  lstd) options='"lstd_critic":true,"trace_decay":0.99' retrain_warmup=1000 ;;
+  # Re-training: LSTD's learner is stage 2's (a 1,000-episode warm-up); the averaged TD
+  # critic's is the preset averaged-td (a 4,000-episode warm-up).
+  lstd) options='"lstd_critic":true,"trace_decay":0.99' retrain_learner="$out/stage2-lstd.json" ;;
   td-averaged) options='"trace_decay":0.99,"critic_rate":0.01,"critic_averaging_episodes":4000'
-    retrain_warmup=4000 ;;
+    retrain_learner=averaged-td ;;
   *) echo "CRITIC must be lstd or td-averaged, not '$critic'" >&2; exit 2 ;;
 esac
 case "$retrain" in
@@ -34,7 +36,6 @@ cargo build -q --release -p cpg-biped-cli
 mkdir -p "$out"
 echo "{$held}" > "$out/stage1.json"
 echo "{$options,$held,\"critic_warmup_episodes\":1000}" > "$out/stage2-$critic.json"
-echo "{$options,$held,\"critic_warmup_episodes\":$retrain_warmup}" > "$out/retrain-$critic.json"
 test_task() {
   for f in checkpoint best; do
     [ -f "$1/$f.json" ] || continue
@@ -52,6 +53,6 @@ test_task "$stage2"
 if [ "$retrain" -gt 0 ]; then
   stage3="$stage2-retrain-seed$retrain_seed"
   $B train --from "$stage2/checkpoint.json" --variance 0.1 --episodes "$retrain" --seed "$retrain_seed" \
-    --out "$stage3" --learner "$out/retrain-$critic.json"
+    --out "$stage3" --learner "$retrain_learner"
   test_task "$stage3"
 fi

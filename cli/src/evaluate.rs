@@ -134,9 +134,9 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             "seed": args.seed,
             "wall_time_s": secs,
         });
-        println!("{v}");
+        outln!("{v}");
     } else {
-        println!(
+        outln!(
             "{} of {} trials walked {} s (mean walking time {:.2} s); θ9 = {}, slope {}°, {:.1} trials/s",
             s.successes,
             s.trials,
@@ -174,16 +174,18 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
                 serde_json::json!({"terrain": name, "slope_deg": slope, "paper": [pht, prl], "ours": ours})
             })
             .collect();
-        println!(
+        outln!(
             "{}",
             serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "rows": cells, "wall_time_s": secs})
         );
     } else {
-        println!(
+        outln!(
             "Table {n}: successes of {} trials, {} s limit, θ9 = {variance}, seed {}",
-            args.trials, args.limit, args.seed
+            args.trials,
+            args.limit,
+            args.seed
         );
-        println!(
+        outln!(
             "{:<18} {:>12} {:>12} {:>14} {:>14}",
             "terrain",
             "θ_HT paper",
@@ -192,12 +194,13 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
             format!("θ_{} ours", table.learned.name())
         );
         for (name, _, pht, prl, ours) in &rows {
-            println!(
+            outln!(
                 "{name:<18} {pht:>12} {:>12} {prl:>14} {:>14}",
-                ours[0], ours[1]
+                ours[0],
+                ours[1]
             );
         }
-        println!("({secs:.1} s)");
+        outln!("({secs:.1} s)");
     }
     Ok(())
 }
@@ -232,6 +235,9 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         ));
     };
     let variance = args.variance.unwrap_or(TEST_VARIANCE);
+    Theta::new([0.0; 8], variance)
+        .validate("--variance")
+        .map_err(|e| e.to_string())?;
     let m = model(args.slope, args)?;
     let started = std::time::Instant::now();
     let mut screened: Vec<Screened> = Vec::new();
@@ -240,13 +246,23 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         .filter(|r| r.episode % args.every == 0 || r.episode == last)
     {
         let theta = Theta::new(record.theta.0[..8].try_into().unwrap(), variance);
-        theta.validate("--variance").map_err(|e| e.to_string())?;
+        theta
+            .validate(&format!(
+                "{} episode {}: theta",
+                curve_path.display(),
+                record.episode
+            ))
+            .map_err(|e| e.to_string())?;
         let task = test_task(theta, args);
         let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
         if !args.json {
-            println!(
+            outln!(
                 "episode {}: {} of {} trials walked {} s (mean walking time {:.2} s)",
-                record.episode, s.successes, s.trials, args.limit, s.mean_walk_time_s
+                record.episode,
+                s.successes,
+                s.trials,
+                args.limit,
+                s.mean_walk_time_s
             );
         }
         screened.push(Screened {
@@ -289,12 +305,12 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             .iter()
             .map(|s| serde_json::json!({"episode": s.episode, "successes": s.successes, "mean_walk_time_s": s.mean_walk_time_s}))
             .collect();
-        println!(
+        outln!(
             "{}",
             serde_json::json!({"screened": rows, "tested": tested, "wall_time_s": secs})
         );
     } else {
-        println!(
+        outln!(
             "wrote {}: episode {} ({:.2} s mean walking time; {} θ tested in {secs:.1} s)",
             tested_path.display(),
             best.episode,

@@ -1,5 +1,8 @@
 //! `cpg-biped`: simulate the CPG-coupled Taga biped from the command line.
 
+#[macro_use]
+mod output;
+
 mod evaluate;
 mod files;
 mod plot;

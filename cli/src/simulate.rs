@@ -124,29 +124,32 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     }
 
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&summary).map_err(|e| e.to_string())?
         );
     } else {
         let opt =
             |v: Option<f64>, unit: &str| v.map_or("n/a".to_string(), |v| format!("{v:.3} {unit}"));
-        println!(
+        outln!(
             "cpg-biped simulate: θ = {:?}, θ9 = {}, slope {}°, u0 {}",
-            args.theta, args.variance, args.slope, args.u0
+            args.theta,
+            args.variance,
+            args.slope,
+            args.u0
         );
         match summary.fall_time_s {
             Some(t) => {
-                println!("  FELL at t = {t:.3} s (the figures below are of the walk until then)")
+                outln!("  FELL at t = {t:.3} s (the figures below are of the walk until then)")
             }
-            None => println!("  walked {:.1} s without falling", summary.duration_s),
+            None => outln!("  walked {:.1} s without falling", summary.duration_s),
         }
-        println!("  distance        {:.3} m", summary.distance_m);
-        println!("  stride period   {}", opt(summary.stride_period_s, "s"));
-        println!("  stride length   {}", opt(summary.stride_length_m, "m"));
-        println!("  speed           {}", opt(summary.speed_mps, "m/s"));
-        println!("  mean hip height {:.3} m", summary.mean_hip_height_m);
-        println!("  mean cost       {:.4}", summary.mean_cost);
+        outln!("  distance        {:.3} m", summary.distance_m);
+        outln!("  stride period   {}", opt(summary.stride_period_s, "s"));
+        outln!("  stride length   {}", opt(summary.stride_length_m, "m"));
+        outln!("  speed           {}", opt(summary.speed_mps, "m/s"));
+        outln!("  mean hip height {:.3} m", summary.mean_hip_height_m);
+        outln!("  mean cost       {:.4}", summary.mean_cost);
     }
     Ok(())
 }

@@ -151,14 +151,14 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
     save(&learner, &out, &mut curve, &history, args.best_window)?;
     let secs = started.elapsed().as_secs_f64();
     let theta = learner.theta();
-    println!(
+    outln!(
         "trained {} episodes in {secs:.1} s ({:.0} episodes/s); {} in total",
         args.episodes,
         args.episodes as f64 / secs,
         learner.state().episodes
     );
-    println!("θ = {:?}", theta.0);
-    println!(
+    outln!("θ = {:?}", theta.0);
+    outln!(
         "wrote {}/{{curve.csv,checkpoint.json,curve.svg{}}}",
         out.display(),
         if history.len() >= args.best_window {

@@ -479,6 +479,40 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
     assert!(String::from_utf8_lossy(&missing.stderr).contains("--along"));
     let zero = cpg_biped(&["evaluate", "--along", run_str, "--every", "0"]);
     assert!(String::from_utf8_lossy(&zero.stderr).contains("--every"));
+    let negative = cpg_biped(&["evaluate", "--along", run_str, "--variance", "-1"]);
+    assert!(!negative.status.success());
+    assert!(String::from_utf8_lossy(&negative.stderr).contains("--variance"));
+    // A hand-edited curve with a NaN θ3 after episode 40 names that row, not --variance.
+    let edited = dir.join("edited");
+    std::fs::create_dir_all(&edited).unwrap();
+    let nan_row: String = curve
+        .lines()
+        .map(|l| match l.strip_prefix("40,") {
+            Some(_) => {
+                let mut f: Vec<&str> = l.split(',').collect();
+                f[10] = "NaN";
+                f.join(",")
+            }
+            None => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(edited.join("curve.csv"), nan_row).unwrap();
+    let bad = cpg_biped(&[
+        "evaluate",
+        "--along",
+        edited.to_str().unwrap(),
+        "--every",
+        "20",
+    ]);
+    assert!(!bad.status.success());
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        err.contains("curve.csv episode 40") && err.contains("theta_3"),
+        "{err}"
+    );
+    assert!(!err.contains("--variance"), "{err}");
+    assert!(!edited.join("tested.json").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -574,4 +608,25 @@ fn ctrl_c_writes_a_checkpoint_that_resumes_bit_identically() {
     };
     assert_eq!(state(&run), state(&whole));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_closed_stdout_ends_quietly_instead_of_panicking() {
+    // As in `cpg-biped evaluate … | head -0`: the reader is gone before the first line.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cpg-biped"))
+        .args(["evaluate", "--theta", "ht", "--trials", "2", "--limit", "1"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "stderr: {stderr}");
+    assert!(
+        out.status.success(),
+        "status {:?}, stderr: {stderr}",
+        out.status
+    );
+    assert!(stderr.is_empty(), "stderr: {stderr}");
 }
