@@ -1,5 +1,6 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
+use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_theta, write_atomic};
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::slope_terrain;
@@ -28,6 +29,21 @@ pub struct EvaluateArgs {
     /// With --along: test θ after every this many episodes.
     #[arg(long, default_value_t = 1000, requires = "along")]
     every: u64,
+    /// With --along: test the K longest walkers of that screen again, with --final-limit
+    /// and --final-seed, and pick the longest of them (all θ tested if fewer than K).
+    #[arg(long, value_name = "K", default_value_t = 1, requires = "along")]
+    finalists: usize,
+    /// With --finalists: time limit of a finalist's trials, s.
+    #[arg(
+        long,
+        default_value_t = 1000.0,
+        requires = "along",
+        allow_negative_numbers = true
+    )]
+    final_limit: f64,
+    /// With --finalists: seed of the finalists' trials [default: --seed + 1].
+    #[arg(long, requires = "along")]
+    final_seed: Option<u64>,
     /// Test-time policy variance θ9 [default: the file's θ9, else the calibrated 0.01].
     #[arg(long, allow_negative_numbers = true)]
     variance: Option<f64>,
@@ -94,15 +110,8 @@ fn test_task(theta: Theta, args: &EvaluateArgs) -> TestTask {
 }
 
 pub fn run(args: EvaluateArgs) -> Result<(), String> {
-    if args.trials == 0 {
-        return Err("--trials: must be at least 1".into());
-    }
-    if !(args.limit.is_finite() && args.limit > 0.0) {
-        return Err(format!(
-            "--limit: must be a positive number of seconds, got {}",
-            args.limit
-        ));
-    }
+    at_least_one("--trials", args.trials.into())?;
+    positive_seconds("--limit", args.limit)?;
     if let Some(n) = args.table {
         return run_table(n, &args);
     }
@@ -213,13 +222,31 @@ struct Screened {
     mean_walk_time_s: f64,
 }
 
+/// The first of the longest mean walking times (ties: the earlier episode).
+fn longest<'a>(tested: impl IntoIterator<Item = &'a Screened>) -> Option<&'a Screened> {
+    tested.into_iter().reduce(|a, b| {
+        if b.mean_walk_time_s > a.mean_walk_time_s {
+            b
+        } else {
+            a
+        }
+    })
+}
+
 /// `evaluate --along DIR`: the test task for θ after every `--every` episodes of the run
 /// and after its last; DIR/tested.json gets the longest mean walking time (ties: the
-/// earlier episode).
+/// earlier episode), of the `--finalists` longest tested again if more than one.
 fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
-    if args.every == 0 {
-        return Err("--every: must be at least 1".into());
-    }
+    at_least_one("--every", args.every)?;
+    at_least_one("--finalists", args.finalists as u64)?;
+    positive_seconds("--final-limit", args.final_limit)?;
+    let final_seed = match args.final_seed {
+        Some(seed) => seed,
+        None => args
+            .seed
+            .checked_add(1)
+            .ok_or("--final-seed: --seed is the largest seed; give --final-seed")?,
+    };
     let curve_path = dir.join("curve.csv");
     if !curve_path.is_file() {
         return Err(format!(
@@ -240,6 +267,29 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     let m = model(args.slope, args)?;
     let started = std::time::Instant::now();
+    // The test task of one θ of the run, with its own limit and seed.
+    let test = |label: &str, episode: u64, theta: Theta, limit_s: f64, seed: u64| {
+        let task = TestTask {
+            limit_s,
+            seed,
+            ..test_task(theta, args)
+        };
+        let r = run_test_task(&m, &task).map_err(|e| e.to_string())?;
+        if !args.json {
+            outln!(
+                "{label}episode {episode}: {} of {} trials walked {limit_s} s (mean walking time {:.2} s)",
+                r.successes,
+                r.trials,
+                r.mean_walk_time_s
+            );
+        }
+        Ok::<_, String>(Screened {
+            episode,
+            theta,
+            successes: r.successes,
+            mean_walk_time_s: r.mean_walk_time_s,
+        })
+    };
     let mut screened: Vec<Screened> = Vec::new();
     for record in history
         .iter()
@@ -253,69 +303,75 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
                 record.episode
             ))
             .map_err(|e| e.to_string())?;
-        let task = test_task(theta, args);
-        let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
-        if !args.json {
-            outln!(
-                "episode {}: {} of {} trials walked {} s (mean walking time {:.2} s)",
-                record.episode,
-                s.successes,
-                s.trials,
-                args.limit,
-                s.mean_walk_time_s
-            );
-        }
-        screened.push(Screened {
-            episode: record.episode,
-            theta,
-            successes: s.successes,
-            mean_walk_time_s: s.mean_walk_time_s,
-        });
+        screened.push(test("", record.episode, theta, args.limit, args.seed)?);
     }
-    let best = screened
-        .iter()
-        .reduce(|a, b| {
-            if b.mean_walk_time_s > a.mean_walk_time_s {
-                b
-            } else {
-                a
-            }
-        })
-        .expect("the last episode is always tested");
+    // Finalists: the screen's longest first, ties in episode order (a stable sort).
+    let mut ranked: Vec<&Screened> = screened.iter().collect();
+    ranked.sort_by(|a, b| b.mean_walk_time_s.total_cmp(&a.mean_walk_time_s));
+    ranked.truncate(args.finalists);
+    let mut finals: Vec<Screened> = Vec::new();
+    if args.finalists > 1 {
+        ranked.sort_by_key(|s| s.episode);
+        for s in ranked {
+            finals.push(test(
+                "finalist, ",
+                s.episode,
+                s.theta,
+                args.final_limit,
+                final_seed,
+            )?);
+        }
+    }
+    let (best, limit, seed) = match longest(&finals) {
+        Some(best) => (best, args.final_limit, final_seed),
+        None => (
+            longest(&screened).expect("the last episode is always tested"),
+            args.limit,
+            args.seed,
+        ),
+    };
+    let selected_by = if finals.is_empty() {
+        format!("longest mean walking time of the test task after every {} episodes and the last; θ9 is the test's", args.every)
+    } else {
+        format!("longest mean walking time, {limit} s limit and seed {seed}, of the {} longest of the test task ({} s limit, seed {}) after every {} episodes and the last; θ9 is the test's", finals.len(), args.limit, args.seed, args.every)
+    };
     let tested = serde_json::json!({
         "theta": best.theta.0,
         "episode": best.episode,
         "successes": best.successes,
         "trials": args.trials,
         "mean_walk_time_s": best.mean_walk_time_s,
-        "limit_s": args.limit,
-        "seed": args.seed,
+        "limit_s": limit,
+        "seed": seed,
         "slope_deg": args.slope,
         "slope_start_m": args.slope_start,
         "leg_offsets_rad": args.leg_offsets,
         "perturbation_rad": m.posture.perturbation,
-        "selected_by": format!("longest mean walking time of the test task after every {} episodes and the last; θ9 is the test's", args.every),
+        "selected_by": selected_by,
     });
     let text = serde_json::to_string_pretty(&tested).map_err(|e| e.to_string())?;
     let tested_path = dir.join("tested.json");
     write_atomic(&tested_path, text.as_bytes())?;
     let secs = started.elapsed().as_secs_f64();
     if args.json {
-        let rows: Vec<_> = screened
-            .iter()
-            .map(|s| serde_json::json!({"episode": s.episode, "successes": s.successes, "mean_walk_time_s": s.mean_walk_time_s}))
-            .collect();
+        let rows = |tested: &[Screened]| -> Vec<serde_json::Value> {
+            tested
+                .iter()
+                .map(|s| serde_json::json!({"episode": s.episode, "successes": s.successes, "mean_walk_time_s": s.mean_walk_time_s}))
+                .collect()
+        };
         outln!(
             "{}",
-            serde_json::json!({"screened": rows, "tested": tested, "wall_time_s": secs})
+            serde_json::json!({"screened": rows(&screened), "finalists": rows(&finals), "tested": tested, "wall_time_s": secs})
         );
     } else {
         outln!(
-            "wrote {}: episode {} ({:.2} s mean walking time; {} θ tested in {secs:.1} s)",
+            "wrote {}: episode {} ({:.2} s mean walking time, {limit} s limit; {} θ and {} finalists tested in {secs:.1} s)",
             tested_path.display(),
             best.episode,
             best.mean_walk_time_s,
-            screened.len()
+            screened.len(),
+            finals.len()
         );
     }
     Ok(())

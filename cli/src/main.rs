@@ -3,6 +3,7 @@
 #[macro_use]
 mod output;
 
+mod arg_checks;
 mod evaluate;
 mod files;
 mod plot;

@@ -1,5 +1,6 @@
 //! `cpg-biped simulate`.
 
+use crate::arg_checks::positive_seconds;
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::slope_terrain;
 use clap::Args;
@@ -72,12 +73,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     theta
         .validate("--variance/--theta")
         .map_err(|e| e.to_string())?;
-    if !(args.duration.is_finite() && args.duration > 0.0) {
-        return Err(format!(
-            "--duration: must be a positive number of seconds, got {}",
-            args.duration
-        ));
-    }
+    positive_seconds("--duration", args.duration)?;
     let config = RunConfig {
         theta,
         seed: args.seed,

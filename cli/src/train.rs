@@ -1,6 +1,7 @@
 //! `cpg-biped train`: the CPG-actor-critic with curve.csv, checkpoint.json, curve.svg and
 //! best.json.
 
+use crate::arg_checks::at_least_one;
 use crate::files::{read_checkpoint, read_theta, write_atomic};
 use crate::plot::plot_curve;
 use crate::posture_args::{offset_legs, parse_leg_offsets};
@@ -75,15 +76,9 @@ pub struct TrainArgs {
 const CURVE_HEADER: &str = "episode,phase,steps,fell,mean_cost,mean_critic,td_variance,average_cost,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9";
 
 pub fn run(args: TrainArgs) -> Result<(), String> {
-    if args.episodes == 0 {
-        return Err("--episodes: must be at least 1".into());
-    }
-    if args.checkpoint_every == 0 {
-        return Err("--checkpoint-every: must be at least 1".into());
-    }
-    if args.best_window == 0 {
-        return Err("--best-window: must be at least 1".into());
-    }
+    at_least_one("--episodes", args.episodes)?;
+    at_least_one("--checkpoint-every", args.checkpoint_every)?;
+    at_least_one("--best-window", args.best_window as u64)?;
     let (mut learner, out) = match &args.resume {
         Some(dir) => {
             let c = read_checkpoint(&dir.join("checkpoint.json"))?;

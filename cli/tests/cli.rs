@@ -460,21 +460,80 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
     assert_eq!(theta[8], 0.01);
     // Testing tested.json alone gives the same walking time.
     let tested_path = run.join("tested.json");
-    let again = cpg_biped(&[
+    let walk_time = |limit: &str, seed: &str| -> f64 {
+        let out = cpg_biped(&[
+            "evaluate",
+            "--theta",
+            tested_path.to_str().unwrap(),
+            "--trials",
+            "3",
+            "--limit",
+            limit,
+            "--seed",
+            seed,
+            "--json",
+        ]);
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["mean_walk_time_s"].as_f64().unwrap()
+    };
+    assert_eq!(walk_time("3", "11"), longest);
+    // With two finalists: the screen's two longest (ties: the earlier) are tested again with
+    // their own limit and seed, and the longer of those is picked.
+    let finals = cpg_biped(&[
         "evaluate",
-        "--theta",
-        tested_path.to_str().unwrap(),
+        "--along",
+        run_str,
+        "--every",
+        "20",
+        "--json",
         "--trials",
         "3",
         "--limit",
         "3",
         "--seed",
         "11",
-        "--json",
+        "--finalists",
+        "2",
+        "--final-limit",
+        "4",
+        "--final-seed",
+        "12",
     ]);
-    let again: serde_json::Value = serde_json::from_slice(&again.stdout).unwrap();
-    assert_eq!(again["mean_walk_time_s"].as_f64().unwrap(), longest);
+    assert!(finals.status.success());
+    let finals: serde_json::Value = serde_json::from_slice(&finals.stdout).unwrap();
+    assert_eq!(finals["screened"], v["screened"], "the same screen");
+    let mut ranked: Vec<usize> = (0..episodes.len()).collect();
+    ranked.sort_by(|&a, &b| times[b].total_cmp(&times[a]));
+    let mut expected: Vec<u64> = ranked[..2].iter().map(|&k| episodes[k]).collect();
+    expected.sort();
+    let finalists = finals["finalists"].as_array().unwrap();
+    let final_episodes: Vec<u64> = finalists
+        .iter()
+        .map(|s| s["episode"].as_u64().unwrap())
+        .collect();
+    assert_eq!(final_episodes, expected);
+    let final_times: Vec<f64> = finalists
+        .iter()
+        .map(|s| s["mean_walk_time_s"].as_f64().unwrap())
+        .collect();
+    let final_best = if final_times[1] > final_times[0] {
+        1
+    } else {
+        0
+    };
+    let tested: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&tested_path).unwrap()).unwrap();
+    assert_eq!(tested, finals["tested"]);
+    assert_eq!(tested["episode"].as_u64().unwrap(), expected[final_best]);
+    assert_eq!(tested["limit_s"].as_f64().unwrap(), 4.0);
+    assert_eq!(tested["seed"].as_u64().unwrap(), 12);
+    assert_eq!(walk_time("4", "12"), final_times[final_best]);
     // Errors name the argument.
+    for (flag, value) in [("--finalists", "0"), ("--final-limit", "0")] {
+        let bad = cpg_biped(&["evaluate", "--along", run_str, flag, value]);
+        assert!(!bad.status.success());
+        assert!(String::from_utf8_lossy(&bad.stderr).contains(flag));
+    }
     let missing = cpg_biped(&["evaluate", "--along", dir.join("none").to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&missing.stderr).contains("--along"));
     let zero = cpg_biped(&["evaluate", "--along", run_str, "--every", "0"]);
