@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.16 and the slope-start and posture rows of
-# §2. Long (≈ 23 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
+# The learner ablations of docs/results.md §3.4–3.17 and the slope-start and posture rows of
+# §2. Long (≈ 27 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
 # runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -313,6 +313,36 @@ for chain in td-averaged4000-warmup4000 td-averaged4000; do
   for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
     for d in "$OUT/chain-$chain-seed$seed" "$OUT/retrain-$chain-chain-seed$seed-best-seed"{1,2}; do
       if [ -d "$d" ]; then along "$d"; fi
+    done
+  done
+done
+# §3.17: re-training seed 3 for the 14 chain seeds that re-training seeds 1 and 2 had not made
+# walk 30 s, each then tested along the run as in §3.16; then every run above along the run
+# with its five longest walkers tested again at 1000 s (20 trials, seed 12), and the pick
+# tested as usual.
+for seed in 2 5 7 8 9 10; do
+  retrain_best td-averaged4000-warmup4000 "$seed" 3
+  along "$OUT/retrain-td-averaged4000-warmup4000-chain-seed$seed-best-seed3"
+done
+for seed in 2 3 4 5 7 9 10 12; do
+  retrain_best td-averaged4000 "$seed" 3
+  along "$OUT/retrain-td-averaged4000-chain-seed$seed-best-seed3"
+done
+# The M = 4,000 chain's seed 11, re-trained once in §3.13, with re-training seeds 2 and 3.
+for retrain_seed in 2 3; do
+  retrain_best td-averaged4000 11 "$retrain_seed"
+  along "$OUT/retrain-td-averaged4000-chain-seed11-best-seed$retrain_seed"
+done
+finals() {
+  $B evaluate --along "$1" --every 1000 --trials 20 --limit 100 --seed 11 --finalists 5 \
+    --final-limit 1000 --final-seed 12 > "$1/finals.txt"
+  echo "finals $1: $($B evaluate --theta "$1/tested.json" --limit 1000 --json)" \
+    | tee -a "$OUT/summary.txt"
+}
+for chain in td-averaged4000-warmup4000 td-averaged4000; do
+  for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
+    for d in "$OUT/chain-$chain-seed$seed" "$OUT/retrain-$chain-chain-seed$seed-best-seed"{1,2,3}; do
+      if [ -d "$d" ]; then finals "$d"; fi
     done
   done
 done
