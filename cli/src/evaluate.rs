@@ -30,19 +30,20 @@ pub struct EvaluateArgs {
     #[arg(long, default_value_t = 1000, requires = "along")]
     every: u64,
     /// With --along: test the K longest walkers of that screen again, with --final-limit
-    /// and --final-seed, and pick the longest of them (all θ tested if fewer than K).
-    #[arg(long, value_name = "K", default_value_t = 1, requires = "along")]
-    finalists: usize,
+    /// and --final-seed, and pick the longest of them (all θ tested if fewer than K)
+    /// [default: the screen's longest].
+    #[arg(long, value_name = "K", requires = "along")]
+    finalists: Option<usize>,
     /// With --finalists: time limit of a finalist's trials, s.
     #[arg(
         long,
         default_value_t = 1000.0,
-        requires = "along",
+        requires = "finalists",
         allow_negative_numbers = true
     )]
     final_limit: f64,
     /// With --finalists: seed of the finalists' trials [default: --seed + 1].
-    #[arg(long, requires = "along")]
+    #[arg(long, requires = "finalists")]
     final_seed: Option<u64>,
     /// Test-time policy variance θ9 [default: the file's θ9, else the calibrated 0.01].
     #[arg(long, allow_negative_numbers = true)]
@@ -238,14 +239,20 @@ fn longest<'a>(tested: impl IntoIterator<Item = &'a Screened>) -> Option<&'a Scr
 /// earlier episode), of the `--finalists` longest tested again if more than one.
 fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
     at_least_one("--every", args.every)?;
-    at_least_one("--finalists", args.finalists as u64)?;
     positive_seconds("--final-limit", args.final_limit)?;
-    let final_seed = match args.final_seed {
-        Some(seed) => seed,
-        None => args
-            .seed
-            .checked_add(1)
-            .ok_or("--final-seed: --seed is the largest seed; give --final-seed")?,
+    let finalists = match args.finalists {
+        Some(k) => {
+            at_least_one("--finalists", k as u64)?;
+            let seed = match args.final_seed {
+                Some(seed) => seed,
+                None => args
+                    .seed
+                    .checked_add(1)
+                    .ok_or("--final-seed: --seed is the largest seed; give --final-seed")?,
+            };
+            Some((k, seed))
+        }
+        None => None,
     };
     let curve_path = dir.join("curve.csv");
     if !curve_path.is_file() {
@@ -305,12 +312,12 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             .map_err(|e| e.to_string())?;
         screened.push(test("", record.episode, theta, args.limit, args.seed)?);
     }
-    // Finalists: the screen's longest first, ties in episode order (a stable sort).
-    let mut ranked: Vec<&Screened> = screened.iter().collect();
-    ranked.sort_by(|a, b| b.mean_walk_time_s.total_cmp(&a.mean_walk_time_s));
-    ranked.truncate(args.finalists);
     let mut finals: Vec<Screened> = Vec::new();
-    if args.finalists > 1 {
+    if let Some((k, final_seed)) = finalists {
+        // The screen's k longest, ties in episode order (a stable sort), tested in episode order.
+        let mut ranked: Vec<&Screened> = screened.iter().collect();
+        ranked.sort_by(|a, b| b.mean_walk_time_s.total_cmp(&a.mean_walk_time_s));
+        ranked.truncate(k);
         ranked.sort_by_key(|s| s.episode);
         for s in ranked {
             finals.push(test(
@@ -322,9 +329,9 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             )?);
         }
     }
-    let (best, limit, seed) = match longest(&finals) {
-        Some(best) => (best, args.final_limit, final_seed),
-        None => (
+    let (best, limit, seed) = match (longest(&finals), finalists) {
+        (Some(best), Some((_, final_seed))) => (best, args.final_limit, final_seed),
+        _ => (
             longest(&screened).expect("the last episode is always tested"),
             args.limit,
             args.seed,

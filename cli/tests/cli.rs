@@ -479,28 +479,31 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
     assert_eq!(walk_time("3", "11"), longest);
     // With two finalists: the screen's two longest (ties: the earlier) are tested again with
     // their own limit and seed, and the longer of those is picked.
-    let finals = cpg_biped(&[
-        "evaluate",
-        "--along",
-        run_str,
-        "--every",
-        "20",
-        "--json",
-        "--trials",
-        "3",
-        "--limit",
-        "3",
-        "--seed",
-        "11",
-        "--finalists",
-        "2",
-        "--final-limit",
-        "4",
-        "--final-seed",
-        "12",
-    ]);
-    assert!(finals.status.success());
-    let finals: serde_json::Value = serde_json::from_slice(&finals.stdout).unwrap();
+    let along_with_finalists = |k: &str| -> serde_json::Value {
+        let out = cpg_biped(&[
+            "evaluate",
+            "--along",
+            run_str,
+            "--every",
+            "20",
+            "--json",
+            "--trials",
+            "3",
+            "--limit",
+            "3",
+            "--seed",
+            "11",
+            "--finalists",
+            k,
+            "--final-limit",
+            "4",
+            "--final-seed",
+            "12",
+        ]);
+        assert!(out.status.success());
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let finals = along_with_finalists("2");
     assert_eq!(finals["screened"], v["screened"], "the same screen");
     let mut ranked: Vec<usize> = (0..episodes.len()).collect();
     ranked.sort_by(|&a, &b| times[b].total_cmp(&times[a]));
@@ -528,12 +531,31 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
     assert_eq!(tested["limit_s"].as_f64().unwrap(), 4.0);
     assert_eq!(tested["seed"].as_u64().unwrap(), 12);
     assert_eq!(walk_time("4", "12"), final_times[final_best]);
+    // One finalist: the screen's pick, tested again with the final limit and seed.
+    let one = along_with_finalists("1");
+    assert_eq!(one["tested"]["episode"].as_u64().unwrap(), first_longest);
+    assert_eq!(one["tested"]["limit_s"].as_f64().unwrap(), 4.0);
+    assert_eq!(
+        walk_time("4", "12"),
+        one["tested"]["mean_walk_time_s"].as_f64().unwrap()
+    );
     // Errors name the argument.
-    for (flag, value) in [("--finalists", "0"), ("--final-limit", "0")] {
-        let bad = cpg_biped(&["evaluate", "--along", run_str, flag, value]);
+    for (flag, bad_args) in [
+        ("--finalists", ["--finalists", "0"].as_slice()),
+        (
+            "--final-limit",
+            ["--finalists", "2", "--final-limit", "0"].as_slice(),
+        ),
+    ] {
+        let bad = cpg_biped(&[["evaluate", "--along", run_str].as_slice(), bad_args].concat());
         assert!(!bad.status.success());
-        assert!(String::from_utf8_lossy(&bad.stderr).contains(flag));
+        let err = String::from_utf8_lossy(&bad.stderr);
+        assert!(err.contains(&format!("{flag}: must be")), "{err}");
     }
+    // --final-limit without --finalists would be ignored, so it is refused.
+    let alone = cpg_biped(&["evaluate", "--along", run_str, "--final-limit", "4"]);
+    assert!(!alone.status.success());
+    assert!(String::from_utf8_lossy(&alone.stderr).contains("--finalists"));
     let missing = cpg_biped(&["evaluate", "--along", dir.join("none").to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&missing.stderr).contains("--along"));
     let zero = cpg_biped(&["evaluate", "--along", run_str, "--every", "0"]);
