@@ -373,12 +373,13 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         );
     } else {
         outln!(
-            "wrote {}: episode {} ({:.2} s mean walking time, {limit} s limit; {} θ and {} finalists tested in {secs:.1} s)",
+            "wrote {}: episode {} ({:.2} s mean walking time, {limit} s limit; {} θ and {} {} tested in {secs:.1} s)",
             tested_path.display(),
             best.episode,
             best.mean_walk_time_s,
             screened.len(),
-            finals.len()
+            finals.len(),
+            if finals.len() == 1 { "finalist" } else { "finalists" }
         );
     }
     Ok(())
