@@ -1,7 +1,7 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
 use crate::arg_checks::{at_least_one, positive_seconds};
-use crate::files::{read_theta, write_atomic};
+use crate::files::{read_theta, write_json_atomic};
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::slope_terrain;
 use crate::train::load_curve;
@@ -329,18 +329,19 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             )?);
         }
     }
-    let (best, limit, seed) = match (longest(&finals), finalists) {
-        (Some(best), Some((_, final_seed))) => (best, args.final_limit, final_seed),
-        _ => (
+    let (best, limit, seed, selected_by) = match finalists {
+        Some((_, final_seed)) => (
+            longest(&finals).expect("at least one finalist is tested"),
+            args.final_limit,
+            final_seed,
+            format!("longest mean walking time, {} s limit and seed {final_seed}, of the {} longest of the test task ({} s limit, seed {}) after every {} episodes and the last; θ9 is the test's", args.final_limit, finals.len(), args.limit, args.seed, args.every),
+        ),
+        None => (
             longest(&screened).expect("the last episode is always tested"),
             args.limit,
             args.seed,
+            format!("longest mean walking time of the test task after every {} episodes and the last; θ9 is the test's", args.every),
         ),
-    };
-    let selected_by = if finals.is_empty() {
-        format!("longest mean walking time of the test task after every {} episodes and the last; θ9 is the test's", args.every)
-    } else {
-        format!("longest mean walking time, {limit} s limit and seed {seed}, of the {} longest of the test task ({} s limit, seed {}) after every {} episodes and the last; θ9 is the test's", finals.len(), args.limit, args.seed, args.every)
     };
     let tested = serde_json::json!({
         "theta": best.theta.0,
@@ -356,9 +357,8 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         "perturbation_rad": m.posture.perturbation,
         "selected_by": selected_by,
     });
-    let text = serde_json::to_string_pretty(&tested).map_err(|e| e.to_string())?;
     let tested_path = dir.join("tested.json");
-    write_atomic(&tested_path, text.as_bytes())?;
+    write_json_atomic(&tested_path, &tested)?;
     let secs = started.elapsed().as_secs_f64();
     if args.json {
         let rows = |tested: &[Screened]| -> Vec<serde_json::Value> {

@@ -33,6 +33,12 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), String> {
     })
 }
 
+/// Writes `value` to `path` as pretty-printed JSON, atomically (see [`write_atomic`]).
+pub fn write_json_atomic(path: &Path, value: &serde_json::Value) -> Result<(), String> {
+    let text = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
+    write_atomic(path, text.as_bytes())
+}
+
 /// Reads a checkpoint; the error names the file and what is wrong with it.
 pub fn read_checkpoint(path: &Path) -> Result<Checkpoint, String> {
     let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;

@@ -2,7 +2,7 @@
 //! best.json.
 
 use crate::arg_checks::at_least_one;
-use crate::files::{read_checkpoint, read_theta, write_atomic};
+use crate::files::{read_checkpoint, read_theta, write_atomic, write_json_atomic};
 use crate::plot::plot_curve;
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::slope_terrain;
@@ -225,8 +225,7 @@ fn save(
             "mean_steps_to_failure": best.mean_steps,
             "selected_by": "lowest pooled cost per step (eq. 21) over a window of consecutive episodes; θ after its last episode",
         });
-        let text = serde_json::to_string_pretty(&json).map_err(|e| e.to_string())?;
-        write_atomic(&out.join("best.json"), text.as_bytes())?;
+        write_json_atomic(&out.join("best.json"), &json)?;
     }
     plot_curve(&out.join("curve.svg"), history)
 }

@@ -413,16 +413,21 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
         "--out",
         run_str,
     ]);
-    let out = cpg_biped(&[
-        "evaluate", "--along", run_str, "--every", "20", "--json", "--trials", "3", "--limit", "3",
-        "--seed", "11",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // The screen: every 20 episodes and the last, 3 trials of 3 s, seed 11; `extra` adds flags.
+    let screen = |extra: &[&str]| -> serde_json::Value {
+        let base = [
+            "evaluate", "--along", run_str, "--every", "20", "--json", "--trials", "3", "--limit",
+            "3", "--seed", "11",
+        ];
+        let out = cpg_biped(&[base.as_slice(), extra].concat());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let v = screen(&[]);
     let screened = v["screened"].as_array().unwrap();
     let episodes: Vec<u64> = screened
         .iter()
@@ -479,31 +484,9 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
     assert_eq!(walk_time("3", "11"), longest);
     // With two finalists: the screen's two longest (ties: the earlier) are tested again with
     // their own limit and seed, and the longer of those is picked.
-    let along_with_finalists = |k: &str| -> serde_json::Value {
-        let out = cpg_biped(&[
-            "evaluate",
-            "--along",
-            run_str,
-            "--every",
-            "20",
-            "--json",
-            "--trials",
-            "3",
-            "--limit",
-            "3",
-            "--seed",
-            "11",
-            "--finalists",
-            k,
-            "--final-limit",
-            "4",
-            "--final-seed",
-            "12",
-        ]);
-        assert!(out.status.success());
-        serde_json::from_slice(&out.stdout).unwrap()
-    };
-    let finals = along_with_finalists("2");
+    let with_finalists =
+        |k: &str| screen(&["--finalists", k, "--final-limit", "4", "--final-seed", "12"]);
+    let finals = with_finalists("2");
     assert_eq!(finals["screened"], v["screened"], "the same screen");
     let mut ranked: Vec<usize> = (0..episodes.len()).collect();
     ranked.sort_by(|&a, &b| times[b].total_cmp(&times[a]));
@@ -532,7 +515,7 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
     assert_eq!(tested["seed"].as_u64().unwrap(), 12);
     assert_eq!(walk_time("4", "12"), final_times[final_best]);
     // One finalist: the screen's pick, tested again with the final limit and seed.
-    let one = along_with_finalists("1");
+    let one = with_finalists("1");
     assert_eq!(one["tested"]["episode"].as_u64().unwrap(), first_longest);
     assert_eq!(one["tested"]["limit_s"].as_f64().unwrap(), 4.0);
     assert_eq!(
