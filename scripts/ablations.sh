@@ -304,18 +304,31 @@ for seed in 1 2 3 5 7 8 9 10; do retrain_best td-averaged4000-warmup4000 "$seed"
 for seed in 1 2 3 4 5 7 8 9 10 12; do retrain_best td-averaged4000 "$seed" 2; done
 # §3.16: the test task along each chain run and each §3.15 re-training (20 trials, 100 s, seed
 # 11, every 1,000 episodes), then the 1000 s test (seed 1) of the θ it picks.
+# along DIR [NAME EXTRA_FLAGS...]: the screen (output DIR/NAME.txt, default along.txt), then the
+# pick's 1000 s test.
 along() {
-  $B evaluate --along "$1" --every 1000 --trials 20 --limit 100 --seed 11 > "$1/along.txt"
-  echo "along $1: $($B evaluate --theta "$1/tested.json" --limit 1000 --json)" \
+  local d=$1 name=${2:-along}
+  shift $(($# < 2 ? $# : 2))
+  $B evaluate --along "$d" --every 1000 --trials 20 --limit 100 --seed 11 "$@" > "$d/$name.txt"
+  echo "$name $d: $($B evaluate --theta "$d/tested.json" --limit 1000 --json)" \
     | tee -a "$OUT/summary.txt"
 }
-for chain in td-averaged4000-warmup4000 td-averaged4000; do
-  for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
-    for d in "$OUT/chain-$chain-seed$seed" "$OUT/retrain-$chain-chain-seed$seed-best-seed"{1,2}; do
-      if [ -d "$d" ]; then along "$d"; fi
+# each_run "RETRAIN_SEEDS" COMMAND...: COMMAND DIR for every chain run and its best-window
+# re-trainings with those seeds that exist.
+each_run() {
+  local seeds=$1 chain seed s d dirs
+  shift
+  for chain in td-averaged4000-warmup4000 td-averaged4000; do
+    for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
+      dirs=("$OUT/chain-$chain-seed$seed")
+      for s in $seeds; do dirs+=("$OUT/retrain-$chain-chain-seed$seed-best-seed$s"); done
+      for d in "${dirs[@]}"; do
+        if [ -d "$d" ]; then "$@" "$d"; fi
+      done
     done
   done
-done
+}
+each_run "1 2" along
 # §3.17: re-training seed 3 for the 14 chain seeds that re-training seeds 1 and 2 had not made
 # walk 30 s, each then tested along the run as in §3.16; then every run above along the run
 # with its five longest walkers tested again at 1000 s (20 trials, seed 12), and the pick
@@ -333,16 +346,5 @@ for retrain_seed in 2 3; do
   retrain_best td-averaged4000 11 "$retrain_seed"
   along "$OUT/retrain-td-averaged4000-chain-seed11-best-seed$retrain_seed"
 done
-finals() {
-  $B evaluate --along "$1" --every 1000 --trials 20 --limit 100 --seed 11 --finalists 5 \
-    --final-limit 1000 --final-seed 12 > "$1/finals.txt"
-  echo "finals $1: $($B evaluate --theta "$1/tested.json" --limit 1000 --json)" \
-    | tee -a "$OUT/summary.txt"
-}
-for chain in td-averaged4000-warmup4000 td-averaged4000; do
-  for seed in 1 2 3 4 5 6 7 8 9 10 11 12; do
-    for d in "$OUT/chain-$chain-seed$seed" "$OUT/retrain-$chain-chain-seed$seed-best-seed"{1,2,3}; do
-      if [ -d "$d" ]; then finals "$d"; fi
-    done
-  done
-done
+finals() { along "$1" finals --finalists 5 --final-limit 1000 --final-seed 12; }
+each_run "1 2 3" finals
