@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.17 and the slope-start and posture rows of
-# §2. Long (≈ 27 h on 2 cores): run on an idle machine after scripts/main.sh. Outputs in
-# runs/ablations/; one summary line per run in runs/ablations/summary.txt.
+# The learner ablations of docs/results.md §3.4–3.18 and the slope-start, slope-form and
+# posture rows of §2. Long (≈ 28 h on 2 cores): run on an idle machine after scripts/main.sh.
+# Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=./target/release/cpg-biped
@@ -178,6 +178,13 @@ for t in 1 2; do
   echo "turned posture, table $t: $($B evaluate --table $t --leg-offsets=-0.08,-0.04 --json)" \
     | tee -a "$OUT/summary.txt"
 done
+# §2: the same tables with the slopes made by tilting gravity, from both postures.
+for t in 1 2; do
+  for lo in 0,0 -0.08,-0.04; do
+    echo "incline, leg offsets $lo, table $t: $($B evaluate --table $t --incline --leg-offsets=$lo --json)" \
+      | tee -a "$OUT/summary.txt"
+  done
+done
 # §3.11: the paper's runs from θ_HT (θ_RL^slope: 15,000 episodes on 5.7°; θ_RL^flat: 50,000 on
 # level ground) with §3.8's learner, from MODEL.md's posture and from the turned one of §2;
 # every walker tested on level ground and on ±2.9° and ±5.7° (100 trials, 20 s, θ9 = 0.01).
@@ -199,6 +206,16 @@ fromht() {
 }
 for seed in 1 2 3 4 5 6; do fromht slope "$seed" 5.7 15000; done
 for seed in 1 2 3 4 5 6 7 8 9 10 11 12 13; do fromht slope-turned "$seed" 5.7 15000 "$TURNED"; done
+# §3.18: the same on the 5.7° incline (the slope by tilted gravity, §2), and the default and
+# averaged-td learners there.
+for seed in 1 2 3 4 5 6; do fromht incline-turned "$seed" 5.7 15000 "$TURNED" --incline; done
+for seed in 1 2; do fromht incline "$seed" 5.7 15000 --incline; done
+for learner in default averaged-td; do
+  d="$OUT/fromht-incline-turned-$learner-seed1"
+  $B train --from ht --variance 0.1 --incline --slope 5.7 --episodes 15000 --seed 1 --out "$d" \
+    --learner "$learner" --quiet "$TURNED"
+  for f in checkpoint best; do terrains "fromht incline turned $learner seed 1 $f" "$d/$f.json" "$TURNED" --incline; done
+done
 # The same from the turned posture with eq. 14's TD critic: the default learner, and θ9 fixed
 # at 0.1 with the warm-up.
 for seed in 1 2 3; do

@@ -3,11 +3,10 @@
 use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_theta, write_json_atomic};
 use crate::posture_args::{offset_legs, parse_leg_offsets};
-use crate::terrain_args::slope_terrain;
+use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
-use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 use cpg_biped_core::{ModelParams, Theta, ThetaPreset};
 use std::path::{Path, PathBuf};
 
@@ -54,17 +53,8 @@ pub struct EvaluateArgs {
     /// Time limit of a trial, s.
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     limit: f64,
-    /// Terrain slope in degrees (positive = up-slope).
-    #[arg(
-        long,
-        default_value_t = 0.0,
-        allow_negative_numbers = true,
-        conflicts_with = "table"
-    )]
-    slope: f64,
-    /// Where the slope begins, m of x (the hip starts at x = 0).
-    #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
-    slope_start: f64,
+    #[command(flatten)]
+    terrain: TerrainArgs,
     /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
     /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
     #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
@@ -76,7 +66,7 @@ pub struct EvaluateArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Run the paper's Table 1 or 2 and print ours beside the paper's.
-    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=2))]
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=2), conflicts_with = "slope")]
     table: Option<u8>,
     /// Print one JSON object.
     #[arg(long)]
@@ -85,7 +75,7 @@ pub struct EvaluateArgs {
 
 fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
-    m.terrain = slope_terrain(slope, args.slope_start)?;
+    m.terrain = args.terrain.terrain_with_slope(slope)?;
     offset_legs(&mut m, args.leg_offsets)?;
     if let Some(p) = args.perturbation {
         m.posture.perturbation = p;
@@ -125,7 +115,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
         args.variance.or(file_variance).unwrap_or(TEST_VARIANCE),
     );
     theta.validate("--variance").map_err(|e| e.to_string())?;
-    let m = model(args.slope, &args)?;
+    let m = model(args.terrain.slope, &args)?;
     let task = test_task(theta, &args);
     let started = std::time::Instant::now();
     let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
@@ -136,8 +126,9 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             "trials": s.trials,
             "mean_walk_time_s": s.mean_walk_time_s,
             "theta": theta.0,
-            "slope_deg": args.slope,
-            "slope_start_m": args.slope_start,
+            "slope_deg": args.terrain.slope,
+            "slope_start_m": args.terrain.slope_start_m(),
+            "incline": args.terrain.incline,
             "limit_s": args.limit,
             "perturbation_rad": m.posture.perturbation,
             "leg_offsets_rad": args.leg_offsets,
@@ -147,13 +138,13 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
         outln!("{v}");
     } else {
         outln!(
-            "{} of {} trials walked {} s (mean walking time {:.2} s); θ9 = {}, slope {}°, {:.1} trials/s",
+            "{} of {} trials walked {} s (mean walking time {:.2} s); θ9 = {}, slope {}, {:.1} trials/s",
             s.successes,
             s.trials,
             args.limit,
             s.mean_walk_time_s,
             theta.variance(),
-            args.slope,
+            args.terrain.slope_label(),
             s.trials as f64 / secs
         );
     }
@@ -186,14 +177,15 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
             .collect();
         outln!(
             "{}",
-            serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "rows": cells, "wall_time_s": secs})
+            serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "slope_start_m": args.terrain.slope_start_m(), "incline": args.terrain.incline, "rows": cells, "wall_time_s": secs})
         );
     } else {
         outln!(
-            "Table {n}: successes of {} trials, {} s limit, θ9 = {variance}, seed {}",
+            "Table {n}: successes of {} trials, {} s limit, θ9 = {variance}, seed {}, {}",
             args.trials,
             args.limit,
-            args.seed
+            args.seed,
+            args.terrain.describe()
         );
         outln!(
             "{:<18} {:>12} {:>12} {:>14} {:>14}",
@@ -272,7 +264,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
     Theta::new([0.0; 8], variance)
         .validate("--variance")
         .map_err(|e| e.to_string())?;
-    let m = model(args.slope, args)?;
+    let m = model(args.terrain.slope, args)?;
     let started = std::time::Instant::now();
     // The test task of one θ of the run, with its own limit and seed.
     let test = |label: &str, episode: u64, theta: Theta, limit_s: f64, seed: u64| {
@@ -351,8 +343,9 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         "mean_walk_time_s": best.mean_walk_time_s,
         "limit_s": limit,
         "seed": seed,
-        "slope_deg": args.slope,
-        "slope_start_m": args.slope_start,
+        "slope_deg": args.terrain.slope,
+        "slope_start_m": args.terrain.slope_start_m(),
+        "incline": args.terrain.incline,
         "leg_offsets_rad": args.leg_offsets,
         "perturbation_rad": m.posture.perturbation,
         "selected_by": selected_by,

@@ -2,11 +2,10 @@
 
 use crate::arg_checks::positive_seconds;
 use crate::posture_args::{offset_legs, parse_leg_offsets};
-use crate::terrain_args::slope_terrain;
+use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::actor::parse_theta_weights;
 use cpg_biped_core::run::{simulate_with, RunConfig};
-use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 use cpg_biped_core::{KneeStop, ModelParams, Theta};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -23,12 +22,8 @@ pub struct SimulateArgs {
     /// Tonic drive u0 of the oscillators.
     #[arg(long, default_value_t = 5.5, allow_negative_numbers = true)]
     u0: f64,
-    /// Terrain slope in degrees (positive = up-slope).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    slope: f64,
-    /// Where the slope begins, m of x (the hip starts at x = 0).
-    #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
-    slope_start: f64,
+    #[command(flatten)]
+    terrain: TerrainArgs,
     /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
     /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
     #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
@@ -66,7 +61,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     params.oscillator.u0 = args.u0;
     params.timing.dt = args.dt;
     params.passive.knee_stop = args.knee_stop;
-    params.terrain = slope_terrain(args.slope, args.slope_start)?;
+    params.terrain = args.terrain.terrain()?;
     offset_legs(&mut params, args.leg_offsets)?;
     params.validate().map_err(|e| format!("{e}"))?;
     let theta = Theta::new(args.theta, args.variance);
@@ -128,10 +123,10 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         let opt =
             |v: Option<f64>, unit: &str| v.map_or("n/a".to_string(), |v| format!("{v:.3} {unit}"));
         outln!(
-            "cpg-biped simulate: θ = {:?}, θ9 = {}, slope {}°, u0 {}",
+            "cpg-biped simulate: θ = {:?}, θ9 = {}, slope {}, u0 {}",
             args.theta,
             args.variance,
-            args.slope,
+            args.terrain.slope_label(),
             args.u0
         );
         match summary.fall_time_s {

@@ -1,16 +1,64 @@
 //! The terrain options shared by `simulate`, `train` and `evaluate`.
 
-use cpg_biped_core::terrain::Terrain;
+use clap::Args;
+use cpg_biped_core::terrain::{Terrain, DEFAULT_SLOPE_START_X};
 
-/// The terrain of `--slope DEG --slope-start M`: level for 0°, else a slope from x = M.
-pub fn slope_terrain(slope_deg: f64, slope_start_m: f64) -> Result<Terrain, String> {
-    if !slope_deg.is_finite() {
-        return Err(format!("--slope: must be finite, got {slope_deg}"));
+/// `--slope DEG [--slope-start M | --incline]`.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct TerrainArgs {
+    /// Terrain slope in degrees (positive = up-slope).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub slope: f64,
+    /// Where the slope begins, m of x (the hip starts at x = 0).
+    #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
+    pub slope_start: f64,
+    /// Make the slope by tilting gravity instead: the robot starts on it and its joint angles
+    /// are measured from the slope's normal (docs/results.md §2).
+    #[arg(long, conflicts_with = "slope_start")]
+    pub incline: bool,
+}
+
+impl TerrainArgs {
+    /// The terrain of these options: level for 0°, else a slope from x = `--slope-start`, or
+    /// an incline.
+    pub fn terrain(&self) -> Result<Terrain, String> {
+        self.terrain_with_slope(self.slope)
     }
-    if !slope_start_m.is_finite() {
-        return Err(format!(
-            "--slope-start: must be finite, got {slope_start_m}"
-        ));
+
+    /// The same with `slope_deg` in place of `--slope` (a row of a paper table).
+    pub fn terrain_with_slope(&self, slope_deg: f64) -> Result<Terrain, String> {
+        if !slope_deg.is_finite() {
+            return Err(format!("--slope: must be finite, got {slope_deg}"));
+        }
+        if self.incline {
+            return Ok(Terrain::incline(slope_deg));
+        }
+        if !self.slope_start.is_finite() {
+            return Err(format!(
+                "--slope-start: must be finite, got {}",
+                self.slope_start
+            ));
+        }
+        Ok(Terrain::slope_from(slope_deg, self.slope_start))
     }
-    Ok(Terrain::slope_from(slope_deg, slope_start_m))
+
+    /// `--slope` for a summary line: "5.7°", or "5.7° incline".
+    pub fn slope_label(&self) -> String {
+        let kind = if self.incline { " incline" } else { "" };
+        format!("{}°{kind}", self.slope)
+    }
+
+    /// How a table's slopes are made, for its header.
+    pub fn describe(&self) -> String {
+        if self.incline {
+            "slopes by tilted gravity (--incline)".to_string()
+        } else {
+            format!("slopes from x = {} m", self.slope_start)
+        }
+    }
+
+    /// Where the slope begins, m; none on an incline (for JSON output).
+    pub fn slope_start_m(&self) -> Option<f64> {
+        (!self.incline).then_some(self.slope_start)
+    }
 }

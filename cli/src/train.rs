@@ -5,13 +5,12 @@ use crate::arg_checks::at_least_one;
 use crate::files::{read_checkpoint, read_theta, write_atomic, write_json_atomic};
 use crate::plot::plot_curve;
 use crate::posture_args::{offset_legs, parse_leg_offsets};
-use crate::terrain_args::slope_terrain;
+use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::best_window::lowest_cost_window;
 use cpg_biped_core::learner::{
     Checkpoint, EpisodeRecord, Learner, LearnerParams, LearnerPreset, Phase,
 };
-use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 use cpg_biped_core::{ModelParams, Theta};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{RngExt, SeedableRng};
@@ -31,12 +30,8 @@ pub struct TrainArgs {
     /// Episodes to run in this invocation.
     #[arg(long)]
     episodes: u64,
-    /// Terrain slope in degrees (positive = up-slope).
-    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-    slope: f64,
-    /// Where the slope begins, m of x (the hip starts at x = 0).
-    #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
-    slope_start: f64,
+    #[command(flatten)]
+    terrain: TerrainArgs,
     /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
     /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
     #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
@@ -51,7 +46,7 @@ pub struct TrainArgs {
     #[arg(long, default_value = "runs/train")]
     out: PathBuf,
     /// Continue the run saved in this folder (bit-identically); writes there.
-    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "leg_offsets", "variance"])]
+    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "incline", "leg_offsets", "variance"])]
     resume: Option<PathBuf>,
     /// Re-training: forget the critic (r = 0) before the first episode.
     #[arg(long)]
@@ -167,7 +162,7 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
 
 fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
     let mut model = ModelParams::default();
-    model.terrain = slope_terrain(args.slope, args.slope_start)?;
+    model.terrain = args.terrain.terrain()?;
     offset_legs(&mut model, args.leg_offsets)?;
     model.validate().map_err(|e| e.to_string())?;
     let params = match args.learner.as_deref() {

@@ -94,6 +94,14 @@ fn slope_start_moves_where_the_slope_begins() {
         .as_f64()
         .unwrap();
     assert!(near < 3.5 && later > near + 2.0, "{near} {later}");
+    // --incline tilts gravity instead: level at 0°, and θ_HT walks up 2.9° of it the 10 s
+    // that it falls within on the height-profile slope.
+    assert_eq!(run(&["--incline"]), level);
+    let profile = run(&["--slope", "2.9"]);
+    let incline = run(&["--slope", "2.9", "--incline"]);
+    assert!(profile["fell"].as_bool().unwrap(), "{profile}");
+    assert!(!incline["fell"].as_bool().unwrap(), "{incline}");
+    assert!(incline["distance_m"].as_f64().unwrap() > 10.0, "{incline}");
 }
 
 #[test]
@@ -127,7 +135,7 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 14] = [
+    let cases: [(&[&str], &str); 16] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--theta", "1,2,3"], "--theta"),
         (&["simulate", "--theta", "1,2,3,4,5,6,7,x"], "theta_8"),
@@ -152,6 +160,21 @@ fn bad_arguments_name_the_argument_and_fail() {
             "--best-window",
         ),
         (&["evaluate", "--leg-offsets", "0.6,0"], "--leg-offsets"),
+        (
+            &["simulate", "--incline", "--slope-start", "2"],
+            "--slope-start",
+        ),
+        (
+            &[
+                "train",
+                "--resume",
+                "runs/x",
+                "--incline",
+                "--episodes",
+                "1",
+            ],
+            "--incline",
+        ),
         (&["simulate", "--leg-offsets", "0.1"], "--leg-offsets"),
         (
             &["train", "--episodes", "1", "--learner", "avg"],

@@ -39,7 +39,12 @@ impl Leg {
 pub struct BodyConstants {
     pub thigh_length: f64,
     pub shank_length: f64,
+    /// Gravity's component along −y of the model frame, g·cos α on an incline of α, m/s².
     pub gravity: f64,
+    /// Gravity's component along +x of the model frame, −g·sin α on an incline of α (0 on
+    /// level ground, where the sums of [`accelerations`] then round exactly as without it),
+    /// m/s².
+    pub gravity_x: f64,
     /// Total mass M + 2 m1 + 2 m2, kg.
     pub total_mass: f64,
     /// Hip–thigh coupling m1 l1/2 + m2 l1, kg·m.
@@ -54,22 +59,39 @@ pub struct BodyConstants {
     pub shank_inertia: f64,
     /// Masses: upper body, thigh, shank (for energy).
     pub masses: [f64; 3],
+    /// Gravity's generalized-force factors, precomputed for the step: (along +x, along −y)
+    /// times the total mass, the thigh moment and the shank moment.
+    pub hip_weight: [f64; 2],
+    pub thigh_weight: [f64; 2],
+    pub shank_weight: [f64; 2],
 }
 
 impl BodyConstants {
-    pub fn new(b: &BodyParams) -> Self {
+    /// The constants of `b` under gravity tilted by (sin α, cos α) in the model frame
+    /// ([`crate::Terrain::gravity_direction`]).
+    pub fn new(b: &BodyParams, (sin_tilt, cos_tilt): (f64, f64)) -> Self {
         let (m1, l1, m2, l2) = (b.thigh_mass, b.thigh_length, b.shank_mass, b.shank_length);
+        let gravity = b.gravity * cos_tilt;
+        let gravity_x = -b.gravity * sin_tilt;
+        let total_mass = b.upper_body_mass + 2.0 * (m1 + m2);
+        let thigh_moment = m1 * l1 / 2.0 + m2 * l1;
+        let shank_moment = m2 * l2 / 2.0;
+        let weight = |m: f64| [m * gravity_x, m * gravity];
         Self {
             thigh_length: l1,
             shank_length: l2,
-            gravity: b.gravity,
-            total_mass: b.upper_body_mass + 2.0 * (m1 + m2),
-            thigh_moment: m1 * l1 / 2.0 + m2 * l1,
-            shank_moment: m2 * l2 / 2.0,
+            gravity,
+            gravity_x,
+            total_mass,
+            thigh_moment,
+            shank_moment,
             thigh_shank_coupling: m2 * l1 * l2 / 2.0,
             thigh_inertia: m1 * l1 * l1 / 3.0 + m2 * l1 * l1,
             shank_inertia: m2 * l2 * l2 / 3.0,
             masses: [b.upper_body_mass, m1, m2],
+            hip_weight: weight(total_mass),
+            thigh_weight: weight(thigh_moment),
+            shank_weight: weight(shank_moment),
         }
     }
 }
@@ -163,8 +185,8 @@ pub fn accelerations(
 ) -> Vector6<f64> {
     let mut schur = Matrix2::identity() * c.total_mass;
     let mut hip_rhs = Vector2::new(
-        gen_force[HIP_X],
-        gen_force[HIP_Y] - c.total_mass * c.gravity,
+        gen_force[HIP_X] + c.hip_weight[0],
+        gen_force[HIP_Y] - c.hip_weight[1],
     );
     let mut leg_rhs = [Vector2::zeros(); 2];
     let mut leg_inv = [Matrix2::zeros(); 2];
@@ -194,10 +216,10 @@ pub fn accelerations(
         hip_rhs.x += c.thigh_moment * ct * wt * wt + c.shank_moment * cs * ws * ws;
         hip_rhs.y -= c.thigh_moment * st * wt * wt + c.shank_moment * ss * ws * ws;
         let rhs = Vector2::new(
-            gen_force[leg.thigh()] + c.gravity * c.thigh_moment * ct
+            gen_force[leg.thigh()] + c.thigh_weight[1] * ct
+                - c.thigh_weight[0] * st
                 - c.thigh_shank_coupling * sin_d * ws * ws,
-            gen_force[leg.shank()]
-                + c.gravity * c.shank_moment * cs
+            gen_force[leg.shank()] + c.shank_weight[1] * cs - c.shank_weight[0] * ss
                 + c.thigh_shank_coupling * sin_d * wt * wt,
         );
         let a_inv_b = a_inv * b;
@@ -231,7 +253,8 @@ pub fn mechanical_energy(c: &BodyConstants, q: &Vector6<f64>, qd: &Vector6<f64>)
     let hip = Vector2::new(q[HIP_X], q[HIP_Y]);
     let hip_v = Vector2::new(qd[HIP_X], qd[HIP_Y]);
     let mut kinetic = 0.5 * m_body * hip_v.norm_squared();
-    let mut potential = m_body * c.gravity * hip.y;
+    let potential_per_kg = |p: Vector2<f64>| c.gravity * p.y - c.gravity_x * p.x;
+    let mut potential = m_body * potential_per_kg(hip);
     for leg in Leg::BOTH {
         let (st, ct) = sin_cos_near_vertical(q[leg.thigh()]);
         let (ss, cs) = sin_cos_near_vertical(q[leg.shank()]);
@@ -245,7 +268,7 @@ pub fn mechanical_energy(c: &BodyConstants, q: &Vector6<f64>, qd: &Vector6<f64>)
         let shank_v = hip_v + dt_ * (l1 * wt) + ds * (l2 / 2.0 * ws);
         kinetic += 0.5 * m1 * thigh_v.norm_squared() + 0.5 * (m1 * l1 * l1 / 12.0) * wt * wt;
         kinetic += 0.5 * m2 * shank_v.norm_squared() + 0.5 * (m2 * l2 * l2 / 12.0) * ws * ws;
-        potential += c.gravity * (m1 * thigh_cm.y + m2 * shank_cm.y);
+        potential += m1 * potential_per_kg(thigh_cm) + m2 * potential_per_kg(shank_cm);
     }
     kinetic + potential
 }

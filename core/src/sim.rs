@@ -150,7 +150,7 @@ impl Model {
     pub fn new(params: ModelParams) -> Result<Self> {
         params.validate()?;
         Ok(Self {
-            body: BodyConstants::new(&params.body),
+            body: BodyConstants::new(&params.body, params.terrain.gravity_direction()),
             oscillator: Oscillator::new(&params.oscillator),
             steps_per_interval: params.timing.steps_per_interval(),
             params,

@@ -1,4 +1,7 @@
 //! Terrain as a height profile y_g(x) (MODEL.md section 3). Heights in m, x in m.
+//!
+//! All heights are in the model frame. On an [`Terrain::Incline`] that frame is turned with
+//! the ground, so the ground is level in it and gravity is tilted instead.
 
 use crate::error::{check_finite, invalid, Result};
 use serde::{Deserialize, Serialize};
@@ -14,6 +17,12 @@ pub enum Terrain {
     Slope { degrees: f64, start_x: f64 },
     /// Piecewise-linear through `points` (x, y), sorted by x; constant beyond both ends.
     Profile { points: Vec<(f64, f64)> },
+    /// The whole world turned by `degrees`, the robot starting on the slope (a reading the
+    /// paper leaves open; docs/results.md §2): y_g = 0 in the model frame, whose x runs up
+    /// the slope and y along its normal, and gravity is tilted by `degrees` in that frame
+    /// ([`Terrain::gravity_direction`]). Segment angles, and so the CPG's feedback and the
+    /// hip's passive damping, are measured from the slope's normal; heights from its surface.
+    Incline { degrees: f64 },
 }
 
 /// Where a slope begins by default, m (MODEL.md section 3, a choice).
@@ -34,11 +43,29 @@ impl Terrain {
         }
     }
 
+    /// A slope of `degrees` made by tilting gravity ([`Terrain::Incline`]); 0° is `Level`.
+    pub fn incline(degrees: f64) -> Self {
+        if degrees == 0.0 {
+            Terrain::Level
+        } else {
+            Terrain::Incline { degrees }
+        }
+    }
+
+    /// (sin, cos) of the angle by which gravity is tilted in the model frame: gravity is
+    /// g·(−sin, −cos). (0, 1), straight down, except on an [`Terrain::Incline`].
+    pub fn gravity_direction(&self) -> (f64, f64) {
+        match self {
+            Terrain::Incline { degrees } => libm::sincos(degrees.to_radians()),
+            _ => (0.0, 1.0),
+        }
+    }
+
     /// Terrain height at `x`, m.
     #[inline(always)]
     pub fn height(&self, x: f64) -> f64 {
         match self {
-            Terrain::Level => 0.0,
+            Terrain::Level | Terrain::Incline { .. } => 0.0,
             Terrain::Slope { degrees, start_x } => {
                 libm::tan(degrees.to_radians()) * (x - start_x).max(0.0)
             }
@@ -49,7 +76,7 @@ impl Terrain {
     /// The slope angle at the start, degrees (0 for level or profiles), for display.
     pub fn slope_degrees(&self) -> f64 {
         match self {
-            Terrain::Slope { degrees, .. } => *degrees,
+            Terrain::Slope { degrees, .. } | Terrain::Incline { degrees } => *degrees,
             _ => 0.0,
         }
     }
@@ -58,16 +85,10 @@ impl Terrain {
         match self {
             Terrain::Level => Ok(()),
             Terrain::Slope { degrees, start_x } => {
-                check_finite(&format!("{field}.degrees"), *degrees)?;
                 check_finite(&format!("{field}.start_x"), *start_x)?;
-                if degrees.abs() >= 45.0 {
-                    return Err(invalid(
-                        format!("{field}.degrees"),
-                        format!("must lie strictly between -45 and 45, got {degrees}"),
-                    ));
-                }
-                Ok(())
+                check_slope_degrees(field, *degrees)
             }
+            Terrain::Incline { degrees } => check_slope_degrees(field, *degrees),
             Terrain::Profile { points } => {
                 if points.is_empty() {
                     return Err(invalid(
@@ -89,6 +110,17 @@ impl Terrain {
             }
         }
     }
+}
+
+fn check_slope_degrees(field: &str, degrees: f64) -> Result<()> {
+    check_finite(&format!("{field}.degrees"), degrees)?;
+    if degrees.abs() >= 45.0 {
+        return Err(invalid(
+            format!("{field}.degrees"),
+            format!("must lie strictly between -45 and 45, got {degrees}"),
+        ));
+    }
+    Ok(())
 }
 
 fn profile_height(points: &[(f64, f64)], x: f64) -> f64 {
@@ -115,6 +147,23 @@ mod tests {
         let expect = libm::tan(5.7f64.to_radians()) * 1.5;
         assert!((t.height(2.0) - expect).abs() < 1e-15);
         assert!(Terrain::slope(-2.9).height(3.0) < 0.0);
+    }
+
+    #[test]
+    fn incline_is_level_ground_under_tilted_gravity() {
+        let t = Terrain::incline(5.7);
+        assert_eq!(t.height(-3.0), 0.0);
+        assert_eq!(t.height(7.0), 0.0);
+        let (sin, cos) = t.gravity_direction();
+        assert!((sin - 5.7f64.to_radians().sin()).abs() < 1e-15 && sin > 0.0);
+        assert!((sin * sin + cos * cos - 1.0).abs() < 1e-15);
+        assert_eq!(Terrain::incline(0.0), Terrain::Level);
+        assert_eq!(Terrain::slope(5.7).gravity_direction(), (0.0, 1.0));
+        assert_eq!(t.slope_degrees(), 5.7);
+        let err = Terrain::incline(50.0).validate("terrain").unwrap_err();
+        assert!(err.to_string().contains("terrain.degrees"), "{err}");
+        let err = Terrain::incline(f64::NAN).validate("terrain").unwrap_err();
+        assert!(err.to_string().contains("terrain.degrees"), "{err}");
     }
 
     #[test]

@@ -61,22 +61,97 @@ fn hip_trajectory(p: &ModelParams, steps: usize) -> Vec<[f64; 2]> {
 
 #[test]
 fn flying_linkage_conserves_energy() {
-    let mut sim = Simulation::new(gravity_only(), 0).unwrap();
-    // Give every coordinate a velocity so that all coupling terms act.
-    let x = &mut sim.state_mut().x;
-    for (i, v) in [0.7, 1.3, 2.0, -1.5, 3.0, -2.5].iter().enumerate() {
-        x[6 + i] = *v;
+    for terrain in [Terrain::Level, Terrain::incline(5.7)] {
+        let mut p = gravity_only();
+        p.terrain = terrain.clone();
+        let mut sim = Simulation::new(p, 0).unwrap();
+        // Give every coordinate a velocity so that all coupling terms act.
+        let x = &mut sim.state_mut().x;
+        for (i, v) in [0.7, 1.3, 2.0, -1.5, 3.0, -2.5].iter().enumerate() {
+            x[6 + i] = *v;
+        }
+        let e0 = sim.mechanical_energy();
+        let mut max_rel: f64 = 0.0;
+        for _ in 0..100 {
+            sim.step(&Control::External([0.0; 6])).unwrap();
+            max_rel = max_rel.max(((sim.mechanical_energy() - e0) / e0).abs());
+        }
+        assert!((sim.time() - 1.0).abs() < 1e-12);
+        assert!(
+            max_rel < 1e-6,
+            "{terrain:?}: energy drift {max_rel:e} over 1 s"
+        );
+        // The linkage did move: the thigh turned by more than a radian.
+        assert!((sim.state().x[2] - ModelParams::default().posture.right_leg_angle).abs() > 1.0);
     }
-    let e0 = sim.mechanical_energy();
-    let mut max_rel: f64 = 0.0;
-    for _ in 0..100 {
-        sim.step(&Control::External([0.0; 6])).unwrap();
-        max_rel = max_rel.max(((sim.mechanical_energy() - e0) / e0).abs());
+}
+
+#[test]
+fn on_an_incline_a_body_at_rest_falls_along_tilted_gravity() {
+    let mut p = gravity_only();
+    p.terrain = Terrain::incline(5.7);
+    let model = Model::new(p).unwrap();
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0);
+    let x0: StateVector = model.initial_state(false, &mut rng);
+    let (dx, _, _) = model.evaluate(&x0, &model.ankles(&x0), &Default::default());
+    let (sin, cos) = 5.7f64.to_radians().sin_cos();
+    assert!((dx[6] + G * sin).abs() < 1e-12, "along the slope {}", dx[6]);
+    assert!(
+        (dx[7] + G * cos).abs() < 1e-12,
+        "along the normal {}",
+        dx[7]
+    );
+    for i in 8..12 {
+        assert!(dx[i].abs() < 1e-12, "angular acceleration {i}: {}", dx[i]);
     }
-    assert!((sim.time() - 1.0).abs() < 1e-12);
-    assert!(max_rel < 1e-6, "energy drift {max_rel:e} over 1 s");
-    // The linkage did move: the thigh turned by more than a radian.
-    assert!((sim.state().x[2] - ModelParams::default().posture.right_leg_angle).abs() > 1.0);
+}
+
+/// In the air, the body on an incline of α moves as the same body on level ground turned by
+/// α: hip vectors rotate by α and every segment angle φ (from the model's +x) becomes φ − α.
+/// The knee's passive elements act on relative angles and stay on; the hip's damping grows
+/// with the thigh's angle from the model's vertical, so it is off here.
+#[test]
+fn an_incline_is_level_ground_turned_by_its_angle() {
+    let alpha = 5.7f64.to_radians();
+    let mut level = ModelParams::default();
+    level.ground.stiffness = 0.0;
+    level.ground.damping = 0.0;
+    level.passive.hip_damping = 0.0;
+    level.torque = gravity_only().torque;
+    let mut inclined = level.clone();
+    inclined.terrain = Terrain::incline(5.7);
+    let (level, inclined) = (Model::new(level).unwrap(), Model::new(inclined).unwrap());
+    let turn = nalgebra::Rotation2::new(alpha);
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(3);
+    for _ in 0..20 {
+        let mut x: StateVector = inclined.initial_state(false, &mut rng);
+        for i in 2..12 {
+            x[i] += rand::RngExt::random_range(&mut rng, -0.5..0.5);
+        }
+        let mut turned = x;
+        let hip = turn * Vector2::new(x[0], x[1]);
+        let hip_v = turn * Vector2::new(x[6], x[7]);
+        (turned[0], turned[1], turned[6], turned[7]) = (hip.x, hip.y, hip_v.x, hip_v.y);
+        for i in 2..6 {
+            turned[i] -= alpha;
+        }
+        let none = Default::default();
+        let (dx, _, _) = inclined.evaluate(&x, &inclined.ankles(&x), &none);
+        let (dx_level, _, _) = level.evaluate(&turned, &level.ankles(&turned), &none);
+        let hip_a = turn * Vector2::new(dx[6], dx[7]);
+        assert!((hip_a - Vector2::new(dx_level[6], dx_level[7])).norm() < 1e-9);
+        for i in 8..12 {
+            assert!(
+                (dx[i] - dx_level[i]).abs() < 1e-9,
+                "angular acceleration {i}: {} on the incline, {} turned",
+                dx[i],
+                dx_level[i]
+            );
+        }
+        // The inclined model does feel the tilt: its accelerations differ unturned.
+        let (dx_unturned, _, _) = level.evaluate(&x, &level.ankles(&x), &none);
+        assert!((dx[6] - dx_unturned[6]).abs() > 0.5);
+    }
 }
 
 #[test]

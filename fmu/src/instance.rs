@@ -36,6 +36,9 @@ pub struct Settings {
     /// Right and left leg offsets of the initial posture, rad.
     #[serde(default)]
     pub leg_offsets: [f64; 2],
+    /// The slope by tilted gravity (`Terrain::Incline`) instead of from `slope_start`.
+    #[serde(default)]
+    pub incline: bool,
 }
 
 impl Settings {
@@ -53,6 +56,7 @@ impl Settings {
             step_size: 0.0,
             stop_on_fall: false,
             leg_offsets: [0.0; 2],
+            incline: false,
         };
         for v in d.reals.iter().chain(&d.integers).chain(&d.booleans) {
             if v.causality == Causality::Parameter {
@@ -75,6 +79,7 @@ impl Settings {
             Binding::StepSize => self.step_size = v,
             Binding::StopOnFall => self.stop_on_fall = v != 0.0,
             Binding::LegOffset(leg) => self.leg_offsets[leg] = v,
+            Binding::SlopeIncline => self.incline = v != 0.0,
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -93,6 +98,7 @@ impl Settings {
             Binding::StepSize => self.step_size,
             Binding::StopOnFall => flag(self.stop_on_fall),
             Binding::LegOffset(leg) => self.leg_offsets[leg],
+            Binding::SlopeIncline => flag(self.incline),
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -101,7 +107,11 @@ impl Settings {
     pub fn model(&self) -> Result<ModelParams, String> {
         let mut m = ModelParams::default();
         m.oscillator.u0 = self.u0;
-        m.terrain = Terrain::slope_from(self.slope_deg, self.slope_start);
+        m.terrain = if self.incline {
+            Terrain::incline(self.slope_deg)
+        } else {
+            Terrain::slope_from(self.slope_deg, self.slope_start)
+        };
         m.timing.dt = self.step_size;
         m.passive.knee_stop = match self.knee_stop {
             0 => KneeStop::Smooth,

@@ -49,6 +49,7 @@ pub enum Binding {
     StopOnFall,
     /// Turn of the initial posture's right (0) or left (1) leg, rad.
     LegOffset(usize),
+    SlopeIncline,
     /// u_1..u_6.
     Input(usize),
     /// x1, h1, a2..a5 and their rates (MODEL.md section 1).
@@ -424,6 +425,16 @@ pub fn variables() -> Vec<Variable> {
         v.min = Some(-MAX_LEG_OFFSET);
         v.max = Some(MAX_LEG_OFFSET);
     }
+    b.add(
+        "slope_incline",
+        Boolean,
+        Parameter,
+        Fixed,
+        B::SlopeIncline,
+        Some(0.0),
+        None,
+        "make the slope_deg slope by tilting gravity: the robot starts on it, slope_start is unused, and positions and angles are in the slope's frame (x along it, y along its normal)",
+    );
     b.0
 }
 
@@ -540,7 +551,9 @@ mod tests {
         let joint_vr = |name: &str| all.iter().find(|v| v.var.name == name).unwrap().vr;
         assert_eq!(joint_vr("leg_offset_right"), joint_vr("ankle_left_y") + 1);
         assert_eq!(d.integers.len(), 2);
-        assert_eq!(d.booleans.len(), 6);
+        assert_eq!(d.booleans.len(), 7);
+        // So is slope_incline, after the outputs.
+        assert_eq!(joint_vr("slope_incline"), joint_vr("fallen") + 1);
         assert!(guid().starts_with('{') && guid().len() == 38);
     }
 }

@@ -1,4 +1,5 @@
 """End-to-end tests of the packaged cpg_biped.fmu with fmpy, fmutool and fmugym."""
+import json
 import os
 import subprocess
 import sys
@@ -81,6 +82,26 @@ def test_slope_start_moves_the_slope():
                          output=["x1", "fallen"])
     assert near["fallen"][-1] and later["fallen"][-1]
     assert later["time"][-1] > near["time"][-1] + 2.0
+
+
+def test_slope_incline_tilts_gravity_as_the_cli_does():
+    """slope_incline makes the slope by tilted gravity (docs/results.md §2), as `--incline`."""
+    level = simulate_fmu(str(FMU), stop_time=5.0, output=["x1", "h1"])
+    flat = simulate_fmu(str(FMU), stop_time=5.0, start_values={"slope_incline": True}, output=["x1", "h1"])
+    assert np.array_equal(flat["x1"], level["x1"]) and np.array_equal(flat["h1"], level["h1"])
+    cli = subprocess.run(
+        [str(ROOT / "target" / "release" / "cpg-biped"), "simulate", "--incline", "--slope", "5.7",
+         "--stop-on-fall", "--json"], check=True, capture_output=True, text=True)
+    fall = json.loads(cli.stdout)["fall_time_s"]
+    steep = simulate_fmu(str(FMU), start_values={"slope_deg": 5.7, "slope_incline": True},
+                         output=["x1", "fallen"])
+    assert steep["fallen"][-1]
+    assert steep["time"][-1] == pytest.approx(fall, abs=0.011)
+    # θ_HT falls on the 2.9° height-profile slope (test above) but walks up the 2.9° incline.
+    mild = simulate_fmu(str(FMU), start_values={"slope_deg": 2.9, "slope_incline": True},
+                        output=["x1", "fallen"])
+    assert mild["time"][-1] == pytest.approx(20.0) and not mild["fallen"][-1]
+    assert mild["x1"][-1] > 15.0, "x1 runs along the slope"
 
 
 def test_leg_offsets_turn_the_initial_posture():
