@@ -208,7 +208,7 @@ for seed in 1 2 3 4 5 6; do fromht slope "$seed" 5.7 15000; done
 for seed in 1 2 3 4 5 6 7 8 9 10 11 12 13; do fromht slope-turned "$seed" 5.7 15000 "$TURNED"; done
 # §3.18: the same on the 5.7° incline (the slope by tilted gravity, §2), and the default and
 # averaged-td learners there.
-for seed in 1 2 3 4 5 6; do fromht incline-turned "$seed" 5.7 15000 "$TURNED" --incline; done
+for seed in 1 2 3 4 5 6 7 8 9 10; do fromht incline-turned "$seed" 5.7 15000 "$TURNED" --incline; done
 for seed in 1 2; do fromht incline "$seed" 5.7 15000 --incline; done
 for learner in default averaged-td; do
   d="$OUT/fromht-incline-turned-$learner-seed1"
