@@ -11,11 +11,12 @@
   const THETA_LABELS = ["θ1", "θ2", "θ3", "θ4", "θ5", "θ6", "θ7", "θ8", "θ9 (variance)"];
   const THETA_RANGE = { min: -6, max: 6, step: 0.01 };
   const POSTURES = ["taga", "turned"]; // values of the #posture select
+  const SLOPE_FORMS = { profile: false, incline: true }; // #slope-form value -> settings.incline
 
   let PRESETS = null;
   let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
   let walker = null;
-  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, posture: "taga", preset: "ht", learner: "default" };
+  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, incline: false, posture: "taga", preset: "ht", learner: "default" };
   let playing = false;
   let lastFrame = 0;
   let owed = 0;
@@ -79,7 +80,7 @@
           post({ type: "ready" });
         } else if (m.type === "start") {
           await ready;
-          if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.u0, m.slope, new Float64Array(m.legs), m.seed, m.learner);
+          if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.model, m.seed, m.learner);
           running = true;
           loop();
         } else if (m.type === "stop") {
@@ -96,7 +97,7 @@
         } else if (m.type === "test") {
           await ready;
           const t0 = performance.now();
-          const r = JSON.parse(wasm_bindgen.testTask(new Float64Array(m.theta), m.u0, m.slope, new Float64Array(m.legs), m.trials, m.limit, m.seed));
+          const r = JSON.parse(wasm_bindgen.testTask(new Float64Array(m.theta), m.model, m.trials, m.limit, m.seed));
           post({ type: "test", result: r, ms: performance.now() - t0 });
         }
       } catch (e) { fail(e); }
@@ -196,6 +197,7 @@
     setSlider("slope", settings.slope);
     $("preset").value = settings.preset;
     $("posture").value = settings.posture;
+    $("slope-form").value = settings.incline ? "incline" : "profile";
     $("learner").value = settings.learner;
   }
 
@@ -232,20 +234,22 @@
   function validSettings(s) {
     return s && Array.isArray(s.theta) && s.theta.length === 9 && s.theta.every(Number.isFinite) && s.theta[8] >= 0
       && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6
-      && POSTURES.includes(s.posture);
+      && typeof s.incline === "boolean" && POSTURES.includes(s.posture);
   }
 
   function restoreSettings() {
     const hash = new URLSearchParams(location.hash.slice(1));
     if (hash.has("theta")) {
-      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), posture: hash.get("posture") ?? "taga", preset: "custom", learner: "default" };
+      const incline = { 0: false, 1: true }[hash.get("incline") ?? 0];
+      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), incline, posture: hash.get("posture") ?? "taga", preset: "custom", learner: "default" };
       if (s.theta.length === 8) s.theta.push(0);
       if (validSettings(s)) { settings = s; return; }
-      showError("the link's θ, u0, slope or posture is not valid; using the defaults");
+      showError("the link's θ, u0, slope, incline or posture is not valid; using the defaults");
     }
     try {
       const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
       if (s && s.posture === undefined) s.posture = "taga"; // saved before the posture choice
+      if (s && s.incline === undefined) s.incline = false; // saved before the slope-form choice
       if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
       if (!(settings.learner in LEARNERS)) settings.learner = "default"; // saved before the learner choice
     } catch (e) { /* ignore a corrupt entry */ }
@@ -258,10 +262,15 @@
     return settings.posture === "turned" ? wasm_bindgen.calibratedLegOffsets() : new Float64Array(2);
   }
 
+  /** The model choices for the walker, the learner and the test task (wasm's `model` JSON). */
+  function modelJson() {
+    return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, incline: settings.incline, leg_offsets: Array.from(legOffsets()) });
+  }
+
   function resetWalker() {
     const seed = ($("perturb").checked ? (Date.now() % 100000) : 0) >>> 0;
     try {
-      walker = new wasm_bindgen.Walker(new Float64Array(settings.theta), settings.u0, settings.slope, legOffsets(), seed, $("perturb").checked);
+      walker = new wasm_bindgen.Walker(new Float64Array(settings.theta), modelJson(), seed, $("perturb").checked);
     } catch (e) { showError(String(e.message || e)); return; }
     trail = [];
     owed = 0;
@@ -317,58 +326,68 @@
   }
 
   // ---------- drawing ----------
+  // The camera follows the ground under the hip. On an incline (gravity tilted in the model
+  // frame) the whole scene is turned by the slope angle, so that gravity points down.
   function draw() {
     const c = $("scene");
     const ctx = c.getContext("2d");
     const W = c.width, H = c.height;
     const scale = 170; // px per m
     const j = walker.joints();
-    const camX = j[0];
+    const [sin, cos] = walker.gravityDirection();
+    const turn = (x, y) => [x * cos - y * sin, x * sin + y * cos];
+    const [camX, camY] = turn(j[0], walker.terrainHeight(j[0]));
     const groundY = H - 50;
-    const sx = (x) => W * 0.45 + (x - camX) * scale;
-    const sy = (y) => groundY - y * scale;
+    const P = (x, y) => { const [X, Y] = turn(x, y); return [W * 0.45 + (X - camX) * scale, groundY - (Y - camY) * scale]; };
     ctx.clearRect(0, 0, W, H);
-    // sky band and metre ticks
-    ctx.fillStyle = "#eef3fb";
-    ctx.fillRect(0, 0, W, groundY);
-    ctx.strokeStyle = "#c9d3e6";
-    ctx.fillStyle = "#6b768c";
-    ctx.font = "12px sans-serif";
-    const x0 = Math.floor(camX - W / scale), x1 = Math.ceil(camX + W / scale);
-    for (let x = x0; x <= x1; x++) {
-      const y = walker.terrainHeight(x);
-      ctx.beginPath(); ctx.moveTo(sx(x), sy(y)); ctx.lineTo(sx(x), sy(y) + 8); ctx.stroke();
-      ctx.fillText(x + " m", sx(x) + 3, sy(y) + 20);
-    }
+    ctx.fillStyle = "#eef3fb"; // sky
+    ctx.fillRect(0, 0, W, H);
     // ground
+    const x0 = Math.floor(j[0] - W / scale), x1 = Math.ceil(j[0] + W / scale);
+    const ground = [];
+    for (let x = x0; x <= x1 + 1e-9; x += 0.1) ground.push(P(x, walker.terrainHeight(x)));
     ctx.beginPath();
-    ctx.moveTo(sx(x0), H);
-    for (let x = x0; x <= x1; x += 0.1) ctx.lineTo(sx(x), sy(walker.terrainHeight(x)));
-    ctx.lineTo(sx(x1), H);
+    ctx.moveTo(ground[0][0], H + W);
+    for (const [px, py] of ground) ctx.lineTo(px, py);
+    ctx.lineTo(ground[ground.length - 1][0], H + W);
     ctx.closePath();
     ctx.fillStyle = "#d9cdb4";
     ctx.fill();
     ctx.strokeStyle = "#8a7a5a";
     ctx.lineWidth = 2;
+    ctx.beginPath();
+    ground.forEach(([px, py], i) => (i ? ctx.lineTo(px, py) : ctx.moveTo(px, py)));
     ctx.stroke();
+    // metre ticks along the ground
+    ctx.strokeStyle = "#6b768c";
+    ctx.fillStyle = "#6b768c";
+    ctx.lineWidth = 1;
+    ctx.font = "12px sans-serif";
+    for (let x = x0; x <= x1; x++) {
+      const [px, py] = P(x, walker.terrainHeight(x));
+      ctx.beginPath(); ctx.moveTo(px, py); ctx.lineTo(px, py + 8); ctx.stroke();
+      ctx.fillText(x + " m", px + 3, py + 20);
+    }
     // stick-figure trail (paper Fig. 7, 9)
     trail.forEach((s, k) => {
       ctx.globalAlpha = 0.08 + 0.25 * (k / trail.length);
-      drawFigure(ctx, s.joints, sx, sy, "#50607a", 1.5, false);
+      drawFigure(ctx, s.joints, P, "#50607a", 1.5, false);
     });
     ctx.globalAlpha = 1;
-    drawFigure(ctx, j, sx, sy, null, 5, true);
+    drawFigure(ctx, j, P, null, 5, true);
     // contact marks
     const contacts = walker.contacts();
     [[j[6], j[7]], [j[8], j[9]]].forEach(([x, y], k) => {
       if (contacts[k]) {
+        const [px, py] = P(x, y);
         ctx.fillStyle = k === 0 ? "#d6452f" : "#2767d6";
-        ctx.beginPath(); ctx.arc(sx(x), sy(y), 6, 0, 2 * Math.PI); ctx.fill();
+        ctx.beginPath(); ctx.arc(px, py, 6, 0, 2 * Math.PI); ctx.fill();
       }
     });
     ctx.fillStyle = "#1d2330";
     ctx.font = "14px sans-serif";
-    ctx.fillText(`t = ${walker.time().toFixed(2)} s   x = ${j[0].toFixed(2)} m   slope ${settings.slope}°`, 12, 20);
+    const form = sin !== 0 ? " (tilted gravity)" : "";
+    ctx.fillText(`t = ${walker.time().toFixed(2)} s   x = ${j[0].toFixed(2)} m   slope ${settings.slope}°${form}`, 12, 20);
     if (walker.fallen()) {
       ctx.fillStyle = "#8a1c1c";
       ctx.font = "bold 22px sans-serif";
@@ -376,19 +395,20 @@
     }
   }
 
-  function drawFigure(ctx, j, sx, sy, color, width, detailed) {
+  /** A stick figure from the 10 joint coordinates (model frame); P maps them to the canvas. */
+  function drawFigure(ctx, j, P, color, width, detailed) {
     const seg = (a, b, col) => {
       ctx.strokeStyle = color || col;
       ctx.lineWidth = width;
       ctx.lineCap = "round";
-      ctx.beginPath(); ctx.moveTo(sx(j[2 * a]), sy(j[2 * a + 1])); ctx.lineTo(sx(j[2 * b]), sy(j[2 * b + 1])); ctx.stroke();
+      ctx.beginPath(); ctx.moveTo(...P(j[2 * a], j[2 * a + 1])); ctx.lineTo(...P(j[2 * b], j[2 * b + 1])); ctx.stroke();
     };
     // left leg behind, right leg in front
     seg(0, 2, "#7aa0e0"); seg(2, 4, "#7aa0e0");
     seg(0, 1, "#d6452f"); seg(1, 3, "#d6452f");
     if (detailed) {
       ctx.fillStyle = "#1d2330";
-      ctx.beginPath(); ctx.arc(sx(j[0]), sy(j[1]), 11, 0, 2 * Math.PI); ctx.fill();
+      ctx.beginPath(); ctx.arc(...P(j[0], j[1]), 11, 0, 2 * Math.PI); ctx.fill();
     }
   }
 
@@ -451,7 +471,7 @@
       const theta = settings.theta.slice();
       theta[8] = Math.max(theta[8], 0.02); // the learner explores: θ9 above its floor
       if (trainerFresh) { curve = []; $("episodes").textContent = "0"; }
-      worker.postMessage({ type: "start", theta, u0: settings.u0, slope: settings.slope, legs: Array.from(legOffsets()), seed: 1, learner: JSON.stringify(LEARNERS[settings.learner]), fresh: trainerFresh });
+      worker.postMessage({ type: "start", theta, model: modelJson(), seed: 1, learner: JSON.stringify(LEARNERS[settings.learner]), fresh: trainerFresh });
       trainerFresh = false;
       setTraining(true);
     } else {
@@ -465,7 +485,7 @@
     if (!(trials >= 1 && trials <= 1000)) { showError("trials: enter a whole number from 1 to 1000"); return; }
     $("test").disabled = true;
     $("test-result").textContent = "running…";
-    worker.postMessage({ type: "test", theta: settings.theta, u0: settings.u0, slope: settings.slope, legs: Array.from(legOffsets()), trials, limit: 20, seed: 1 });
+    worker.postMessage({ type: "test", theta: settings.theta, model: modelJson(), trials, limit: 20, seed: 1 });
   }
 
   // ---------- files, PNG, link ----------
@@ -505,7 +525,7 @@
   }
 
   function shareLink() {
-    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&posture=${settings.posture}`;
+    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&incline=${Number(settings.incline)}&posture=${settings.posture}`;
     history.replaceState(null, "", "#" + hash);
     const field = $("share-url");
     field.hidden = false;
@@ -527,6 +547,12 @@
       resetWalker();
       persist();
     };
+    $("slope-form").onchange = () => {
+      settings.incline = SLOPE_FORMS[$("slope-form").value];
+      trainerFresh = true;
+      resetWalker();
+      persist();
+    };
     $("learner").onchange = () => {
       settings.learner = $("learner").value;
       trainerFresh = true;
@@ -541,17 +567,18 @@
       resetWalker();
       persist();
     };
-    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, posture: settings.posture }, null, 2));
+    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, incline: settings.incline, posture: settings.posture }, null, 2));
     $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
       const theta = thetaFromJson(json);
       const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
-      // Files saved before the posture choice carry none: keep the current one.
-      const posture = json.posture ?? settings.posture;
+      // Files saved before the posture or slope-form choice carry none: keep the current one.
+      const posture = json.posture ?? settings.posture, incline = json.incline ?? settings.incline;
       if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
+      if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
       if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
       clearError();
-      settings.u0 = u0; settings.slope = slope; settings.posture = posture;
-      applyTheta(theta); // syncs the controls, posture included
+      settings.u0 = u0; settings.slope = slope; settings.incline = incline; settings.posture = posture;
+      applyTheta(theta); // syncs the controls, posture and slope form included
       resetWalker();
     });
     $("save-checkpoint").onclick = () => worker.postMessage({ type: "checkpoint" });

@@ -121,20 +121,18 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
     let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
     let secs = started.elapsed().as_secs_f64();
     if args.json {
-        let v = serde_json::json!({
+        let mut v = serde_json::json!({
             "successes": s.successes,
             "trials": s.trials,
             "mean_walk_time_s": s.mean_walk_time_s,
             "theta": theta.0,
-            "slope_deg": args.terrain.slope,
-            "slope_start_m": args.terrain.slope_start_m(),
-            "incline": args.terrain.incline,
             "limit_s": args.limit,
             "perturbation_rad": m.posture.perturbation,
             "leg_offsets_rad": args.leg_offsets,
             "seed": args.seed,
             "wall_time_s": secs,
         });
+        args.terrain.add_to_json(&mut v);
         outln!("{v}");
     } else {
         outln!(
@@ -335,7 +333,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             format!("longest mean walking time of the test task after every {} episodes and the last; θ9 is the test's", args.every),
         ),
     };
-    let tested = serde_json::json!({
+    let mut tested = serde_json::json!({
         "theta": best.theta.0,
         "episode": best.episode,
         "successes": best.successes,
@@ -343,13 +341,11 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         "mean_walk_time_s": best.mean_walk_time_s,
         "limit_s": limit,
         "seed": seed,
-        "slope_deg": args.terrain.slope,
-        "slope_start_m": args.terrain.slope_start_m(),
-        "incline": args.terrain.incline,
         "leg_offsets_rad": args.leg_offsets,
         "perturbation_rad": m.posture.perturbation,
         "selected_by": selected_by,
     });
+    args.terrain.add_to_json(&mut tested);
     let tested_path = dir.join("tested.json");
     write_json_atomic(&tested_path, &tested)?;
     let secs = started.elapsed().as_secs_f64();

@@ -115,10 +115,9 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     }
 
     if args.json {
-        outln!(
-            "{}",
-            serde_json::to_string(&summary).map_err(|e| e.to_string())?
-        );
+        let mut v = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
+        args.terrain.add_to_json(&mut v);
+        outln!("{v}");
     } else {
         let opt =
             |v: Option<f64>, unit: &str| v.map_or("n/a".to_string(), |v| format!("{v:.3} {unit}"));

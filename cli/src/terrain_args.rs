@@ -61,4 +61,14 @@ impl TerrainArgs {
     pub fn slope_start_m(&self) -> Option<f64> {
         (!self.incline).then_some(self.slope_start)
     }
+
+    /// Adds these options to a JSON result object: `slope_deg`, `slope_start_m` (null on an
+    /// incline) and `incline`.
+    pub fn add_to_json(&self, result: &mut serde_json::Value) {
+        if let Some(members) = result.as_object_mut() {
+            members.insert("slope_deg".into(), self.slope.into());
+            members.insert("slope_start_m".into(), self.slope_start_m().into());
+            members.insert("incline".into(), self.incline.into());
+        }
+    }
 }

@@ -84,10 +84,28 @@ fn slope_start_moves_where_the_slope_begins() {
         assert!(out.status.success(), "{extra:?}");
         serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
     };
+    // The summary echoes the terrain; `gait` is the summary without it.
+    let gait = |mut v: serde_json::Value| {
+        let members = v.as_object_mut().unwrap();
+        for key in ["slope_deg", "slope_start_m", "incline"] {
+            assert!(members.remove(key).is_some(), "{key} missing");
+        }
+        v
+    };
     let level = run(&[]);
+    assert_eq!(
+        (
+            &level["slope_deg"],
+            &level["slope_start_m"],
+            &level["incline"]
+        ),
+        (&0.0.into(), &0.5.into(), &false.into())
+    );
     // Beyond the 10 s walk (≈ 13 m) the slope is never reached: the run is level ground's.
     let far = run(&["--slope", "5.7", "--slope-start", "30"]);
-    assert_eq!(far, level);
+    assert_eq!(far["slope_start_m"], 30.0);
+    assert_eq!(far["slope_deg"], 5.7);
+    assert_eq!(gait(far), gait(level.clone()));
     // θ_HT falls at 2.9 s on a 5.7° up-slope from x = 0.5 m; from x = 4 m it meets it ≈ 3 s later.
     let near = run(&["--slope", "5.7"])["fall_time_s"].as_f64().unwrap();
     let later = run(&["--slope", "5.7", "--slope-start", "4"])["fall_time_s"]
@@ -96,7 +114,10 @@ fn slope_start_moves_where_the_slope_begins() {
     assert!(near < 3.5 && later > near + 2.0, "{near} {later}");
     // --incline tilts gravity instead: level at 0°, and θ_HT walks up 2.9° of it the 10 s
     // that it falls within on the height-profile slope.
-    assert_eq!(run(&["--incline"]), level);
+    let flat_incline = run(&["--incline"]);
+    assert_eq!(flat_incline["incline"], true);
+    assert_eq!(flat_incline["slope_start_m"], serde_json::Value::Null);
+    assert_eq!(gait(flat_incline), gait(level));
     let profile = run(&["--slope", "2.9"]);
     let incline = run(&["--slope", "2.9", "--incline"]);
     assert!(profile["fell"].as_bool().unwrap(), "{profile}");

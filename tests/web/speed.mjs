@@ -15,10 +15,11 @@ try {
 
   const raw = await page.evaluate((wallS) => {
     const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]); // θ9 = 0: deterministic
+    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, incline: false, leg_offsets: [0, 0] });
     let simulated = 0;
     const t0 = performance.now();
     while (performance.now() - t0 < wallS * 1000) {
-      const w = new wasm_bindgen.Walker(new Float64Array(ht), 5.5, 0, new Float64Array([0, 0]), 1, false);
+      const w = new wasm_bindgen.Walker(new Float64Array(ht), level, 1, false);
       w.step(2000); // 20 s of model time
       simulated += w.time();
       w.free();

@@ -105,13 +105,17 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.selectOption("#preset", "rl-slope");
     await setRange(page, "theta-9", 0.012);
     await page.selectOption("#posture", "turned");
+    await page.selectOption("#slope-form", "incline");
     const saved = await page.evaluate(() => window.cpgBiped.settings());
     assert.equal(saved.posture, "turned");
+    assert.equal(saved.incline, true);
     const [download] = await Promise.all([page.waitForEvent("download"), page.click("#save-theta")]);
     const file = await download.path();
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).posture, "turned");
+    assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).incline, true);
     await page.selectOption("#preset", "zero");
     await page.selectOption("#posture", "taga");
+    await page.selectOption("#slope-form", "profile");
     assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [0, 0, 0, 0, 0, 0, 0, 0]);
     await page.setInputFiles("#load-theta", file);
     await page.waitForFunction((t) => window.cpgBiped.settings().theta[2] === t, saved.theta[2]);
@@ -119,6 +123,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.deepEqual(loaded.theta, saved.theta);
     assert.equal(loaded.posture, "turned", "the θ file's posture was not restored");
     assert.equal(await page.inputValue("#posture"), "turned");
+    assert.equal(await page.inputValue("#slope-form"), "incline", "the θ file's slope form was not restored");
     assert.equal(await page.inputValue("#theta-3"), String(saved.theta[2]));
 
     await page.setInputFiles("#load-theta", { name: "broken.json", mimeType: "application/json", buffer: Buffer.from("{\"theta\": [1, 2,") });
@@ -132,6 +137,11 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.setInputFiles("#load-theta", { name: "posture.json", mimeType: "application/json", buffer: Buffer.from(badPosture) });
     await page.waitForFunction(() => /posture\.json.*posture must be one of taga, turned/.test(document.getElementById("error").textContent));
     assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
+    const badIncline = JSON.stringify({ theta: saved.theta, incline: "yes" });
+    await page.setInputFiles("#load-theta", { name: "incline.json", mimeType: "application/json", buffer: Buffer.from(badIncline) });
+    await page.waitForFunction(() => /incline\.json.*incline must be true or false/.test(document.getElementById("error").textContent));
+    assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
+    await page.selectOption("#slope-form", "profile"); // later tests on this origin start from the profile
     assert.deepEqual(errors, []);
     await page.close();
   });
@@ -145,6 +155,7 @@ test("http: the start posture turns the legs; the test task matches the CLI's", 
   await setRange(page, "theta-9", 0.01);
   await setRange(page, "slope", 0); // earlier tests on this origin left a slope in storage
   await page.selectOption("#posture", "taga"); // and a posture (the θ file round trip)
+  await page.selectOption("#slope-form", "profile");
   await page.fill("#trials", "20");
   const testTask = async () => {
     await page.evaluate(() => { document.getElementById("test-result").textContent = ""; });
@@ -202,6 +213,73 @@ test("http: the learner choice reaches the learner and its checkpoint", async ()
   await page.click("#train-toggle");
   assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [0.72, 0.73, 4.5, 1.3, 0.58, 3.7, 5.3, 2.3]);
   await page.selectOption("#learner", "default"); // later runs on this origin start from the default
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+/** The first row from the top (below the text line) that is not sky, in each canvas column:
+ * the ground's surface where no figure is drawn. */
+const groundRows = (page, columns) => page.evaluate((columns) => {
+  const c = document.getElementById("scene");
+  const ctx = c.getContext("2d");
+  return columns.map((x) => {
+    const d = ctx.getImageData(x, 0, 1, c.height).data;
+    for (let y = 40; y < c.height; y++) {
+      if (Math.abs(d[4 * y] - 0xee) + Math.abs(d[4 * y + 1] - 0xf3) + Math.abs(d[4 * y + 2] - 0xfb) > 30) return y;
+    }
+    return null;
+  });
+}, columns);
+
+// The slope made by tilting gravity reaches the walker and the test task, which counts what
+// the CLI's --incline counts, and the drawing is turned by the slope angle. On a height
+// profile the camera follows the ground, so a long slope stays on the canvas.
+test("http: tilted gravity turns the drawing and matches the CLI's --incline; the camera follows a slope", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  const slope = Math.tan(5.7 * Math.PI / 180);
+  const near = (got, want, what) => assert.ok(got !== null && Math.abs(got - want) <= 4, `${what}: ground at row ${got}, expected ${want.toFixed(1)}`);
+  await page.selectOption("#preset", "rl-slope");
+  await setRange(page, "theta-9", 0.01);
+  await page.selectOption("#posture", "turned");
+  await setRange(page, "slope", 5.7);
+  await page.selectOption("#slope-form", "incline");
+  assert.equal(await page.evaluate(() => window.cpgBiped.settings().incline), true);
+  // The hip is drawn at column 432 over the ground at row 310; the incline is a straight line
+  // rising to the right by tan 5.7°.
+  const [left, mid, right] = await groundRows(page, [20, 200, 940]);
+  near(mid, left - 180 * slope, "incline, column 200");
+  near(right, left - 920 * slope, "incline, column 940");
+  near(right, 310 - 508 * slope, "incline, column 940 from the hip");
+
+  await page.fill("#trials", "20");
+  await page.evaluate(() => { document.getElementById("test-result").textContent = ""; });
+  await page.click("#test");
+  await page.waitForFunction(() => /of 20 walked/.test(document.getElementById("test-result").textContent), null, { timeout: 60000 });
+  const count = Number((await page.textContent("#test-result")).split(" ")[0]);
+  const cli = JSON.parse(execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
+    ["evaluate", "--theta", "rl-slope", "--variance", "0.01", "--trials", "20", "--seed", "1", "--json",
+      "--slope", "5.7", "--incline", "--leg-offsets=-0.08,-0.04"])).successes;
+  assert.equal(count, cli, "5.7° incline: page and CLI differ");
+  assert.ok(count > 0, "θ_RL^slope climbed the 5.7° incline in none of 20 trials"); // 0 on the profile
+  assert.match(await page.evaluate(() => { document.getElementById("share").click(); return location.hash; }), /incline=1/);
+
+  // The height profile: level up to x = 0.5 m, then rising.
+  await page.selectOption("#slope-form", "profile");
+  const [flatLeft, flatMid, rising] = await groundRows(page, [20, 200, 940]);
+  assert.equal(flatLeft, flatMid, "the profile is level behind the start");
+  near(rising, flatLeft - ((940 - 432) / 170 - 0.5) * 170 * slope, "profile, column 940");
+
+  // 5 s down the −5.7° profile (about 6 m, 0.6 m down): the ground under the hip stays at
+  // row 310, falling to the right.
+  await setRange(page, "slope", -5.7);
+  await runModelTime(page, 5);
+  assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), false, "θ_RL^slope fell on the −5.7° profile");
+  assert.ok(await num(page, "distance") > 4);
+  const [ahead, further] = await groundRows(page, [600, 800]);
+  near(ahead, 310 + 168 * slope, "down-slope, column 600");
+  near(further, 310 + 368 * slope, "down-slope, column 800");
+
+  await setRange(page, "slope", 0);
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -6,6 +6,7 @@ use cpg_biped_core::evaluate::{run_test_task, TestTask};
 use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset};
 use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
+use serde::Deserialize;
 use wasm_bindgen::prelude::*;
 
 fn js<E: std::fmt::Display>(e: E) -> JsError {
@@ -25,35 +26,52 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
     Ok(t)
 }
 
-/// Model parameters of the page: defaults with u0, slope and the legs of the initial
-/// posture turned by `leg_offsets` (right, left; rad).
-fn model(u0: f64, slope_deg: f64, leg_offsets: &[f64]) -> Result<ModelParams, JsError> {
+/// The page's choices of the model, as JSON with every member given:
+/// `{"u0": 5.5, "slope_deg": 0, "incline": false, "leg_offsets": [0, 0]}`. `slope_deg` is
+/// made by a height profile from x = 0.5 m, or by tilting gravity if `incline`
+/// (`Terrain::Incline`, the CLI's `--incline`); `leg_offsets` (right, left; rad) turn the
+/// legs of the initial posture (`[0, 0]` is MODEL.md's).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PageModel {
+    u0: f64,
+    slope_deg: f64,
+    incline: bool,
+    leg_offsets: Vec<f64>,
+}
+
+/// Model parameters from the page's `model` JSON ([`PageModel`]): defaults with its
+/// choices, checked.
+fn model(json: &str) -> Result<ModelParams, String> {
+    let page: PageModel = serde_json::from_str(json).map_err(|e| format!("model: {e}"))?;
     let mut m = ModelParams::default();
-    m.oscillator.u0 = u0;
-    let [right, left] = leg_offsets[..] else {
-        return Err(JsError::new(&format!(
-            "legOffsets: expected 2 numbers (right, left), got {}",
-            leg_offsets.len()
-        )));
+    m.oscillator.u0 = page.u0;
+    let [right, left] = page.leg_offsets[..] else {
+        return Err(format!(
+            "model.leg_offsets: expected 2 numbers (right, left), got {}",
+            page.leg_offsets.len()
+        ));
     };
     m.posture = m
         .posture
         .with_leg_offsets(
             [right, left],
-            ["legOffsets[0] (right leg)", "legOffsets[1] (left leg)"],
+            [
+                "model.leg_offsets[0] (right leg)",
+                "model.leg_offsets[1] (left leg)",
+            ],
             &m.body,
         )
-        .map_err(js)?;
-    if !slope_deg.is_finite() {
-        return Err(JsError::new(&format!(
-            "slope: must be finite, got {slope_deg}"
-        )));
-    }
-    m.terrain = Terrain::slope(slope_deg);
+        .map_err(|e| e.to_string())?;
+    m.terrain = if page.incline {
+        Terrain::incline(page.slope_deg)
+    } else {
+        Terrain::slope(page.slope_deg)
+    };
     m.validate().map_err(|e| {
-        js(e.to_string()
-            .replace("oscillator.u0", "u0")
-            .replace("terrain.degrees", "slope"))
+        e.to_string()
+            .replace("oscillator.u0", "model.u0")
+            .replace("terrain.degrees", "model.slope_deg")
     })?;
     Ok(m)
 }
@@ -96,21 +114,17 @@ pub struct Walker {
 
 #[wasm_bindgen]
 impl Walker {
-    /// A walker at the initial posture, its legs turned by `leg_offsets` (right, left; rad;
-    /// `[0, 0]` is MODEL.md's posture). `theta` has 9 entries; `perturb` randomises the
-    /// initial leg angles from `seed`.
+    /// A walker at the initial posture of `model` (JSON, see [`PageModel`]). `theta` has 9
+    /// entries; `perturb` randomises the initial leg angles from `seed`.
     #[wasm_bindgen(constructor)]
     pub fn new(
         theta: &[f64],
-        u0: f64,
-        slope_deg: f64,
-        leg_offsets: &[f64],
+        model_json: &str,
         seed: u32,
         perturb: bool,
     ) -> Result<Walker, JsError> {
         let theta = theta_from(theta)?;
-        let mut sim =
-            Simulation::new(model(u0, slope_deg, leg_offsets)?, seed as u64).map_err(js)?;
+        let mut sim = Simulation::new(model(model_json).map_err(js)?, seed as u64).map_err(js)?;
         sim.reset(Some(seed as u64), perturb);
         Ok(Walker { sim, theta })
     }
@@ -178,7 +192,14 @@ impl Walker {
     pub fn cost(&self) -> f64 {
         self.sim.cost()
     }
-    /// Terrain height at x, m.
+    /// (sin, cos) of the angle gravity is tilted by in the model frame: (0, 1) except on an
+    /// incline, where the page turns its drawing by that angle.
+    #[wasm_bindgen(js_name = gravityDirection)]
+    pub fn gravity_direction(&self) -> Vec<f64> {
+        let (sin, cos) = self.sim.params().terrain.gravity_direction();
+        vec![sin, cos]
+    }
+    /// Terrain height at x, m (model frame).
     #[wasm_bindgen(js_name = terrainHeight)]
     pub fn terrain_height(&self, x: f64) -> f64 {
         self.sim.params().terrain.height(x)
@@ -212,15 +233,13 @@ pub struct Trainer {
 
 #[wasm_bindgen]
 impl Trainer {
-    /// A learner from `theta` (9 numbers) on a slope, from the posture of `leg_offsets`
-    /// (as for `Walker`), with the hyper-parameters `learner` (LearnerParams as JSON, for
-    /// example one of `learnerPresets`; members left out keep their defaults).
+    /// A learner from `theta` (9 numbers) on the model of `model_json` (as for `Walker`),
+    /// with the hyper-parameters `learner` (LearnerParams as JSON, for example one of
+    /// `learnerPresets`; members left out keep their defaults).
     #[wasm_bindgen(constructor)]
     pub fn new(
         theta: &[f64],
-        u0: f64,
-        slope_deg: f64,
-        leg_offsets: &[f64],
+        model_json: &str,
         seed: u32,
         learner: &str,
     ) -> Result<Trainer, JsError> {
@@ -228,7 +247,7 @@ impl Trainer {
             serde_json::from_str(learner).map_err(|e| js(format!("learner: {e}")))?;
         params.validate().map_err(js)?;
         let learner = Learner::new(
-            model(u0, slope_deg, leg_offsets)?,
+            model(model_json).map_err(js)?,
             params,
             theta_from(theta)?,
             seed as u64,
@@ -276,14 +295,12 @@ impl Trainer {
 }
 
 /// The test task: `trials` runs of at most `limit_s` from randomised starts around the
-/// posture of `leg_offsets` (as for `Walker`); returns
+/// initial posture of `model_json` (as for `Walker`); returns
 /// {"successes", "trials", "mean_walk_time_s"} as JSON.
 #[wasm_bindgen(js_name = testTask)]
 pub fn test_task(
     theta: &[f64],
-    u0: f64,
-    slope_deg: f64,
-    leg_offsets: &[f64],
+    model_json: &str,
     trials: u32,
     limit_s: f64,
     seed: u32,
@@ -295,6 +312,49 @@ pub fn test_task(
         seed: seed as u64,
         perturb: true,
     };
-    let s = run_test_task(&model(u0, slope_deg, leg_offsets)?, &task).map_err(js)?;
+    let s = run_test_task(&model(model_json).map_err(js)?, &task).map_err(js)?;
     serde_json::to_string(&s).map_err(js)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn error_of(json: &str) -> String {
+        model(json).expect_err(json)
+    }
+
+    #[test]
+    fn the_model_json_sets_u0_slope_form_and_posture() {
+        let json = r#"{"u0": 6, "slope_deg": 5.7, "incline": true, "leg_offsets": [-0.08, -0.04]}"#;
+        let m = model(json).unwrap();
+        assert_eq!(m.oscillator.u0, 6.0);
+        assert_eq!(m.terrain, Terrain::Incline { degrees: 5.7 });
+        let turned = ModelParams::default()
+            .posture
+            .with_leg_offsets([-0.08, -0.04], ["r", "l"], &m.body)
+            .unwrap();
+        assert_eq!(m.posture, turned);
+        let profile = model(&json.replace("true", "false")).unwrap();
+        assert_eq!(profile.terrain, Terrain::slope(5.7));
+    }
+
+    #[test]
+    fn bad_model_json_names_the_member() {
+        let ok = r#"{"u0": 5.5, "slope_deg": 0, "incline": false, "leg_offsets": [0, 0]}"#;
+        assert!(model(ok).is_ok());
+        assert!(
+            error_of(r#"{"u0": 5.5, "slope_deg": 0, "leg_offsets": [0, 0]}"#)
+                .contains("missing field `incline`")
+        );
+        assert!(error_of(&ok.replace("\"u0\"", "\"uo\"")).contains("unknown field `uo`"));
+        assert!(error_of(&ok.replace("false", "0")).starts_with("model: invalid type"));
+        assert!(error_of(&ok.replace("[0, 0]", "[0]")).starts_with("model.leg_offsets:"));
+        assert!(error_of(&ok.replace("[0, 0]", "[0.6, 0]")).contains("model.leg_offsets[0]"));
+        assert!(
+            error_of(&ok.replace("\"slope_deg\": 0", "\"slope_deg\": 50"))
+                .contains("model.slope_deg")
+        );
+        assert!(error_of(&ok.replace("5.5", "null")).starts_with("model: invalid type: null"));
+    }
 }

@@ -7,6 +7,13 @@ use wasm_bindgen_test::*;
 
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
 const HT: [f64; 9] = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0];
+/// The page's default model: u0 5.5, level ground, MODEL.md's posture.
+const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "incline": false, "leg_offsets": [0, 0]}"#;
+
+fn model(slope_deg: f64, incline: bool, leg_offsets: &[f64]) -> String {
+    serde_json::json!({"u0": 5.5, "slope_deg": slope_deg, "incline": incline, "leg_offsets": leg_offsets})
+        .to_string()
+}
 
 /// Bit-identical to native: the same file the native suite checks (core/tests/golden.rs).
 #[wasm_bindgen_test]
@@ -16,7 +23,7 @@ fn core_in_wasm_reproduces_the_native_golden_trajectory() {
 
 #[wasm_bindgen_test]
 fn walker_binding_follows_the_same_trajectory() {
-    let mut w = Walker::new(&HT, 5.5, 0.0, &[0.0, 0.0], 0, false).unwrap();
+    let mut w = Walker::new(&HT, LEVEL, 0, false).unwrap();
     let golden: Vec<Vec<String>> = serde_json::from_str(GOLDEN).unwrap();
     for row in golden {
         w.step(10).unwrap();
@@ -36,9 +43,7 @@ fn walker_binding_follows_the_same_trajectory() {
 fn snapshot_restore_and_seeds_are_deterministic() {
     let mut a = Walker::new(
         &[1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.02],
-        5.5,
-        0.0,
-        &[0.0, 0.0],
+        LEVEL,
         7,
         true,
     )
@@ -58,9 +63,7 @@ fn snapshot_restore_and_seeds_are_deterministic() {
 fn trainer_runs_episodes_and_checkpoints() {
     let mut t = Trainer::new(
         &[1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.02],
-        5.5,
-        0.0,
-        &[0.0, 0.0],
+        LEVEL,
         1,
         "{}",
     )
@@ -80,13 +83,13 @@ fn trainer_takes_the_learner_presets_hyper_parameters() {
     assert_eq!(averaged["critic_warmup_episodes"], 4000);
     let start = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.1];
     let json = averaged.to_string();
-    let mut t = Trainer::new(&start, 5.5, 0.0, &[0.0, 0.0], 1, &json).unwrap();
+    let mut t = Trainer::new(&start, LEVEL, 1, &json).unwrap();
     t.run_episodes(2).unwrap();
     assert_eq!(t.theta(), start, "the actor moved during the warm-up");
     let checkpoint: serde_json::Value = serde_json::from_str(&t.checkpoint()).unwrap();
     assert_eq!(&checkpoint["learner"], averaged);
     let json = presets["default"].to_string();
-    let mut d = Trainer::new(&start, 5.5, 0.0, &[0.0, 0.0], 1, &json).unwrap();
+    let mut d = Trainer::new(&start, LEVEL, 1, &json).unwrap();
     d.run_episodes(2).unwrap();
     assert_ne!(
         d.theta(),
@@ -99,8 +102,8 @@ fn trainer_takes_the_learner_presets_hyper_parameters() {
 fn calibrated_leg_offsets_turn_the_initial_legs() {
     let offsets = calibrated_leg_offsets();
     assert_eq!(offsets, vec![-0.08, -0.04]);
-    let taga = Walker::new(&HT, 5.5, 0.0, &[0.0, 0.0], 0, false).unwrap();
-    let turned = Walker::new(&HT, 5.5, 0.0, &offsets, 0, false).unwrap();
+    let taga = Walker::new(&HT, LEVEL, 0, false).unwrap();
+    let turned = Walker::new(&HT, &model(0.0, false, &offsets), 0, false).unwrap();
     // physical = x1, h1, a2, a3, a4, a5, ...: the right leg 0.08 rad, the left 0.04 further
     // forward, the hip 4 mm lower.
     let (p, q) = (taga.physical(), turned.physical());
@@ -109,22 +112,48 @@ fn calibrated_leg_offsets_turn_the_initial_legs() {
     assert!(q[1] < p[1] - 0.003, "{} vs {}", q[1], p[1]);
 }
 
+/// The incline choice reaches the walker: 0° is level ground bit for bit; at 5.7° gravity
+/// is tilted (the drawing turns by it) and the walk differs, with the ground at height 0.
+#[wasm_bindgen_test]
+fn the_incline_choice_tilts_gravity() {
+    let mut level = Walker::new(&HT, LEVEL, 0, false).unwrap();
+    let mut flat_incline = Walker::new(&HT, &model(0.0, true, &[0.0, 0.0]), 0, false).unwrap();
+    level.step(100).unwrap();
+    flat_incline.step(100).unwrap();
+    assert_eq!(level.physical(), flat_incline.physical());
+    assert_eq!(level.gravity_direction(), vec![0.0, 1.0]);
+
+    let mut incline = Walker::new(&HT, &model(5.7, true, &[0.0, 0.0]), 0, false).unwrap();
+    let mut profile = Walker::new(&HT, &model(5.7, false, &[0.0, 0.0]), 0, false).unwrap();
+    let g = incline.gravity_direction();
+    assert!((g[0] - 5.7f64.to_radians().sin()).abs() < 1e-15);
+    assert!((g[1] - 5.7f64.to_radians().cos()).abs() < 1e-15);
+    assert_eq!(profile.gravity_direction(), vec![0.0, 1.0]);
+    assert_eq!(incline.terrain_height(3.0), 0.0);
+    assert!(profile.terrain_height(3.0) > 0.2);
+    incline.step(50).unwrap();
+    profile.step(50).unwrap();
+    // Gravity tilted against the walk slows the hip from the start (the profile is level
+    // up to x = 0.5 m).
+    assert!(incline.physical()[0] < profile.physical()[0] - 1e-3);
+}
+
 // Error paths (they return JsError, which is only constructible on a wasm target).
 #[wasm_bindgen_test]
 fn bad_input_is_an_error_not_a_panic() {
-    assert!(Walker::new(&[1.0; 3], 5.5, 0.0, &[0.0, 0.0], 0, false).is_err());
-    assert!(Walker::new(&HT, f64::NAN, 0.0, &[0.0, 0.0], 0, false).is_err());
-    assert!(Walker::new(&HT, 5.5, f64::INFINITY, &[0.0, 0.0], 0, false).is_err());
+    assert!(Walker::new(&[1.0; 3], LEVEL, 0, false).is_err());
+    // The model JSON: every member, of the right type, valid (messages: the unit tests).
+    assert!(Walker::new(&HT, "{}", 0, false).is_err());
+    assert!(Walker::new(&HT, &model(45.0, true, &[0.0, 0.0]), 0, false).is_err());
     // Leg offsets: two numbers within ±0.5 rad.
-    assert!(Walker::new(&HT, 5.5, 0.0, &[0.0], 0, false).is_err());
-    assert!(Walker::new(&HT, 5.5, 0.0, &[0.6, 0.0], 0, false).is_err());
-    assert!(Walker::new(&HT, 5.5, 0.0, &[0.0, f64::NAN], 0, false).is_err());
-    let mut w = Walker::new(&HT, 5.5, 0.0, &[0.0, 0.0], 0, false).unwrap();
+    assert!(Walker::new(&HT, &model(0.0, false, &[0.0]), 0, false).is_err());
+    assert!(Walker::new(&HT, &model(0.0, false, &[0.6, 0.0]), 0, false).is_err());
+    let mut w = Walker::new(&HT, LEVEL, 0, false).unwrap();
     assert!(w.restore("{not json").is_err());
     assert!(w.push(f64::NAN).is_err());
     assert!(Trainer::from_checkpoint("{}").is_err());
     // Learner hyper-parameters: JSON of LearnerParams, validated.
-    assert!(Trainer::new(&HT, 5.5, 0.0, &[0.0, 0.0], 0, "averaged-td").is_err());
-    assert!(Trainer::new(&HT, 5.5, 0.0, &[0.0, 0.0], 0, r#"{"critic_rte": 1}"#).is_err());
-    assert!(Trainer::new(&HT, 5.5, 0.0, &[0.0, 0.0], 0, r#"{"trace_decay": 2}"#).is_err());
+    assert!(Trainer::new(&HT, LEVEL, 0, "averaged-td").is_err());
+    assert!(Trainer::new(&HT, LEVEL, 0, r#"{"critic_rte": 1}"#).is_err());
+    assert!(Trainer::new(&HT, LEVEL, 0, r#"{"trace_decay": 2}"#).is_err());
 }
