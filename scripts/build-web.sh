@@ -1,14 +1,19 @@
 #!/usr/bin/env bash
 # Builds the page's bundle web/pkg/cpg_biped.js: the wasm-bindgen `no-modules` glue (as
 # source text, so the page and its Blob-URL worker can both run it) and the .wasm inlined
-# as base64. A classic script: it loads from file:// as well as over http.
+# as base64, optimised by binaryen's wasm-opt -O3 (bit-identical results: the browser tests
+# check the golden trajectory). A classic script: it loads from file:// as well as over http.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/setup.sh
+setup_wasm
 cargo build --release -p cpg-biped-wasm --target wasm32-unknown-unknown
 out=target/web-pkg
 rm -rf "$out" && mkdir -p "$out" web/pkg
 wasm-bindgen --target no-modules --no-typescript --out-dir "$out" \
     target/wasm32-unknown-unknown/release/cpg_biped_wasm.wasm
+scripts/web-tools/node_modules/.bin/wasm-opt -O3 "$out/cpg_biped_wasm_bg.wasm" -o "$out/opt.wasm"
+mv "$out/opt.wasm" "$out/cpg_biped_wasm_bg.wasm"
 python3 - "$out" web/pkg/cpg_biped.js <<'PY'
 import base64, json, sys
 out, dest = sys.argv[1], sys.argv[2]

@@ -27,6 +27,12 @@ setup_wasm() {
         echo "setup: cargo install wasm-bindgen-cli $WASM_BINDGEN_VERSION (about 5 minutes)"
         cargo install -q wasm-bindgen-cli --version "$WASM_BINDGEN_VERSION"
     fi
+    # binaryen's wasm-opt from npm (pinned in scripts/web-tools/package.json).
+    if [ ! -x "$ROOT_DIR/scripts/web-tools/node_modules/.bin/wasm-opt" ]; then
+        command -v npm >/dev/null || { echo "setup: npm is required (Node.js) for wasm-opt" >&2; return 1; }
+        echo "setup: npm install binaryen (wasm-opt)"
+        (cd "$ROOT_DIR/scripts/web-tools" && npm install --no-audit --no-fund --silent)
+    fi
 }
 
 setup_python() {

@@ -147,6 +147,28 @@ for (const [scheme, url] of Object.entries(targets)) {
   });
 }
 
+// The shipped bundle (wasm-opt -O3) computes what the native core computes, bit for bit: the
+// golden θ_HT trajectory that core/tests/golden.rs checks natively.
+test("http: the page's wasm reproduces the native golden trajectory bit for bit", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  const golden = JSON.parse(fs.readFileSync(path.join(ROOT, "core", "tests", "golden", "ht_5s.json"), "utf8"));
+  const rows = await page.evaluate(() => {
+    const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]);
+    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, incline: false, leg_offsets: [0, 0] });
+    const w = new wasm_bindgen.Walker(new Float64Array(ht), level, 0, false);
+    const bits = new DataView(new ArrayBuffer(8));
+    const hex = (v) => { bits.setFloat64(0, v); return bits.getBigUint64(0).toString(16).padStart(16, "0"); };
+    const out = [];
+    for (let i = 0; i < 50; i++) { w.step(10); out.push(Array.from(w.physical(), hex)); }
+    w.free();
+    return out;
+  });
+  assert.equal(rows.length, golden.length);
+  rows.forEach((row, i) => assert.deepEqual(row, golden[i], `t = ${(i + 1) / 10} s`));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 // The start-posture choice reaches the walker, the learner and the test task, and the page's
 // test task (wasm) counts exactly what the CLI (native) counts, for both postures.
 test("http: the start posture turns the legs; the test task matches the CLI's", async () => {
