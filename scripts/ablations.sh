@@ -183,6 +183,8 @@ for t in 1 2; do
   for lo in 0,0 -0.08,-0.04; do
     echo "incline, leg offsets $lo, table $t: $($B evaluate --table $t --incline --leg-offsets=$lo --json)" \
       | tee -a "$OUT/summary.txt"
+    echo "incline, angles from gravity, leg offsets $lo, table $t: $($B evaluate --table $t --incline --angles-from gravity --leg-offsets=$lo --json)" \
+      | tee -a "$OUT/summary.txt"
   done
 done
 # §3.11: the paper's runs from θ_HT (θ_RL^slope: 15,000 episodes on 5.7°; θ_RL^flat: 50,000 on

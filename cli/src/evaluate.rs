@@ -173,10 +173,12 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
                 serde_json::json!({"terrain": name, "slope_deg": slope, "paper": [pht, prl], "ours": ours})
             })
             .collect();
-        outln!(
-            "{}",
-            serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "slope_start_m": args.terrain.slope_start_m(), "incline": args.terrain.incline, "rows": cells, "wall_time_s": secs})
-        );
+        let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "rows": cells, "wall_time_s": secs});
+        args.terrain.add_to_json(&mut v);
+        if let Some(members) = v.as_object_mut() {
+            members.remove("slope_deg"); // each row has its own
+        }
+        outln!("{v}");
     } else {
         outln!(
             "Table {n}: successes of {} trials, {} s limit, θ9 = {variance}, seed {}, {}",

@@ -1,9 +1,27 @@
 //! The terrain options shared by `simulate`, `train` and `evaluate`.
 
-use clap::Args;
-use cpg_biped_core::terrain::{Terrain, DEFAULT_SLOPE_START_X};
+use clap::{Args, ValueEnum};
+use cpg_biped_core::terrain::{InclineVertical, Terrain, DEFAULT_SLOPE_START_X};
 
-/// `--slope DEG [--slope-start M | --incline]`.
+/// `--angles-from`: the vertical an incline's angles are read from ([`InclineVertical`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum AnglesFrom {
+    /// The slope's normal (the default).
+    SlopeNormal,
+    /// Gravity's vertical, as on a real slope.
+    Gravity,
+}
+
+impl AnglesFrom {
+    fn name(self) -> &'static str {
+        match self {
+            AnglesFrom::SlopeNormal => "slope-normal",
+            AnglesFrom::Gravity => "gravity",
+        }
+    }
+}
+
+/// `--slope DEG [--slope-start M | --incline [--angles-from slope-normal|gravity]]`.
 #[derive(Args, Debug, Clone, Copy)]
 pub struct TerrainArgs {
     /// Terrain slope in degrees (positive = up-slope).
@@ -16,6 +34,10 @@ pub struct TerrainArgs {
     /// are measured from the slope's normal (docs/results.md §2).
     #[arg(long, conflicts_with = "slope_start")]
     pub incline: bool,
+    /// On an incline, what the angles the model reads (the CPG's feedback, the hip's passive
+    /// damping) are measured from: the slope's normal (default) or gravity's vertical.
+    #[arg(long, value_enum, value_name = "VERTICAL", requires = "incline")]
+    pub angles_from: Option<AnglesFrom>,
 }
 
 impl TerrainArgs {
@@ -31,7 +53,11 @@ impl TerrainArgs {
             return Err(format!("--slope: must be finite, got {slope_deg}"));
         }
         if self.incline {
-            return Ok(Terrain::incline(slope_deg));
+            let vertical = match self.angles_from() {
+                AnglesFrom::SlopeNormal => InclineVertical::SlopeNormal,
+                AnglesFrom::Gravity => InclineVertical::Gravity,
+            };
+            return Ok(Terrain::incline_from(slope_deg, vertical));
         }
         if !self.slope_start.is_finite() {
             return Err(format!(
@@ -42,16 +68,32 @@ impl TerrainArgs {
         Ok(Terrain::slope_from(slope_deg, self.slope_start))
     }
 
-    /// `--slope` for a summary line: "5.7°", or "5.7° incline".
+    fn angles_from(&self) -> AnglesFrom {
+        self.angles_from.unwrap_or(AnglesFrom::SlopeNormal)
+    }
+
+    /// " (angles from gravity)" if so, else nothing.
+    fn angles_note(&self) -> &'static str {
+        match self.angles_from() {
+            AnglesFrom::Gravity => " (angles from gravity)",
+            AnglesFrom::SlopeNormal => "",
+        }
+    }
+
+    /// `--slope` for a summary line: "5.7°", "5.7° incline" or "5.7° incline (angles from
+    /// gravity)".
     pub fn slope_label(&self) -> String {
-        let kind = if self.incline { " incline" } else { "" };
-        format!("{}°{kind}", self.slope)
+        if self.incline {
+            format!("{}° incline{}", self.slope, self.angles_note())
+        } else {
+            format!("{}°", self.slope)
+        }
     }
 
     /// How a table's slopes are made, for its header.
     pub fn describe(&self) -> String {
         if self.incline {
-            "slopes by tilted gravity (--incline)".to_string()
+            format!("slopes by tilted gravity (--incline){}", self.angles_note())
         } else {
             format!("slopes from x = {} m", self.slope_start)
         }
@@ -63,12 +105,14 @@ impl TerrainArgs {
     }
 
     /// Adds these options to a JSON result object: `slope_deg`, `slope_start_m` (null on an
-    /// incline) and `incline`.
+    /// incline), `incline` and `angles_from` (null unless on an incline).
     pub fn add_to_json(&self, result: &mut serde_json::Value) {
         if let Some(members) = result.as_object_mut() {
             members.insert("slope_deg".into(), self.slope.into());
             members.insert("slope_start_m".into(), self.slope_start_m().into());
             members.insert("incline".into(), self.incline.into());
+            let angles_from = self.incline.then(|| self.angles_from().name());
+            members.insert("angles_from".into(), angles_from.into());
         }
     }
 }

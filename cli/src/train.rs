@@ -46,7 +46,7 @@ pub struct TrainArgs {
     #[arg(long, default_value = "runs/train")]
     out: PathBuf,
     /// Continue the run saved in this folder (bit-identically); writes there.
-    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "incline", "leg_offsets", "variance"])]
+    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "incline", "angles_from", "leg_offsets", "variance"])]
     resume: Option<PathBuf>,
     /// Re-training: forget the critic (r = 0) before the first episode.
     #[arg(long)]

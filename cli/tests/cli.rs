@@ -87,7 +87,7 @@ fn slope_start_moves_where_the_slope_begins() {
     // The summary echoes the terrain; `gait` is the summary without it.
     let gait = |mut v: serde_json::Value| {
         let members = v.as_object_mut().unwrap();
-        for key in ["slope_deg", "slope_start_m", "incline"] {
+        for key in ["slope_deg", "slope_start_m", "incline", "angles_from"] {
             assert!(members.remove(key).is_some(), "{key} missing");
         }
         v
@@ -114,8 +114,10 @@ fn slope_start_moves_where_the_slope_begins() {
     assert!(near < 3.5 && later > near + 2.0, "{near} {later}");
     // --incline tilts gravity instead: level at 0°, and θ_HT walks up 2.9° of it the 10 s
     // that it falls within on the height-profile slope.
+    assert_eq!(level["angles_from"], serde_json::Value::Null);
     let flat_incline = run(&["--incline"]);
     assert_eq!(flat_incline["incline"], true);
+    assert_eq!(flat_incline["angles_from"], "slope-normal");
     assert_eq!(flat_incline["slope_start_m"], serde_json::Value::Null);
     assert_eq!(gait(flat_incline), gait(level));
     let profile = run(&["--slope", "2.9"]);
@@ -156,7 +158,7 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 16] = [
+    let cases: [(&[&str], &str); 18] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--theta", "1,2,3"], "--theta"),
         (&["simulate", "--theta", "1,2,3,4,5,6,7,x"], "theta_8"),
@@ -197,6 +199,11 @@ fn bad_arguments_name_the_argument_and_fail() {
             "--incline",
         ),
         (&["simulate", "--leg-offsets", "0.1"], "--leg-offsets"),
+        (&["simulate", "--angles-from", "gravity"], "--incline"),
+        (
+            &["simulate", "--incline", "--angles-from", "up"],
+            "--angles-from",
+        ),
         (
             &["train", "--episodes", "1", "--learner", "avg"],
             "--learner avg",

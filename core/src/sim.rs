@@ -143,6 +143,9 @@ pub struct Model {
     pub body: BodyConstants,
     pub oscillator: Oscillator,
     pub steps_per_interval: u32,
+    /// φ of the vertical the angles the model reads are measured from, rad
+    /// ([`crate::Terrain::vertical_angle`]).
+    pub vertical_angle: f64,
 }
 
 impl Model {
@@ -153,6 +156,7 @@ impl Model {
             body: BodyConstants::new(&params.body, params.terrain.gravity_direction()),
             oscillator: Oscillator::new(&params.oscillator),
             steps_per_interval: params.timing.steps_per_interval(),
+            vertical_angle: params.terrain.vertical_angle(),
             params,
         })
     }
@@ -244,7 +248,7 @@ impl Model {
             gen[t] += torques[i] + torques[2 + i];
             gen[s] -= torques[2 + i] + torques[4 + i];
             // Passive hip damping on the absolute thigh rate.
-            gen[t] -= pass.hip_damping * (q[t] - FRAC_PI_2).abs() * qd[t];
+            gen[t] -= pass.hip_damping * (q[t] - self.vertical_angle).abs() * qd[t];
             // Passive knee: damping, stop damping and the stop S(Δ).
             let hyperextension = q[t] - q[s];
             let over = hyperextension.max(0.0);
@@ -395,8 +399,8 @@ impl Simulation {
         SimState {
             anchors: model.ankles(&x),
             prev_shank_angles: [
-                x[Leg::Right.shank()] - FRAC_PI_2,
-                x[Leg::Left.shank()] - FRAC_PI_2,
+                x[Leg::Right.shank()] - model.vertical_angle,
+                x[Leg::Left.shank()] - model.vertical_angle,
             ],
             x,
             held_action: [0.0; JOINTS],
@@ -461,7 +465,7 @@ impl Simulation {
     /// The feedback ω the actor would observe now (MODEL.md section 6).
     pub fn feedback(&self) -> Feedback {
         let x = &self.state.x;
-        let a = |i: usize| x[i] - FRAC_PI_2;
+        let a = |i: usize| x[i] - self.model.vertical_angle;
         let contact = self.contact_indicators();
         let dtc = self.model.params.timing.control_interval;
         let rates = [
@@ -585,9 +589,10 @@ impl Simulation {
         };
         let st = &mut self.state;
         st.held_action = action;
+        let vertical = self.model.vertical_angle;
         st.prev_shank_angles = [
-            st.x[Leg::Right.shank()] - FRAC_PI_2,
-            st.x[Leg::Left.shank()] - FRAC_PI_2,
+            st.x[Leg::Right.shank()] - vertical,
+            st.x[Leg::Left.shank()] - vertical,
         ];
         Ok((feedback, mean, action))
     }

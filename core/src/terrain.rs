@@ -21,8 +21,28 @@ pub enum Terrain {
     /// paper leaves open; docs/results.md §2): y_g = 0 in the model frame, whose x runs up
     /// the slope and y along its normal, and gravity is tilted by `degrees` in that frame
     /// ([`Terrain::gravity_direction`]). Segment angles, and so the CPG's feedback and the
-    /// hip's passive damping, are measured from the slope's normal; heights from its surface.
-    Incline { degrees: f64 },
+    /// hip's passive damping, are measured from the slope's normal, or from gravity's
+    /// vertical (`vertical`); heights from its surface.
+    Incline {
+        degrees: f64,
+        #[serde(default)]
+        vertical: InclineVertical,
+    },
+}
+
+/// On an [`Terrain::Incline`], the "vertical axis" that MODEL.md's angles a_i = φ_i − π/2 are
+/// measured from, for the angles the model reads: the CPG's sensory feedback (section 6) and
+/// the hip's passive damping (section 4). Both choices are readings the paper leaves open
+/// (docs/results.md §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum InclineVertical {
+    /// The slope's normal: the robot reads its angles as on level ground.
+    #[default]
+    SlopeNormal,
+    /// Gravity's direction, as on a real slope: then the incline is level ground turned by
+    /// its angle in everything but where the ground is.
+    Gravity,
 }
 
 /// Where a slope begins by default, m (MODEL.md section 3, a choice).
@@ -43,12 +63,19 @@ impl Terrain {
         }
     }
 
-    /// A slope of `degrees` made by tilting gravity ([`Terrain::Incline`]); 0° is `Level`.
+    /// A slope of `degrees` made by tilting gravity ([`Terrain::Incline`]), its angles read
+    /// from the slope's normal; 0° is `Level`.
     pub fn incline(degrees: f64) -> Self {
+        Self::incline_from(degrees, InclineVertical::SlopeNormal)
+    }
+
+    /// A slope of `degrees` made by tilting gravity, its angles read from `vertical`; 0° is
+    /// `Level`.
+    pub fn incline_from(degrees: f64, vertical: InclineVertical) -> Self {
         if degrees == 0.0 {
             Terrain::Level
         } else {
-            Terrain::Incline { degrees }
+            Terrain::Incline { degrees, vertical }
         }
     }
 
@@ -56,8 +83,20 @@ impl Terrain {
     /// g·(−sin, −cos). (0, 1), straight down, except on an [`Terrain::Incline`].
     pub fn gravity_direction(&self) -> (f64, f64) {
         match self {
-            Terrain::Incline { degrees } => libm::sincos(degrees.to_radians()),
+            Terrain::Incline { degrees, .. } => libm::sincos(degrees.to_radians()),
             _ => (0.0, 1.0),
+        }
+    }
+
+    /// φ of a segment along the vertical that the model's angles are measured from, rad
+    /// (a_i = φ_i − this): π/2, or π/2 + α on an incline of α read from gravity.
+    pub fn vertical_angle(&self) -> f64 {
+        match self {
+            Terrain::Incline {
+                degrees,
+                vertical: InclineVertical::Gravity,
+            } => std::f64::consts::FRAC_PI_2 + degrees.to_radians(),
+            _ => std::f64::consts::FRAC_PI_2,
         }
     }
 
@@ -76,7 +115,7 @@ impl Terrain {
     /// The slope angle at the start, degrees (0 for level or profiles), for display.
     pub fn slope_degrees(&self) -> f64 {
         match self {
-            Terrain::Slope { degrees, .. } | Terrain::Incline { degrees } => *degrees,
+            Terrain::Slope { degrees, .. } | Terrain::Incline { degrees, .. } => *degrees,
             _ => 0.0,
         }
     }
@@ -88,7 +127,7 @@ impl Terrain {
                 check_finite(&format!("{field}.start_x"), *start_x)?;
                 check_slope_degrees(field, *degrees)
             }
-            Terrain::Incline { degrees } => check_slope_degrees(field, *degrees),
+            Terrain::Incline { degrees, .. } => check_slope_degrees(field, *degrees),
             Terrain::Profile { points } => {
                 if points.is_empty() {
                     return Err(invalid(
@@ -164,6 +203,25 @@ mod tests {
         assert!(err.to_string().contains("terrain.degrees"), "{err}");
         let err = Terrain::incline(f64::NAN).validate("terrain").unwrap_err();
         assert!(err.to_string().contains("terrain.degrees"), "{err}");
+    }
+
+    #[test]
+    fn an_incline_reads_its_angles_from_the_normal_unless_told_gravity() {
+        use std::f64::consts::FRAC_PI_2;
+        // Saved before the choice: the slope's normal.
+        let old: Terrain = serde_json::from_str(r#"{"kind": "incline", "degrees": 5.7}"#).unwrap();
+        assert_eq!(old, Terrain::incline(5.7));
+        assert_eq!(old.vertical_angle(), FRAC_PI_2);
+        let gravity = Terrain::incline_from(5.7, InclineVertical::Gravity);
+        assert_eq!(gravity.vertical_angle(), FRAC_PI_2 + 5.7f64.to_radians());
+        let json = serde_json::to_string(&gravity).unwrap();
+        assert!(json.contains(r#""vertical":"gravity""#), "{json}");
+        assert_eq!(serde_json::from_str::<Terrain>(&json).unwrap(), gravity);
+        assert_eq!(Terrain::slope(5.7).vertical_angle(), FRAC_PI_2);
+        assert_eq!(
+            Terrain::incline_from(0.0, InclineVertical::Gravity),
+            Terrain::Level
+        );
     }
 
     #[test]

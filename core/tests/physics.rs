@@ -2,6 +2,7 @@
 
 use cpg_biped_core::run::{simulate, RunConfig};
 use cpg_biped_core::sim::{Model, StateVector};
+use cpg_biped_core::terrain::InclineVertical;
 use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use nalgebra::Vector2;
 use rand_chacha::rand_core::SeedableRng;
@@ -106,23 +107,29 @@ fn on_an_incline_a_body_at_rest_falls_along_tilted_gravity() {
     }
 }
 
-/// In the air, the body on an incline of α moves as the same body on level ground turned by
-/// α: hip vectors rotate by α and every segment angle φ (from the model's +x) becomes φ − α.
-/// The knee's passive elements act on relative angles and stay on; the hip's damping grows
-/// with the thigh's angle from the model's vertical, so it is off here.
-#[test]
-fn an_incline_is_level_ground_turned_by_its_angle() {
+/// The largest difference, in the air, between the accelerations on an incline of 5.7° (hip
+/// damping `hip_damping`, angles read from `vertical`) and those on level ground of the state
+/// turned by α: hip vectors rotated by α and every segment angle φ (from the model's +x)
+/// becoming φ − α; and between the feedback ω each reads. 20 random states; the knee's passive
+/// elements act on relative angles and stay on. Also checks that the incline does feel the
+/// tilt (its accelerations differ unturned).
+fn incline_against_turned_level(hip_damping: f64, vertical: InclineVertical) -> (f64, f64) {
     let alpha = 5.7f64.to_radians();
     let mut level = ModelParams::default();
     level.ground.stiffness = 0.0;
     level.ground.damping = 0.0;
-    level.passive.hip_damping = 0.0;
+    level.passive.hip_damping = hip_damping;
     level.torque = gravity_only().torque;
     let mut inclined = level.clone();
-    inclined.terrain = Terrain::incline(5.7);
+    inclined.terrain = Terrain::incline_from(5.7, vertical);
+    let (mut level_sim, mut inclined_sim) = (
+        Simulation::new(level.clone(), 0).unwrap(),
+        Simulation::new(inclined.clone(), 0).unwrap(),
+    );
     let (level, inclined) = (Model::new(level).unwrap(), Model::new(inclined).unwrap());
     let turn = nalgebra::Rotation2::new(alpha);
     let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(3);
+    let (mut worst_motion, mut worst_feedback) = (0.0f64, 0.0f64);
     for _ in 0..20 {
         let mut x: StateVector = inclined.initial_state(false, &mut rng);
         for i in 2..12 {
@@ -139,19 +146,40 @@ fn an_incline_is_level_ground_turned_by_its_angle() {
         let (dx, _, _) = inclined.evaluate(&x, &inclined.ankles(&x), &none);
         let (dx_level, _, _) = level.evaluate(&turned, &level.ankles(&turned), &none);
         let hip_a = turn * Vector2::new(dx[6], dx[7]);
-        assert!((hip_a - Vector2::new(dx_level[6], dx_level[7])).norm() < 1e-9);
+        worst_motion = worst_motion.max((hip_a - Vector2::new(dx_level[6], dx_level[7])).norm());
         for i in 8..12 {
-            assert!(
-                (dx[i] - dx_level[i]).abs() < 1e-9,
-                "angular acceleration {i}: {} on the incline, {} turned",
-                dx[i],
-                dx_level[i]
-            );
+            worst_motion = worst_motion.max((dx[i] - dx_level[i]).abs());
         }
-        // The inclined model does feel the tilt: its accelerations differ unturned.
         let (dx_unturned, _, _) = level.evaluate(&x, &level.ankles(&x), &none);
         assert!((dx[6] - dx_unturned[6]).abs() > 0.5);
+        // The feedback ω (thigh angles; in the air the contact terms are 0).
+        inclined_sim.state_mut().x = x;
+        level_sim.state_mut().x = turned;
+        let (w, w_level) = (inclined_sim.feedback(), level_sim.feedback());
+        for k in 0..2 {
+            worst_feedback = worst_feedback.max((w[k] - w_level[k]).abs());
+        }
     }
+    (worst_motion, worst_feedback)
+}
+
+/// In the air, an incline moves as level ground turned by its angle. With the angles read
+/// from the slope's normal that holds only without the hip's damping, which grows with the
+/// thigh's angle from that normal; read from gravity it holds with everything on, and the
+/// feedback is the turned body's too.
+#[test]
+fn an_incline_is_level_ground_turned_by_its_angle() {
+    let (motion, _) = incline_against_turned_level(0.0, InclineVertical::SlopeNormal);
+    assert!(motion < 1e-9, "slope normal, no hip damping: {motion}");
+    let (motion, feedback) = incline_against_turned_level(10.0, InclineVertical::SlopeNormal);
+    assert!(
+        motion > 1e-2,
+        "slope normal: the hip damping is the normal's: {motion}"
+    );
+    assert!((feedback - 5.7f64.to_radians()).abs() < 1e-12, "{feedback}");
+    let (motion, feedback) = incline_against_turned_level(10.0, InclineVertical::Gravity);
+    assert!(motion < 1e-9, "gravity: {motion}");
+    assert!(feedback < 1e-12, "gravity: feedback differs by {feedback}");
 }
 
 #[test]

@@ -329,7 +329,7 @@ mod tests {
         let json = r#"{"u0": 6, "slope_deg": 5.7, "incline": true, "leg_offsets": [-0.08, -0.04]}"#;
         let m = model(json).unwrap();
         assert_eq!(m.oscillator.u0, 6.0);
-        assert_eq!(m.terrain, Terrain::Incline { degrees: 5.7 });
+        assert_eq!(m.terrain, Terrain::incline(5.7));
         let turned = ModelParams::default()
             .posture
             .with_leg_offsets([-0.08, -0.04], ["r", "l"], &m.body)
