@@ -5,6 +5,7 @@ use crate::variables::{Binding, Causality, Dispatch, VarType, Variability, Varia
 use cpg_biped_core::actor::Feedback;
 use cpg_biped_core::actor::Theta;
 use cpg_biped_core::sim::{Outputs, SimState};
+use cpg_biped_core::terrain::InclineVertical;
 use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation, Terrain};
 use serde::{Deserialize, Serialize};
 
@@ -39,6 +40,9 @@ pub struct Settings {
     /// The slope by tilted gravity (`Terrain::Incline`) instead of from `slope_start`.
     #[serde(default)]
     pub incline: bool,
+    /// On the incline, angles read from gravity's vertical (`InclineVertical::Gravity`).
+    #[serde(default)]
+    pub incline_from_gravity: bool,
 }
 
 impl Settings {
@@ -57,6 +61,7 @@ impl Settings {
             stop_on_fall: false,
             leg_offsets: [0.0; 2],
             incline: false,
+            incline_from_gravity: false,
         };
         for v in d.reals.iter().chain(&d.integers).chain(&d.booleans) {
             if v.causality == Causality::Parameter {
@@ -80,6 +85,7 @@ impl Settings {
             Binding::StopOnFall => self.stop_on_fall = v != 0.0,
             Binding::LegOffset(leg) => self.leg_offsets[leg] = v,
             Binding::SlopeIncline => self.incline = v != 0.0,
+            Binding::SlopeInclineFromGravity => self.incline_from_gravity = v != 0.0,
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -99,6 +105,7 @@ impl Settings {
             Binding::StopOnFall => flag(self.stop_on_fall),
             Binding::LegOffset(leg) => self.leg_offsets[leg],
             Binding::SlopeIncline => flag(self.incline),
+            Binding::SlopeInclineFromGravity => flag(self.incline_from_gravity),
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -107,8 +114,19 @@ impl Settings {
     pub fn model(&self) -> Result<ModelParams, String> {
         let mut m = ModelParams::default();
         m.oscillator.u0 = self.u0;
+        if self.incline_from_gravity && !self.incline {
+            return Err(
+                "slope_incline_from_gravity: needs slope_incline (it says how an incline reads its angles)"
+                    .to_string(),
+            );
+        }
         m.terrain = if self.incline {
-            Terrain::incline(self.slope_deg)
+            let vertical = if self.incline_from_gravity {
+                InclineVertical::Gravity
+            } else {
+                InclineVertical::SlopeNormal
+            };
+            Terrain::incline_from(self.slope_deg, vertical)
         } else {
             Terrain::slope_from(self.slope_deg, self.slope_start)
         };

@@ -50,6 +50,7 @@ pub enum Binding {
     /// Turn of the initial posture's right (0) or left (1) leg, rad.
     LegOffset(usize),
     SlopeIncline,
+    SlopeInclineFromGravity,
     /// u_1..u_6.
     Input(usize),
     /// x1, h1, a2..a5 and their rates (MODEL.md section 1).
@@ -435,6 +436,16 @@ pub fn variables() -> Vec<Variable> {
         None,
         "make the slope_deg slope by tilting gravity: the robot starts on it, slope_start is unused, and positions and angles are in the slope's frame (x along it, y along its normal)",
     );
+    b.add(
+        "slope_incline_from_gravity",
+        Boolean,
+        Parameter,
+        Fixed,
+        B::SlopeInclineFromGravity,
+        Some(0.0),
+        None,
+        "with slope_incline: the CPG's feedback and the hip's passive damping read their angles from gravity's vertical instead of the slope's normal (the CLI's --angles-from gravity)",
+    );
     b.0
 }
 
@@ -551,9 +562,13 @@ mod tests {
         let joint_vr = |name: &str| all.iter().find(|v| v.var.name == name).unwrap().vr;
         assert_eq!(joint_vr("leg_offset_right"), joint_vr("ankle_left_y") + 1);
         assert_eq!(d.integers.len(), 2);
-        assert_eq!(d.booleans.len(), 7);
-        // So is slope_incline, after the outputs.
+        assert_eq!(d.booleans.len(), 8);
+        // So are slope_incline and slope_incline_from_gravity, after the outputs.
         assert_eq!(joint_vr("slope_incline"), joint_vr("fallen") + 1);
+        assert_eq!(
+            joint_vr("slope_incline_from_gravity"),
+            joint_vr("slope_incline") + 1
+        );
         assert!(guid().starts_with('{') && guid().len() == 38);
     }
 }

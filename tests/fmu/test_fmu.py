@@ -104,6 +104,27 @@ def test_slope_incline_tilts_gravity_as_the_cli_does():
     assert mild["x1"][-1] > 15.0, "x1 runs along the slope"
 
 
+def test_slope_incline_from_gravity_reads_angles_as_the_cli_does():
+    """slope_incline_from_gravity reads the angles from gravity's vertical, as `--angles-from
+    gravity`: θ_HT, which walks up the 2.9° incline read from its normal, falls at the CLI's
+    time; without slope_incline the flag is refused."""
+    cli = subprocess.run(
+        [str(ROOT / "target" / "release" / "cpg-biped"), "simulate", "--incline", "--slope", "2.9",
+         "--angles-from", "gravity", "--stop-on-fall", "--json"], check=True, capture_output=True, text=True)
+    fall = json.loads(cli.stdout)["fall_time_s"]
+    assert fall < 10.0
+    read = simulate_fmu(str(FMU), start_values={"slope_deg": 2.9, "slope_incline": True,
+                                                "slope_incline_from_gravity": True},
+                        output=["x1", "fallen"])
+    assert read["fallen"][-1]
+    assert read["time"][-1] == pytest.approx(fall, abs=0.011)
+    logged = []
+    with pytest.raises(Exception, match="fmi2ExitInitializationMode"):
+        simulate_fmu(str(FMU), stop_time=1.0, start_values={"slope_incline_from_gravity": True},
+                     logger=lambda *args: logged.append(args[-1].decode()))
+    assert any("slope_incline_from_gravity: needs slope_incline" in m for m in logged), logged
+
+
 def test_leg_offsets_turn_the_initial_posture():
     turned = simulate_fmu(str(FMU), stop_time=1.0, output=["a2", "a5", "h1"],
                           start_values={"leg_offset_right": -0.08, "leg_offset_left": -0.04})
