@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.18 and the slope-start, slope-form and
-# posture rows of §2. Long (≈ 28 h on 2 cores): run on an idle machine after scripts/main.sh.
+# posture rows of §2. Long (≈ 29 h on 2 cores): run on an idle machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -212,6 +212,12 @@ for seed in 1 2 3 4 5 6 7 8 9 10 11 12 13; do fromht slope-turned "$seed" 5.7 15
 # averaged-td learners there.
 for seed in 1 2 3 4 5 6 7 8 9 10; do fromht incline-turned "$seed" 5.7 15000 "$TURNED" --incline; done
 for seed in 1 2; do fromht incline "$seed" 5.7 15000 --incline; done
+# §3.19: the same on the incline read from gravity.
+for seed in 1 2 3 4 5 6 7 8; do
+  fromht incline-gravity-turned "$seed" 5.7 15000 "$TURNED" --incline --angles-from gravity
+  terrains "fromht incline-gravity-turned seed $seed checkpoint, height profile" \
+    "$OUT/fromht-incline-gravity-turned-seed$seed/checkpoint.json" "$TURNED"
+done
 for learner in default averaged-td; do
   d="$OUT/fromht-incline-turned-$learner-seed1"
   $B train --from ht --variance 0.1 --incline --slope 5.7 --episodes 15000 --seed 1 --out "$d" \
