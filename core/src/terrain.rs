@@ -32,7 +32,7 @@ pub enum Terrain {
 
 /// On an [`Terrain::Incline`], the "vertical axis" that MODEL.md's angles a_i = φ_i − π/2 are
 /// measured from, for the angles the model reads: the CPG's sensory feedback (section 6) and
-/// the hip's passive damping (section 4). Both choices are readings the paper leaves open
+/// the hip's passive damping (section 2). Both choices are readings the paper leaves open
 /// (docs/results.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
