@@ -104,7 +104,7 @@ def test_slope_incline_tilts_gravity_as_the_cli_does():
     assert mild["x1"][-1] > 15.0, "x1 runs along the slope"
 
 
-def test_slope_incline_from_gravity_reads_angles_as_the_cli_does():
+def test_slope_incline_from_gravity_reads_angles_as_the_cli_does(capfd):
     """slope_incline_from_gravity reads the angles from gravity's vertical, as `--angles-from
     gravity`: θ_HT, which walks up the 2.9° incline read from its normal, falls at the CLI's
     time; without slope_incline the flag is refused."""
@@ -118,11 +118,13 @@ def test_slope_incline_from_gravity_reads_angles_as_the_cli_does():
                         output=["x1", "fallen"])
     assert read["fallen"][-1]
     assert read["time"][-1] == pytest.approx(fall, abs=0.011)
-    logged = []
+    # fmpy's default logger prints the FMU's messages (a custom `logger=` would outlive its
+    # simulate_fmu call inside fmpy's logger proxy when the call raises).
+    capfd.readouterr()
     with pytest.raises(Exception, match="fmi2ExitInitializationMode"):
-        simulate_fmu(str(FMU), stop_time=1.0, start_values={"slope_incline_from_gravity": True},
-                     logger=lambda *args: logged.append(args[-1].decode()))
-    assert any("slope_incline_from_gravity: needs slope_incline" in m for m in logged), logged
+        simulate_fmu(str(FMU), stop_time=1.0, start_values={"slope_incline_from_gravity": True})
+    printed = capfd.readouterr().out
+    assert "slope_incline_from_gravity: needs slope_incline" in printed, printed
 
 
 def test_leg_offsets_turn_the_initial_posture():
