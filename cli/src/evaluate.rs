@@ -306,6 +306,21 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
     }
     let mut finals: Vec<Screened> = Vec::new();
     if let Some((k, final_seed)) = finalists {
+        // A long limit on a screen of walkers can take minutes: say how long at most.
+        let n = k.min(screened.len());
+        let at_most_s = n as f64 * f64::from(args.trials) * args.final_limit;
+        let walked_s: f64 = screened
+            .iter()
+            .map(|s| s.mean_walk_time_s * args.trials as f64)
+            .sum();
+        let pace = walked_s / started.elapsed().as_secs_f64().max(1e-6);
+        crate::output::note(format_args!(
+            "cpg-biped evaluate: testing the screen's {n} longest again, {} trials each of up to {} s: at most {} of walking, up to {} at the screen's {pace:.0} walked s per s",
+            args.trials,
+            args.final_limit,
+            duration(at_most_s),
+            duration(at_most_s / pace.max(1e-9)),
+        ));
         // The screen's k longest, ties in episode order (a stable sort), tested in episode order.
         let mut ranked: Vec<&Screened> = screened.iter().collect();
         ranked.sort_by(|a, b| b.mean_walk_time_s.total_cmp(&a.mean_walk_time_s));
@@ -374,4 +389,15 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// A duration for a note: "42 s", "3.5 min" or "2.1 h".
+fn duration(seconds: f64) -> String {
+    if seconds < 120.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 7200.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else {
+        format!("{:.1} h", seconds / 3600.0)
+    }
 }

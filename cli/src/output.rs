@@ -15,6 +15,11 @@ pub fn line(text: std::fmt::Arguments) {
     }
 }
 
+/// Writes one line to stderr, for notes beside the results; a failed write is ignored.
+pub fn note(text: std::fmt::Arguments) {
+    let _ = writeln!(io::stderr().lock(), "{text}");
+}
+
 /// `println!` through [`line`].
 macro_rules! outln {
     ($($arg:tt)*) => {

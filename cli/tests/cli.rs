@@ -471,11 +471,17 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
             "3", "--seed", "11",
         ];
         let out = cpg_biped(&[base.as_slice(), extra].concat());
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{err}");
+        // The finalists' stage says first how long it can take: k × 3 trials × 4 s.
+        if let Some(i) = extra.iter().position(|a| *a == "--finalists") {
+            let k: u64 = extra[i + 1].parse().unwrap();
+            let note = format!(
+                "3 trials each of up to 4 s: at most {} s of walking",
+                12 * k
+            );
+            assert!(err.contains(&note), "`{err}` lacks `{note}`");
+        }
         serde_json::from_slice(&out.stdout).unwrap()
     };
     let v = screen(&[]);
