@@ -174,10 +174,7 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
             })
             .collect();
         let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "rows": cells, "wall_time_s": secs});
-        args.terrain.add_to_json(&mut v);
-        if let Some(members) = v.as_object_mut() {
-            members.remove("slope_deg"); // each row has its own
-        }
+        args.terrain.add_form_to_json(&mut v); // each row has its own slope_deg
         outln!("{v}");
     } else {
         outln!(

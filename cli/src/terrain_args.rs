@@ -12,15 +12,6 @@ pub enum AnglesFrom {
     Gravity,
 }
 
-impl AnglesFrom {
-    fn name(self) -> &'static str {
-        match self {
-            AnglesFrom::SlopeNormal => "slope-normal",
-            AnglesFrom::Gravity => "gravity",
-        }
-    }
-}
-
 /// `--slope DEG [--slope-start M | --incline [--angles-from slope-normal|gravity]]`.
 #[derive(Args, Debug, Clone, Copy)]
 pub struct TerrainArgs {
@@ -53,11 +44,7 @@ impl TerrainArgs {
             return Err(format!("--slope: must be finite, got {slope_deg}"));
         }
         if self.incline {
-            let vertical = match self.angles_from() {
-                AnglesFrom::SlopeNormal => InclineVertical::SlopeNormal,
-                AnglesFrom::Gravity => InclineVertical::Gravity,
-            };
-            return Ok(Terrain::incline_from(slope_deg, vertical));
+            return Ok(Terrain::incline_from(slope_deg, self.vertical()));
         }
         if !self.slope_start.is_finite() {
             return Err(format!(
@@ -68,15 +55,20 @@ impl TerrainArgs {
         Ok(Terrain::slope_from(slope_deg, self.slope_start))
     }
 
-    fn angles_from(&self) -> AnglesFrom {
-        self.angles_from.unwrap_or(AnglesFrom::SlopeNormal)
+    /// The vertical an incline reads its angles from (`--angles-from`; the slope's normal
+    /// by default).
+    fn vertical(&self) -> InclineVertical {
+        match self.angles_from {
+            Some(AnglesFrom::Gravity) => InclineVertical::Gravity,
+            Some(AnglesFrom::SlopeNormal) | None => InclineVertical::SlopeNormal,
+        }
     }
 
     /// " (angles from gravity)" if so, else nothing.
     fn angles_note(&self) -> &'static str {
-        match self.angles_from() {
-            AnglesFrom::Gravity => " (angles from gravity)",
-            AnglesFrom::SlopeNormal => "",
+        match self.vertical() {
+            InclineVertical::Gravity => " (angles from gravity)",
+            InclineVertical::SlopeNormal => "",
         }
     }
 
@@ -104,15 +96,24 @@ impl TerrainArgs {
         (!self.incline).then_some(self.slope_start)
     }
 
-    /// Adds these options to a JSON result object: `slope_deg`, `slope_start_m` (null on an
-    /// incline), `incline` and `angles_from` (null unless on an incline).
+    /// Adds these options to a JSON result object: `slope_deg` and the slope's form
+    /// ([`Self::add_form_to_json`]).
     pub fn add_to_json(&self, result: &mut serde_json::Value) {
         if let Some(members) = result.as_object_mut() {
             members.insert("slope_deg".into(), self.slope.into());
+        }
+        self.add_form_to_json(result);
+    }
+
+    /// Adds how the slope is made to a JSON result object: `slope_start_m` (null on an
+    /// incline), `incline` and `angles_from` (the core's `InclineVertical` name, null unless
+    /// on an incline).
+    pub fn add_form_to_json(&self, result: &mut serde_json::Value) {
+        if let Some(members) = result.as_object_mut() {
             members.insert("slope_start_m".into(), self.slope_start_m().into());
             members.insert("incline".into(), self.incline.into());
-            let angles_from = self.incline.then(|| self.angles_from().name());
-            members.insert("angles_from".into(), angles_from.into());
+            let angles_from = self.incline.then(|| self.vertical());
+            members.insert("angles_from".into(), serde_json::json!(angles_from));
         }
     }
 }

@@ -192,6 +192,14 @@ impl Model {
         x
     }
 
+    /// The right and left shanks' angles from the vertical the model reads, a4 and a5, rad.
+    fn shank_angles(&self, x: &StateVector) -> [f64; 2] {
+        [
+            x[Leg::Right.shank()] - self.vertical_angle,
+            x[Leg::Left.shank()] - self.vertical_angle,
+        ]
+    }
+
     #[inline]
     fn legs(&self, q: &Vector6<f64>, qd: &Vector6<f64>) -> [LegKinematics; 2] {
         [
@@ -398,10 +406,7 @@ impl Simulation {
         let x = model.initial_state(perturb, rng);
         SimState {
             anchors: model.ankles(&x),
-            prev_shank_angles: [
-                x[Leg::Right.shank()] - model.vertical_angle,
-                x[Leg::Left.shank()] - model.vertical_angle,
-            ],
+            prev_shank_angles: model.shank_angles(&x),
             x,
             held_action: [0.0; JOINTS],
             steps: 0,
@@ -589,11 +594,7 @@ impl Simulation {
         };
         let st = &mut self.state;
         st.held_action = action;
-        let vertical = self.model.vertical_angle;
-        st.prev_shank_angles = [
-            st.x[Leg::Right.shank()] - vertical,
-            st.x[Leg::Left.shank()] - vertical,
-        ];
+        st.prev_shank_angles = self.model.shank_angles(&st.x);
         Ok((feedback, mean, action))
     }
 
