@@ -11,12 +11,18 @@
   const THETA_LABELS = ["θ1", "θ2", "θ3", "θ4", "θ5", "θ6", "θ7", "θ8", "θ9 (variance)"];
   const THETA_RANGE = { min: -6, max: 6, step: 0.01 };
   const POSTURES = ["taga", "turned"]; // values of the #posture select
-  const SLOPE_FORMS = { profile: false, incline: true }; // #slope-form value -> settings.incline
+  const ANGLES_FROM = ["slope-normal", "gravity"]; // the core's InclineVertical, as the CLI's --angles-from
+  // #slope-form value -> settings.incline, settings.anglesFrom
+  const SLOPE_FORMS = {
+    profile: { incline: false, anglesFrom: "slope-normal" },
+    incline: { incline: true, anglesFrom: "slope-normal" },
+    "incline-gravity": { incline: true, anglesFrom: "gravity" },
+  };
 
   let PRESETS = null;
   let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
   let walker = null;
-  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, incline: false, posture: "taga", preset: "ht", learner: "default" };
+  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, incline: false, anglesFrom: "slope-normal", posture: "taga", preset: "ht", learner: "default" };
   let playing = false;
   let lastFrame = 0;
   let owed = 0;
@@ -197,7 +203,7 @@
     setSlider("slope", settings.slope);
     $("preset").value = settings.preset;
     $("posture").value = settings.posture;
-    $("slope-form").value = settings.incline ? "incline" : "profile";
+    $("slope-form").value = Object.keys(SLOPE_FORMS).find((k) => SLOPE_FORMS[k].incline === settings.incline && SLOPE_FORMS[k].anglesFrom === settings.anglesFrom);
     $("learner").value = settings.learner;
   }
 
@@ -234,22 +240,30 @@
   function validSettings(s) {
     return s && Array.isArray(s.theta) && s.theta.length === 9 && s.theta.every(Number.isFinite) && s.theta[8] >= 0
       && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6
-      && typeof s.incline === "boolean" && POSTURES.includes(s.posture);
+      && typeof s.incline === "boolean" && anglesFromError(s.incline, s.anglesFrom) === null && POSTURES.includes(s.posture);
+  }
+
+  /** Why this incline and reading of its angles cannot go together, or null. */
+  function anglesFromError(incline, anglesFrom) {
+    if (!ANGLES_FROM.includes(anglesFrom)) return `angles_from must be one of ${ANGLES_FROM.join(", ")}, got ${JSON.stringify(anglesFrom)}`;
+    if (anglesFrom === "gravity" && incline !== true) return "angles_from \"gravity\" needs incline true";
+    return null;
   }
 
   function restoreSettings() {
     const hash = new URLSearchParams(location.hash.slice(1));
     if (hash.has("theta")) {
-      const incline = { 0: false, 1: true }[hash.get("incline") ?? 0];
-      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), incline, posture: hash.get("posture") ?? "taga", preset: "custom", learner: "default" };
+      const incline = { 0: false, 1: true }[hash.get("incline") ?? 0], anglesFrom = hash.get("angles_from") ?? "slope-normal";
+      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), incline, anglesFrom, posture: hash.get("posture") ?? "taga", preset: "custom", learner: "default" };
       if (s.theta.length === 8) s.theta.push(0);
       if (validSettings(s)) { settings = s; return; }
-      showError("the link's θ, u0, slope, incline or posture is not valid; using the defaults");
+      showError("the link's θ, u0, slope, incline, angles_from or posture is not valid; using the defaults");
     }
     try {
       const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
       if (s && s.posture === undefined) s.posture = "taga"; // saved before the posture choice
       if (s && s.incline === undefined) s.incline = false; // saved before the slope-form choice
+      if (s && s.anglesFrom === undefined) s.anglesFrom = "slope-normal"; // saved before the angles-from choice
       if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
       if (!(settings.learner in LEARNERS)) settings.learner = "default"; // saved before the learner choice
     } catch (e) { /* ignore a corrupt entry */ }
@@ -264,7 +278,7 @@
 
   /** The model choices for the walker, the learner and the test task (wasm's `model` JSON). */
   function modelJson() {
-    return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, incline: settings.incline, leg_offsets: Array.from(legOffsets()) });
+    return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, incline: settings.incline, angles_from: settings.anglesFrom, leg_offsets: Array.from(legOffsets()) });
   }
 
   function resetWalker() {
@@ -386,7 +400,7 @@
     });
     ctx.fillStyle = "#1d2330";
     ctx.font = "14px sans-serif";
-    const form = sin !== 0 ? " (tilted gravity)" : "";
+    const form = sin === 0 ? "" : settings.anglesFrom === "gravity" ? " (tilted gravity, angles from gravity)" : " (tilted gravity)";
     ctx.fillText(`t = ${walker.time().toFixed(2)} s   x = ${j[0].toFixed(2)} m   slope ${settings.slope}°${form}`, 12, 20);
     if (walker.fallen()) {
       ctx.fillStyle = "#8a1c1c";
@@ -525,7 +539,7 @@
   }
 
   function shareLink() {
-    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&incline=${Number(settings.incline)}&posture=${settings.posture}`;
+    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`;
     history.replaceState(null, "", "#" + hash);
     const field = $("share-url");
     field.hidden = false;
@@ -548,7 +562,7 @@
       persist();
     };
     $("slope-form").onchange = () => {
-      settings.incline = SLOPE_FORMS[$("slope-form").value];
+      Object.assign(settings, SLOPE_FORMS[$("slope-form").value]);
       trainerFresh = true;
       resetWalker();
       persist();
@@ -567,17 +581,21 @@
       resetWalker();
       persist();
     };
-    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, incline: settings.incline, posture: settings.posture }, null, 2));
+    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture }, null, 2));
     $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
       const theta = thetaFromJson(json);
       const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
       // Files saved before the posture or slope-form choice carry none: keep the current one.
+      // A file with an incline but no angles_from was saved before that choice: slope normal.
       const posture = json.posture ?? settings.posture, incline = json.incline ?? settings.incline;
+      const anglesFrom = json.angles_from ?? (json.incline === undefined ? settings.anglesFrom : "slope-normal");
       if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
       if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
+      const anglesProblem = anglesFromError(incline, anglesFrom);
+      if (anglesProblem) throw new Error(anglesProblem);
       if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
       clearError();
-      settings.u0 = u0; settings.slope = slope; settings.incline = incline; settings.posture = posture;
+      settings.u0 = u0; settings.slope = slope; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture;
       applyTheta(theta); // syncs the controls, posture and slope form included
       resetWalker();
     });

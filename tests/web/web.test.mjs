@@ -28,6 +28,20 @@ async function setRange(page, id, value) {
   await page.$eval("#" + id, (el, v) => { el.value = String(v); el.dispatchEvent(new Event("input")); }, value);
 }
 
+/** The page's test task with 20 trials (the #trials field set to 20): its success count. */
+async function pageTestTask(page) {
+  await page.evaluate(() => { document.getElementById("test-result").textContent = ""; });
+  await page.click("#test");
+  await page.waitForFunction(() => /of 20 walked/.test(document.getElementById("test-result").textContent), null, { timeout: 60000 });
+  return Number((await page.textContent("#test-result")).split(" ")[0]);
+}
+
+/** The CLI's count for the same task: 20 trials of `theta`, θ9 = 0.01, seed 1. */
+function cliTestTask(theta, extra) {
+  return JSON.parse(execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
+    ["evaluate", "--theta", theta, "--variance", "0.01", "--trials", "20", "--seed", "1", "--json", ...extra])).successes;
+}
+
 async function runModelTime(page, seconds) {
   await page.selectOption("#speed", "max");
   await page.click("#play");
@@ -105,14 +119,16 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.selectOption("#preset", "rl-slope");
     await setRange(page, "theta-9", 0.012);
     await page.selectOption("#posture", "turned");
-    await page.selectOption("#slope-form", "incline");
+    await page.selectOption("#slope-form", "incline-gravity");
     const saved = await page.evaluate(() => window.cpgBiped.settings());
     assert.equal(saved.posture, "turned");
     assert.equal(saved.incline, true);
+    assert.equal(saved.anglesFrom, "gravity");
     const [download] = await Promise.all([page.waitForEvent("download"), page.click("#save-theta")]);
     const file = await download.path();
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).posture, "turned");
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).incline, true);
+    assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).angles_from, "gravity");
     await page.selectOption("#preset", "zero");
     await page.selectOption("#posture", "taga");
     await page.selectOption("#slope-form", "profile");
@@ -123,7 +139,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.deepEqual(loaded.theta, saved.theta);
     assert.equal(loaded.posture, "turned", "the θ file's posture was not restored");
     assert.equal(await page.inputValue("#posture"), "turned");
-    assert.equal(await page.inputValue("#slope-form"), "incline", "the θ file's slope form was not restored");
+    assert.equal(await page.inputValue("#slope-form"), "incline-gravity", "the θ file's slope form was not restored");
     assert.equal(await page.inputValue("#theta-3"), String(saved.theta[2]));
 
     await page.setInputFiles("#load-theta", { name: "broken.json", mimeType: "application/json", buffer: Buffer.from("{\"theta\": [1, 2,") });
@@ -141,6 +157,18 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.setInputFiles("#load-theta", { name: "incline.json", mimeType: "application/json", buffer: Buffer.from(badIncline) });
     await page.waitForFunction(() => /incline\.json.*incline must be true or false/.test(document.getElementById("error").textContent));
     assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
+    for (const [name, bad, message] of [
+      ["angles.json", { angles_from: "up" }, /angles\.json.*angles_from must be one of slope-normal, gravity, got "up"/],
+      ["profile-gravity.json", { incline: false, angles_from: "gravity" }, /profile-gravity\.json.*angles_from "gravity" needs incline true/],
+    ]) {
+      await page.setInputFiles("#load-theta", { name, mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, ...bad })) });
+      await page.waitForFunction((m) => new RegExp(m).test(document.getElementById("error").textContent), message.source);
+      assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
+    }
+    // A file saved before the angles-from choice, with an incline, reads it from the normal.
+    await page.setInputFiles("#load-theta", { name: "older.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, incline: true })) });
+    await page.waitForFunction(() => window.cpgBiped.settings().anglesFrom === "slope-normal");
+    assert.equal(await page.inputValue("#slope-form"), "incline");
     await page.selectOption("#slope-form", "profile"); // later tests on this origin start from the profile
     assert.deepEqual(errors, []);
     await page.close();
@@ -154,7 +182,7 @@ test("http: the page's wasm reproduces the native golden trajectory bit for bit"
   const golden = JSON.parse(fs.readFileSync(path.join(ROOT, "core", "tests", "golden", "ht_5s.json"), "utf8"));
   const rows = await page.evaluate(() => {
     const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]);
-    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, incline: false, leg_offsets: [0, 0] });
+    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0] });
     const w = new wasm_bindgen.Walker(new Float64Array(ht), level, 0, false);
     const bits = new DataView(new ArrayBuffer(8));
     const hex = (v) => { bits.setFloat64(0, v); return bits.getBigUint64(0).toString(16).padStart(16, "0"); };
@@ -179,14 +207,8 @@ test("http: the start posture turns the legs; the test task matches the CLI's", 
   await page.selectOption("#posture", "taga"); // and a posture (the θ file round trip)
   await page.selectOption("#slope-form", "profile");
   await page.fill("#trials", "20");
-  const testTask = async () => {
-    await page.evaluate(() => { document.getElementById("test-result").textContent = ""; });
-    await page.click("#test");
-    await page.waitForFunction(() => /of 20 walked/.test(document.getElementById("test-result").textContent), null, { timeout: 60000 });
-    return Number((await page.textContent("#test-result")).split(" ")[0]);
-  };
-  const cli = (extra) => JSON.parse(execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
-    ["evaluate", "--theta", "rl-flat", "--variance", "0.01", "--trials", "20", "--seed", "1", "--json", ...extra])).successes;
+  const testTask = () => pageTestTask(page);
+  const cli = (extra) => cliTestTask("rl-flat", extra);
   const taga = await page.evaluate(() => window.cpgBiped.physical());
   const tagaCount = await testTask();
   await page.selectOption("#posture", "turned");
@@ -274,16 +296,26 @@ test("http: tilted gravity turns the drawing and matches the CLI's --incline; th
   near(right, 310 - 508 * slope, "incline, column 940 from the hip");
 
   await page.fill("#trials", "20");
-  await page.evaluate(() => { document.getElementById("test-result").textContent = ""; });
-  await page.click("#test");
-  await page.waitForFunction(() => /of 20 walked/.test(document.getElementById("test-result").textContent), null, { timeout: 60000 });
-  const count = Number((await page.textContent("#test-result")).split(" ")[0]);
-  const cli = JSON.parse(execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
-    ["evaluate", "--theta", "rl-slope", "--variance", "0.01", "--trials", "20", "--seed", "1", "--json",
-      "--slope", "5.7", "--incline", "--leg-offsets=-0.08,-0.04"])).successes;
+  const count = await pageTestTask(page);
+  const cli = cliTestTask("rl-slope", ["--slope", "5.7", "--incline", "--leg-offsets=-0.08,-0.04"]);
   assert.equal(count, cli, "5.7° incline: page and CLI differ");
   assert.ok(count > 0, "θ_RL^slope climbed the 5.7° incline in none of 20 trials"); // 0 on the profile
-  assert.match(await page.evaluate(() => { document.getElementById("share").click(); return location.hash; }), /incline=1/);
+  assert.match(await page.evaluate(() => { document.getElementById("share").click(); return location.hash; }), /incline=1&angles_from=slope-normal/);
+
+  // Read from gravity's vertical, the incline counts what the CLI's --angles-from gravity
+  // counts. On 2.9° the two readings differ (θ_RL^slope climbs in 1 and 16 of these 20), so
+  // a page that dropped the choice would fail here.
+  await page.selectOption("#slope-form", "incline-gravity");
+  await setRange(page, "slope", 2.9);
+  assert.deepEqual(await page.evaluate(() => [window.cpgBiped.settings().incline, window.cpgBiped.settings().anglesFrom]), [true, "gravity"]);
+  const fromGravity = await pageTestTask(page);
+  const incline29 = ["--slope", "2.9", "--incline", "--leg-offsets=-0.08,-0.04"];
+  assert.equal(fromGravity, cliTestTask("rl-slope", [...incline29, "--angles-from", "gravity"]),
+    "2.9° incline read from gravity: page and CLI differ");
+  const cliNormal = cliTestTask("rl-slope", incline29);
+  assert.ok(fromGravity < cliNormal, `2.9° incline: ${fromGravity} of 20 read from gravity, ${cliNormal} from the normal`);
+  assert.match(await page.evaluate(() => { document.getElementById("share").click(); return location.hash; }), /incline=1&angles_from=gravity/);
+  await setRange(page, "slope", 5.7);
 
   // The height profile: level up to x = 0.5 m, then rising.
   await page.selectOption("#slope-form", "profile");

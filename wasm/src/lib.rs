@@ -5,6 +5,7 @@
 use cpg_biped_core::evaluate::{run_test_task, TestTask};
 use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset};
 use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
+use cpg_biped_core::terrain::InclineVertical;
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use serde::Deserialize;
 use wasm_bindgen::prelude::*;
@@ -27,9 +28,11 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 }
 
 /// The page's choices of the model, as JSON with every member given:
-/// `{"u0": 5.5, "slope_deg": 0, "incline": false, "leg_offsets": [0, 0]}`. `slope_deg` is
-/// made by a height profile from x = 0.5 m, or by tilting gravity if `incline`
-/// (`Terrain::Incline`, the CLI's `--incline`); `leg_offsets` (right, left; rad) turn the
+/// `{"u0": 5.5, "slope_deg": 0, "incline": false, "angles_from": "slope-normal",
+/// "leg_offsets": [0, 0]}`. `slope_deg` is made by a height profile from x = 0.5 m, or by
+/// tilting gravity if `incline` (`Terrain::Incline`, the CLI's `--incline`), whose angles are
+/// read from `angles_from`: `"slope-normal"` or `"gravity"` (`InclineVertical`, the CLI's
+/// `--angles-from`; `"gravity"` needs `incline`); `leg_offsets` (right, left; rad) turn the
 /// legs of the initial posture (`[0, 0]` is MODEL.md's).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -37,6 +40,7 @@ struct PageModel {
     u0: f64,
     slope_deg: f64,
     incline: bool,
+    angles_from: InclineVertical,
     leg_offsets: Vec<f64>,
 }
 
@@ -64,7 +68,9 @@ fn model(json: &str) -> Result<ModelParams, String> {
         )
         .map_err(|e| e.to_string())?;
     m.terrain = if page.incline {
-        Terrain::incline(page.slope_deg)
+        Terrain::incline_from(page.slope_deg, page.angles_from)
+    } else if page.angles_from != InclineVertical::SlopeNormal {
+        return Err("model.angles_from: \"gravity\" needs model.incline".into());
     } else {
         Terrain::slope(page.slope_deg)
     };
@@ -326,7 +332,7 @@ mod tests {
 
     #[test]
     fn the_model_json_sets_u0_slope_form_and_posture() {
-        let json = r#"{"u0": 6, "slope_deg": 5.7, "incline": true, "leg_offsets": [-0.08, -0.04]}"#;
+        let json = r#"{"u0": 6, "slope_deg": 5.7, "incline": true, "angles_from": "slope-normal", "leg_offsets": [-0.08, -0.04]}"#;
         let m = model(json).unwrap();
         assert_eq!(m.oscillator.u0, 6.0);
         assert_eq!(m.terrain, Terrain::incline(5.7));
@@ -337,15 +343,29 @@ mod tests {
         assert_eq!(m.posture, turned);
         let profile = model(&json.replace("true", "false")).unwrap();
         assert_eq!(profile.terrain, Terrain::slope(5.7));
+        let gravity = model(&json.replace("slope-normal", "gravity")).unwrap();
+        assert_eq!(
+            gravity.terrain,
+            Terrain::incline_from(5.7, InclineVertical::Gravity)
+        );
     }
 
     #[test]
     fn bad_model_json_names_the_member() {
-        let ok = r#"{"u0": 5.5, "slope_deg": 0, "incline": false, "leg_offsets": [0, 0]}"#;
+        let ok = r#"{"u0": 5.5, "slope_deg": 0, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0]}"#;
         assert!(model(ok).is_ok());
         assert!(
-            error_of(r#"{"u0": 5.5, "slope_deg": 0, "leg_offsets": [0, 0]}"#)
-                .contains("missing field `incline`")
+            error_of(&ok.replace("\"incline\": false, ", "")).contains("missing field `incline`")
+        );
+        assert!(
+            error_of(&ok.replace("\"angles_from\": \"slope-normal\", ", ""))
+                .contains("missing field `angles_from`")
+        );
+        assert!(error_of(&ok.replace("slope-normal", "up"))
+            .contains("unknown variant `up`, expected `slope-normal` or `gravity`"));
+        assert_eq!(
+            error_of(&ok.replace("slope-normal", "gravity")),
+            "model.angles_from: \"gravity\" needs model.incline"
         );
         assert!(error_of(&ok.replace("\"u0\"", "\"uo\"")).contains("unknown field `uo`"));
         assert!(error_of(&ok.replace("false", "0")).starts_with("model: invalid type"));

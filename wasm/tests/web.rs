@@ -8,11 +8,22 @@ use wasm_bindgen_test::*;
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
 const HT: [f64; 9] = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0];
 /// The page's default model: u0 5.5, level ground, MODEL.md's posture.
-const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "incline": false, "leg_offsets": [0, 0]}"#;
+const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0]}"#;
 
+/// The model JSON of a height profile (`incline` false) or an incline read from its normal.
 fn model(slope_deg: f64, incline: bool, leg_offsets: &[f64]) -> String {
-    serde_json::json!({"u0": 5.5, "slope_deg": slope_deg, "incline": incline, "leg_offsets": leg_offsets})
-        .to_string()
+    model_read_from(slope_deg, incline, "slope-normal", leg_offsets)
+}
+
+fn model_read_from(
+    slope_deg: f64,
+    incline: bool,
+    angles_from: &str,
+    leg_offsets: &[f64],
+) -> String {
+    serde_json::json!({"u0": 5.5, "slope_deg": slope_deg, "incline": incline,
+        "angles_from": angles_from, "leg_offsets": leg_offsets})
+    .to_string()
 }
 
 /// Bit-identical to native: the same file the native suite checks (core/tests/golden.rs).
@@ -136,6 +147,26 @@ fn the_incline_choice_tilts_gravity() {
     // Gravity tilted against the walk slows the hip from the start (the profile is level
     // up to x = 0.5 m).
     assert!(incline.physical()[0] < profile.physical()[0] - 1e-3);
+
+    // Read from gravity's vertical, the same incline walks differently (feedback and hip
+    // damping turned by α); at 0° it is level ground.
+    let from_gravity = |slope| model_read_from(slope, true, "gravity", &[0.0, 0.0]);
+    let mut flat_gravity = Walker::new(&HT, &from_gravity(0.0), 0, false).unwrap();
+    flat_gravity.step(100).unwrap();
+    assert_eq!(level.physical(), flat_gravity.physical());
+    let mut gravity = Walker::new(&HT, &from_gravity(5.7), 0, false).unwrap();
+    assert_eq!(gravity.gravity_direction(), incline.gravity_direction());
+    gravity.step(50).unwrap();
+    let (a, b) = (gravity.physical(), incline.physical());
+    assert!((a[0] - b[0]).abs() > 1e-4, "hip x {} vs {}", a[0], b[0]);
+    // "gravity" names an incline's reading: on a height profile it is refused.
+    assert!(Walker::new(
+        &HT,
+        &model_read_from(5.7, false, "gravity", &[0.0, 0.0]),
+        0,
+        false
+    )
+    .is_err());
 }
 
 // Error paths (they return JsError, which is only constructible on a wasm target).
