@@ -217,6 +217,11 @@ for seed in 1 2 3 4 5 6 7 8; do
   fromht incline-gravity-turned "$seed" 5.7 15000 "$TURNED" --incline --angles-from gravity
   terrains "fromht incline-gravity-turned seed $seed checkpoint, height profile" \
     "$OUT/fromht-incline-gravity-turned-seed$seed/checkpoint.json" "$TURNED"
+  # θ picked by a test task up the training incline along the run (fourteenth session).
+  d="$OUT/fromht-incline-gravity-turned-seed$seed"
+  $B evaluate --along "$d" --every 500 --trials 20 --limit 20 --seed 11 --variance 0.01 \
+    --slope 5.7 "$TURNED" --incline --angles-from gravity > "$d/along-incline.txt"
+  terrains "fromht incline-gravity-turned seed $seed tested" "$d/tested.json" "$TURNED" --incline --angles-from gravity
 done
 for learner in default averaged-td; do
   d="$OUT/fromht-incline-turned-$learner-seed1"
