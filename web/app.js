@@ -99,7 +99,7 @@
         } else if (m.type === "load") {
           await ready;
           trainer = wasm_bindgen.Trainer.fromCheckpoint(m.json);
-          post({ type: "loaded", theta: Array.from(trainer.theta()), episodes: trainer.episodes(), learner: JSON.parse(m.json).learner });
+          post({ type: "loaded", theta: Array.from(trainer.theta()), episodes: trainer.episodes(), learner: JSON.parse(m.json).learner, model: trainer.pageModel() ?? null });
         } else if (m.type === "test") {
           await ready;
           const t0 = performance.now();
@@ -146,12 +146,26 @@
       trainerFresh = false;
       showLearner(m.learner);
       $("episodes").textContent = String(m.episodes);
+      showCheckpointModel(m.model);
       applyTheta(m.theta, { fromTrainer: true });
+      resetWalker();
     } else if (m.type === "error") {
       showError(m.message);
       setTraining(false);
       $("test").disabled = false;
     }
+  }
+
+  /** A loaded checkpoint trains on its own model: the controls show it (wasm's `model` JSON),
+   * or, if the page has no controls for it, a message says so. */
+  function showCheckpointModel(json) {
+    if (json === null) {
+      showError("the checkpoint trains on a model the page has no controls for (its own slope start, posture or parameters): the learner keeps it, while the walker and the test task use the page's settings");
+      return;
+    }
+    const model = JSON.parse(json);
+    Object.assign(settings, { u0: model.u0, slope: model.slope_deg, incline: model.incline, anglesFrom: model.angles_from });
+    settings.posture = model.leg_offsets.every((v) => v === 0) ? "taga" : "turned";
   }
 
   // ---------- settings, sliders, persistence ----------

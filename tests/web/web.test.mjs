@@ -261,6 +261,54 @@ test("http: the learner choice reaches the learner and its checkpoint", async ()
   await page.close();
 });
 
+// A checkpoint trains on its own model. Loading one the CLI trained on a slope the page can
+// make sets the page's controls and walker to it; for one it cannot make, a message says so and
+// the controls stay.
+test("http: a loaded checkpoint shows its slope and posture, or says the page cannot", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setRange(page, "slope", 0);
+  await page.selectOption("#posture", "taga");
+  await page.selectOption("#slope-form", "profile");
+  const cliCheckpoint = (...args) => {
+    const dir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-page-checkpoint-"));
+    execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
+      ["train", "--from", "ht", "--episodes", "3", "--seed", "1", "--out", dir, "--quiet", ...args]);
+    const text = fs.readFileSync(path.join(dir, "checkpoint.json"), "utf8");
+    fs.rmSync(dir, { recursive: true });
+    return text;
+  };
+  const load = (name, text) => page.setInputFiles("#load-checkpoint", { name, mimeType: "application/json", buffer: Buffer.from(text) });
+
+  const incline = cliCheckpoint("--slope", "2.9", "--incline", "--angles-from", "gravity", "--leg-offsets=-0.08,-0.04");
+  await load("incline.json", incline);
+  await page.waitForFunction(() => window.cpgBiped.settings().slope === 2.9);
+  const shown = await page.evaluate(() => window.cpgBiped.settings());
+  assert.deepEqual([shown.incline, shown.anglesFrom, shown.posture], [true, "gravity", "turned"]);
+  assert.equal(await page.inputValue("#slope-form"), "incline-gravity");
+  assert.equal(await page.inputValue("#posture"), "turned");
+  assert.equal(await page.inputValue("#slope"), "2.9");
+  // The walker starts from the checkpoint's posture: its hip height, bit for bit.
+  const hip = await page.evaluate(() => window.cpgBiped.physical()[1]);
+  assert.equal(hip, JSON.parse(incline).model.posture.hip_height);
+  assert.equal(await page.isHidden("#error"), true);
+
+  await load("elsewhere.json", cliCheckpoint("--slope", "-5.7", "--slope-start", "2"));
+  await page.waitForSelector("#error:not([hidden])");
+  assert.match(await page.textContent("#error"), /no controls for.*the learner keeps it/);
+  // θ is the checkpoint's; the model controls are unchanged.
+  const { theta: _theta, learner: _learner, ...kept } = await page.evaluate(() => window.cpgBiped.settings());
+  const { theta: _shownTheta, learner: _shownLearner, ...before } = shown;
+  assert.deepEqual(kept, before);
+  assert.equal(await page.inputValue("#slope-form"), "incline-gravity");
+
+  // Later tests on this origin start from level ground and MODEL.md's posture.
+  await setRange(page, "slope", 0);
+  await page.selectOption("#posture", "taga");
+  await page.selectOption("#slope-form", "profile");
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 /** The first row from the top (below the text line) that is not sky, in each canvas column:
  * the ground's surface where no figure is drawn. */
 const groundRows = (page, columns) => page.evaluate((columns) => {

@@ -82,6 +82,31 @@ fn model(json: &str) -> Result<ModelParams, String> {
     Ok(m)
 }
 
+/// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain, with
+/// a slope's height profile starting at the default x = 0.5 m (no general profile) and |slope|
+/// within the slider's 6°; its
+/// u0; MODEL.md's or the calibrated posture; every other parameter at its default. `None`
+/// for any other model.
+fn page_model_of(m: &ModelParams) -> Option<String> {
+    let (slope_deg, incline, angles_from) = match &m.terrain {
+        Terrain::Level => (0.0, false, InclineVertical::SlopeNormal),
+        Terrain::Slope { degrees, .. } => (*degrees, false, InclineVertical::SlopeNormal),
+        Terrain::Incline { degrees, vertical } => (*degrees, true, *vertical),
+        Terrain::Profile { .. } => return None,
+    };
+    if slope_deg.abs() > 6.0 {
+        return None;
+    }
+    [[0.0, 0.0], CALIBRATED_LEG_OFFSETS]
+        .iter()
+        .map(|leg_offsets| {
+            serde_json::json!({"u0": m.oscillator.u0, "slope_deg": slope_deg, "incline": incline,
+                "angles_from": angles_from, "leg_offsets": leg_offsets})
+            .to_string()
+        })
+        .find(|json| model(json).is_ok_and(|page| page == *m))
+}
+
 /// θ1..θ8 of the paper's presets as JSON: {"ht": [...], "rl": [...], ...}.
 #[wasm_bindgen]
 pub fn presets() -> String {
@@ -271,6 +296,13 @@ impl Trainer {
         })
     }
 
+    /// The page's `model` JSON of the model this learner trains on, if the page can show it
+    /// (see `page_model_of`); else `undefined`. A loaded checkpoint keeps its own model.
+    #[wasm_bindgen(js_name = pageModel)]
+    pub fn page_model(&self) -> Option<String> {
+        page_model_of(self.learner.model())
+    }
+
     /// Runs `n` episodes; returns their records as a JSON array.
     #[wasm_bindgen(js_name = runEpisodes)]
     pub fn run_episodes(&mut self, n: u32) -> Result<String, JsError> {
@@ -348,6 +380,44 @@ mod tests {
             gravity.terrain,
             Terrain::incline_from(5.7, InclineVertical::Gravity)
         );
+    }
+
+    /// The page's model JSON of a model round-trips, for both postures and every slope form;
+    /// models the page has no control for give none.
+    #[test]
+    fn the_page_shows_the_models_it_can_make() {
+        let json = |slope: f64, incline: bool, angles: &str, offsets: [f64; 2]| {
+            serde_json::json!({"u0": 6.0, "slope_deg": slope, "incline": incline,
+                "angles_from": angles, "leg_offsets": offsets})
+            .to_string()
+        };
+        for offsets in [[0.0, 0.0], CALIBRATED_LEG_OFFSETS] {
+            for (slope, incline, angles) in [
+                (0.0, false, "slope-normal"),
+                (-2.9, false, "slope-normal"),
+                (5.7, true, "slope-normal"),
+                (5.7, true, "gravity"),
+            ] {
+                let m = model(&json(slope, incline, angles, offsets)).unwrap();
+                let shown = page_model_of(&m).expect("a model the page made");
+                assert_eq!(model(&shown).unwrap(), m, "{shown}");
+            }
+        }
+        let page = model(&json(2.9, false, "slope-normal", [0.0, 0.0])).unwrap();
+        let mut elsewhere = page.clone();
+        elsewhere.terrain = Terrain::slope_from(2.9, 2.0);
+        let mut steep = page.clone();
+        steep.terrain = Terrain::slope(8.0);
+        let mut other_legs = page.clone();
+        other_legs.posture = page
+            .posture
+            .with_leg_offsets([-0.02, 0.0], ["r", "l"], &page.body)
+            .unwrap();
+        let mut finer = page.clone();
+        finer.timing.dt = 5e-5;
+        for m in [elsewhere, steep, other_legs, finer] {
+            assert_eq!(page_model_of(&m), None, "{:?}", m.terrain);
+        }
     }
 
     #[test]
