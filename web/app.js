@@ -133,7 +133,9 @@
       const span = Math.max(250, now - epsWindow[0].t);
       const n = epsWindow.reduce((a, e) => a + e.n, 0);
       $("eps-rate").textContent = (1000 * n / span).toFixed(0);
-      applyTheta(m.theta, { fromTrainer: true });
+      // Episodes finished after a stop still reach the curves; their θ does not overwrite a θ
+      // or model the user chose since (trainerFresh).
+      if (training || !trainerFresh) applyTheta(m.theta, { fromTrainer: true });
       drawCurves();
     } else if (m.type === "test") {
       const r = m.result;

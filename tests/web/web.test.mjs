@@ -257,6 +257,18 @@ test("http: the learner choice reaches the learner and its checkpoint", async ()
   await page.click("#train-toggle");
   assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [0.72, 0.73, 4.5, 1.3, 0.58, 3.7, 5.3, 2.3]);
   await page.selectOption("#learner", "default"); // later runs on this origin start from the default
+  // A preset chosen right after stopping stays: episodes the worker finished after the stop
+  // reach the curves but do not overwrite the user's θ.
+  await page.click("#train-toggle");
+  await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 10, null, { timeout: 60000 });
+  await page.evaluate(() => {
+    document.getElementById("train-toggle").click();
+    const preset = document.getElementById("preset");
+    preset.value = "rl-flat";
+    preset.dispatchEvent(new Event("change"));
+  });
+  await page.waitForTimeout(1000);
+  assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [1.46, 0.96, 1.39, 1.49, 2.73, 1.33, 2.72, 1.23]);
   assert.deepEqual(errors, []);
   await page.close();
 });
