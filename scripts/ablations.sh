@@ -378,3 +378,11 @@ for retrain_seed in 2 3; do
 done
 finals() { along "$1" finals --finalists 5 --final-limit 1000 --final-seed 12; }
 each_run "1 2 3" finals
+# §2 (fourteenth session): does the rounding of the printed θ_RL^flat and θ_RL^slope explain
+# their cells? 30 draws within ±0.005 of each, both postures.
+for lo in "" "$TURNED"; do
+  CPG_BIPED=$B python3 scripts/theta_rounding.py rl-flat 1.46,0.96,1.39,1.49,2.73,1.33,2.72,1.23 30 $lo \
+    | tee -a "$OUT/summary.txt"
+  CPG_BIPED=$B python3 scripts/theta_rounding.py rl-slope 1.51,1.00,2.55,1.51,1.66,1.39,2.87,1.47 30 $lo \
+    | tee -a "$OUT/summary.txt"
+done
