@@ -11,13 +11,17 @@
   const THETA_LABELS = ["θ1", "θ2", "θ3", "θ4", "θ5", "θ6", "θ7", "θ8", "θ9 (variance)"];
   const THETA_RANGE = { min: -6, max: 6, step: 0.01 };
   const POSTURES = ["taga", "turned"]; // values of the #posture select
-  const ANGLES_FROM = ["slope-normal", "gravity"]; // the core's InclineVertical, as the CLI's --angles-from
-  // #slope-form value -> settings.incline, settings.anglesFrom
+  // #slope-form value -> settings.incline, settings.anglesFrom (the core's InclineVertical
+  // names, as the CLI's --angles-from)
   const SLOPE_FORMS = {
     profile: { incline: false, anglesFrom: "slope-normal" },
     incline: { incline: true, anglesFrom: "slope-normal" },
     "incline-gravity": { incline: true, anglesFrom: "gravity" },
   };
+  const ANGLES_FROM = [...new Set(Object.values(SLOPE_FORMS).map((f) => f.anglesFrom))];
+  /** The #slope-form value of this slope form and reading of its angles, or undefined. */
+  const slopeFormOf = (incline, anglesFrom) =>
+    Object.keys(SLOPE_FORMS).find((k) => SLOPE_FORMS[k].incline === incline && SLOPE_FORMS[k].anglesFrom === anglesFrom);
 
   let PRESETS = null;
   let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
@@ -219,7 +223,7 @@
     setSlider("slope", settings.slope);
     $("preset").value = settings.preset;
     $("posture").value = settings.posture;
-    $("slope-form").value = Object.keys(SLOPE_FORMS).find((k) => SLOPE_FORMS[k].incline === settings.incline && SLOPE_FORMS[k].anglesFrom === settings.anglesFrom);
+    $("slope-form").value = slopeFormOf(settings.incline, settings.anglesFrom);
     $("learner").value = settings.learner;
   }
 
@@ -262,7 +266,7 @@
   /** Why this incline and reading of its angles cannot go together, or null. */
   function anglesFromError(incline, anglesFrom) {
     if (!ANGLES_FROM.includes(anglesFrom)) return `angles_from must be one of ${ANGLES_FROM.join(", ")}, got ${JSON.stringify(anglesFrom)}`;
-    if (anglesFrom === "gravity" && incline !== true) return "angles_from \"gravity\" needs incline true";
+    if (slopeFormOf(incline, anglesFrom) === undefined) return `angles_from ${JSON.stringify(anglesFrom)} needs incline true`;
     return null;
   }
 

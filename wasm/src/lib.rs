@@ -7,7 +7,7 @@ use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset}
 use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
 use cpg_biped_core::terrain::InclineVertical;
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
 fn js<E: std::fmt::Display>(e: E) -> JsError {
@@ -34,7 +34,7 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 /// read from `angles_from`: `"slope-normal"` or `"gravity"` (`InclineVertical`, the CLI's
 /// `--angles-from`; `"gravity"` needs `incline`); `leg_offsets` (right, left; rad) turn the
 /// legs of the initial posture (`[0, 0]` is MODEL.md's).
-#[derive(Deserialize)]
+#[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PageModel {
     u0: f64,
@@ -48,6 +48,11 @@ struct PageModel {
 /// choices, checked.
 fn model(json: &str) -> Result<ModelParams, String> {
     let page: PageModel = serde_json::from_str(json).map_err(|e| format!("model: {e}"))?;
+    model_of_page(&page)
+}
+
+/// Model parameters of the page's choices: defaults with `page`'s, checked.
+fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
     m.oscillator.u0 = page.u0;
     let [right, left] = page.leg_offsets[..] else {
@@ -84,9 +89,8 @@ fn model(json: &str) -> Result<ModelParams, String> {
 
 /// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain, with
 /// a slope's height profile starting at the default x = 0.5 m (no general profile) and |slope|
-/// within the slider's 6°; its
-/// u0; MODEL.md's or the calibrated posture; every other parameter at its default. `None`
-/// for any other model.
+/// within the slider's 6°; its u0; MODEL.md's or the calibrated posture; every other
+/// parameter at its default. `None` for any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
     let (slope_deg, incline, angles_from) = match &m.terrain {
         Terrain::Level => (0.0, false, InclineVertical::SlopeNormal),
@@ -98,13 +102,16 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
         return None;
     }
     [[0.0, 0.0], CALIBRATED_LEG_OFFSETS]
-        .iter()
-        .map(|leg_offsets| {
-            serde_json::json!({"u0": m.oscillator.u0, "slope_deg": slope_deg, "incline": incline,
-                "angles_from": angles_from, "leg_offsets": leg_offsets})
-            .to_string()
+        .into_iter()
+        .map(|leg_offsets| PageModel {
+            u0: m.oscillator.u0,
+            slope_deg,
+            incline,
+            angles_from,
+            leg_offsets: leg_offsets.to_vec(),
         })
-        .find(|json| model(json).is_ok_and(|page| page == *m))
+        .find(|page| model_of_page(page).is_ok_and(|made| made == *m))
+        .and_then(|page| serde_json::to_string(&page).ok())
 }
 
 /// θ1..θ8 of the paper's presets as JSON: {"ht": [...], "rl": [...], ...}.
