@@ -34,6 +34,8 @@
   let worker = null;
   let training = false;
   let trainerFresh = true; // the next start creates a learner from the current θ
+  let testing = null; // the test task running: {id, limit}
+  let testCount = 0;
   let curve = []; // {episode, cost, steps, theta}
   let epsWindow = [];
 
@@ -67,10 +69,24 @@
 
   // ---------- the training worker ----------
   function workerMain() {
+    const TEST_STEPS = 50; // control steps between checks of the clock
     let trainer = null;
     let running = false;
     let ready = null;
+    let test = null; // the running test task: {run, id}
     function post(m) { self.postMessage(m); }
+    // Runs the test task about 100 ms at a time, so that Stop and training go on between.
+    function testLoop(id) {
+      if (!test || test.id !== id) return;
+      try {
+        const t0 = performance.now();
+        while (!test.run.done() && performance.now() - t0 < 100) test.run.run(TEST_STEPS);
+        const done = test.run.done();
+        post({ type: done ? "test" : "testProgress", id, summary: JSON.parse(test.run.summary() ?? "null"), trials: test.trials });
+        if (done) { test.run.free(); test = null; return; }
+      } catch (e) { test = null; post({ type: "testError", id, message: String(e && e.message || e) }); return; }
+      setTimeout(() => testLoop(id), 0);
+    }
     function fail(e) { running = false; post({ type: "error", message: String(e && e.message || e) }); }
     function loop() {
       if (!running || !trainer) return;
@@ -106,9 +122,18 @@
           post({ type: "loaded", theta: Array.from(trainer.theta()), episodes: trainer.episodes(), learner: JSON.parse(m.json).learner, model: trainer.pageModel() ?? null });
         } else if (m.type === "test") {
           await ready;
-          const t0 = performance.now();
-          const r = JSON.parse(wasm_bindgen.testTask(new Float64Array(m.theta), m.model, m.trials, m.limit, m.seed));
-          post({ type: "test", result: r, ms: performance.now() - t0 });
+          if (test) test.run.free();
+          test = null;
+          try {
+            test = { id: m.id, trials: m.trials, run: new wasm_bindgen.TestRun(new Float64Array(m.theta), m.model, m.trials, m.limit, m.seed) };
+          } catch (e) { post({ type: "testError", id: m.id, message: String(e && e.message || e) }); return; }
+          testLoop(m.id);
+        } else if (m.type === "stopTest") {
+          if (test && test.id === m.id) {
+            post({ type: "testStopped", id: m.id, summary: JSON.parse(test.run.summary() ?? "null"), trials: test.trials });
+            test.run.free();
+            test = null;
+          }
         }
       } catch (e) { fail(e); }
     };
@@ -141,10 +166,8 @@
       // or model the user chose since (trainerFresh).
       if (training || !trainerFresh) applyTheta(m.theta, { fromTrainer: true });
       drawCurves();
-    } else if (m.type === "test") {
-      const r = m.result;
-      $("test-result").textContent = `${r.successes} of ${r.trials} walked 20 s (mean ${r.mean_walk_time_s.toFixed(1)} s)`;
-      $("test").disabled = false;
+    } else if (m.type.startsWith("test")) {
+      onTestMessage(m);
     } else if (m.type === "checkpoint") {
       if (!m.json) { showError("no learner yet: start training first"); return; }
       download("cpg-biped-checkpoint.json", m.json);
@@ -158,8 +181,29 @@
     } else if (m.type === "error") {
       showError(m.message);
       setTraining(false);
-      $("test").disabled = false;
     }
+  }
+
+  /** Progress, result, stop or error of the test task `testing` (older runs' are dropped). */
+  function onTestMessage(m) {
+    if (!testing || m.id !== testing.id) return;
+    const s = m.summary, limit = testing.limit;
+    const counts = s ? `${s.successes} walked ${limit} s (mean ${s.mean_walk_time_s.toFixed(2)} s)` : "";
+    const out = $("test-result");
+    if (m.type === "testProgress") {
+      out.textContent = `running… ${s ? s.trials : 0} of ${m.trials} trials done` + (s ? `: ${counts}` : "");
+      return;
+    }
+    if (m.type === "test") {
+      out.textContent = `${s.successes} of ${s.trials} walked ${limit} s (mean ${s.mean_walk_time_s.toFixed(2)} s)`;
+      out.dataset.summary = JSON.stringify(Object.assign({ limit_s: limit }, s));
+    } else if (m.type === "testStopped") {
+      out.textContent = `stopped after ${s ? s.trials : 0} of ${m.trials} trials` + (s ? `: ${counts}` : "");
+    } else if (m.type === "testError") {
+      out.textContent = "";
+      showError("test task: " + m.message);
+    }
+    setTesting(null);
   }
 
   /** A loaded checkpoint trains on its own model: the controls show it (wasm's `model` JSON),
@@ -514,12 +558,24 @@
     }
   }
 
-  function runTest() {
-    const trials = Math.round(Number($("trials").value));
-    if (!(trials >= 1 && trials <= 1000)) { showError("trials: enter a whole number from 1 to 1000"); return; }
-    $("test").disabled = true;
-    $("test-result").textContent = "running…";
-    worker.postMessage({ type: "test", theta: settings.theta, model: modelJson(), trials, limit: 20, seed: 1 });
+  function setTesting(run) {
+    testing = run;
+    $("test").textContent = run ? "Stop test" : "Test task";
+    $("test").classList.toggle("running", Boolean(run));
+  }
+
+  /** Starts the test task with the page's θ, model, trials and limit; or stops the one running. */
+  function toggleTest() {
+    if (testing) { worker.postMessage({ type: "stopTest", id: testing.id }); return; }
+    const trials = Number($("trials").value), limit = Number($("limit").value);
+    if (!(Number.isInteger(trials) && trials >= 1 && trials <= 1000)) { showError(`trials: enter a whole number from 1 to 1000, got ${JSON.stringify($("trials").value)}`); return; }
+    if (!(Number.isFinite(limit) && limit > 0 && limit <= 1000)) { showError(`limit: enter a time in seconds above 0 and at most 1000, got ${JSON.stringify($("limit").value)}`); return; }
+    clearError();
+    setTesting({ id: ++testCount, limit });
+    const out = $("test-result");
+    out.textContent = "running…";
+    delete out.dataset.summary;
+    worker.postMessage({ type: "test", id: testing.id, theta: settings.theta, model: modelJson(), trials, limit, seed: 1 });
   }
 
   // ---------- files, PNG, link ----------
@@ -628,7 +684,7 @@
     });
     $("train-toggle").onclick = toggleTraining;
     $("reset-critic").onclick = () => worker.postMessage({ type: "resetCritic" });
-    $("test").onclick = runTest;
+    $("test").onclick = toggleTest;
     $("png").onclick = () => $("scene").toBlob((b) => {
       const a = document.createElement("a");
       a.href = URL.createObjectURL(b);

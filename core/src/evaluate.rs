@@ -65,27 +65,66 @@ pub fn trial_start(
 
 /// Runs trial `index` of `task`.
 pub fn run_trial(model: &ModelParams, task: &TestTask, index: u32) -> Result<TrialResult> {
-    let mut sim = trial_start(model, task.seed, index as u64, task.perturb)?;
-    let control = Control::Stochastic(task.theta);
-    let steps = (task.limit_s / model.timing.control_interval).round() as u64;
-    for _ in 0..steps {
-        match sim.step(&control) {
-            Ok(o) if o.fallen => break,
-            Ok(_) => {}
-            Err(Error::NonFinite { .. }) => break,
-            Err(e) => return Err(e),
+    let mut trial = Trial::start(model, task, index)?;
+    loop {
+        if let Some(result) = trial.advance(u64::MAX)? {
+            return Ok(result);
         }
     }
-    Ok(match sim.fall() {
-        Some(f) => TrialResult {
-            success: false,
-            walk_time_s: f.time_s,
-        },
-        None => TrialResult {
-            success: true,
-            walk_time_s: sim.time(),
-        },
-    })
+}
+
+/// One trial of a test task, run a number of control steps at a time (for a caller that
+/// must stay responsive, such as the page); [`run_trial`] runs it whole.
+pub struct Trial {
+    sim: Simulation,
+    control: Control,
+    steps_left: u64,
+    steps_run: u64,
+}
+
+impl Trial {
+    /// Trial `index` of `task` at its start.
+    pub fn start(model: &ModelParams, task: &TestTask, index: u32) -> Result<Trial> {
+        Ok(Trial {
+            sim: trial_start(model, task.seed, index as u64, task.perturb)?,
+            control: Control::Stochastic(task.theta),
+            steps_left: (task.limit_s / model.timing.control_interval).round() as u64,
+            steps_run: 0,
+        })
+    }
+
+    /// Control steps run so far.
+    pub fn steps_run(&self) -> u64 {
+        self.steps_run
+    }
+
+    /// Runs up to `steps` more control steps; the result once the walker has fallen (or its
+    /// state gone non-finite) or the time limit is reached, else `None`.
+    pub fn advance(&mut self, steps: u64) -> Result<Option<TrialResult>> {
+        for _ in 0..steps.min(self.steps_left) {
+            self.steps_left -= 1;
+            self.steps_run += 1;
+            match self.sim.step(&self.control) {
+                Ok(o) if o.fallen => self.steps_left = 0,
+                Ok(_) => {}
+                Err(Error::NonFinite { .. }) => self.steps_left = 0,
+                Err(e) => return Err(e),
+            }
+            if self.steps_left == 0 {
+                break;
+            }
+        }
+        Ok((self.steps_left == 0).then(|| match self.sim.fall() {
+            Some(f) => TrialResult {
+                success: false,
+                walk_time_s: f.time_s,
+            },
+            None => TrialResult {
+                success: true,
+                walk_time_s: self.sim.time(),
+            },
+        }))
+    }
 }
 
 /// Runs every trial (in parallel with the `parallel` feature) and sums them up.
@@ -93,18 +132,45 @@ pub fn run_test_task(model: &ModelParams, task: &TestTask) -> Result<TestSummary
     task.validate()?;
     model.validate()?;
     let results: Vec<Result<TrialResult>> = map_trials(task.trials, |i| run_trial(model, task, i));
-    let mut successes = 0;
-    let mut total = 0.0;
+    let mut tally = TestTally::default();
     for r in results {
-        let r = r?;
-        successes += r.success as u32;
-        total += r.walk_time_s;
+        tally.add(r?);
     }
-    Ok(TestSummary {
-        successes,
-        trials: task.trials,
-        mean_walk_time_s: total / task.trials as f64,
-    })
+    tally
+        .summary()
+        .ok_or_else(|| crate::error::invalid("trials", "must be at least 1"))
+}
+
+/// The counts of a test task's trials so far, added in trial order (so a task run in pieces
+/// sums exactly as [`run_test_task`] does).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct TestTally {
+    successes: u32,
+    trials: u32,
+    total_walk_time_s: f64,
+}
+
+impl TestTally {
+    /// Counts the next trial's result.
+    pub fn add(&mut self, result: TrialResult) {
+        self.successes += result.success as u32;
+        self.trials += 1;
+        self.total_walk_time_s += result.walk_time_s;
+    }
+
+    /// Trials counted so far.
+    pub fn trials(&self) -> u32 {
+        self.trials
+    }
+
+    /// Successes and mean walking time of the trials counted so far; `None` before the first.
+    pub fn summary(&self) -> Option<TestSummary> {
+        (self.trials > 0).then(|| TestSummary {
+            successes: self.successes,
+            trials: self.trials,
+            mean_walk_time_s: self.total_walk_time_s / self.trials as f64,
+        })
+    }
 }
 
 #[cfg(feature = "parallel")]

@@ -1,7 +1,7 @@
 //! The CPG-actor-critic against its definitions (MODEL.md section 10).
 
 use cpg_biped_core::actor::{log_policy, score_function, Feedback, Theta};
-use cpg_biped_core::evaluate::{run_test_task, TestTask};
+use cpg_biped_core::evaluate::{run_test_task, run_trial, TestTally, TestTask, Trial};
 use cpg_biped_core::learner::{
     actor_update, critic_update, lstd_accumulate, solve_lstd, td_error, Checkpoint, Learner,
     LearnerParams, LearnerPreset, LearnerState, ParamMatrix, ParamVector, Phase, ValueVector,
@@ -434,6 +434,43 @@ fn evaluation_does_not_depend_on_the_thread_count() {
     assert_eq!(one, two);
     assert_eq!(one.trials, 12);
     assert!(one.mean_walk_time_s > 0.0 && one.mean_walk_time_s <= 4.0);
+}
+
+#[test]
+fn a_test_task_run_trial_by_trial_sums_as_the_whole() {
+    let task = TestTask {
+        theta: ThetaPreset::RlFlat.theta(0.01),
+        trials: 6,
+        limit_s: 4.0,
+        seed: 3,
+        perturb: true,
+    };
+    let m = ModelParams::default();
+    let whole = run_test_task(&m, &task).unwrap();
+    let mut tally = TestTally::default();
+    assert_eq!(tally.summary(), None);
+    for i in 0..task.trials {
+        let result = run_trial(&m, &task, i).unwrap();
+        // The same trial run 13 control steps at a time ends the same, bit for bit.
+        let mut trial = Trial::start(&m, &task, i).unwrap();
+        let mut calls = 1;
+        let stepped = loop {
+            match trial.advance(13).unwrap() {
+                Some(r) => break r,
+                None => calls += 1,
+            }
+        };
+        assert_eq!(stepped, result);
+        // It ran up to the control step in which it fell, or to the limit.
+        let run_s = trial.steps_run() as f64 * 0.01;
+        assert!(result.walk_time_s <= run_s + 1e-9 && result.walk_time_s > run_s - 0.01 - 1e-9);
+        assert_eq!(calls, trial.steps_run().div_ceil(13));
+        tally.add(result);
+    }
+    assert_eq!(tally.trials(), 6);
+    assert_eq!(tally.summary(), Some(whole.clone()));
+    // Some trials fall and some walk, so both branches of the count are used.
+    assert!(whole.successes > 0 && whole.successes < 6, "{whole:?}");
 }
 
 #[test]

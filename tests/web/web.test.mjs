@@ -38,8 +38,13 @@ async function pageTestTask(page) {
 
 /** The CLI's count for the same task: 20 trials of `theta`, θ9 = 0.01, seed 1. */
 function cliTestTask(theta, extra) {
+  return cliTestSummary(theta, ["--trials", "20", ...extra]).successes;
+}
+
+/** `cpg-biped evaluate --json` of `theta` with θ9 = 0.01 and seed 1, as the page runs it. */
+function cliTestSummary(theta, extra) {
   return JSON.parse(execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
-    ["evaluate", "--theta", theta, "--variance", "0.01", "--trials", "20", "--seed", "1", "--json", ...extra])).successes;
+    ["evaluate", "--theta", theta, "--variance", "0.01", "--seed", "1", "--json", ...extra]));
 }
 
 async function runModelTime(page, seconds) {
@@ -223,6 +228,47 @@ test("http: the start posture turns the legs; the test task matches the CLI's", 
   assert.equal(turnedCount, cli(["--leg-offsets=-0.08,-0.04"]), "turned posture: page and CLI differ");
   assert.ok(turnedCount >= tagaCount + 6, `${tagaCount} -> ${turnedCount}`);
   assert.match(await page.evaluate(() => { document.getElementById("share").click(); return location.hash; }), /posture=turned/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// The test task's time limit is the CLI's --limit (same successes, same mean walking time,
+// bit for bit); a long test shows its progress and stops within a trial; a bad limit is refused.
+test("http: the test task takes a time limit, shows progress and stops", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await page.selectOption("#preset", "rl-flat");
+  await setRange(page, "theta-9", 0.01);
+  await setRange(page, "slope", 0);
+  await page.selectOption("#posture", "taga");
+  await page.selectOption("#slope-form", "profile");
+  await page.fill("#trials", "8");
+  await page.fill("#limit", "30");
+  await page.click("#test");
+  await page.waitForFunction(() => document.getElementById("test-result").dataset.summary, null, { timeout: 60000 });
+  const shown = JSON.parse(await page.$eval("#test-result", (el) => el.dataset.summary));
+  const cli = cliTestSummary("rl-flat", ["--trials", "8", "--limit", "30"]);
+  assert.deepEqual([shown.successes, shown.trials, shown.mean_walk_time_s, shown.limit_s], [cli.successes, 8, cli.mean_walk_time_s, 30]);
+  assert.ok(cli.successes > 0 && cli.successes < 8, `θ_RL^flat should both fall and walk: ${cli.successes} of 8`);
+  assert.match(await page.textContent("#test-result"), new RegExp(`^${cli.successes} of 8 walked 30 s \\(mean ${cli.mean_walk_time_s.toFixed(2)} s\\)$`));
+  // θ_HT walks for minutes: a 1000 s test shows progress and stops inside its first trial.
+  await page.selectOption("#preset", "ht");
+  await page.fill("#trials", "3");
+  await page.fill("#limit", "1000");
+  await page.click("#test");
+  assert.equal(await page.textContent("#test"), "Stop test");
+  await page.waitForFunction(() => /^running… 0 of 3 trials done$/.test(document.getElementById("test-result").textContent), null, { timeout: 10000 });
+  await page.waitForTimeout(500);
+  const t0 = Date.now();
+  await page.click("#test");
+  await page.waitForFunction(() => /^stopped after 0 of 3 trials$/.test(document.getElementById("test-result").textContent), null, { timeout: 5000 });
+  assert.ok(Date.now() - t0 < 2000, `stopping took ${Date.now() - t0} ms`);
+  assert.equal(await page.textContent("#test"), "Test task");
+  // A bad limit is refused, naming the field, and nothing runs.
+  await page.fill("#limit", "0");
+  await page.click("#test");
+  assert.match(await page.textContent("#error"), /^limit: /);
+  assert.equal(await page.textContent("#test-result"), "stopped after 0 of 3 trials");
+  assert.equal(await page.textContent("#test"), "Test task");
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -2,7 +2,7 @@
 //! parameters in, core calls, drawing data out. Every fallible call returns a JS exception
 //! with the core's message; inputs are validated so that nothing panics.
 
-use cpg_biped_core::evaluate::{run_test_task, TestTask};
+use cpg_biped_core::evaluate::{TestTally, TestTask, Trial};
 use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset};
 use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
 use cpg_biped_core::terrain::InclineVertical;
@@ -339,26 +339,79 @@ impl Trainer {
     }
 }
 
-/// The test task: `trials` runs of at most `limit_s` from randomised starts around the
-/// initial posture of `model_json` (as for `Walker`); returns
-/// {"successes", "trials", "mean_walk_time_s"} as JSON.
-#[wasm_bindgen(js_name = testTask)]
-pub fn test_task(
-    theta: &[f64],
-    model_json: &str,
-    trials: u32,
-    limit_s: f64,
-    seed: u32,
-) -> Result<String, JsError> {
-    let task = TestTask {
-        theta: theta_from(theta)?,
-        trials,
-        limit_s,
-        seed: seed as u64,
-        perturb: true,
-    };
-    let s = run_test_task(&model(model_json).map_err(js)?, &task).map_err(js)?;
-    serde_json::to_string(&s).map_err(js)
+/// The test task (`evaluate`'s): `trials` runs of at most `limit_s` from randomised starts
+/// around the initial posture of `model_json` (as for `Walker`), run a number of control
+/// steps at a time so that the page can show progress and stop it, even within a 1000 s
+/// trial. Trial k is the CLI's trial k of the same seed, so the counts are the CLI's.
+#[wasm_bindgen]
+pub struct TestRun {
+    model: ModelParams,
+    task: TestTask,
+    trial: Option<Trial>,
+    tally: TestTally,
+}
+
+#[wasm_bindgen]
+impl TestRun {
+    /// Checks every argument; runs nothing yet.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        theta: &[f64],
+        model_json: &str,
+        trials: u32,
+        limit_s: f64,
+        seed: u32,
+    ) -> Result<TestRun, JsError> {
+        let task = TestTask {
+            theta: theta_from(theta)?,
+            trials,
+            limit_s,
+            seed: seed as u64,
+            perturb: true,
+        };
+        task.validate().map_err(js)?;
+        Ok(TestRun {
+            model: model(model_json).map_err(js)?,
+            task,
+            trial: None,
+            tally: TestTally::default(),
+        })
+    }
+
+    /// Runs up to `control_steps` more control steps (0.01 s of model time each), trial after
+    /// trial; returns the number of trials finished so far.
+    pub fn run(&mut self, control_steps: u32) -> Result<u32, JsError> {
+        let mut budget = control_steps as u64;
+        while budget > 0 && !self.done() {
+            let trial = match &mut self.trial {
+                Some(trial) => trial,
+                None => self.trial.insert(
+                    Trial::start(&self.model, &self.task, self.tally.trials()).map_err(js)?,
+                ),
+            };
+            let before = trial.steps_run();
+            let result = trial.advance(budget).map_err(js)?;
+            budget -= trial.steps_run() - before;
+            if let Some(result) = result {
+                self.tally.add(result);
+                self.trial = None;
+            }
+        }
+        Ok(self.tally.trials())
+    }
+
+    /// Whether every trial has run.
+    pub fn done(&self) -> bool {
+        self.tally.trials() == self.task.trials
+    }
+
+    /// {"successes", "trials", "mean_walk_time_s"} of the trials finished so far, as JSON
+    /// (`evaluate --json`'s members); `undefined` before the first.
+    pub fn summary(&self) -> Option<String> {
+        self.tally
+            .summary()
+            .and_then(|s| serde_json::to_string(&s).ok())
+    }
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 //! wasm-bindgen tests of the bindings (run in Node by wasm-bindgen-test-runner).
 
 use cpg_biped_core::golden::{ht_5s_trajectory, to_hex_json};
-use cpg_biped_wasm::{calibrated_leg_offsets, learner_presets, presets, Trainer, Walker};
+use cpg_biped_wasm::{calibrated_leg_offsets, learner_presets, presets, TestRun, Trainer, Walker};
 use wasm_bindgen_test::*;
 
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
@@ -169,6 +169,39 @@ fn the_incline_choice_tilts_gravity() {
     .is_err());
 }
 
+#[wasm_bindgen_test]
+fn a_test_run_in_pieces_counts_as_one_in_a_piece() {
+    const RL_FLAT: [f64; 9] = [1.46, 0.96, 1.39, 1.49, 2.73, 1.33, 2.72, 1.23, 0.01];
+    // 7 trials of at most 400 control steps, run `piece` control steps at a time.
+    let summary_in = |piece: u32| {
+        let mut run = TestRun::new(&RL_FLAT, LEVEL, 7, 4.0, 1).unwrap();
+        assert_eq!(run.summary(), None);
+        let (mut calls, mut finished) = (0, 0);
+        while !run.done() {
+            let now = run.run(piece).unwrap();
+            assert!(now >= finished && now <= 7);
+            finished = now;
+            calls += 1;
+        }
+        assert_eq!(run.run(500).unwrap(), 7, "a finished run runs nothing more");
+        let s: serde_json::Value = serde_json::from_str(&run.summary().unwrap()).unwrap();
+        (s, calls)
+    };
+    let (whole, one_call) = summary_in(7 * 400);
+    assert_eq!(one_call, 1);
+    for piece in [1, 37, 400] {
+        let (s, calls) = summary_in(piece);
+        assert_eq!(s, whole, "in pieces of {piece} control steps");
+        assert!(calls > 1);
+    }
+    assert_eq!(whole["trials"], 7);
+    // From MODEL.md's posture θ_RL^flat falls on its first steps in some trials, not all.
+    let successes = whole["successes"].as_u64().unwrap();
+    assert!((1..7).contains(&successes), "{whole}");
+    let mean = whole["mean_walk_time_s"].as_f64().unwrap();
+    assert!(mean > 1.0 && mean < 4.0, "{whole}");
+}
+
 // Error paths (they return JsError, which is only constructible on a wasm target).
 #[wasm_bindgen_test]
 fn bad_input_is_an_error_not_a_panic() {
@@ -187,4 +220,10 @@ fn bad_input_is_an_error_not_a_panic() {
     assert!(Trainer::new(&HT, LEVEL, 0, "averaged-td").is_err());
     assert!(Trainer::new(&HT, LEVEL, 0, r#"{"critic_rte": 1}"#).is_err());
     assert!(Trainer::new(&HT, LEVEL, 0, r#"{"trace_decay": 2}"#).is_err());
+    // Test runs: at least one trial, a positive finite limit, a valid θ and model.
+    assert!(TestRun::new(&HT, LEVEL, 0, 20.0, 1).is_err());
+    assert!(TestRun::new(&HT, LEVEL, 10, 0.0, 1).is_err());
+    assert!(TestRun::new(&HT, LEVEL, 10, f64::NAN, 1).is_err());
+    assert!(TestRun::new(&HT, "{}", 10, 20.0, 1).is_err());
+    assert!(TestRun::new(&[1.0; 9][..8], LEVEL, 10, 20.0, 1).is_err());
 }
