@@ -26,7 +26,8 @@
   let PRESETS = null;
   let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
   let walker = null;
-  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, incline: false, anglesFrom: "slope-normal", posture: "taga", preset: "ht", learner: "default" };
+  // slopeStart: m of x, set from the core's default once the wasm is loaded (restoreSettings).
+  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", preset: "ht", learner: "default" };
   let playing = false;
   let lastFrame = 0;
   let owed = 0;
@@ -215,6 +216,8 @@
     }
     const model = JSON.parse(json);
     Object.assign(settings, { u0: model.u0, slope: model.slope_deg, incline: model.incline, anglesFrom: model.angles_from });
+    // Level ground and the incline have no slope start: the page keeps its own.
+    if (model.slope_start !== null && model.slope_deg !== 0) settings.slopeStart = model.slope_start;
     settings.posture = model.leg_offsets.every((v) => v === 0) ? "taga" : "turned";
   }
 
@@ -268,6 +271,8 @@
     $("preset").value = settings.preset;
     $("posture").value = settings.posture;
     $("slope-form").value = slopeFormOf(settings.incline, settings.anglesFrom);
+    $("slope-start").value = String(settings.slopeStart);
+    $("slope-start").disabled = settings.incline;
     $("learner").value = settings.learner;
   }
 
@@ -303,7 +308,7 @@
 
   function validSettings(s) {
     return s && Array.isArray(s.theta) && s.theta.length === 9 && s.theta.every(Number.isFinite) && s.theta[8] >= 0
-      && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6
+      && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6 && Number.isFinite(s.slopeStart)
       && typeof s.incline === "boolean" && anglesFromError(s.incline, s.anglesFrom) === null && POSTURES.includes(s.posture);
   }
 
@@ -315,16 +320,20 @@
   }
 
   function restoreSettings() {
+    const defaultSlopeStart = wasm_bindgen.defaultSlopeStart();
+    settings.slopeStart = defaultSlopeStart;
     const hash = new URLSearchParams(location.hash.slice(1));
     if (hash.has("theta")) {
       const incline = { 0: false, 1: true }[hash.get("incline") ?? 0], anglesFrom = hash.get("angles_from") ?? "slope-normal";
-      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), incline, anglesFrom, posture: hash.get("posture") ?? "taga", preset: "custom", learner: "default" };
+      const slopeStart = hash.has("slope_start") ? Number(hash.get("slope_start")) : defaultSlopeStart;
+      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", preset: "custom", learner: "default" };
       if (s.theta.length === 8) s.theta.push(0);
       if (validSettings(s)) { settings = s; return; }
-      showError("the link's θ, u0, slope, incline, angles_from or posture is not valid; using the defaults");
+      showError("the link's θ, u0, slope, slope_start, incline, angles_from or posture is not valid; using the defaults");
     }
     try {
       const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
+      if (s && s.slopeStart === undefined) s.slopeStart = defaultSlopeStart; // saved before the slope-start choice
       if (s && s.posture === undefined) s.posture = "taga"; // saved before the posture choice
       if (s && s.incline === undefined) s.incline = false; // saved before the slope-form choice
       if (s && s.anglesFrom === undefined) s.anglesFrom = "slope-normal"; // saved before the angles-from choice
@@ -342,7 +351,7 @@
 
   /** The model choices for the walker, the learner and the test task (wasm's `model` JSON). */
   function modelJson() {
-    return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, incline: settings.incline, angles_from: settings.anglesFrom, leg_offsets: Array.from(legOffsets()) });
+    return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, leg_offsets: Array.from(legOffsets()) });
   }
 
   function resetWalker() {
@@ -464,7 +473,8 @@
     });
     ctx.fillStyle = "#1d2330";
     ctx.font = "14px sans-serif";
-    const form = sin === 0 ? "" : settings.anglesFrom === "gravity" ? " (tilted gravity, angles from gravity)" : " (tilted gravity)";
+    const form = sin !== 0 ? (settings.anglesFrom === "gravity" ? " (tilted gravity, angles from gravity)" : " (tilted gravity)")
+      : settings.slope !== 0 ? ` from x = ${settings.slopeStart} m` : "";
     ctx.fillText(`t = ${walker.time().toFixed(2)} s   x = ${j[0].toFixed(2)} m   slope ${settings.slope}°${form}`, 12, 20);
     if (walker.fallen()) {
       ctx.fillStyle = "#8a1c1c";
@@ -615,7 +625,7 @@
   }
 
   function shareLink() {
-    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`;
+    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&slope_start=${settings.slopeStart}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`;
     history.replaceState(null, "", "#" + hash);
     const field = $("share-url");
     field.hidden = false;
@@ -639,6 +649,20 @@
     };
     $("slope-form").onchange = () => {
       Object.assign(settings, SLOPE_FORMS[$("slope-form").value]);
+      $("slope-start").disabled = settings.incline;
+      trainerFresh = true;
+      resetWalker();
+      persist();
+    };
+    $("slope-start").onchange = () => {
+      const field = $("slope-start"), v = field.value === "" ? NaN : Number(field.value);
+      if (!Number.isFinite(v)) {
+        showError(`slope start: enter a position in metres, got ${JSON.stringify(field.value)}; it stays ${settings.slopeStart} m`);
+        field.value = String(settings.slopeStart);
+        return;
+      }
+      clearError();
+      settings.slopeStart = v;
       trainerFresh = true;
       resetWalker();
       persist();
@@ -657,7 +681,7 @@
       resetWalker();
       persist();
     };
-    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture }, null, 2));
+    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture }, null, 2));
     $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
       const theta = thetaFromJson(json);
       const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
@@ -665,13 +689,16 @@
       // A file with an incline but no angles_from was saved before that choice: slope normal.
       const posture = json.posture ?? settings.posture, incline = json.incline ?? settings.incline;
       const anglesFrom = json.angles_from ?? (json.incline === undefined ? settings.anglesFrom : "slope-normal");
+      // A file with a slope but no slope_start was saved before that choice: MODEL.md's start.
+      const slopeStart = json.slope_start ?? (json.slope === undefined ? settings.slopeStart : wasm_bindgen.defaultSlopeStart());
       if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
+      if (!Number.isFinite(slopeStart)) throw new Error(`slope_start must be a number of metres, got ${JSON.stringify(slopeStart)}`);
       if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
       const anglesProblem = anglesFromError(incline, anglesFrom);
       if (anglesProblem) throw new Error(anglesProblem);
       if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
       clearError();
-      settings.u0 = u0; settings.slope = slope; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture;
+      settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture;
       applyTheta(theta); // syncs the controls, posture and slope form included
       resetWalker();
     });

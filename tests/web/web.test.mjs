@@ -28,6 +28,23 @@ async function setRange(page, id, value) {
   await page.$eval("#" + id, (el, v) => { el.value = String(v); el.dispatchEvent(new Event("input")); }, value);
 }
 
+/** θ of `preset` with θ9 = 0.01 (the test tasks'), MODEL.md's posture, the height-profile
+ * slope of `slope` degrees from 0.5 m: earlier tests on this origin leave their settings in
+ * localStorage. */
+async function setUpTest(page, preset, slope = 0) {
+  await page.selectOption("#preset", preset);
+  await setRange(page, "theta-9", 0.01);
+  await page.selectOption("#posture", "taga");
+  await page.selectOption("#slope-form", "profile");
+  await setNumber(page, "slope-start", 0.5);
+  await setRange(page, "slope", slope);
+}
+
+/** Types `value` into the number field `id` and commits it (its change event). */
+async function setNumber(page, id, value) {
+  await page.$eval("#" + id, (el, v) => { el.value = String(v); el.dispatchEvent(new Event("change")); }, value);
+}
+
 /** The page's test task with 20 trials (the #trials field set to 20): its success count. */
 async function pageTestTask(page) {
   await page.evaluate(() => { document.getElementById("test-result").textContent = ""; });
@@ -124,8 +141,12 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.selectOption("#preset", "rl-slope");
     await setRange(page, "theta-9", 0.012);
     await page.selectOption("#posture", "turned");
+    await page.selectOption("#slope-form", "profile");
+    await setNumber(page, "slope-start", 2);
     await page.selectOption("#slope-form", "incline-gravity");
+    assert.equal(await page.isDisabled("#slope-start"), true, "an incline has no slope start");
     const saved = await page.evaluate(() => window.cpgBiped.settings());
+    assert.equal(saved.slopeStart, 2);
     assert.equal(saved.posture, "turned");
     assert.equal(saved.incline, true);
     assert.equal(saved.anglesFrom, "gravity");
@@ -134,9 +155,11 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).posture, "turned");
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).incline, true);
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).angles_from, "gravity");
+    assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).slope_start, 2);
     await page.selectOption("#preset", "zero");
     await page.selectOption("#posture", "taga");
     await page.selectOption("#slope-form", "profile");
+    await setNumber(page, "slope-start", 0.5);
     assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [0, 0, 0, 0, 0, 0, 0, 0]);
     await page.setInputFiles("#load-theta", file);
     await page.waitForFunction((t) => window.cpgBiped.settings().theta[2] === t, saved.theta[2]);
@@ -146,6 +169,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.equal(await page.inputValue("#posture"), "turned");
     assert.equal(await page.inputValue("#slope-form"), "incline-gravity", "the θ file's slope form was not restored");
     assert.equal(await page.inputValue("#theta-3"), String(saved.theta[2]));
+    assert.equal(await page.inputValue("#slope-start"), "2", "the θ file's slope start was not restored");
 
     await page.setInputFiles("#load-theta", { name: "broken.json", mimeType: "application/json", buffer: Buffer.from("{\"theta\": [1, 2,") });
     await page.waitForSelector("#error:not([hidden])");
@@ -165,6 +189,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     for (const [name, bad, message] of [
       ["angles.json", { angles_from: "up" }, /angles\.json.*angles_from must be one of slope-normal, gravity, got "up"/],
       ["profile-gravity.json", { incline: false, angles_from: "gravity" }, /profile-gravity\.json.*angles_from "gravity" needs incline true/],
+      ["start.json", { slope_start: "far" }, /start\.json.*slope_start must be a number of metres, got "far"/],
     ]) {
       await page.setInputFiles("#load-theta", { name, mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, ...bad })) });
       await page.waitForFunction((m) => new RegExp(m).test(document.getElementById("error").textContent), message.source);
@@ -174,7 +199,12 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.setInputFiles("#load-theta", { name: "older.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, incline: true })) });
     await page.waitForFunction(() => window.cpgBiped.settings().anglesFrom === "slope-normal");
     assert.equal(await page.inputValue("#slope-form"), "incline");
+    // One saved before the slope-start choice, with a slope, had MODEL.md's start.
+    await page.setInputFiles("#load-theta", { name: "oldest.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, slope: 2.9, incline: false })) });
+    await page.waitForFunction(() => window.cpgBiped.settings().slopeStart === 0.5);
+    assert.equal(await page.inputValue("#slope-start"), "0.5");
     await page.selectOption("#slope-form", "profile"); // later tests on this origin start from the profile
+    await setRange(page, "slope", 0);
     assert.deepEqual(errors, []);
     await page.close();
   });
@@ -187,7 +217,7 @@ test("http: the page's wasm reproduces the native golden trajectory bit for bit"
   const golden = JSON.parse(fs.readFileSync(path.join(ROOT, "core", "tests", "golden", "ht_5s.json"), "utf8"));
   const rows = await page.evaluate(() => {
     const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]);
-    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0] });
+    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, slope_start: 0.5, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0] });
     const w = new wasm_bindgen.Walker(new Float64Array(ht), level, 0, false);
     const bits = new DataView(new ArrayBuffer(8));
     const hex = (v) => { bits.setFloat64(0, v); return bits.getBigUint64(0).toString(16).padStart(16, "0"); };
@@ -206,11 +236,7 @@ test("http: the page's wasm reproduces the native golden trajectory bit for bit"
 // test task (wasm) counts exactly what the CLI (native) counts, for both postures.
 test("http: the start posture turns the legs; the test task matches the CLI's", async () => {
   const { page, errors } = await open(browser.context, server.url);
-  await page.selectOption("#preset", "rl-flat");
-  await setRange(page, "theta-9", 0.01);
-  await setRange(page, "slope", 0); // earlier tests on this origin left a slope in storage
-  await page.selectOption("#posture", "taga"); // and a posture (the θ file round trip)
-  await page.selectOption("#slope-form", "profile");
+  await setUpTest(page, "rl-flat");
   await page.fill("#trials", "20");
   const testTask = () => pageTestTask(page);
   const cli = (extra) => cliTestTask("rl-flat", extra);
@@ -236,11 +262,7 @@ test("http: the start posture turns the legs; the test task matches the CLI's", 
 // bit for bit); a long test shows its progress and stops within a trial; a bad limit is refused.
 test("http: the test task takes a time limit, shows progress and stops", async () => {
   const { page, errors } = await open(browser.context, server.url);
-  await page.selectOption("#preset", "rl-flat");
-  await setRange(page, "theta-9", 0.01);
-  await setRange(page, "slope", 0);
-  await page.selectOption("#posture", "taga");
-  await page.selectOption("#slope-form", "profile");
+  await setUpTest(page, "rl-flat");
   await page.fill("#trials", "8");
   await page.fill("#limit", "30");
   await page.click("#test");
@@ -269,6 +291,39 @@ test("http: the test task takes a time limit, shows progress and stops", async (
   assert.match(await page.textContent("#error"), /^limit: /);
   assert.equal(await page.textContent("#test-result"), "stopped after 0 of 3 trials");
   assert.equal(await page.textContent("#test"), "Test task");
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// Where the height-profile slope starts reaches the walker and the test task, which counts
+// what the CLI's --slope-start counts; the link carries it; a blank start is refused.
+test("http: the slope start moves the slope; the test task matches the CLI's --slope-start", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setUpTest(page, "ht", -5.7);
+  await page.fill("#trials", "20");
+  await page.fill("#limit", "20");
+  assert.equal(await page.inputValue("#slope-start"), "0.5");
+  const near = await pageTestTask(page);
+  await setNumber(page, "slope-start", 2);
+  assert.equal(await page.evaluate(() => window.cpgBiped.settings().slopeStart), 2);
+  const far = await pageTestTask(page);
+  assert.equal(near, cliTestTask("ht", ["--slope", "-5.7"]), "slope from 0.5 m: page and CLI differ");
+  assert.equal(far, cliTestTask("ht", ["--slope", "-5.7", "--slope-start", "2"]), "slope from 2 m: page and CLI differ");
+  assert.ok(near >= far + 10, `θ_HT down 5.7° from 0.5 m ${near}, from 2 m ${far}`);
+  // A blank field is refused, naming it; the start stays.
+  await setNumber(page, "slope-start", "");
+  assert.match(await page.textContent("#error"), /^slope start: enter a position in metres, got ""; it stays 2 m/);
+  assert.equal(await page.inputValue("#slope-start"), "2");
+  // The link carries it, and a page opened from the link has it.
+  const link = await page.evaluate(() => { document.getElementById("share").click(); return location.href; });
+  assert.match(link, /slope_start=2&/);
+  const other = await open(browser.context, link);
+  assert.equal(await other.page.evaluate(() => window.cpgBiped.settings().slopeStart), 2);
+  assert.equal(await other.page.inputValue("#slope-start"), "2");
+  await other.page.close();
+  // Later tests on this origin start from level ground and MODEL.md's slope start.
+  await setNumber(page, "slope-start", 0.5);
+  await setRange(page, "slope", 0);
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -350,17 +405,27 @@ test("http: a loaded checkpoint shows its slope and posture, or says the page ca
   assert.equal(hip, JSON.parse(incline).model.posture.hip_height);
   assert.equal(await page.isHidden("#error"), true);
 
-  await load("elsewhere.json", cliCheckpoint("--slope", "-5.7", "--slope-start", "2"));
+  // A height-profile slope from another start: the page shows that start too.
+  await load("later.json", cliCheckpoint("--slope", "-5.7", "--slope-start", "2"));
+  await page.waitForFunction(() => window.cpgBiped.settings().slope === -5.7);
+  const later = await page.evaluate(() => window.cpgBiped.settings());
+  assert.deepEqual([later.incline, later.slopeStart, later.posture], [false, 2, "taga"]);
+  assert.equal(await page.inputValue("#slope-form"), "profile");
+  assert.equal(await page.inputValue("#slope-start"), "2");
+  assert.equal(await page.isHidden("#error"), true);
+
+  await load("elsewhere.json", cliCheckpoint("--slope", "2.9", "--leg-offsets=-0.04,0"));
   await page.waitForSelector("#error:not([hidden])");
   assert.match(await page.textContent("#error"), /no controls for.*the learner keeps it/);
   // θ is the checkpoint's; the model controls are unchanged.
   const { theta: _theta, learner: _learner, ...kept } = await page.evaluate(() => window.cpgBiped.settings());
-  const { theta: _shownTheta, learner: _shownLearner, ...before } = shown;
+  const { theta: _shownTheta, learner: _shownLearner, ...before } = later;
   assert.deepEqual(kept, before);
-  assert.equal(await page.inputValue("#slope-form"), "incline-gravity");
+  assert.equal(await page.inputValue("#slope-form"), "profile");
 
-  // Later tests on this origin start from level ground and MODEL.md's posture.
+  // Later tests on this origin start from level ground and MODEL.md's posture and slope start.
   await setRange(page, "slope", 0);
+  await setNumber(page, "slope-start", 0.5);
   await page.selectOption("#posture", "taga");
   await page.selectOption("#slope-form", "profile");
   assert.deepEqual(errors, []);

@@ -5,7 +5,7 @@
 use cpg_biped_core::evaluate::{TestTally, TestTask, Trial};
 use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset};
 use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
-use cpg_biped_core::terrain::InclineVertical;
+use cpg_biped_core::terrain::{InclineVertical, DEFAULT_SLOPE_START_X};
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
@@ -28,17 +28,23 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 }
 
 /// The page's choices of the model, as JSON with every member given:
-/// `{"u0": 5.5, "slope_deg": 0, "incline": false, "angles_from": "slope-normal",
-/// "leg_offsets": [0, 0]}`. `slope_deg` is made by a height profile from x = 0.5 m, or by
-/// tilting gravity if `incline` (`Terrain::Incline`, the CLI's `--incline`), whose angles are
-/// read from `angles_from`: `"slope-normal"` or `"gravity"` (`InclineVertical`, the CLI's
-/// `--angles-from`; `"gravity"` needs `incline`); `leg_offsets` (right, left; rad) turn the
-/// legs of the initial posture (`[0, 0]` is MODEL.md's).
+/// `{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from":
+/// "slope-normal", "leg_offsets": [0, 0]}`. `slope_deg` is made by a height profile from x =
+/// `slope_start` m (the CLI's `--slope-start`), or by tilting gravity if `incline`
+/// (`Terrain::Incline`, the CLI's `--incline`; `slope_start` is then `null`, since the robot
+/// starts on the slope), whose angles are read from `angles_from`: `"slope-normal"` or
+/// `"gravity"` (`InclineVertical`, the CLI's `--angles-from`; `"gravity"` needs `incline`);
+/// `leg_offsets` (right, left; rad) turn the legs of the initial posture (`[0, 0]` is
+/// MODEL.md's).
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PageModel {
     u0: f64,
     slope_deg: f64,
+    /// Required even though it may be `null` (`deserialize_with` keeps serde from defaulting
+    /// a missing member to `None`).
+    #[serde(deserialize_with = "Option::deserialize")]
+    slope_start: Option<f64>,
     incline: bool,
     angles_from: InclineVertical,
     leg_offsets: Vec<f64>,
@@ -72,30 +78,48 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
             &m.body,
         )
         .map_err(|e| e.to_string())?;
-    m.terrain = if page.incline {
-        Terrain::incline_from(page.slope_deg, page.angles_from)
-    } else if page.angles_from != InclineVertical::SlopeNormal {
-        return Err("model.angles_from: \"gravity\" needs model.incline".into());
-    } else {
-        Terrain::slope(page.slope_deg)
+    m.terrain = match (page.incline, page.slope_start) {
+        (true, None) => Terrain::incline_from(page.slope_deg, page.angles_from),
+        (true, Some(_)) => return Err(
+            "model.slope_start: must be null with model.incline (the robot starts on the incline)"
+                .into(),
+        ),
+        (false, _) if page.angles_from != InclineVertical::SlopeNormal => {
+            return Err("model.angles_from: \"gravity\" needs model.incline".into())
+        }
+        (false, None) => {
+            return Err("model.slope_start: a height-profile slope needs its start, m of x".into())
+        }
+        (false, Some(start_x)) => Terrain::slope_from(page.slope_deg, start_x),
     };
     m.validate().map_err(|e| {
         e.to_string()
             .replace("oscillator.u0", "model.u0")
             .replace("terrain.degrees", "model.slope_deg")
+            .replace("terrain.start_x", "model.slope_start")
     })?;
     Ok(m)
 }
 
-/// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain, with
-/// a slope's height profile starting at the default x = 0.5 m (no general profile) and |slope|
+/// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain
+/// (level ground as a slope of 0° from the default x = 0.5 m; no general profile) with |slope|
 /// within the slider's 6°; its u0; MODEL.md's or the calibrated posture; every other
 /// parameter at its default. `None` for any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
-    let (slope_deg, incline, angles_from) = match &m.terrain {
-        Terrain::Level => (0.0, false, InclineVertical::SlopeNormal),
-        Terrain::Slope { degrees, .. } => (*degrees, false, InclineVertical::SlopeNormal),
-        Terrain::Incline { degrees, vertical } => (*degrees, true, *vertical),
+    let (slope_deg, slope_start, incline, angles_from) = match &m.terrain {
+        Terrain::Level => (
+            0.0,
+            Some(DEFAULT_SLOPE_START_X),
+            false,
+            InclineVertical::SlopeNormal,
+        ),
+        Terrain::Slope { degrees, start_x } => (
+            *degrees,
+            Some(*start_x),
+            false,
+            InclineVertical::SlopeNormal,
+        ),
+        Terrain::Incline { degrees, vertical } => (*degrees, None, true, *vertical),
         Terrain::Profile { .. } => return None,
     };
     if slope_deg.abs() > 6.0 {
@@ -106,6 +130,7 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
         .map(|leg_offsets| PageModel {
             u0: m.oscillator.u0,
             slope_deg,
+            slope_start,
             incline,
             angles_from,
             leg_offsets: leg_offsets.to_vec(),
@@ -135,6 +160,12 @@ pub fn learner_presets() -> String {
         })
         .collect();
     serde_json::Value::Object(map).to_string()
+}
+
+/// Where MODEL.md's slope begins, m of x (the page's slope start on opening).
+#[wasm_bindgen(js_name = defaultSlopeStart)]
+pub fn default_slope_start() -> f64 {
+    DEFAULT_SLOPE_START_X
 }
 
 /// The leg offsets (right, left; rad) calibrated on the paper's level-ground cells.
@@ -424,7 +455,7 @@ mod tests {
 
     #[test]
     fn the_model_json_sets_u0_slope_form_and_posture() {
-        let json = r#"{"u0": 6, "slope_deg": 5.7, "incline": true, "angles_from": "slope-normal", "leg_offsets": [-0.08, -0.04]}"#;
+        let json = r#"{"u0": 6, "slope_deg": 5.7, "slope_start": null, "incline": true, "angles_from": "slope-normal", "leg_offsets": [-0.08, -0.04]}"#;
         let m = model(json).unwrap();
         assert_eq!(m.oscillator.u0, 6.0);
         assert_eq!(m.terrain, Terrain::incline(5.7));
@@ -433,8 +464,10 @@ mod tests {
             .with_leg_offsets([-0.08, -0.04], ["r", "l"], &m.body)
             .unwrap();
         assert_eq!(m.posture, turned);
-        let profile = model(&json.replace("true", "false")).unwrap();
+        let profile = model(&json.replace("true", "false").replace("null", "0.5")).unwrap();
         assert_eq!(profile.terrain, Terrain::slope(5.7));
+        let later = model(&json.replace("true", "false").replace("null", "2")).unwrap();
+        assert_eq!(later.terrain, Terrain::slope_from(5.7, 2.0));
         let gravity = model(&json.replace("slope-normal", "gravity")).unwrap();
         assert_eq!(
             gravity.terrain,
@@ -446,26 +479,30 @@ mod tests {
     /// models the page has no control for give none.
     #[test]
     fn the_page_shows_the_models_it_can_make() {
-        let json = |slope: f64, incline: bool, angles: &str, offsets: [f64; 2]| {
-            serde_json::json!({"u0": 6.0, "slope_deg": slope, "incline": incline,
-                "angles_from": angles, "leg_offsets": offsets})
+        let json = |slope: f64, start: Option<f64>, angles: &str, offsets: [f64; 2]| {
+            serde_json::json!({"u0": 6.0, "slope_deg": slope, "slope_start": start,
+                "incline": start.is_none(), "angles_from": angles, "leg_offsets": offsets})
             .to_string()
         };
         for offsets in [[0.0, 0.0], CALIBRATED_LEG_OFFSETS] {
-            for (slope, incline, angles) in [
-                (0.0, false, "slope-normal"),
-                (-2.9, false, "slope-normal"),
-                (5.7, true, "slope-normal"),
-                (5.7, true, "gravity"),
+            for (slope, start, angles) in [
+                (0.0, Some(0.5), "slope-normal"),
+                (-2.9, Some(0.5), "slope-normal"),
+                (-5.7, Some(2.0), "slope-normal"),
+                (2.9, Some(-5.0), "slope-normal"),
+                (5.7, None, "slope-normal"),
+                (5.7, None, "gravity"),
             ] {
-                let m = model(&json(slope, incline, angles, offsets)).unwrap();
+                let m = model(&json(slope, start, angles, offsets)).unwrap();
                 let shown = page_model_of(&m).expect("a model the page made");
                 assert_eq!(model(&shown).unwrap(), m, "{shown}");
             }
         }
-        let page = model(&json(2.9, false, "slope-normal", [0.0, 0.0])).unwrap();
-        let mut elsewhere = page.clone();
-        elsewhere.terrain = Terrain::slope_from(2.9, 2.0);
+        let page = model(&json(2.9, Some(0.5), "slope-normal", [0.0, 0.0])).unwrap();
+        let mut profile = page.clone();
+        profile.terrain = Terrain::Profile {
+            points: vec![(0.0, 0.0), (1.0, 0.1)],
+        };
         let mut steep = page.clone();
         steep.terrain = Terrain::slope(8.0);
         let mut other_legs = page.clone();
@@ -475,15 +512,26 @@ mod tests {
             .unwrap();
         let mut finer = page.clone();
         finer.timing.dt = 5e-5;
-        for m in [elsewhere, steep, other_legs, finer] {
+        for m in [profile, steep, other_legs, finer] {
             assert_eq!(page_model_of(&m), None, "{:?}", m.terrain);
         }
     }
 
     #[test]
     fn bad_model_json_names_the_member() {
-        let ok = r#"{"u0": 5.5, "slope_deg": 0, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0]}"#;
+        let ok = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0]}"#;
         assert!(model(ok).is_ok());
+        assert!(error_of(&ok.replace("\"slope_start\": 0.5, ", ""))
+            .contains("missing field `slope_start`"));
+        assert_eq!(
+            error_of(&ok.replace("0.5", "null")),
+            "model.slope_start: a height-profile slope needs its start, m of x"
+        );
+        assert_eq!(
+            error_of(&ok.replace("false", "true")),
+            "model.slope_start: must be null with model.incline (the robot starts on the incline)"
+        );
+        assert!(error_of(&ok.replace("0.5", "\"2\"")).starts_with("model: invalid type"));
         assert!(
             error_of(&ok.replace("\"incline\": false, ", "")).contains("missing field `incline`")
         );

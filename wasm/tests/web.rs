@@ -8,9 +8,10 @@ use wasm_bindgen_test::*;
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
 const HT: [f64; 9] = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0];
 /// The page's default model: u0 5.5, level ground, MODEL.md's posture.
-const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0]}"#;
+const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0]}"#;
 
-/// The model JSON of a height profile (`incline` false) or an incline read from its normal.
+/// The model JSON of a height profile from x = 0.5 m (`incline` false) or an incline read from
+/// its normal.
 fn model(slope_deg: f64, incline: bool, leg_offsets: &[f64]) -> String {
     model_read_from(slope_deg, incline, "slope-normal", leg_offsets)
 }
@@ -21,7 +22,8 @@ fn model_read_from(
     angles_from: &str,
     leg_offsets: &[f64],
 ) -> String {
-    serde_json::json!({"u0": 5.5, "slope_deg": slope_deg, "incline": incline,
+    let slope_start = (!incline).then_some(0.5);
+    serde_json::json!({"u0": 5.5, "slope_deg": slope_deg, "slope_start": slope_start, "incline": incline,
         "angles_from": angles_from, "leg_offsets": leg_offsets})
     .to_string()
 }
@@ -200,6 +202,24 @@ fn a_test_run_in_pieces_counts_as_one_in_a_piece() {
     assert!((1..7).contains(&successes), "{whole}");
     let mean = whole["mean_walk_time_s"].as_f64().unwrap();
     assert!(mean > 1.0 && mean < 4.0, "{whole}");
+}
+
+#[wasm_bindgen_test]
+fn the_slope_start_moves_where_the_ground_rises() {
+    let from = |start: f64| {
+        let json = LEVEL
+            .replace("\"slope_deg\": 0", "\"slope_deg\": 5.7")
+            .replace("0.5", &start.to_string());
+        Walker::new(&HT, &json, 0, false).unwrap()
+    };
+    let (near, far) = (from(0.5), from(2.0));
+    let rise = 5.7f64.to_radians().tan();
+    assert_eq!(near.terrain_height(0.5), 0.0);
+    assert!((near.terrain_height(1.5) - rise).abs() < 1e-12);
+    assert_eq!(far.terrain_height(1.5), 0.0);
+    assert!((far.terrain_height(3.0) - rise).abs() < 1e-12);
+    // Both start from the same level posture.
+    assert_eq!(near.physical(), far.physical());
 }
 
 // Error paths (they return JsError, which is only constructible on a wasm target).
