@@ -386,3 +386,12 @@ for lo in "" "$TURNED"; do
   CPG_BIPED=$B python3 scripts/theta_rounding.py rl-slope 1.51,1.00,2.55,1.51,1.66,1.39,2.87,1.47 30 $lo \
     | tee -a "$OUT/summary.txt"
 done
+# §2 (fifteenth session): the twelve cells against the tonic drive u0, both slope forms.
+for u0 in 4.5 4.75 5 5.25 5.5 5.75 6 6.5; do
+  for form in "" "$TURNED" "$TURNED --incline"; do
+    for table in 1 2; do
+      echo "u0 $u0 $form table $table" | tee -a "$OUT/summary.txt"
+      $B evaluate --table "$table" --u0 "$u0" $form | tee -a "$OUT/summary.txt"
+    done
+  done
+done

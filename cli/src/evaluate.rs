@@ -1,6 +1,7 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
 use crate::arg_checks::{at_least_one, positive_seconds};
+use crate::drive_args::DriveArgs;
 use crate::files::{read_theta, write_json_atomic};
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::TerrainArgs;
@@ -55,6 +56,8 @@ pub struct EvaluateArgs {
     limit: f64,
     #[command(flatten)]
     terrain: TerrainArgs,
+    #[command(flatten)]
+    drive: DriveArgs,
     /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
     /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
     #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
@@ -76,6 +79,7 @@ pub struct EvaluateArgs {
 fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
     m.terrain = args.terrain.terrain_with_slope(slope)?;
+    args.drive.apply(&mut m)?;
     offset_legs(&mut m, args.leg_offsets)?;
     if let Some(p) = args.perturbation {
         m.posture.perturbation = p;
@@ -129,6 +133,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             "limit_s": args.limit,
             "perturbation_rad": m.posture.perturbation,
             "leg_offsets_rad": args.leg_offsets,
+            "u0": args.drive.u0,
             "seed": args.seed,
             "wall_time_s": secs,
         });
@@ -173,15 +178,16 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
                 serde_json::json!({"terrain": name, "slope_deg": slope, "paper": [pht, prl], "ours": ours})
             })
             .collect();
-        let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "rows": cells, "wall_time_s": secs});
+        let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "u0": args.drive.u0, "rows": cells, "wall_time_s": secs});
         args.terrain.add_form_to_json(&mut v); // each row has its own slope_deg
         outln!("{v}");
     } else {
         outln!(
-            "Table {n}: successes of {} trials, {} s limit, θ9 = {variance}, seed {}, {}",
+            "Table {n}: successes of {} trials, {} s limit, θ9 = {variance}, seed {}, u0 {}, {}",
             args.trials,
             args.limit,
             args.seed,
+            args.drive.u0,
             args.terrain.describe()
         );
         outln!(

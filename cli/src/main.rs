@@ -4,6 +4,7 @@
 mod output;
 
 mod arg_checks;
+mod drive_args;
 mod evaluate;
 mod files;
 mod plot;

@@ -1,6 +1,7 @@
 //! `cpg-biped simulate`.
 
 use crate::arg_checks::positive_seconds;
+use crate::drive_args::DriveArgs;
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
@@ -19,9 +20,8 @@ pub struct SimulateArgs {
     /// θ9, the policy variance; 0 is the deterministic controller.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     variance: f64,
-    /// Tonic drive u0 of the oscillators.
-    #[arg(long, default_value_t = 5.5, allow_negative_numbers = true)]
-    u0: f64,
+    #[command(flatten)]
+    drive: DriveArgs,
     #[command(flatten)]
     terrain: TerrainArgs,
     /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
@@ -58,7 +58,7 @@ const CSV_HEADER: &str = "time_s,x1,h1,a2,a3,a4,a5,dx1,dh1,da2,da3,da4,da5,conta
 
 pub fn run(args: SimulateArgs) -> Result<(), String> {
     let mut params = ModelParams::default();
-    params.oscillator.u0 = args.u0;
+    args.drive.apply(&mut params)?;
     params.timing.dt = args.dt;
     params.passive.knee_stop = args.knee_stop;
     params.terrain = args.terrain.terrain()?;
@@ -126,7 +126,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
             args.theta,
             args.variance,
             args.terrain.slope_label(),
-            args.u0
+            args.drive.u0
         );
         match summary.fall_time_s {
             Some(t) => {

@@ -2,6 +2,7 @@
 //! best.json.
 
 use crate::arg_checks::at_least_one;
+use crate::drive_args::DriveArgs;
 use crate::files::{read_checkpoint, read_theta, write_atomic, write_json_atomic};
 use crate::plot::plot_curve;
 use crate::posture_args::{offset_legs, parse_leg_offsets};
@@ -32,6 +33,8 @@ pub struct TrainArgs {
     episodes: u64,
     #[command(flatten)]
     terrain: TerrainArgs,
+    #[command(flatten)]
+    drive: DriveArgs,
     /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
     /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
     #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
@@ -46,7 +49,7 @@ pub struct TrainArgs {
     #[arg(long, default_value = "runs/train")]
     out: PathBuf,
     /// Continue the run saved in this folder (bit-identically); writes there.
-    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "incline", "angles_from", "leg_offsets", "variance"])]
+    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "incline", "angles_from", "u0", "leg_offsets", "variance"])]
     resume: Option<PathBuf>,
     /// Re-training: forget the critic (r = 0) before the first episode.
     #[arg(long)]
@@ -163,6 +166,7 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
 fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
     let mut model = ModelParams::default();
     model.terrain = args.terrain.terrain()?;
+    args.drive.apply(&mut model)?;
     offset_legs(&mut model, args.leg_offsets)?;
     model.validate().map_err(|e| e.to_string())?;
     let params = match args.learner.as_deref() {

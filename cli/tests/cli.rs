@@ -158,7 +158,7 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 18] = [
+    let cases: [(&[&str], &str); 21] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--theta", "1,2,3"], "--theta"),
         (&["simulate", "--theta", "1,2,3,4,5,6,7,x"], "theta_8"),
@@ -207,6 +207,20 @@ fn bad_arguments_name_the_argument_and_fail() {
         (
             &["train", "--episodes", "1", "--learner", "avg"],
             "--learner avg",
+        ),
+        (&["evaluate", "--u0", "nan", "--trials", "1"], "--u0"),
+        (&["train", "--episodes", "1", "--u0", "inf"], "--u0"),
+        (
+            &[
+                "train",
+                "--resume",
+                "runs/x",
+                "--u0",
+                "6",
+                "--episodes",
+                "1",
+            ],
+            "--u0",
         ),
     ];
     for (args, needle) in cases {
@@ -659,6 +673,45 @@ fn evaluate_json_counts_successes() {
     let bad = cpg_biped(&["evaluate", "--trials", "0"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--trials"));
+}
+
+/// `--u0` reaches the test task and the learner's model: θ_RL^flat climbs the 2.9° slope far
+/// more often with the faster gait of u0 = 6 (docs/results.md §2).
+#[test]
+fn u0_sets_the_tonic_drive_of_evaluate_and_train() {
+    let climb = |u0: &str| {
+        let out = cpg_biped(&[
+            "evaluate", "--theta", "rl-flat", "--slope", "2.9", "--trials", "40", "--u0", u0,
+            "--json",
+        ]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["u0"].as_f64(), Some(u0.parse().unwrap()));
+        v["successes"].as_u64().unwrap()
+    };
+    let (default, faster) = (climb("5.5"), climb("6"));
+    assert!(
+        faster >= default + 6,
+        "u0 5.5: {default} of 40, u0 6: {faster}"
+    );
+    let dir = scratch("u0");
+    train(&[
+        "--episodes",
+        "2",
+        "--u0",
+        "6",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let checkpoint: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap())
+            .unwrap();
+    assert_eq!(checkpoint["model"]["oscillator"]["u0"], 6.0);
+    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]
