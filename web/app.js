@@ -37,6 +37,7 @@
   let trainerFresh = true; // the next start creates a learner from the current θ
   let testing = null; // the test task running: {id, limit}
   let testCount = 0;
+  let bestStretch = null; // the learner's cheapest stretch of episodes (showBest)
   let curve = []; // {episode, cost, steps, theta}
   let epsWindow = [];
 
@@ -94,7 +95,7 @@
       try {
         const t0 = performance.now();
         const records = JSON.parse(trainer.runEpisodes(5));
-        post({ type: "episodes", records, theta: Array.from(trainer.theta()), episodes: trainer.episodes(), ms: performance.now() - t0 });
+        post({ type: "episodes", records, theta: Array.from(trainer.theta()), episodes: trainer.episodes(), best: JSON.parse(trainer.bestWindow() ?? "null"), ms: performance.now() - t0 });
       } catch (e) { fail(e); return; }
       setTimeout(loop, 0);
     }
@@ -107,7 +108,10 @@
           post({ type: "ready" });
         } else if (m.type === "start") {
           await ready;
-          if (m.fresh || !trainer) trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.model, m.seed, m.learner);
+          if (m.fresh || !trainer) {
+            trainer = new wasm_bindgen.Trainer(new Float64Array(m.theta), m.model, m.seed, m.learner);
+            trainer.trackBestWindow(m.bestWindow);
+          }
           running = true;
           loop();
         } else if (m.type === "stop") {
@@ -120,6 +124,7 @@
         } else if (m.type === "load") {
           await ready;
           trainer = wasm_bindgen.Trainer.fromCheckpoint(m.json);
+          trainer.trackBestWindow(m.bestWindow);
           post({ type: "loaded", theta: Array.from(trainer.theta()), episodes: trainer.episodes(), learner: JSON.parse(m.json).learner, model: trainer.pageModel() ?? null });
         } else if (m.type === "test") {
           await ready;
@@ -166,6 +171,7 @@
       // Episodes finished after a stop still reach the curves; their θ does not overwrite a θ
       // or model the user chose since (trainerFresh).
       if (training || !trainerFresh) applyTheta(m.theta, { fromTrainer: true });
+      showBest(m.best);
       drawCurves();
     } else if (m.type.startsWith("test")) {
       onTestMessage(m);
@@ -174,6 +180,9 @@
       download("cpg-biped-checkpoint.json", m.json);
     } else if (m.type === "loaded") {
       trainerFresh = false;
+      curve = [];
+      drawCurves();
+      showBest(null);
       showLearner(m.learner);
       $("episodes").textContent = String(m.episodes);
       showCheckpointModel(m.model);
@@ -548,6 +557,23 @@
   }
 
   // ---------- training, test task ----------
+  /** The learner's cheapest stretch of episodes so far (core CostWindow), or null. */
+  function showBest(best) {
+    bestStretch = best;
+    $("use-best").disabled = !best;
+    $("best-info").textContent = best
+      ? `episodes ${best.last_episode - best.window + 1}–${best.last_episode}: ${best.cost_per_step.toFixed(4)} per step, ${best.mean_steps.toFixed(0)} steps to failure`
+      : "";
+  }
+
+  /** The #best-window field: a whole number of episodes, or null after showing why not. */
+  function bestWindow() {
+    const v = Number($("best-window").value);
+    if (Number.isInteger(v) && v >= 1 && v <= 1e6) return v;
+    showError(`best stretch: enter a whole number of episodes from 1 to 1000000, got ${JSON.stringify($("best-window").value)}`);
+    return null;
+  }
+
   function setTraining(on) {
     training = on;
     $("train-toggle").textContent = on ? "Stop training" : "Start training";
@@ -558,8 +584,10 @@
     if (!training) {
       const theta = settings.theta.slice();
       theta[8] = Math.max(theta[8], 0.02); // the learner explores: θ9 above its floor
-      if (trainerFresh) { curve = []; $("episodes").textContent = "0"; }
-      worker.postMessage({ type: "start", theta, model: modelJson(), seed: 1, learner: JSON.stringify(LEARNERS[settings.learner]), fresh: trainerFresh });
+      const best = bestWindow();
+      if (best === null) return;
+      if (trainerFresh) { curve = []; $("episodes").textContent = "0"; showBest(null); }
+      worker.postMessage({ type: "start", theta, model: modelJson(), seed: 1, learner: JSON.stringify(LEARNERS[settings.learner]), fresh: trainerFresh, bestWindow: best });
       trainerFresh = false;
       setTraining(true);
     } else {
@@ -705,12 +733,15 @@
     $("save-checkpoint").onclick = () => worker.postMessage({ type: "checkpoint" });
     $("load-checkpoint").onchange = (ev) => readJsonFile(ev.target, (json, text) => {
       if (!json || json.format !== "cpg-biped-learner-checkpoint") throw new Error("not a cpg-biped learner checkpoint");
+      const best = bestWindow();
+      if (best === null) return;
       if (training) toggleTraining();
       clearError();
-      worker.postMessage({ type: "load", json: text });
+      worker.postMessage({ type: "load", json: text, bestWindow: best });
     });
     $("train-toggle").onclick = toggleTraining;
     $("reset-critic").onclick = () => worker.postMessage({ type: "resetCritic" });
+    $("use-best").onclick = () => { if (bestStretch) applyTheta(bestStretch.theta); resetWalker(); };
     $("test").onclick = toggleTest;
     $("png").onclick = () => $("scene").toBlob((b) => {
       const a = document.createElement("a");
@@ -739,6 +770,7 @@
     }
     buildSliders();
     buildLearnerChoice();
+    $("best-window").value = String(wasm_bindgen.defaultBestWindow());
     restoreSettings();
     syncSliders();
     wire();

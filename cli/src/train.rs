@@ -8,7 +8,7 @@ use crate::plot::plot_curve;
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
-use cpg_biped_core::best_window::lowest_cost_window;
+use cpg_biped_core::best_window::{lowest_cost_window, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::learner::{
     Checkpoint, EpisodeRecord, Learner, LearnerParams, LearnerPreset, Phase,
 };
@@ -59,7 +59,7 @@ pub struct TrainArgs {
     checkpoint_every: u64,
     /// best.json holds θ at the end of the window of this many consecutive episodes with
     /// the lowest pooled cost per step (written once the run is that long).
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = DEFAULT_BEST_WINDOW)]
     best_window: usize,
     /// Learner hyper-parameters: a preset (default, averaged-td) or a JSON file
     /// (LearnerParams; members left out keep their defaults). A preset name wins over a

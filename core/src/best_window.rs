@@ -5,9 +5,14 @@
 
 use crate::actor::Theta;
 use crate::learner::EpisodeRecord;
+use serde::Serialize;
+use std::collections::VecDeque;
+
+/// Episodes per window by default (the CLI's `--best-window`, the page's field).
+pub const DEFAULT_BEST_WINDOW: usize = 1000;
 
 /// A window of `window` consecutive episodes ending at `last_episode`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CostWindow {
     /// 1-based episode number of the window's last episode.
     pub last_episode: u64,
@@ -24,35 +29,77 @@ pub struct CostWindow {
 /// The window of `window` consecutive records with the lowest pooled cost per step; of equal
 /// windows, the later one. `None` if there are fewer than `window` records or `window` is 0.
 pub fn lowest_cost_window(records: &[EpisodeRecord], window: usize) -> Option<CostWindow> {
-    if window == 0 || records.len() < window {
-        return None;
+    let mut tracker = BestWindowTracker::new(window);
+    for r in records {
+        tracker.push(r);
     }
-    let weighted = |r: &EpisodeRecord| r.mean_cost * r.steps as f64;
-    let mut steps: u64 = records[..window].iter().map(|r| r.steps as u64).sum();
-    let mut cost: f64 = records[..window].iter().map(weighted).sum();
-    let mut best: Option<CostWindow> = None;
-    for end in window..=records.len() {
-        if end > window {
-            let (added, dropped) = (&records[end - 1], &records[end - 1 - window]);
-            steps = steps + added.steps as u64 - dropped.steps as u64;
-            cost += weighted(added) - weighted(dropped);
+    tracker.best()
+}
+
+/// [`lowest_cost_window`] kept as episodes arrive, in memory of one window (for a learner
+/// that keeps no history, such as the page's).
+#[derive(Debug, Clone)]
+pub struct BestWindowTracker {
+    window: usize,
+    /// (steps, mean_cost·steps) of the last `window` episodes.
+    recent: VecDeque<(u32, f64)>,
+    steps: u64,
+    cost: f64,
+    best: Option<CostWindow>,
+}
+
+impl BestWindowTracker {
+    /// A tracker of windows of `window` episodes (0: never a window).
+    pub fn new(window: usize) -> Self {
+        BestWindowTracker {
+            window,
+            recent: VecDeque::with_capacity(window),
+            steps: 0,
+            cost: 0.0,
+            best: None,
         }
-        if steps == 0 {
-            continue;
+    }
+
+    /// Episodes per window.
+    pub fn window(&self) -> usize {
+        self.window
+    }
+
+    /// Takes the next episode; the window ending at it becomes the best if it is at least as
+    /// cheap per step as the best so far.
+    pub fn push(&mut self, r: &EpisodeRecord) {
+        if self.window == 0 {
+            return;
         }
-        let per_step = cost / steps as f64;
-        if best.is_none_or(|b| per_step <= b.cost_per_step) {
-            let last = &records[end - 1];
-            best = Some(CostWindow {
-                last_episode: last.episode,
-                window,
+        let added = (r.steps, r.mean_cost * r.steps as f64);
+        if self.recent.len() == self.window {
+            let dropped = self.recent.pop_front().expect("a full window");
+            self.steps = self.steps + added.0 as u64 - dropped.0 as u64;
+            self.cost += added.1 - dropped.1;
+        } else {
+            self.steps += added.0 as u64;
+            self.cost += added.1;
+        }
+        self.recent.push_back(added);
+        if self.recent.len() < self.window || self.steps == 0 {
+            return;
+        }
+        let per_step = self.cost / self.steps as f64;
+        if self.best.is_none_or(|b| per_step <= b.cost_per_step) {
+            self.best = Some(CostWindow {
+                last_episode: r.episode,
+                window: self.window,
                 cost_per_step: per_step,
-                mean_steps: steps as f64 / window as f64,
-                theta: last.theta,
+                mean_steps: self.steps as f64 / self.window as f64,
+                theta: r.theta,
             });
         }
     }
-    best
+
+    /// The cheapest window so far; `None` before the first full window.
+    pub fn best(&self) -> Option<CostWindow> {
+        self.best
+    }
 }
 
 #[cfg(test)]

@@ -328,6 +328,45 @@ test("http: the slope start moves the slope; the test task matches the CLI's --s
   await page.close();
 });
 
+// The page's learner is the CLI's: after the same episodes from θ_HT (seed 1), its best
+// stretch is train's best.json, and "Use its θ" takes that θ.
+test("http: the best stretch of the page's training is train's best.json", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setUpTest(page, "ht");
+  await setRange(page, "theta-9", 0.02);
+  await page.selectOption("#learner", "default");
+  assert.equal(await page.inputValue("#best-window"), "1000");
+  await setNumber(page, "best-window", 0);
+  await page.click("#train-toggle");
+  assert.match(await page.textContent("#error"), /^best stretch: enter a whole number of episodes/);
+  assert.equal(await page.textContent("#train-toggle"), "Start training");
+  await page.fill("#best-window", "20");
+  await page.click("#train-toggle");
+  await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 60, null, { timeout: 60000 });
+  await page.click("#train-toggle");
+  // Batches already running when Stop was clicked still arrive: wait for the count to settle.
+  let episodes = -1;
+  for (let now = await num(page, "episodes"); now !== episodes; now = await num(page, "episodes")) {
+    episodes = now;
+    await page.waitForTimeout(700);
+  }
+  const dir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-page-best-"));
+  execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
+    ["train", "--from", "ht", "--variance", "0.02", "--seed", "1", "--episodes", String(episodes), "--best-window", "20", "--out", dir, "--quiet"]);
+  const best = JSON.parse(fs.readFileSync(path.join(dir, "best.json"), "utf8"));
+  fs.rmSync(dir, { recursive: true });
+  assert.equal(await page.textContent("#best-info"),
+    `episodes ${best.episode - 19}–${best.episode}: ${best.cost_per_step.toFixed(4)} per step, ${best.mean_steps_to_failure.toFixed(0)} steps to failure`);
+  assert.equal(await page.isDisabled("#use-best"), false);
+  await page.click("#use-best");
+  const theta = await page.evaluate(() => window.cpgBiped.settings().theta);
+  theta.forEach((v, i) => assert.ok(Math.abs(v - best.theta[i]) < 1e-9, `θ${i + 1}: page ${v}, best.json ${best.theta[i]}`));
+  assert.notDeepEqual(theta.slice(0, 8), [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5]);
+  await setNumber(page, "best-window", 1000);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 // The learner choice reaches the worker's learner, its checkpoint keeps it, and loading a
 // checkpoint shows its hyper-parameters in the choice.
 test("http: the learner choice reaches the learner and its checkpoint", async () => {

@@ -2,6 +2,7 @@
 //! parameters in, core calls, drawing data out. Every fallible call returns a JS exception
 //! with the core's message; inputs are validated so that nothing panics.
 
+use cpg_biped_core::best_window::{BestWindowTracker, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::evaluate::{TestTally, TestTask, Trial};
 use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset};
 use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
@@ -168,6 +169,12 @@ pub fn default_slope_start() -> f64 {
     DEFAULT_SLOPE_START_X
 }
 
+/// Episodes of the best stretch by default (`train --best-window`'s default).
+#[wasm_bindgen(js_name = defaultBestWindow)]
+pub fn default_best_window() -> u32 {
+    DEFAULT_BEST_WINDOW as u32
+}
+
 /// The leg offsets (right, left; rad) calibrated on the paper's level-ground cells.
 #[wasm_bindgen(js_name = calibratedLegOffsets)]
 pub fn calibrated_leg_offsets() -> Vec<f64> {
@@ -298,6 +305,7 @@ impl Walker {
 #[wasm_bindgen]
 pub struct Trainer {
     learner: Learner,
+    best: BestWindowTracker,
 }
 
 #[wasm_bindgen]
@@ -322,7 +330,10 @@ impl Trainer {
             seed as u64,
         )
         .map_err(js)?;
-        Ok(Trainer { learner })
+        Ok(Trainer {
+            learner,
+            best: BestWindowTracker::new(DEFAULT_BEST_WINDOW),
+        })
     }
 
     /// Continues from a checkpoint JSON (as `checkpoint()` or the CLI writes it).
@@ -331,6 +342,7 @@ impl Trainer {
         let c = Checkpoint::from_json(json).map_err(js)?;
         Ok(Trainer {
             learner: c.into_learner().map_err(js)?,
+            best: BestWindowTracker::new(DEFAULT_BEST_WINDOW),
         })
     }
 
@@ -346,9 +358,32 @@ impl Trainer {
     pub fn run_episodes(&mut self, n: u32) -> Result<String, JsError> {
         let mut out = Vec::with_capacity(n as usize);
         for _ in 0..n {
-            out.push(self.learner.run_episode().map_err(js)?);
+            let record = self.learner.run_episode().map_err(js)?;
+            self.best.push(&record);
+            out.push(record);
         }
         serde_json::to_string(&out).map_err(js)
+    }
+
+    /// From now on, watch for the cheapest stretch of `window` consecutive episodes
+    /// (`train`'s best.json, `--best-window`; 1000 until set), forgetting the one so far.
+    #[wasm_bindgen(js_name = trackBestWindow)]
+    pub fn track_best_window(&mut self, window: u32) -> Result<(), JsError> {
+        if window == 0 {
+            return Err(JsError::new("best window: must be at least 1 episode"));
+        }
+        self.best = BestWindowTracker::new(window as usize);
+        Ok(())
+    }
+
+    /// The cheapest stretch of episodes this trainer has run since it was made, loaded or
+    /// `trackBestWindow` was called, as JSON {"last_episode", "window", "cost_per_step",
+    /// "mean_steps", "theta"}; `undefined` before the first full window.
+    #[wasm_bindgen(js_name = bestWindow)]
+    pub fn best_window(&self) -> Option<String> {
+        self.best
+            .best()
+            .and_then(|b| serde_json::to_string(&b).ok())
     }
 
     /// θ1..θ9 now.

@@ -1,7 +1,9 @@
 #![cfg(target_arch = "wasm32")]
 //! wasm-bindgen tests of the bindings (run in Node by wasm-bindgen-test-runner).
 
+use cpg_biped_core::best_window::lowest_cost_window;
 use cpg_biped_core::golden::{ht_5s_trajectory, to_hex_json};
+use cpg_biped_core::learner::EpisodeRecord;
 use cpg_biped_wasm::{calibrated_leg_offsets, learner_presets, presets, TestRun, Trainer, Walker};
 use wasm_bindgen_test::*;
 
@@ -86,6 +88,40 @@ fn trainer_runs_episodes_and_checkpoints() {
     let again = Trainer::from_checkpoint(&t.checkpoint()).unwrap();
     assert_eq!(again.theta(), t.theta());
     assert_eq!(again.episodes(), 4.0);
+}
+
+/// The trainer's best stretch is `train`'s best.json: the cheapest window of the episodes it
+/// has run (core `lowest_cost_window`), watched from `trackBestWindow` on.
+#[wasm_bindgen_test]
+fn trainer_keeps_the_cheapest_window_of_its_episodes() {
+    let mut t = Trainer::new(
+        &[0.1, -0.05, 0.02, 0.08, -0.03, 0.06, 0.01, -0.07, 0.05],
+        LEVEL,
+        3,
+        "{}",
+    )
+    .unwrap();
+    t.run_episodes(5).unwrap();
+    assert_eq!(t.best_window(), None, "no full window of 1000 episodes yet");
+    assert!(t.track_best_window(0).is_err());
+    t.track_best_window(6).unwrap();
+    let mut records: Vec<EpisodeRecord> = Vec::new();
+    for _ in 0..8 {
+        records.extend(
+            serde_json::from_str::<Vec<EpisodeRecord>>(&t.run_episodes(5).unwrap()).unwrap(),
+        );
+    }
+    let expected = lowest_cost_window(&records, 6).unwrap();
+    let best: serde_json::Value = serde_json::from_str(&t.best_window().unwrap()).unwrap();
+    assert_eq!(best, serde_json::to_value(expected).unwrap());
+    assert_eq!(best["window"], 6);
+    assert!(
+        best["last_episode"].as_u64().unwrap() >= 11,
+        "the window starts after episode 5"
+    );
+    // Episodes of different costs, so the pick is not simply the last window.
+    let costs: Vec<f64> = records.iter().map(|r| r.mean_cost).collect();
+    assert!(costs.iter().any(|&c| c != costs[0]));
 }
 
 #[wasm_bindgen_test]
