@@ -10,7 +10,7 @@
   const $ = (id) => document.getElementById(id);
   const THETA_LABELS = ["θ1", "θ2", "θ3", "θ4", "θ5", "θ6", "θ7", "θ8", "θ9 (variance)"];
   const THETA_RANGE = { min: -6, max: 6, step: 0.01 };
-  const POSTURES = ["taga", "turned"]; // values of the #posture select
+  const POSTURES = ["taga", "turned", "custom"]; // values of the #posture select
   // #slope-form value -> settings.incline, settings.anglesFrom (the core's InclineVertical
   // names, as the CLI's --angles-from)
   const SLOPE_FORMS = {
@@ -27,7 +27,7 @@
   let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
   let walker = null;
   // slopeStart: m of x, set from the core's default once the wasm is loaded (restoreSettings).
-  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", preset: "ht", learner: "default" };
+  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], preset: "ht", learner: "default" };
   let playing = false;
   let lastFrame = 0;
   let owed = 0;
@@ -220,14 +220,16 @@
    * or, if the page has no controls for it, a message says so. */
   function showCheckpointModel(json) {
     if (json === null) {
-      showError("the checkpoint trains on a model the page has no controls for (its own slope start, posture or parameters): the learner keeps it, while the walker and the test task use the page's settings");
+      showError("the checkpoint trains on a model the page has no controls for (its own terrain, posture or parameters): the learner keeps it, while the walker and the test task use the page's settings");
       return;
     }
     const model = JSON.parse(json);
     Object.assign(settings, { u0: model.u0, slope: model.slope_deg, incline: model.incline, anglesFrom: model.angles_from });
     // Level ground and the incline have no slope start: the page keeps its own.
     if (model.slope_start !== null && model.slope_deg !== 0) settings.slopeStart = model.slope_start;
-    settings.posture = model.leg_offsets.every((v) => v === 0) ? "taga" : "turned";
+    const calibrated = Array.from(wasm_bindgen.calibratedLegOffsets());
+    settings.posture = model.leg_offsets.every((v) => v === 0) ? "taga" : model.leg_offsets.every((v, i) => v === calibrated[i]) ? "turned" : "custom";
+    if (settings.posture === "custom") settings.legOffsets = model.leg_offsets.slice();
   }
 
   // ---------- settings, sliders, persistence ----------
@@ -279,6 +281,9 @@
     setSlider("slope", settings.slope);
     $("preset").value = settings.preset;
     $("posture").value = settings.posture;
+    $("custom-offsets").hidden = settings.posture !== "custom";
+    $("offset-right").value = String(+settings.legOffsets[0].toPrecision(12)); // a checkpoint's offsets are differences of angles
+    $("offset-left").value = String(+settings.legOffsets[1].toPrecision(12));
     $("slope-form").value = slopeFormOf(settings.incline, settings.anglesFrom);
     $("slope-start").value = String(settings.slopeStart);
     $("slope-start").disabled = settings.incline;
@@ -318,7 +323,18 @@
   function validSettings(s) {
     return s && Array.isArray(s.theta) && s.theta.length === 9 && s.theta.every(Number.isFinite) && s.theta[8] >= 0
       && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6 && Number.isFinite(s.slopeStart)
-      && typeof s.incline === "boolean" && anglesFromError(s.incline, s.anglesFrom) === null && POSTURES.includes(s.posture);
+      && typeof s.incline === "boolean" && anglesFromError(s.incline, s.anglesFrom) === null && POSTURES.includes(s.posture)
+      && legOffsetsError(s.legOffsets) === null;
+  }
+
+  /** Why these custom leg offsets (right, left; rad) are not valid, or null. */
+  function legOffsetsError(offsets) {
+    const max = wasm_bindgen.maxLegOffset();
+    if (!Array.isArray(offsets) || offsets.length !== 2) return `leg_offsets must be two numbers (right, left; rad), got ${JSON.stringify(offsets)}`;
+    for (const [i, leg] of [[0, "right"], [1, "left"]]) {
+      if (!Number.isFinite(offsets[i]) || Math.abs(offsets[i]) > max) return `${leg} leg offset must be a number of rad within ±${max}, got ${JSON.stringify(offsets[i])}`;
+    }
+    return null;
   }
 
   /** Why this incline and reading of its angles cannot go together, or null. */
@@ -335,15 +351,17 @@
     if (hash.has("theta")) {
       const incline = { 0: false, 1: true }[hash.get("incline") ?? 0], anglesFrom = hash.get("angles_from") ?? "slope-normal";
       const slopeStart = hash.has("slope_start") ? Number(hash.get("slope_start")) : defaultSlopeStart;
-      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", preset: "custom", learner: "default" };
+      const legOffsets = hash.has("leg_offsets") ? hash.get("leg_offsets").split(",").map(Number) : [0, 0];
+      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, preset: "custom", learner: "default" };
       if (s.theta.length === 8) s.theta.push(0);
       if (validSettings(s)) { settings = s; return; }
-      showError("the link's θ, u0, slope, slope_start, incline, angles_from or posture is not valid; using the defaults");
+      showError("the link's θ, u0, slope, slope_start, incline, angles_from, posture or leg_offsets is not valid; using the defaults");
     }
     try {
       const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
       if (s && s.slopeStart === undefined) s.slopeStart = defaultSlopeStart; // saved before the slope-start choice
       if (s && s.posture === undefined) s.posture = "taga"; // saved before the posture choice
+      if (s && s.legOffsets === undefined) s.legOffsets = [0, 0]; // saved before custom offsets
       if (s && s.incline === undefined) s.incline = false; // saved before the slope-form choice
       if (s && s.anglesFrom === undefined) s.anglesFrom = "slope-normal"; // saved before the angles-from choice
       if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
@@ -352,10 +370,11 @@
   }
 
   // ---------- the walker ----------
-  /** Leg offsets (right, left; rad) of the chosen initial posture: MODEL.md's, or turned as
-   * calibrated in docs/results.md §2 (the values come from the core). */
+  /** Leg offsets (right, left; rad) of the chosen initial posture: MODEL.md's, turned as
+   * calibrated in docs/results.md §2 (the values come from the core), or the custom ones. */
   function legOffsets() {
-    return settings.posture === "turned" ? wasm_bindgen.calibratedLegOffsets() : new Float64Array(2);
+    if (settings.posture === "turned") return wasm_bindgen.calibratedLegOffsets();
+    return settings.posture === "custom" ? Float64Array.from(settings.legOffsets) : new Float64Array(2);
   }
 
   /** The model choices for the walker, the learner and the test task (wasm's `model` JSON). */
@@ -653,7 +672,8 @@
   }
 
   function shareLink() {
-    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&slope_start=${settings.slopeStart}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`;
+    const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&slope_start=${settings.slopeStart}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`
+      + (settings.posture === "custom" ? `&leg_offsets=${settings.legOffsets.join(",")}` : "");
     history.replaceState(null, "", "#" + hash);
     const field = $("share-url");
     field.hidden = false;
@@ -663,6 +683,26 @@
   }
 
   // ---------- wiring ----------
+  /** A number field of the model, in `unit`: on a change, `problem(value, text)` says what is
+   * wrong with it (or null); then the field keeps `current()` and a message says why, else
+   * `apply(value)` and the walker starts again on the new model. */
+  function modelField(id, unit, current, problem, apply) {
+    $(id).onchange = () => {
+      const field = $(id), v = field.value === "" ? NaN : Number(field.value);
+      const why = problem(v, field.value);
+      if (why) {
+        showError(`${why}; it stays ${current()}${unit}`);
+        field.value = String(current());
+        return;
+      }
+      clearError();
+      apply(v);
+      trainerFresh = true;
+      resetWalker();
+      persist();
+    };
+  }
+
   function wire() {
     $("play").onclick = () => { if (walker.fallen()) resetWalker(); setPlaying(!playing); };
     $("step").onclick = () => { setPlaying(false); stepWalker(1); updateReadouts(); draw(); };
@@ -671,6 +711,7 @@
     $("perturb").onchange = resetWalker;
     $("posture").onchange = () => {
       settings.posture = $("posture").value;
+      $("custom-offsets").hidden = settings.posture !== "custom";
       trainerFresh = true;
       resetWalker();
       persist();
@@ -682,19 +723,14 @@
       resetWalker();
       persist();
     };
-    $("slope-start").onchange = () => {
-      const field = $("slope-start"), v = field.value === "" ? NaN : Number(field.value);
-      if (!Number.isFinite(v)) {
-        showError(`slope start: enter a position in metres, got ${JSON.stringify(field.value)}; it stays ${settings.slopeStart} m`);
-        field.value = String(settings.slopeStart);
-        return;
-      }
-      clearError();
-      settings.slopeStart = v;
-      trainerFresh = true;
-      resetWalker();
-      persist();
-    };
+    const withOffset = (i, v) => settings.legOffsets.map((old, k) => (k === i ? v : old));
+    for (const [id, i] of [["offset-right", 0], ["offset-left", 1]]) {
+      modelField(id, "", () => settings.legOffsets[i], (v) => legOffsetsError(withOffset(i, v)),
+        (v) => { settings.legOffsets = withOffset(i, v); });
+    }
+    modelField("slope-start", " m", () => settings.slopeStart,
+      (v, text) => (Number.isFinite(v) ? null : `slope start: enter a position in metres, got ${JSON.stringify(text)}`),
+      (v) => { settings.slopeStart = v; });
     $("learner").onchange = () => {
       settings.learner = $("learner").value;
       trainerFresh = true;
@@ -709,7 +745,7 @@
       resetWalker();
       persist();
     };
-    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture }, null, 2));
+    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()) }, null, 2));
     $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
       const theta = thetaFromJson(json);
       const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
@@ -725,8 +761,12 @@
       const anglesProblem = anglesFromError(incline, anglesFrom);
       if (anglesProblem) throw new Error(anglesProblem);
       if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
+      // A custom posture needs its offsets; the other two have theirs.
+      const offsets = posture === "custom" ? json.leg_offsets : settings.legOffsets;
+      const offsetsProblem = legOffsetsError(offsets);
+      if (offsetsProblem) throw new Error(offsetsProblem);
       clearError();
-      settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture;
+      settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice();
       applyTheta(theta); // syncs the controls, posture and slope form included
       resetWalker();
     });

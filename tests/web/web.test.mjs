@@ -190,11 +190,19 @@ for (const [scheme, url] of Object.entries(targets)) {
       ["angles.json", { angles_from: "up" }, /angles\.json.*angles_from must be one of slope-normal, gravity, got "up"/],
       ["profile-gravity.json", { incline: false, angles_from: "gravity" }, /profile-gravity\.json.*angles_from "gravity" needs incline true/],
       ["start.json", { slope_start: "far" }, /start\.json.*slope_start must be a number of metres, got "far"/],
+      ["legs.json", { posture: "custom" }, /legs\.json.*leg_offsets must be two numbers \(right, left; rad\), got undefined/],
+      ["legs-far.json", { posture: "custom", leg_offsets: [0, -0.7] }, /legs-far\.json.*left leg offset must be a number of rad within ±0.5, got -0.7/],
     ]) {
       await page.setInputFiles("#load-theta", { name, mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, ...bad })) });
       await page.waitForFunction((m) => new RegExp(m).test(document.getElementById("error").textContent), message.source);
       assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings()), loaded);
     }
+    // A custom posture comes with its offsets.
+    await page.setInputFiles("#load-theta", { name: "custom.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, posture: "custom", leg_offsets: [-0.02, 0.03] })) });
+    await page.waitForFunction(() => window.cpgBiped.settings().posture === "custom");
+    assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings().legOffsets), [-0.02, 0.03]);
+    assert.equal(await page.inputValue("#offset-left"), "0.03");
+    await page.selectOption("#posture", "turned");
     // A file saved before the angles-from choice, with an incline, reads it from the normal.
     await page.setInputFiles("#load-theta", { name: "older.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, incline: true })) });
     await page.waitForFunction(() => window.cpgBiped.settings().anglesFrom === "slope-normal");
@@ -253,6 +261,19 @@ test("http: the start posture turns the legs; the test task matches the CLI's", 
   assert.equal(tagaCount, cli([]), "MODEL.md's posture: page and CLI differ");
   assert.equal(turnedCount, cli(["--leg-offsets=-0.08,-0.04"]), "turned posture: page and CLI differ");
   assert.ok(turnedCount >= tagaCount + 6, `${tagaCount} -> ${turnedCount}`);
+  // Offsets of one's own: the CLI's --leg-offsets; a value beyond ±0.5 rad is refused.
+  await page.selectOption("#posture", "custom");
+  await setNumber(page, "offset-right", -0.04);
+  await setNumber(page, "offset-left", 0.04);
+  assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings().legOffsets), [-0.04, 0.04]);
+  const custom = await page.evaluate(() => window.cpgBiped.physical());
+  assert.ok(Math.abs(custom[2] - (taga[2] - 0.04)) < 1e-12 && Math.abs(custom[3] - (taga[3] + 0.04)) < 1e-12);
+  assert.equal(await testTask(), cli(["--leg-offsets=-0.04,0.04"]), "custom posture: page and CLI differ");
+  await setNumber(page, "offset-left", 0.6);
+  assert.match(await page.textContent("#error"), /^left leg offset must be a number of rad within ±0.5, got 0.6; it stays 0.04/);
+  assert.equal(await page.inputValue("#offset-left"), "0.04");
+  assert.match(await page.evaluate(() => { document.getElementById("share").click(); return location.hash; }), /posture=custom&leg_offsets=-0.04,0.04/);
+  await page.selectOption("#posture", "turned");
   assert.match(await page.evaluate(() => { document.getElementById("share").click(); return location.hash; }), /posture=turned/);
   assert.deepEqual(errors, []);
   await page.close();
@@ -445,15 +466,27 @@ test("http: a loaded checkpoint shows its slope and posture, or says the page ca
   assert.equal(await page.isHidden("#error"), true);
 
   // A height-profile slope from another start: the page shows that start too.
-  await load("later.json", cliCheckpoint("--slope", "-5.7", "--slope-start", "2"));
+  await load("start.json", cliCheckpoint("--slope", "-5.7", "--slope-start", "2"));
   await page.waitForFunction(() => window.cpgBiped.settings().slope === -5.7);
-  const later = await page.evaluate(() => window.cpgBiped.settings());
-  assert.deepEqual([later.incline, later.slopeStart, later.posture], [false, 2, "taga"]);
+  const started = await page.evaluate(() => window.cpgBiped.settings());
+  assert.deepEqual([started.incline, started.slopeStart, started.posture], [false, 2, "taga"]);
   assert.equal(await page.inputValue("#slope-form"), "profile");
   assert.equal(await page.inputValue("#slope-start"), "2");
   assert.equal(await page.isHidden("#error"), true);
 
-  await load("elsewhere.json", cliCheckpoint("--slope", "2.9", "--leg-offsets=-0.04,0"));
+  // Legs turned by other offsets: the page's custom posture, with the walker's hip bit for bit.
+  const legs = cliCheckpoint("--slope", "2.9", "--leg-offsets=-0.04,0.02");
+  await load("legs.json", legs);
+  await page.waitForFunction(() => window.cpgBiped.settings().posture === "custom");
+  assert.equal(await page.isHidden("#custom-offsets"), false);
+  assert.ok(Math.abs(Number(await page.inputValue("#offset-right")) + 0.04) < 1e-12);
+  assert.ok(Math.abs(Number(await page.inputValue("#offset-left")) - 0.02) < 1e-12);
+  assert.equal(await page.evaluate(() => window.cpgBiped.physical()[1]), JSON.parse(legs).model.posture.hip_height);
+  const later = await page.evaluate(() => window.cpgBiped.settings());
+  assert.equal(later.slope, 2.9);
+  assert.equal(await page.isHidden("#error"), true);
+
+  await load("elsewhere.json", cliCheckpoint("--slope", "8"));
   await page.waitForSelector("#error:not([hidden])");
   assert.match(await page.textContent("#error"), /no controls for.*the learner keeps it/);
   // θ is the checkpoint's; the model controls are unchanged.
@@ -462,6 +495,7 @@ test("http: a loaded checkpoint shows its slope and posture, or says the page ca
   assert.deepEqual(kept, before);
   assert.equal(await page.inputValue("#slope-form"), "profile");
 
+  assert.equal(await page.inputValue("#posture"), "custom");
   // Later tests on this origin start from level ground and MODEL.md's posture and slope start.
   await setRange(page, "slope", 0);
   await setNumber(page, "slope-start", 0.5);

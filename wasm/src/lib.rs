@@ -5,7 +5,7 @@
 use cpg_biped_core::best_window::{BestWindowTracker, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::evaluate::{TestTally, TestTask, Trial};
 use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset};
-use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
+use cpg_biped_core::params::{CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
 use cpg_biped_core::terrain::{InclineVertical, DEFAULT_SLOPE_START_X};
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use serde::{Deserialize, Serialize};
@@ -104,8 +104,9 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
 
 /// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain
 /// (level ground as a slope of 0° from the default x = 0.5 m; no general profile) with |slope|
-/// within the slider's 6°; its u0; MODEL.md's or the calibrated posture; every other
-/// parameter at its default. `None` for any other model.
+/// within the slider's 6°; its u0; a posture with MODEL.md's legs turned (as `--leg-offsets`
+/// does: MODEL.md's own, the calibrated one, or any other); every other parameter at its
+/// default. `None` for any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
     let (slope_deg, slope_start, incline, angles_from) = match &m.terrain {
         Terrain::Level => (
@@ -126,7 +127,13 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
     if slope_deg.abs() > 6.0 {
         return None;
     }
-    [[0.0, 0.0], CALIBRATED_LEG_OFFSETS]
+    // The offsets of m's legs from MODEL.md's (exact: the angles are within a factor of 2).
+    let taga = ModelParams::default().posture;
+    let turned = [
+        m.posture.right_leg_angle - taga.right_leg_angle,
+        m.posture.left_leg_angle - taga.left_leg_angle,
+    ];
+    [[0.0, 0.0], CALIBRATED_LEG_OFFSETS, turned]
         .into_iter()
         .map(|leg_offsets| PageModel {
             u0: m.oscillator.u0,
@@ -173,6 +180,12 @@ pub fn default_slope_start() -> f64 {
 #[wasm_bindgen(js_name = defaultBestWindow)]
 pub fn default_best_window() -> u32 {
     DEFAULT_BEST_WINDOW as u32
+}
+
+/// The largest leg offset of the initial posture, rad (either sign).
+#[wasm_bindgen(js_name = maxLegOffset)]
+pub fn max_leg_offset() -> f64 {
+    MAX_LEG_OFFSET
 }
 
 /// The leg offsets (right, left; rad) calibrated on the paper's level-ground cells.
@@ -519,7 +532,12 @@ mod tests {
                 "incline": start.is_none(), "angles_from": angles, "leg_offsets": offsets})
             .to_string()
         };
-        for offsets in [[0.0, 0.0], CALIBRATED_LEG_OFFSETS] {
+        for offsets in [
+            [0.0, 0.0],
+            CALIBRATED_LEG_OFFSETS,
+            [-0.02, 0.0],
+            [0.1, -0.3],
+        ] {
             for (slope, start, angles) in [
                 (0.0, Some(0.5), "slope-normal"),
                 (-2.9, Some(0.5), "slope-normal"),
@@ -540,14 +558,11 @@ mod tests {
         };
         let mut steep = page.clone();
         steep.terrain = Terrain::slope(8.0);
-        let mut other_legs = page.clone();
-        other_legs.posture = page
-            .posture
-            .with_leg_offsets([-0.02, 0.0], ["r", "l"], &page.body)
-            .unwrap();
         let mut finer = page.clone();
         finer.timing.dt = 5e-5;
-        for m in [profile, steep, other_legs, finer] {
+        let mut stooped = page.clone();
+        stooped.posture.hip_height -= 0.01;
+        for m in [profile, steep, finer, stooped] {
             assert_eq!(page_model_of(&m), None, "{:?}", m.terrain);
         }
     }
