@@ -1,9 +1,8 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
 use crate::arg_checks::{at_least_one, positive_seconds};
-use crate::drive_args::DriveArgs;
 use crate::files::{read_theta, write_json_atomic};
-use crate::posture_args::{offset_legs, parse_leg_offsets};
+use crate::model_args::ModelArgs;
 use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
@@ -57,11 +56,7 @@ pub struct EvaluateArgs {
     #[command(flatten)]
     terrain: TerrainArgs,
     #[command(flatten)]
-    drive: DriveArgs,
-    /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
-    /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
-    #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
-    leg_offsets: Option<[f64; 2]>,
+    model: ModelArgs,
     /// Half-width of the initial leg-angle perturbation, rad [default: posture.perturbation].
     #[arg(long, allow_negative_numbers = true)]
     perturbation: Option<f64>,
@@ -79,8 +74,7 @@ pub struct EvaluateArgs {
 fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
     m.terrain = args.terrain.terrain_with_slope(slope)?;
-    args.drive.apply(&mut m)?;
-    offset_legs(&mut m, args.leg_offsets)?;
+    args.model.apply(&mut m)?;
     if let Some(p) = args.perturbation {
         m.posture.perturbation = p;
     }
@@ -132,8 +126,8 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             "theta": theta.0,
             "limit_s": args.limit,
             "perturbation_rad": m.posture.perturbation,
-            "leg_offsets_rad": args.leg_offsets,
-            "u0": args.drive.u0,
+            "leg_offsets_rad": args.model.leg_offsets,
+            "u0": args.model.u0,
             "seed": args.seed,
             "wall_time_s": secs,
         });
@@ -178,7 +172,7 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
                 serde_json::json!({"terrain": name, "slope_deg": slope, "paper": [pht, prl], "ours": ours})
             })
             .collect();
-        let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "u0": args.drive.u0, "rows": cells, "wall_time_s": secs});
+        let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "u0": args.model.u0, "rows": cells, "wall_time_s": secs});
         args.terrain.add_form_to_json(&mut v); // each row has its own slope_deg
         outln!("{v}");
     } else {
@@ -187,7 +181,7 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
             args.trials,
             args.limit,
             args.seed,
-            args.drive.u0,
+            args.model.u0,
             args.terrain.describe()
         );
         outln!(
@@ -361,7 +355,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         "mean_walk_time_s": best.mean_walk_time_s,
         "limit_s": limit,
         "seed": seed,
-        "leg_offsets_rad": args.leg_offsets,
+        "leg_offsets_rad": args.model.leg_offsets,
         "perturbation_rad": m.posture.perturbation,
         "selected_by": selected_by,
     });

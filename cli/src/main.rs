@@ -4,9 +4,9 @@
 mod output;
 
 mod arg_checks;
-mod drive_args;
 mod evaluate;
 mod files;
+mod model_args;
 mod plot;
 mod posture_args;
 mod simulate;

@@ -1,8 +1,7 @@
 //! `cpg-biped simulate`.
 
 use crate::arg_checks::positive_seconds;
-use crate::drive_args::DriveArgs;
-use crate::posture_args::{offset_legs, parse_leg_offsets};
+use crate::model_args::ModelArgs;
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::actor::parse_theta_weights;
@@ -21,13 +20,9 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     variance: f64,
     #[command(flatten)]
-    drive: DriveArgs,
+    model: ModelArgs,
     #[command(flatten)]
     terrain: TerrainArgs,
-    /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
-    /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
-    #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
-    leg_offsets: Option<[f64; 2]>,
     /// Model time to simulate, s.
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     duration: f64,
@@ -58,11 +53,10 @@ const CSV_HEADER: &str = "time_s,x1,h1,a2,a3,a4,a5,dx1,dh1,da2,da3,da4,da5,conta
 
 pub fn run(args: SimulateArgs) -> Result<(), String> {
     let mut params = ModelParams::default();
-    args.drive.apply(&mut params)?;
     params.timing.dt = args.dt;
     params.passive.knee_stop = args.knee_stop;
     params.terrain = args.terrain.terrain()?;
-    offset_legs(&mut params, args.leg_offsets)?;
+    args.model.apply(&mut params)?;
     params.validate().map_err(|e| format!("{e}"))?;
     let theta = Theta::new(args.theta, args.variance);
     theta
@@ -126,7 +120,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
             args.theta,
             args.variance,
             args.terrain.slope_label(),
-            args.drive.u0
+            args.model.u0
         );
         match summary.fall_time_s {
             Some(t) => {

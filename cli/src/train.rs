@@ -2,10 +2,9 @@
 //! best.json.
 
 use crate::arg_checks::at_least_one;
-use crate::drive_args::DriveArgs;
 use crate::files::{read_checkpoint, read_theta, write_atomic, write_json_atomic};
+use crate::model_args::ModelArgs;
 use crate::plot::plot_curve;
-use crate::posture_args::{offset_legs, parse_leg_offsets};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::best_window::{lowest_cost_window, DEFAULT_BEST_WINDOW};
@@ -34,11 +33,7 @@ pub struct TrainArgs {
     #[command(flatten)]
     terrain: TerrainArgs,
     #[command(flatten)]
-    drive: DriveArgs,
-    /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
-    /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
-    #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
-    leg_offsets: Option<[f64; 2]>,
+    model: ModelArgs,
     /// Seed of every random draw of the run.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -166,8 +161,7 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
 fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
     let mut model = ModelParams::default();
     model.terrain = args.terrain.terrain()?;
-    args.drive.apply(&mut model)?;
-    offset_legs(&mut model, args.leg_offsets)?;
+    args.model.apply(&mut model)?;
     model.validate().map_err(|e| e.to_string())?;
     let params = match args.learner.as_deref() {
         None => LearnerParams::default(),
