@@ -286,7 +286,7 @@
     $("offset-left").value = String(+settings.legOffsets[1].toPrecision(12));
     $("slope-form").value = slopeFormOf(settings.incline, settings.anglesFrom);
     $("slope-start").value = String(settings.slopeStart);
-    $("slope-start").disabled = settings.incline;
+    lockLearnerControls();
     $("learner").value = settings.learner;
   }
 
@@ -579,7 +579,7 @@
   /** The learner's cheapest stretch of episodes so far (core CostWindow), or null. */
   function showBest(best) {
     bestStretch = best;
-    $("use-best").disabled = !best;
+    $("use-best").disabled = !best || training;
     $("best-info").textContent = best
       ? `episodes ${best.last_episode - best.window + 1}–${best.last_episode}: ${best.cost_per_step.toFixed(4)} per step, ${best.mean_steps.toFixed(0)} steps to failure`
       : "";
@@ -597,6 +597,18 @@
     training = on;
     $("train-toggle").textContent = on ? "Stop training" : "Start training";
     $("train-toggle").classList.toggle("running", on);
+    lockLearnerControls();
+  }
+
+  /** While training, the learner sets θ and keeps its model and hyper-parameters, so the
+   * controls of those are off; the slope start is off on the incline, which has none. */
+  function lockLearnerControls() {
+    const ids = ["preset", "posture", "offset-right", "offset-left", "slope-form", "learner", "load-theta"];
+    for (const id of ids) $(id).disabled = training;
+    for (const input of $("sliders").querySelectorAll("input")) input.disabled = training;
+    $("slope-start").disabled = training || settings.incline;
+    $("use-best").disabled = training || !bestStretch;
+    $("sliders").title = training ? "The learner sets θ while it trains: stop training to change θ or the model" : "";
   }
 
   function toggleTraining() {
@@ -718,7 +730,7 @@
     };
     $("slope-form").onchange = () => {
       Object.assign(settings, SLOPE_FORMS[$("slope-form").value]);
-      $("slope-start").disabled = settings.incline;
+      lockLearnerControls();
       trainerFresh = true;
       resetWalker();
       persist();

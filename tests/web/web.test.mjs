@@ -124,7 +124,12 @@ for (const [scheme, url] of Object.entries(targets)) {
       latencies.push(Date.now() - start);
     }
     await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 50, null, { timeout: 60000 });
+    // The learner sets θ and keeps its model while it trains: their controls are off.
+    const learnerControls = ["#theta-1", "#theta-9", "#slope", "#u0", "#preset", "#posture", "#slope-form", "#slope-start", "#learner", "#load-theta"];
+    for (const id of learnerControls) assert.equal(await page.isDisabled(id), true, `${id} is on while training`);
+    assert.equal(await page.isDisabled("#test"), false, "the test task runs beside training");
     await page.click("#train-toggle");
+    for (const id of learnerControls) assert.equal(await page.isDisabled(id), false, `${id} is off after Stop`);
     assert.ok(Math.max(...latencies) < 200, `click latencies ${latencies} ms`);
     assert.ok((await num(page, "eps-rate")) > 0);
     const drawn = await page.locator("#curve-steps").screenshot();
