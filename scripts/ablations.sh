@@ -395,3 +395,16 @@ for u0 in 4.5 4.75 5 5.25 5.5 5.75 6 6.5; do
     done
   done
 done
+# §3.21 (fifteenth session): eq. 14's critic read directly at a slow rate (the preset slow-td):
+# one stage of 250,000 episodes from θ ≈ 0, and the chain with re-training.
+for seed in 1 2 3; do
+  $B train --from random --episodes 250000 --seed "$seed" --out "$OUT/slow-td-one-stage-seed$seed" \
+    --learner slow-td --quiet
+  for f in checkpoint best; do
+    echo "slow-td one stage seed $seed $f: $($B evaluate --theta "$OUT/slow-td-one-stage-seed$seed/$f.json" --variance 0.01 --limit 1000)" \
+      | tee -a "$OUT/summary.txt"
+  done
+done
+for seed in 6 9; do
+  CRITIC=slow-td RETRAIN=50000 bash scripts/from_zero.sh "$seed" "$OUT/from-zero-chain" | tee -a "$OUT/summary.txt"
+done

@@ -4,7 +4,7 @@
 # the first stage ends with a second-stage critic, optionally a re-training with a fresh critic
 # (the paper's Fig. 8); after each stage the test task (100 trials, limit 1000 s, θ9 = 0.01) of
 # the last θ and of best.json.
-# Usage: [CRITIC=lstd|td-averaged] [RETRAIN=EPISODES] [RETRAIN_SEED=1] \
+# Usage: [CRITIC=lstd|td-averaged|slow-td] [RETRAIN=EPISODES] [RETRAIN_SEED=1] \
 #   bash scripts/from_zero.sh [STAGE2_SEED=9] [OUT=runs/from-zero-chain] [EPISODES1=200000] [EPISODES2=50000]
 # CRITIC=lstd (default, §3.8): the least-squares critic, λ = 0.99. Stage-2 seed 9 walks 900 s
 #   (90 of 100 trials to 1000 s), seed 7 206 s; most other seeds 2.5-10 s.
@@ -13,6 +13,11 @@
 #   seeds tried 0.9-4.6 s. Its re-training (§3.13) warms the fresh critic up for 4,000
 #   episodes (LSTD's, §3.10, for 1,000); `CRITIC=td-averaged RETRAIN=50000 bash
 #   scripts/from_zero.sh 6` ends at 1000 s in 100 of 100 trials (RETRAIN_SEED=2 loses it).
+# CRITIC=slow-td (§3.21): eq. 14's TD critic read directly by the actor, as MODEL.md writes
+#   the learner, at λ = 0.99 and a slow rate γ = 0.002 (the preset slow-td, here after the
+#   chain's first stage). `CRITIC=slow-td RETRAIN=50000 bash scripts/from_zero.sh 6` walks
+#   5.5 s after stage 2 and 987 s after the re-training (97 of 100 trials to 1000 s); seed 9
+#   4.2 s, then 85.7 s. Its re-training warms the fresh critic up for 4,000 episodes.
 # About 20 min for stage 1 on an idle 2-core machine (reused if already there), 6-24 min for
 # stage 2, 13 min per 50,000 re-training episodes.
 set -euo pipefail
@@ -27,7 +32,8 @@ case "$critic" in
   lstd) options='"lstd_critic":true,"trace_decay":0.99' retrain_learner="$out/stage2-lstd.json" ;;
   td-averaged) options='"trace_decay":0.99,"critic_rate":0.01,"critic_averaging_episodes":4000'
     retrain_learner=averaged-td ;;
-  *) echo "CRITIC must be lstd or td-averaged, not '$critic'" >&2; exit 2 ;;
+  slow-td) options='"trace_decay":0.99,"critic_rate":0.002' retrain_learner="$out/retrain-slow-td.json" ;;
+  *) echo "CRITIC must be lstd, td-averaged or slow-td, not '$critic'" >&2; exit 2 ;;
 esac
 case "$retrain" in
   '' | *[!0-9]*) echo "RETRAIN must be a whole number of episodes, not '$retrain'" >&2; exit 2 ;;
@@ -36,6 +42,7 @@ cargo build -q --release -p cpg-biped-cli
 mkdir -p "$out"
 echo "{$held}" > "$out/stage1.json"
 echo "{$options,$held,\"critic_warmup_episodes\":1000}" > "$out/stage2-$critic.json"
+echo "{$options,$held,\"critic_warmup_episodes\":4000}" > "$out/retrain-$critic.json"
 test_task() {
   for f in checkpoint best; do
     [ -f "$1/$f.json" ] || continue

@@ -177,15 +177,24 @@ pub enum LearnerPreset {
     /// its r averaged over 4,000 critic episodes (§3.12), β = 3e-5, θ9 held at 0.1, and
     /// 4,000 critic-only episodes first.
     AveragedTd,
+    /// docs/results.md §3.21: MODEL.md section 10's learner as it is (eq. 14's TD critic read
+    /// directly by the actor), with λ = 0.99, a slow critic rate γ = 0.002, β = 3e-5, θ9 held
+    /// at 0.1 (its floor raised to the default ceiling) and 1,000 critic-only episodes first.
+    SlowTd,
 }
 
 impl LearnerPreset {
-    pub const ALL: [LearnerPreset; 2] = [LearnerPreset::Default, LearnerPreset::AveragedTd];
+    pub const ALL: [LearnerPreset; 3] = [
+        LearnerPreset::Default,
+        LearnerPreset::AveragedTd,
+        LearnerPreset::SlowTd,
+    ];
     /// The preset's name as the CLI and the page spell it.
     pub fn name(self) -> &'static str {
         match self {
             LearnerPreset::Default => "default",
             LearnerPreset::AveragedTd => "averaged-td",
+            LearnerPreset::SlowTd => "slow-td",
         }
     }
     /// Every preset name, comma-separated, for error messages.
@@ -202,6 +211,15 @@ impl LearnerPreset {
                 variance_floor: 0.1,
                 variance_ceiling: 0.1,
                 critic_warmup_episodes: 4000,
+                actor_rate: 3e-5,
+                ..LearnerParams::default()
+            },
+            LearnerPreset::SlowTd => LearnerParams {
+                trace_decay: 0.99,
+                critic_rate: 0.002,
+                variance_floor: 0.1,
+                variance_ceiling: 0.1,
+                critic_warmup_episodes: 1000,
                 actor_rate: 3e-5,
                 ..LearnerParams::default()
             },

@@ -494,6 +494,13 @@ fn learner_presets_parse_by_name_and_validate() {
         assert_eq!((r.phase, r.theta), (Phase::Critic, start));
     }
     assert!(l.state().critic.norm() > 0.0);
+    // "slow-td" is MODEL.md section 10's learner with other rates: eq. 14's critic read
+    // directly, no averaged or least-squares critic, no extra terms (docs/results.md §3.21).
+    let slow = LearnerPreset::SlowTd.params();
+    let file = r#"{"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":1000,"actor_rate":3e-5}"#;
+    assert_eq!(slow, serde_json::from_str::<LearnerParams>(file).unwrap());
+    assert!(!slow.lstd_critic && slow.critic_averaging_episodes == 0);
+    assert!(!slow.natural_gradient && !slow.value_baseline && slow.fall_penalty == 0.0);
 }
 
 #[test]
