@@ -60,11 +60,6 @@ impl BestWindowTracker {
         }
     }
 
-    /// Episodes per window.
-    pub fn window(&self) -> usize {
-        self.window
-    }
-
     /// Takes the next episode; the window ending at it becomes the best if it is at least as
     /// cheap per step as the best so far.
     pub fn push(&mut self, r: &EpisodeRecord) {

@@ -127,13 +127,16 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
     if slope_deg.abs() > 6.0 {
         return None;
     }
-    // The offsets of m's legs from MODEL.md's (exact: the angles are within a factor of 2).
+    // The offsets of m's legs from MODEL.md's (exact: the angles are within a factor of 2;
+    // [0, 0] for MODEL.md's posture). The calibrated offsets are tried first, so that a
+    // posture turned by them shows as the page's "legs turned" rather than as their
+    // differences, which may differ from them in the last bit.
     let taga = ModelParams::default().posture;
     let turned = [
         m.posture.right_leg_angle - taga.right_leg_angle,
         m.posture.left_leg_angle - taga.left_leg_angle,
     ];
-    [[0.0, 0.0], CALIBRATED_LEG_OFFSETS, turned]
+    [CALIBRATED_LEG_OFFSETS, turned]
         .into_iter()
         .map(|leg_offsets| PageModel {
             u0: m.oscillator.u0,
