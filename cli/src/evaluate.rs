@@ -126,11 +126,10 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             "theta": theta.0,
             "limit_s": args.limit,
             "perturbation_rad": m.posture.perturbation,
-            "leg_offsets_rad": args.model.leg_offsets,
-            "u0": args.model.u0,
             "seed": args.seed,
             "wall_time_s": secs,
         });
+        args.model.add_to_json(&mut v);
         args.terrain.add_to_json(&mut v);
         outln!("{v}");
     } else {
@@ -172,16 +171,17 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
                 serde_json::json!({"terrain": name, "slope_deg": slope, "paper": [pht, prl], "ours": ours})
             })
             .collect();
-        let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "u0": args.model.u0, "rows": cells, "wall_time_s": secs});
+        let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "rows": cells, "wall_time_s": secs});
+        args.model.add_to_json(&mut v);
         args.terrain.add_form_to_json(&mut v); // each row has its own slope_deg
         outln!("{v}");
     } else {
         outln!(
-            "Table {n}: successes of {} trials, {} s limit, θ9 = {variance}, seed {}, u0 {}, {}",
+            "Table {n}: successes of {} trials, {} s limit, θ9 = {variance}, seed {}, {}, {}",
             args.trials,
             args.limit,
             args.seed,
-            args.model.u0,
+            args.model.describe(),
             args.terrain.describe()
         );
         outln!(
@@ -355,10 +355,10 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         "mean_walk_time_s": best.mean_walk_time_s,
         "limit_s": limit,
         "seed": seed,
-        "leg_offsets_rad": args.model.leg_offsets,
         "perturbation_rad": m.posture.perturbation,
         "selected_by": selected_by,
     });
+    args.model.add_to_json(&mut tested);
     args.terrain.add_to_json(&mut tested);
     let tested_path = dir.join("tested.json");
     write_json_atomic(&tested_path, &tested)?;

@@ -1,12 +1,12 @@
 //! The model options besides the terrain, shared by `simulate`, `train` and `evaluate`:
-//! `--u0` and `--leg-offsets`.
+//! `--u0`, `--leg-offsets`, `--dt` and `--knee-stop`.
 
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use clap::Args;
-use cpg_biped_core::params::OscillatorParams;
-use cpg_biped_core::ModelParams;
+use cpg_biped_core::params::{OscillatorParams, PassiveParams, TimingParams};
+use cpg_biped_core::{KneeStop, ModelParams};
 
-/// `--u0 U0 [--leg-offsets DR,DL]`.
+/// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S`.
 #[derive(Args, Debug, Clone, Copy)]
 pub struct ModelArgs {
     /// Tonic drive u0 of the oscillators, the gait's speed parameter (MODEL.md section 4).
@@ -16,15 +16,51 @@ pub struct ModelArgs {
     /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
     #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
     pub leg_offsets: Option<[f64; 2]>,
+    /// RK4 step, s; must divide the 0.01 s control interval (MODEL.md section 7).
+    #[arg(long, default_value_t = TimingParams::default().dt, allow_negative_numbers = true)]
+    pub dt: f64,
+    /// Knee stop variant: smooth or as-printed (MODEL.md section 2; as-printed needs
+    /// `--dt 1e-5`).
+    #[arg(long, default_value_t = PassiveParams::default().knee_stop)]
+    pub knee_stop: KneeStop,
 }
 
 impl ModelArgs {
-    /// Sets `model`'s u0 and turns its legs; errors name the option.
+    /// Sets `model`'s u0, RK4 step and knee stop, and turns its legs; errors name the option
+    /// (`ModelParams::validate` then checks the step as `timing.dt`).
     pub fn apply(&self, model: &mut ModelParams) -> Result<(), String> {
         if !self.u0.is_finite() {
             return Err(format!("--u0: must be finite, got {}", self.u0));
         }
         model.oscillator.u0 = self.u0;
+        model.timing.dt = self.dt;
+        model.passive.knee_stop = self.knee_stop;
         offset_legs(model, self.leg_offsets)
+    }
+
+    /// These options for a human header: `u0 5.5, dt 0.0001 s, smooth knee stop`.
+    pub fn describe(&self) -> String {
+        let legs = match self.leg_offsets {
+            Some([dr, dl]) => format!(", legs turned by {dr},{dl} rad"),
+            None => String::new(),
+        };
+        format!(
+            "u0 {}, dt {} s, {} knee stop{legs}",
+            self.u0, self.dt, self.knee_stop
+        )
+    }
+
+    /// Adds these options to a JSON result object: `u0`, `leg_offsets_rad` (null for
+    /// MODEL.md's posture), `dt_s` and `knee_stop`.
+    pub fn add_to_json(&self, result: &mut serde_json::Value) {
+        if let Some(members) = result.as_object_mut() {
+            members.insert("u0".into(), self.u0.into());
+            members.insert(
+                "leg_offsets_rad".into(),
+                serde_json::json!(self.leg_offsets),
+            );
+            members.insert("dt_s".into(), self.dt.into());
+            members.insert("knee_stop".into(), self.knee_stop.to_string().into());
+        }
     }
 }

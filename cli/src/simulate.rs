@@ -6,7 +6,7 @@ use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::actor::parse_theta_weights;
 use cpg_biped_core::run::{simulate_with, RunConfig};
-use cpg_biped_core::{KneeStop, ModelParams, Theta};
+use cpg_biped_core::{ModelParams, Theta};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -32,12 +32,6 @@ pub struct SimulateArgs {
     /// Randomise the initial leg angles (uniform within ±posture.perturbation).
     #[arg(long)]
     perturb: bool,
-    /// RK4 step, s; must divide the 0.01 s control interval.
-    #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
-    dt: f64,
-    /// Knee stop variant: smooth or as-printed.
-    #[arg(long, default_value = "smooth")]
-    knee_stop: KneeStop,
     /// Stop at the first fall instead of simulating the whole duration.
     #[arg(long)]
     stop_on_fall: bool,
@@ -53,8 +47,6 @@ const CSV_HEADER: &str = "time_s,x1,h1,a2,a3,a4,a5,dx1,dh1,da2,da3,da4,da5,conta
 
 pub fn run(args: SimulateArgs) -> Result<(), String> {
     let mut params = ModelParams::default();
-    params.timing.dt = args.dt;
-    params.passive.knee_stop = args.knee_stop;
     params.terrain = args.terrain.terrain()?;
     args.model.apply(&mut params)?;
     params.validate().map_err(|e| format!("{e}"))?;
@@ -110,17 +102,18 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
 
     if args.json {
         let mut v = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
+        args.model.add_to_json(&mut v);
         args.terrain.add_to_json(&mut v);
         outln!("{v}");
     } else {
         let opt =
             |v: Option<f64>, unit: &str| v.map_or("n/a".to_string(), |v| format!("{v:.3} {unit}"));
         outln!(
-            "cpg-biped simulate: θ = {:?}, θ9 = {}, slope {}, u0 {}",
+            "cpg-biped simulate: θ = {:?}, θ9 = {}, slope {}, {}",
             args.theta,
             args.variance,
             args.terrain.slope_label(),
-            args.model.u0
+            args.model.describe()
         );
         match summary.fall_time_s {
             Some(t) => {

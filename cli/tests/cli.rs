@@ -158,8 +158,13 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 21] = [
+    let cases: [(&[&str], &str); 23] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
+        (&["evaluate", "--dt", "0", "--trials", "1"], "timing.dt"),
+        (
+            &["train", "--episodes", "1", "--knee-stop", "hard"],
+            "--knee-stop",
+        ),
         (&["simulate", "--theta", "1,2,3"], "--theta"),
         (&["simulate", "--theta", "1,2,3,4,5,6,7,x"], "theta_8"),
         (
@@ -711,6 +716,62 @@ fn u0_sets_the_tonic_drive_of_evaluate_and_train() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap())
             .unwrap();
     assert_eq!(checkpoint["model"]["oscillator"]["u0"], 6.0);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// `--dt` and `--knee-stop` reach the test task and the learner's model: θ = 0 falls at a
+/// different time with each (its fall time is counted in RK4 steps), and `train` stores both.
+#[test]
+fn dt_and_knee_stop_set_the_model_of_evaluate_and_train() {
+    let fall_time = |extra: &[&str]| {
+        let mut args = vec![
+            "evaluate", "--theta", "zero", "--trials", "4", "--limit", "5", "--json",
+        ];
+        args.extend_from_slice(extra);
+        let out = cpg_biped(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let dt = extra
+            .iter()
+            .position(|a| *a == "--dt")
+            .map_or(1e-4, |k| extra[k + 1].parse().unwrap());
+        assert_eq!(v["dt_s"].as_f64(), Some(dt));
+        let stop = if extra.contains(&"as-printed") {
+            "as-printed"
+        } else {
+            "smooth"
+        };
+        assert_eq!(v["knee_stop"], stop);
+        assert_eq!(v["successes"], 0, "θ = 0 does not walk 5 s");
+        v["mean_walk_time_s"].as_f64().unwrap()
+    };
+    let default = fall_time(&[]);
+    let fine = fall_time(&["--dt", "1e-5"]);
+    let as_printed = fall_time(&["--dt", "1e-5", "--knee-stop", "as-printed"]);
+    assert!(
+        default != fine && fine != as_printed && default != as_printed,
+        "mean fall times {default}, {fine}, {as_printed} s"
+    );
+    let dir = scratch("dt-knee-stop");
+    train(&[
+        "--episodes",
+        "2",
+        "--dt",
+        "5e-5",
+        "--knee-stop",
+        "as-printed",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let checkpoint: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap())
+            .unwrap();
+    assert_eq!(checkpoint["model"]["timing"]["dt"], 5e-5);
+    assert_eq!(checkpoint["model"]["passive"]["knee_stop"], "as-printed");
     std::fs::remove_dir_all(dir).unwrap();
 }
 

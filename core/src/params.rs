@@ -51,6 +51,16 @@ pub enum KneeStop {
     AsPrinted,
 }
 
+impl std::fmt::Display for KneeStop {
+    /// The name `FromStr` reads back.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Smooth => "smooth",
+            Self::AsPrinted => "as-printed",
+        })
+    }
+}
+
 impl std::str::FromStr for KneeStop {
     type Err = String;
     fn from_str(s: &str) -> std::result::Result<Self, String> {
