@@ -42,9 +42,7 @@ fn simulate_json_is_one_object_with_the_gait() {
 
 #[test]
 fn simulate_reports_a_fall_uphill() {
-    let out = cpg_biped(&["simulate", "--slope", "5.7", "--duration", "10", "--json"]);
-    assert!(out.status.success());
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = cpg_biped_json(&["simulate", "--slope", "5.7", "--duration", "10", "--json"]);
     assert_eq!(v["fell"], true);
     let fall = v["fall_time_s"].as_f64().unwrap();
     assert!(fall < 10.0);
@@ -256,6 +254,29 @@ fn train(args: &[&str]) {
     );
 }
 
+/// The JSON object `cpg-biped args` prints; the run must succeed.
+fn cpg_biped_json(args: &[&str]) -> serde_json::Value {
+    let out = cpg_biped(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The model stored by `train --episodes 2` with the model options `args`.
+fn trained_model(name: &str, args: &[&str]) -> serde_json::Value {
+    let dir = scratch(name);
+    let out = ["--episodes", "2", "--out", dir.to_str().unwrap()];
+    train(&[&out[..], args].concat());
+    let checkpoint: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap())
+            .unwrap();
+    std::fs::remove_dir_all(dir).unwrap();
+    checkpoint["model"].clone()
+}
+
 #[test]
 fn train_resume_is_bit_identical_and_writes_its_files() {
     let dir = scratch("resume");
@@ -359,15 +380,9 @@ fn train_learner_takes_a_preset_name_or_a_file() {
 
 /// `evaluate --theta THETA` over 2 trials of 1 s; asserts success and returns the JSON.
 fn evaluate_briefly(theta: &str) -> serde_json::Value {
-    let out = cpg_biped(&[
+    cpg_biped_json(&[
         "evaluate", "--theta", theta, "--trials", "2", "--limit", "1", "--json",
-    ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    ])
 }
 
 #[test]
@@ -408,13 +423,7 @@ fn leg_offsets_move_the_initial_posture() {
             extra,
         ]
         .concat();
-        let out = cpg_biped(&args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v = cpg_biped_json(&args);
         v["successes"].as_u64().unwrap()
     };
     let (taga, turned) = (successes(&[]), successes(&["--leg-offsets=-0.08,-0.04"]));
@@ -542,7 +551,7 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
     // Testing tested.json alone gives the same walking time.
     let tested_path = run.join("tested.json");
     let walk_time = |limit: &str, seed: &str| -> f64 {
-        let out = cpg_biped(&[
+        let v = cpg_biped_json(&[
             "evaluate",
             "--theta",
             tested_path.to_str().unwrap(),
@@ -554,7 +563,6 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
             seed,
             "--json",
         ]);
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         v["mean_walk_time_s"].as_f64().unwrap()
     };
     assert_eq!(walk_time("3", "11"), longest);
@@ -658,15 +666,9 @@ fn evaluate_along_a_run_writes_its_longest_walker() {
 
 #[test]
 fn evaluate_json_counts_successes() {
-    let out = cpg_biped(&[
+    let v = cpg_biped_json(&[
         "evaluate", "--theta", "ht", "--trials", "6", "--limit", "3", "--json",
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["trials"], 6);
     let s = v["successes"].as_u64().unwrap();
     assert!(s <= 6);
@@ -685,16 +687,10 @@ fn evaluate_json_counts_successes() {
 #[test]
 fn u0_sets_the_tonic_drive_of_evaluate_and_train() {
     let climb = |u0: &str| {
-        let out = cpg_biped(&[
+        let v = cpg_biped_json(&[
             "evaluate", "--theta", "rl-flat", "--slope", "2.9", "--trials", "40", "--u0", u0,
             "--json",
         ]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         assert_eq!(v["u0"].as_f64(), Some(u0.parse().unwrap()));
         v["successes"].as_u64().unwrap()
     };
@@ -703,20 +699,8 @@ fn u0_sets_the_tonic_drive_of_evaluate_and_train() {
         faster >= default + 6,
         "u0 5.5: {default} of 40, u0 6: {faster}"
     );
-    let dir = scratch("u0");
-    train(&[
-        "--episodes",
-        "2",
-        "--u0",
-        "6",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    let checkpoint: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap())
-            .unwrap();
-    assert_eq!(checkpoint["model"]["oscillator"]["u0"], 6.0);
-    std::fs::remove_dir_all(dir).unwrap();
+    let model = trained_model("u0", &["--u0", "6"]);
+    assert_eq!(model["oscillator"]["u0"], 6.0);
 }
 
 /// `--dt` and `--knee-stop` reach the test task and the learner's model: θ = 0 falls at a
@@ -728,13 +712,7 @@ fn dt_and_knee_stop_set_the_model_of_evaluate_and_train() {
             "evaluate", "--theta", "zero", "--trials", "4", "--limit", "5", "--json",
         ];
         args.extend_from_slice(extra);
-        let out = cpg_biped(&args);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        let v = cpg_biped_json(&args);
         let dt = extra
             .iter()
             .position(|a| *a == "--dt")
@@ -756,23 +734,12 @@ fn dt_and_knee_stop_set_the_model_of_evaluate_and_train() {
         default != fine && fine != as_printed && default != as_printed,
         "mean fall times {default}, {fine}, {as_printed} s"
     );
-    let dir = scratch("dt-knee-stop");
-    train(&[
-        "--episodes",
-        "2",
-        "--dt",
-        "5e-5",
-        "--knee-stop",
-        "as-printed",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    let checkpoint: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("checkpoint.json")).unwrap())
-            .unwrap();
-    assert_eq!(checkpoint["model"]["timing"]["dt"], 5e-5);
-    assert_eq!(checkpoint["model"]["passive"]["knee_stop"], "as-printed");
-    std::fs::remove_dir_all(dir).unwrap();
+    let model = trained_model(
+        "dt-knee-stop",
+        &["--dt", "5e-5", "--knee-stop", "as-printed"],
+    );
+    assert_eq!(model["timing"]["dt"], 5e-5);
+    assert_eq!(model["passive"]["knee_stop"], "as-printed");
 }
 
 #[test]
