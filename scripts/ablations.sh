@@ -408,3 +408,17 @@ done
 for seed in 6 9; do
   CRITIC=slow-td RETRAIN=50000 bash scripts/from_zero.sh "$seed" "$OUT/from-zero-chain" | tee -a "$OUT/summary.txt"
 done
+# §2 (sixteenth session): the twelve cells against the RK4 step and the knee stop; the
+# as-printed stop also with one perturbation draw per leg (no knee starts past the stop).
+for model in "--dt 5e-5" "--dt 1e-5 --knee-stop as-printed"; do
+  for table in 1 2; do
+    echo "$model table $table, turned" | tee -a "$OUT/summary.txt"
+    $B evaluate --table "$table" $model "$TURNED" | tee -a "$OUT/summary.txt"
+  done
+done
+for knee in smooth as-printed; do
+  for slope in 0 2.9 5.7; do
+    cargo run -q --release -p cpg-biped-core --example calibrate -- 0.02 0.01 "$slope" legs "$knee" \
+      | sed "s/^/$knee: /" | tee -a "$OUT/summary.txt"
+  done
+done
