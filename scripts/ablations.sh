@@ -397,11 +397,17 @@ for u0 in 4.5 4.75 5 5.25 5.5 5.75 6 6.5; do
 done
 # §3.21 (fifteenth session): eq. 14's critic read directly at a slow rate (the preset slow-td):
 # one stage of 250,000 episodes from θ ≈ 0, and the chain with re-training.
+# The one-stage runs are then re-trained (Fig. 8; sixteenth session) and picked by walking.
+echo '{"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":4000,"actor_rate":3e-5}' \
+  > "$OUT/retrain-slow-td.json"
 for seed in 1 2 3; do
-  $B train --from random --episodes 250000 --seed "$seed" --out "$OUT/slow-td-one-stage-seed$seed" \
-    --learner slow-td --quiet
-  for f in checkpoint best; do
-    echo "slow-td one stage seed $seed $f: $($B evaluate --theta "$OUT/slow-td-one-stage-seed$seed/$f.json" --variance 0.01 --limit 1000)" \
+  d="$OUT/slow-td-one-stage-seed$seed"
+  $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet
+  $B train --from "$d/checkpoint.json" --variance 0.1 --episodes 50000 --seed 1 --out "$d-retrain" \
+    --learner "$OUT/retrain-slow-td.json" --quiet
+  $B evaluate --along "$d-retrain" --every 1000 --trials 20 --limit 100 --seed 11 > "$d-retrain/along.txt"
+  for f in "$d/checkpoint" "$d/best" "$d-retrain/checkpoint" "$d-retrain/best" "$d-retrain/tested"; do
+    echo "slow-td one stage seed $seed $f: $($B evaluate --theta "$f.json" --variance 0.01 --limit 1000)" \
       | tee -a "$OUT/summary.txt"
   done
 done
