@@ -79,6 +79,7 @@ pub fn plot_curve(path: &Path, records: &[EpisodeRecord]) -> Result<(), String> 
                 chart
                     .configure_mesh()
                     .x_desc("episode")
+                    .x_label_formatter(&|x| format!("{x:.0}"))
                     .draw()
                     .map_err(|e| err(&e))?;
                 for (i, s) in series.iter().enumerate() {
