@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.18 and the slope-start, slope-form and
-# posture rows of §2. Long (≈ 29 h on 2 cores): run on an idle machine after scripts/main.sh.
+# The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form and
+# posture rows of §2. Long (≈ 35 h on 2 cores): run on an idle machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -428,3 +428,20 @@ for knee in smooth as-printed; do
       | sed "s/^/$knee: /" | tee -a "$OUT/summary.txt"
   done
 done
+# §3.22 (sixteenth session): the paper's runs from θ_HT with slow-td; seeds 2 and 6 of the
+# slope continued to 50,000 episodes.
+# slowtd NAME SEED SLOPE EPISODES [ARGS...]: from θ_HT with the preset slow-td; every test terrain.
+slowtd() {
+  local d="$OUT/slowtd-$1-seed$2"
+  $B train --from ht --variance 0.1 --slope "$3" --episodes "$4" --seed "$2" --out "$d" \
+    --learner slow-td --quiet "${@:5}"
+  for f in checkpoint best; do terrains "slowtd $1 seed $2 $f" "$d/$f.json" "${@:5}"; done
+}
+for seed in 1 2 3 4 5 6; do slowtd slope "$seed" 5.7 15000; done
+for seed in 1 2 3 4; do slowtd slope-turned "$seed" 5.7 15000 "$TURNED"; done
+for seed in 2 6; do
+  cp -r "$OUT/slowtd-slope-seed$seed" "$OUT/slowtd-slope50k-seed$seed"
+  $B train --resume "$OUT/slowtd-slope50k-seed$seed" --episodes 35000 --quiet
+  for f in checkpoint best; do terrains "slowtd slope50k seed $seed $f" "$OUT/slowtd-slope50k-seed$seed/$f.json"; done
+done
+slowtd flat 1 0 50000
