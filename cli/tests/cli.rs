@@ -707,29 +707,29 @@ fn u0_sets_the_tonic_drive_of_evaluate_and_train() {
 /// different time with each (its fall time is counted in RK4 steps), and `train` stores both.
 #[test]
 fn dt_and_knee_stop_set_the_model_of_evaluate_and_train() {
-    let fall_time = |extra: &[&str]| {
-        let mut args = vec![
-            "evaluate", "--theta", "zero", "--trials", "4", "--limit", "5", "--json",
-        ];
-        args.extend_from_slice(extra);
-        let v = cpg_biped_json(&args);
-        let dt = extra
-            .iter()
-            .position(|a| *a == "--dt")
-            .map_or(1e-4, |k| extra[k + 1].parse().unwrap());
+    // The mean fall time with the options `extra`, which the JSON must name as `dt`, `stop`.
+    let fall_time = |extra: &[&str], dt: f64, stop: &str| {
+        let v = cpg_biped_json(
+            &[
+                &[
+                    "evaluate", "--theta", "zero", "--trials", "4", "--limit", "5", "--json",
+                ],
+                extra,
+            ]
+            .concat(),
+        );
         assert_eq!(v["dt_s"].as_f64(), Some(dt));
-        let stop = if extra.contains(&"as-printed") {
-            "as-printed"
-        } else {
-            "smooth"
-        };
         assert_eq!(v["knee_stop"], stop);
         assert_eq!(v["successes"], 0, "θ = 0 does not walk 5 s");
         v["mean_walk_time_s"].as_f64().unwrap()
     };
-    let default = fall_time(&[]);
-    let fine = fall_time(&["--dt", "1e-5"]);
-    let as_printed = fall_time(&["--dt", "1e-5", "--knee-stop", "as-printed"]);
+    let default = fall_time(&[], 1e-4, "smooth");
+    let fine = fall_time(&["--dt", "1e-5"], 1e-5, "smooth");
+    let as_printed = fall_time(
+        &["--dt", "1e-5", "--knee-stop", "as-printed"],
+        1e-5,
+        "as-printed",
+    );
     assert!(
         default != fine && fine != as_printed && default != as_printed,
         "mean fall times {default}, {fine}, {as_printed} s"
