@@ -445,3 +445,12 @@ for seed in 2 6; do
   for f in checkpoint best; do terrains "slowtd slope50k seed $seed $f" "$OUT/slowtd-slope50k-seed$seed/$f.json"; done
 done
 slowtd flat 1 0 50000
+# §2 (seventeenth session): the twelve cells against the fall height, both postures.
+for height in 0.5 0.6 0.8 0.9; do
+  for table in 1 2; do
+    echo "fall height $height table $table" | tee -a "$OUT/summary.txt"
+    $B evaluate --table "$table" --fall-height "$height" | tee -a "$OUT/summary.txt"
+    echo "fall height $height table $table, turned" | tee -a "$OUT/summary.txt"
+    $B evaluate --table "$table" --fall-height "$height" "$TURNED" | tee -a "$OUT/summary.txt"
+  done
+done

@@ -1,12 +1,12 @@
 //! The model options besides the terrain, shared by `simulate`, `train` and `evaluate`:
-//! `--u0`, `--leg-offsets`, `--dt` and `--knee-stop`.
+//! `--u0`, `--leg-offsets`, `--dt`, `--knee-stop` and `--fall-height`.
 
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use clap::Args;
-use cpg_biped_core::params::{OscillatorParams, PassiveParams, TimingParams};
+use cpg_biped_core::params::{FallParams, OscillatorParams, PassiveParams, TimingParams};
 use cpg_biped_core::{KneeStop, ModelParams};
 
-/// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S`.
+/// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S --fall-height H`.
 #[derive(Args, Debug, Clone, Copy)]
 pub struct ModelArgs {
     /// Tonic drive u0 of the oscillators, the gait's speed parameter (MODEL.md section 4).
@@ -23,35 +23,46 @@ pub struct ModelArgs {
     /// `--dt 1e-5`).
     #[arg(long, default_value_t = PassiveParams::default().knee_stop)]
     pub knee_stop: KneeStop,
+    /// A fall: the hip below this height above the terrain, m (MODEL.md section 8).
+    #[arg(long, value_name = "M", default_value_t = FallParams::default().min_hip_height, allow_negative_numbers = true)]
+    pub fall_height: f64,
 }
 
 impl ModelArgs {
-    /// Sets `model`'s u0, RK4 step and knee stop, and turns its legs; errors name the option
-    /// (`ModelParams::validate` then checks the step as `timing.dt`).
+    /// Sets `model`'s u0, RK4 step, knee stop and fall height, and turns its legs; errors name
+    /// the option (`ModelParams::validate` then checks the step as `timing.dt`).
     pub fn apply(&self, model: &mut ModelParams) -> Result<(), String> {
         if !self.u0.is_finite() {
             return Err(format!("--u0: must be finite, got {}", self.u0));
         }
+        if !(self.fall_height.is_finite() && self.fall_height > 0.0) {
+            return Err(format!(
+                "--fall-height: must be a positive height in m, got {}",
+                self.fall_height
+            ));
+        }
         model.oscillator.u0 = self.u0;
         model.timing.dt = self.dt;
         model.passive.knee_stop = self.knee_stop;
+        model.fall.min_hip_height = self.fall_height;
         offset_legs(model, self.leg_offsets)
     }
 
-    /// These options for a human header: `u0 5.5, dt 0.0001 s, smooth knee stop`.
+    /// These options for a human header: `u0 5.5, dt 0.0001 s, smooth knee stop, fall below
+    /// 0.7 m`.
     pub fn describe(&self) -> String {
         let legs = match self.leg_offsets {
             Some([dr, dl]) => format!(", legs turned by {dr},{dl} rad"),
             None => String::new(),
         };
         format!(
-            "u0 {}, dt {} s, {} knee stop{legs}",
-            self.u0, self.dt, self.knee_stop
+            "u0 {}, dt {} s, {} knee stop, fall below {} m{legs}",
+            self.u0, self.dt, self.knee_stop, self.fall_height
         )
     }
 
     /// Adds these options to a JSON result object: `u0`, `leg_offsets_rad` (null for
-    /// MODEL.md's posture), `dt_s` and `knee_stop`.
+    /// MODEL.md's posture), `dt_s`, `knee_stop` and `fall_height_m`.
     pub fn add_to_json(&self, result: &mut serde_json::Value) {
         if let Some(members) = result.as_object_mut() {
             members.insert("u0".into(), self.u0.into());
@@ -61,6 +72,7 @@ impl ModelArgs {
             );
             members.insert("dt_s".into(), self.dt.into());
             members.insert("knee_stop".into(), self.knee_stop.to_string().into());
+            members.insert("fall_height_m".into(), self.fall_height.into());
         }
     }
 }

@@ -156,8 +156,13 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 23] = [
+    let cases: [(&[&str], &str); 25] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
+        (&["simulate", "--fall-height", "0"], "--fall-height"),
+        (
+            &["evaluate", "--fall-height", "nan", "--trials", "1"],
+            "--fall-height",
+        ),
         (&["evaluate", "--dt", "0", "--trials", "1"], "timing.dt"),
         (
             &["train", "--episodes", "1", "--knee-stop", "hard"],
@@ -740,6 +745,48 @@ fn dt_and_knee_stop_set_the_model_of_evaluate_and_train() {
     );
     assert_eq!(model["timing"]["dt"], 5e-5);
     assert_eq!(model["passive"]["knee_stop"], "as-printed");
+}
+
+/// `--fall-height` is where `evaluate` and `train` count a fall: θ = 0 falls sooner from a
+/// higher one, the JSON names it, `train` stores it and `--resume` refuses it.
+#[test]
+fn fall_height_sets_where_evaluate_and_train_count_a_fall() {
+    let fall_time = |height: f64| {
+        let h = height.to_string();
+        let v = cpg_biped_json(&[
+            "evaluate",
+            "--theta",
+            "zero",
+            "--trials",
+            "4",
+            "--limit",
+            "5",
+            "--fall-height",
+            &h,
+            "--json",
+        ]);
+        assert_eq!(v["fall_height_m"].as_f64(), Some(height));
+        assert_eq!(v["successes"], 0, "θ = 0 does not walk 5 s");
+        v["mean_walk_time_s"].as_f64().unwrap()
+    };
+    let (default, higher) = (fall_time(0.7), fall_time(0.9));
+    assert!(
+        higher < default - 0.05,
+        "mean fall times {default} s (0.7 m), {higher} s (0.9 m)"
+    );
+    let model = trained_model("fall-height", &["--fall-height", "0.8"]);
+    assert_eq!(model["fall"]["min_hip_height"], 0.8);
+    let out = cpg_biped(&[
+        "train",
+        "--resume",
+        "runs/x",
+        "--fall-height",
+        "0.8",
+        "--episodes",
+        "1",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--fall-height"));
 }
 
 #[test]

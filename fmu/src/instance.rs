@@ -4,6 +4,7 @@
 use crate::variables::{Binding, Causality, Dispatch, VarType, Variability, Variable};
 use cpg_biped_core::actor::Feedback;
 use cpg_biped_core::actor::Theta;
+use cpg_biped_core::params::FallParams;
 use cpg_biped_core::sim::{Outputs, SimState};
 use cpg_biped_core::terrain::InclineVertical;
 use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation, Terrain};
@@ -43,6 +44,14 @@ pub struct Settings {
     /// On the incline, angles read from gravity's vertical (`InclineVertical::Gravity`).
     #[serde(default)]
     pub incline_from_gravity: bool,
+    /// A fall: the hip below this height above the terrain, m.
+    #[serde(default = "default_fall_height")]
+    pub fall_height: f64,
+}
+
+/// MODEL.md section 8's fall height, for snapshots saved before `fall_height` existed.
+fn default_fall_height() -> f64 {
+    FallParams::default().min_hip_height
 }
 
 impl Settings {
@@ -62,6 +71,7 @@ impl Settings {
             leg_offsets: [0.0; 2],
             incline: false,
             incline_from_gravity: false,
+            fall_height: 0.0,
         };
         for v in d.reals.iter().chain(&d.integers).chain(&d.booleans) {
             if v.causality == Causality::Parameter {
@@ -86,6 +96,7 @@ impl Settings {
             Binding::LegOffset(leg) => self.leg_offsets[leg] = v,
             Binding::SlopeIncline => self.incline = v != 0.0,
             Binding::SlopeInclineFromGravity => self.incline_from_gravity = v != 0.0,
+            Binding::FallHeight => self.fall_height = v,
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -106,6 +117,7 @@ impl Settings {
             Binding::LegOffset(leg) => self.leg_offsets[leg],
             Binding::SlopeIncline => flag(self.incline),
             Binding::SlopeInclineFromGravity => flag(self.incline_from_gravity),
+            Binding::FallHeight => self.fall_height,
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -131,6 +143,7 @@ impl Settings {
             Terrain::slope_from(self.slope_deg, self.slope_start)
         };
         m.timing.dt = self.step_size;
+        m.fall.min_hip_height = self.fall_height;
         m.passive.knee_stop = match self.knee_stop {
             0 => KneeStop::Smooth,
             1 => KneeStop::AsPrinted,
@@ -159,6 +172,7 @@ impl Settings {
                 .replace("`terrain.degrees`", "`slope_deg`")
                 .replace("`terrain.start_x`", "`slope_start`")
                 .replace("`timing.dt`", "`step_size`")
+                .replace("`fall.min_hip_height`", "`fall_height`")
         })?;
         Ok(m)
     }

@@ -4,7 +4,7 @@
 //! Value references are numbered per type (Real, Integer, Boolean) in table order.
 
 use cpg_biped_core::actor::ThetaPreset;
-use cpg_biped_core::params::{CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
+use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
 use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
 
 /// FMI base type of a variable.
@@ -51,6 +51,8 @@ pub enum Binding {
     LegOffset(usize),
     SlopeIncline,
     SlopeInclineFromGravity,
+    /// A fall: the hip below this height above the terrain, m.
+    FallHeight,
     /// u_1..u_6.
     Input(usize),
     /// x1, h1, a2..a5 and their rates (MODEL.md section 1).
@@ -446,6 +448,17 @@ pub fn variables() -> Vec<Variable> {
         None,
         "with slope_incline: the CPG's feedback and the hip's passive damping read their angles from gravity's vertical instead of the slope's normal (the CLI's --angles-from gravity)",
     );
+    b.add(
+        "fall_height",
+        Real,
+        Parameter,
+        Fixed,
+        B::FallHeight,
+        Some(FallParams::default().min_hip_height),
+        Some("m"),
+        "the robot has fallen (fallen, stop_on_fall) once the hip is below this height above the terrain",
+    )
+    .min = Some(0.0);
     b.0
 }
 
@@ -556,11 +569,13 @@ mod tests {
         let d = Dispatch::new();
         assert_eq!(d.reals.len() + d.integers.len() + d.booleans.len(), n);
         // 9 θ + u0 + slope + slope start + step_size + 6 inputs + 12 + 8 + 12 + 6 + cost
-        // + 10 joints + 2 leg offsets.
-        assert_eq!(d.reals.len(), 9 + 4 + 6 + 12 + 8 + 12 + 6 + 1 + 10 + 2);
+        // + 10 joints + 2 leg offsets + fall_height.
+        assert_eq!(d.reals.len(), 9 + 4 + 6 + 12 + 8 + 12 + 6 + 1 + 10 + 2 + 1);
         // The leg offsets come last, after the joints, so earlier value references are kept.
         let joint_vr = |name: &str| all.iter().find(|v| v.var.name == name).unwrap().vr;
         assert_eq!(joint_vr("leg_offset_right"), joint_vr("ankle_left_y") + 1);
+        // And fall_height after them.
+        assert_eq!(joint_vr("fall_height"), joint_vr("leg_offset_left") + 1);
         assert_eq!(d.integers.len(), 2);
         assert_eq!(d.booleans.len(), 8);
         // So are slope_incline and slope_incline_from_gravity, after the outputs.

@@ -127,6 +127,29 @@ def test_slope_incline_from_gravity_reads_angles_as_the_cli_does(capfd):
     assert "slope_incline_from_gravity: needs slope_incline" in printed, printed
 
 
+def test_fall_height_sets_when_the_robot_has_fallen(capfd):
+    """fall_height is the CLI's --fall-height: θ_HT up the 2.9° slope falls at the CLI's time for
+    each height, earlier for a higher one; 0 is refused with the variable's name."""
+    times = []
+    for height in (0.7, 0.95):
+        cli = subprocess.run(
+            [str(ROOT / "target" / "release" / "cpg-biped"), "simulate", "--slope", "2.9",
+             "--fall-height", str(height), "--stop-on-fall", "--json"],
+            check=True, capture_output=True, text=True)
+        fall = json.loads(cli.stdout)["fall_time_s"]
+        r = simulate_fmu(str(FMU), start_values={"slope_deg": 2.9, "fall_height": height},
+                         output=["h1", "fallen"])
+        assert r["fallen"][-1]
+        assert r["time"][-1] == pytest.approx(fall, abs=0.011)
+        times.append(fall)
+    assert times[1] < times[0] - 0.05, f"fall times {times} s"
+    capfd.readouterr()
+    with pytest.raises(Exception, match="fmi2ExitInitializationMode"):
+        simulate_fmu(str(FMU), stop_time=1.0, start_values={"fall_height": 0.0})
+    printed = capfd.readouterr().out
+    assert "fall_height" in printed, printed
+
+
 def test_leg_offsets_turn_the_initial_posture():
     turned = simulate_fmu(str(FMU), stop_time=1.0, output=["a2", "a5", "h1"],
                           start_values={"leg_offset_right": -0.08, "leg_offset_left": -0.04})
