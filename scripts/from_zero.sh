@@ -42,7 +42,10 @@ cargo build -q --release -p cpg-biped-cli
 mkdir -p "$out"
 echo "{$held}" > "$out/stage1.json"
 echo "{$options,$held,\"critic_warmup_episodes\":1000}" > "$out/stage2-$critic.json"
-echo "{$options,$held,\"critic_warmup_episodes\":4000}" > "$out/retrain-$critic.json"
+# Only slow-td's re-training reads a file of its own (a 4,000-episode warm-up).
+if [ "$critic" = slow-td ]; then
+  echo "{$options,$held,\"critic_warmup_episodes\":4000}" > "$retrain_learner"
+fi
 test_task() {
   for f in checkpoint best; do
     [ -f "$1/$f.json" ] || continue
