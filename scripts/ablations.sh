@@ -454,3 +454,12 @@ for height in 0.5 0.6 0.8 0.9; do
     $B evaluate --table "$table" --fall-height "$height" "$TURNED" | tee -a "$OUT/summary.txt"
   done
 done
+# §3.22 (seventeenth session): the six slope runs again with 20 s episodes instead of 5 s.
+echo '{"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":1000,"actor_rate":3e-5,"episode_s":20}' \
+  > "$OUT/slow-td-20s.json"
+for seed in 1 2 3 4 5 6; do
+  d="$OUT/slowtd-slope20s-seed$seed"
+  $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
+    --learner "$OUT/slow-td-20s.json" --quiet
+  for f in checkpoint best; do terrains "slowtd slope 20 s episodes seed $seed $f" "$d/$f.json"; done
+done
