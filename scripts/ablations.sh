@@ -400,7 +400,7 @@ done
 # The one-stage runs are then re-trained (Fig. 8; sixteenth session) and picked by walking.
 echo '{"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":4000,"actor_rate":3e-5}' \
   > "$OUT/retrain-slow-td.json"
-for seed in 1 2 3; do
+for seed in 1 2 3 4 5 6; do
   d="$OUT/slow-td-one-stage-seed$seed"
   $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet
   $B train --from "$d/checkpoint.json" --variance 0.1 --episodes 50000 --seed 1 --out "$d-retrain" \
