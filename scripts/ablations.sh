@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form and
-# posture rows of §2. Long (≈ 35 h on 2 cores): run on an idle machine after scripts/main.sh.
+# The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
+# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 39 h on 2 cores): run on an idle machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
