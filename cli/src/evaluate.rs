@@ -2,7 +2,7 @@
 
 use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_theta, write_json_atomic};
-use crate::model_args::ModelArgs;
+use crate::model_args::{name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
@@ -79,7 +79,7 @@ fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
         m.posture.perturbation = p;
     }
     m.validate().map_err(|e| {
-        e.to_string().replace(
+        name_options(e).replace(
             "posture.perturbation",
             "--perturbation (posture.perturbation)",
         )

@@ -30,16 +30,11 @@ pub struct ModelArgs {
 
 impl ModelArgs {
     /// Sets `model`'s u0, RK4 step, knee stop and fall height, and turns its legs; errors name
-    /// the option (`ModelParams::validate` then checks the step as `timing.dt`).
+    /// the option. `ModelParams::validate` then checks the step and the fall height, and
+    /// [`name_options`] names their options in its error.
     pub fn apply(&self, model: &mut ModelParams) -> Result<(), String> {
         if !self.u0.is_finite() {
             return Err(format!("--u0: must be finite, got {}", self.u0));
-        }
-        if !(self.fall_height.is_finite() && self.fall_height > 0.0) {
-            return Err(format!(
-                "--fall-height: must be a positive height in m, got {}",
-                self.fall_height
-            ));
         }
         model.oscillator.u0 = self.u0;
         model.timing.dt = self.dt;
@@ -75,4 +70,17 @@ impl ModelArgs {
             members.insert("fall_height_m".into(), self.fall_height.into());
         }
     }
+}
+
+/// A `ModelParams::validate` error with the options of [`ModelArgs`] named beside the
+/// fields they set: `timing.dt` → `--dt (timing.dt)`, `fall.min_hip_height` →
+/// `--fall-height (fall.min_hip_height)`.
+pub fn name_options(error: impl std::fmt::Display) -> String {
+    error
+        .to_string()
+        .replace("`timing.dt`", "`--dt (timing.dt)`")
+        .replace(
+            "`fall.min_hip_height`",
+            "`--fall-height (fall.min_hip_height)`",
+        )
 }

@@ -1,7 +1,7 @@
 //! `cpg-biped simulate`.
 
 use crate::arg_checks::positive_seconds;
-use crate::model_args::ModelArgs;
+use crate::model_args::{name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::actor::parse_theta_weights;
@@ -49,7 +49,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     let mut params = ModelParams::default();
     params.terrain = args.terrain.terrain()?;
     args.model.apply(&mut params)?;
-    params.validate().map_err(|e| format!("{e}"))?;
+    params.validate().map_err(name_options)?;
     let theta = Theta::new(args.theta, args.variance);
     theta
         .validate("--variance/--theta")

@@ -3,7 +3,7 @@
 
 use crate::arg_checks::at_least_one;
 use crate::files::{read_checkpoint, read_theta, write_atomic, write_json_atomic};
-use crate::model_args::ModelArgs;
+use crate::model_args::{name_options, ModelArgs};
 use crate::plot::plot_curve;
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
@@ -162,7 +162,7 @@ fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
     let mut model = ModelParams::default();
     model.terrain = args.terrain.terrain()?;
     args.model.apply(&mut model)?;
-    model.validate().map_err(|e| e.to_string())?;
+    model.validate().map_err(name_options)?;
     let params = match args.learner.as_deref() {
         None => LearnerParams::default(),
         Some(name) => match name.parse::<LearnerPreset>() {
