@@ -708,25 +708,28 @@ fn u0_sets_the_tonic_drive_of_evaluate_and_train() {
     assert_eq!(model["oscillator"]["u0"], 6.0);
 }
 
+/// `evaluate --json` of θ = 0 (4 trials of 5 s) with the options `extra`: its JSON and mean
+/// fall time, θ = 0 falling in every trial.
+fn theta_zero_falls(extra: &[&str]) -> (serde_json::Value, f64) {
+    let base = [
+        "evaluate", "--theta", "zero", "--trials", "4", "--limit", "5", "--json",
+    ];
+    let v = cpg_biped_json(&[&base[..], extra].concat());
+    assert_eq!(v["successes"], 0, "θ = 0 does not walk 5 s");
+    let time = v["mean_walk_time_s"].as_f64().unwrap();
+    (v, time)
+}
+
 /// `--dt` and `--knee-stop` reach the test task and the learner's model: θ = 0 falls at a
 /// different time with each (its fall time is counted in RK4 steps), and `train` stores both.
 #[test]
 fn dt_and_knee_stop_set_the_model_of_evaluate_and_train() {
     // The mean fall time with the options `extra`, which the JSON must name as `dt`, `stop`.
     let fall_time = |extra: &[&str], dt: f64, stop: &str| {
-        let v = cpg_biped_json(
-            &[
-                &[
-                    "evaluate", "--theta", "zero", "--trials", "4", "--limit", "5", "--json",
-                ],
-                extra,
-            ]
-            .concat(),
-        );
+        let (v, time) = theta_zero_falls(extra);
         assert_eq!(v["dt_s"].as_f64(), Some(dt));
         assert_eq!(v["knee_stop"], stop);
-        assert_eq!(v["successes"], 0, "θ = 0 does not walk 5 s");
-        v["mean_walk_time_s"].as_f64().unwrap()
+        time
     };
     let default = fall_time(&[], 1e-4, "smooth");
     let fine = fall_time(&["--dt", "1e-5"], 1e-5, "smooth");
@@ -752,22 +755,9 @@ fn dt_and_knee_stop_set_the_model_of_evaluate_and_train() {
 #[test]
 fn fall_height_sets_where_evaluate_and_train_count_a_fall() {
     let fall_time = |height: f64| {
-        let h = height.to_string();
-        let v = cpg_biped_json(&[
-            "evaluate",
-            "--theta",
-            "zero",
-            "--trials",
-            "4",
-            "--limit",
-            "5",
-            "--fall-height",
-            &h,
-            "--json",
-        ]);
+        let (v, time) = theta_zero_falls(&["--fall-height", &height.to_string()]);
         assert_eq!(v["fall_height_m"].as_f64(), Some(height));
-        assert_eq!(v["successes"], 0, "θ = 0 does not walk 5 s");
-        v["mean_walk_time_s"].as_f64().unwrap()
+        time
     };
     let (default, higher) = (fall_time(0.7), fall_time(0.9));
     assert!(
