@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 39 h on 2 cores): run on an idle machine after scripts/main.sh.
+# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 39 h on 2 cores): run on an idle
+# machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -398,8 +399,9 @@ done
 # §3.21 (fifteenth session): eq. 14's critic read directly at a slow rate (the preset slow-td):
 # one stage of 250,000 episodes from θ ≈ 0, and the chain with re-training.
 # The one-stage runs are then re-trained (Fig. 8; sixteenth session) and picked by walking.
-echo '{"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":4000,"actor_rate":3e-5}' \
-  > "$OUT/retrain-slow-td.json"
+# The preset slow-td's members but its 1,000-episode warm-up, for files that change that or more.
+SLOW_TD='"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":3e-5'
+echo "{$SLOW_TD,\"critic_warmup_episodes\":4000}" > "$OUT/retrain-slow-td.json"
 for seed in 1 2 3 4 5 6; do
   d="$OUT/slow-td-one-stage-seed$seed"
   $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet
@@ -430,11 +432,12 @@ for knee in smooth as-printed; do
 done
 # §3.22 (sixteenth session): the paper's runs from θ_HT with slow-td; seeds 2 and 6 of the
 # slope continued to 50,000 episodes.
-# slowtd NAME SEED SLOPE EPISODES [ARGS...]: from θ_HT with the preset slow-td; every test terrain.
+# slowtd NAME SEED SLOPE EPISODES [ARGS...]: from θ_HT with the preset slow-td (or the learner
+# $LEARNER); every test terrain.
 slowtd() {
   local d="$OUT/slowtd-$1-seed$2"
   $B train --from ht --variance 0.1 --slope "$3" --episodes "$4" --seed "$2" --out "$d" \
-    --learner slow-td --quiet "${@:5}"
+    --learner "${LEARNER:-slow-td}" --quiet "${@:5}"
   for f in checkpoint best; do terrains "slowtd $1 seed $2 $f" "$d/$f.json" "${@:5}"; done
 }
 for seed in 1 2 3 4 5 6; do slowtd slope "$seed" 5.7 15000; done
@@ -455,11 +458,5 @@ for height in 0.5 0.6 0.8 0.9; do
   done
 done
 # §3.22 (seventeenth session): the six slope runs again with 20 s episodes instead of 5 s.
-echo '{"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":1000,"actor_rate":3e-5,"episode_s":20}' \
-  > "$OUT/slow-td-20s.json"
-for seed in 1 2 3 4 5 6; do
-  d="$OUT/slowtd-slope20s-seed$seed"
-  $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
-    --learner "$OUT/slow-td-20s.json" --quiet
-  for f in checkpoint best; do terrains "slowtd slope 20 s episodes seed $seed $f" "$d/$f.json"; done
-done
+echo "{$SLOW_TD,\"critic_warmup_episodes\":1000,\"episode_s\":20}" > "$OUT/slow-td-20s.json"
+for seed in 1 2 3 4 5 6; do LEARNER="$OUT/slow-td-20s.json" slowtd slope20s "$seed" 5.7 15000; done
