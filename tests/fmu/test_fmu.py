@@ -23,6 +23,13 @@ THETAS = {
 BIN = Path(sys.executable).parent
 
 
+def cli_fall_time(*args):
+    """The fall time, s, of the CLI's `simulate ARGS --stop-on-fall` (θ_HT, 20 s)."""
+    cli = subprocess.run([str(ROOT / "target" / "release" / "cpg-biped"), "simulate", *args,
+                          "--stop-on-fall", "--json"], check=True, capture_output=True, text=True)
+    return json.loads(cli.stdout)["fall_time_s"]
+
+
 def test_fmpy_validate_reports_no_problems():
     out = subprocess.run([BIN / "fmpy", "validate", str(FMU)], capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
@@ -89,10 +96,7 @@ def test_slope_incline_tilts_gravity_as_the_cli_does():
     level = simulate_fmu(str(FMU), stop_time=5.0, output=["x1", "h1"])
     flat = simulate_fmu(str(FMU), stop_time=5.0, start_values={"slope_incline": True}, output=["x1", "h1"])
     assert np.array_equal(flat["x1"], level["x1"]) and np.array_equal(flat["h1"], level["h1"])
-    cli = subprocess.run(
-        [str(ROOT / "target" / "release" / "cpg-biped"), "simulate", "--incline", "--slope", "5.7",
-         "--stop-on-fall", "--json"], check=True, capture_output=True, text=True)
-    fall = json.loads(cli.stdout)["fall_time_s"]
+    fall = cli_fall_time("--incline", "--slope", "5.7")
     steep = simulate_fmu(str(FMU), start_values={"slope_deg": 5.7, "slope_incline": True},
                          output=["x1", "fallen"])
     assert steep["fallen"][-1]
@@ -108,10 +112,7 @@ def test_slope_incline_from_gravity_reads_angles_as_the_cli_does(capfd):
     """slope_incline_from_gravity reads the angles from gravity's vertical, as `--angles-from
     gravity`: θ_HT, which walks up the 2.9° incline read from its normal, falls at the CLI's
     time; without slope_incline the flag is refused."""
-    cli = subprocess.run(
-        [str(ROOT / "target" / "release" / "cpg-biped"), "simulate", "--incline", "--slope", "2.9",
-         "--angles-from", "gravity", "--stop-on-fall", "--json"], check=True, capture_output=True, text=True)
-    fall = json.loads(cli.stdout)["fall_time_s"]
+    fall = cli_fall_time("--incline", "--slope", "2.9", "--angles-from", "gravity")
     assert fall < 10.0
     read = simulate_fmu(str(FMU), start_values={"slope_deg": 2.9, "slope_incline": True,
                                                 "slope_incline_from_gravity": True},
@@ -132,11 +133,7 @@ def test_fall_height_sets_when_the_robot_has_fallen(capfd):
     each height, earlier for a higher one; 0 is refused with the variable's name."""
     times = []
     for height in (0.7, 0.95):
-        cli = subprocess.run(
-            [str(ROOT / "target" / "release" / "cpg-biped"), "simulate", "--slope", "2.9",
-             "--fall-height", str(height), "--stop-on-fall", "--json"],
-            check=True, capture_output=True, text=True)
-        fall = json.loads(cli.stdout)["fall_time_s"]
+        fall = cli_fall_time("--slope", "2.9", "--fall-height", str(height))
         r = simulate_fmu(str(FMU), start_values={"slope_deg": 2.9, "fall_height": height},
                          output=["h1", "fallen"])
         assert r["fallen"][-1]
