@@ -26,8 +26,9 @@
   let PRESETS = null;
   let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
   let walker = null;
-  // slopeStart: m of x, set from the core's default once the wasm is loaded (restoreSettings).
-  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], preset: "ht", learner: "default" };
+  // slopeStart (m of x) and fallHeight (m), set from the core's defaults once the wasm is
+  // loaded (restoreSettings).
+  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], fallHeight: null, preset: "ht", learner: "default" };
   let playing = false;
   let lastFrame = 0;
   let owed = 0;
@@ -224,7 +225,7 @@
       return;
     }
     const model = JSON.parse(json);
-    Object.assign(settings, { u0: model.u0, slope: model.slope_deg, incline: model.incline, anglesFrom: model.angles_from });
+    Object.assign(settings, { u0: model.u0, slope: model.slope_deg, incline: model.incline, anglesFrom: model.angles_from, fallHeight: model.fall_height });
     // Level ground and the incline have no slope start: the page keeps its own.
     if (model.slope_start !== null && model.slope_deg !== 0) settings.slopeStart = model.slope_start;
     const calibrated = Array.from(wasm_bindgen.calibratedLegOffsets());
@@ -286,6 +287,7 @@
     $("offset-left").value = String(+settings.legOffsets[1].toPrecision(12));
     $("slope-form").value = slopeFormOf(settings.incline, settings.anglesFrom);
     $("slope-start").value = String(settings.slopeStart);
+    $("fall-height").value = String(settings.fallHeight);
     lockLearnerControls();
     $("learner").value = settings.learner;
   }
@@ -324,7 +326,12 @@
     return s && Array.isArray(s.theta) && s.theta.length === 9 && s.theta.every(Number.isFinite) && s.theta[8] >= 0
       && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6 && Number.isFinite(s.slopeStart)
       && typeof s.incline === "boolean" && anglesFromError(s.incline, s.anglesFrom) === null && POSTURES.includes(s.posture)
-      && legOffsetsError(s.legOffsets) === null;
+      && legOffsetsError(s.legOffsets) === null && fallHeightError(s.fallHeight) === null;
+  }
+
+  /** Why this fall height (m) is not valid, or null. */
+  function fallHeightError(height) {
+    return Number.isFinite(height) && height > 0 ? null : `fall height must be a number of metres above 0, got ${JSON.stringify(height)}`;
   }
 
   /** Why these custom leg offsets (right, left; rad) are not valid, or null. */
@@ -345,17 +352,19 @@
   }
 
   function restoreSettings() {
-    const defaultSlopeStart = wasm_bindgen.defaultSlopeStart();
+    const defaultSlopeStart = wasm_bindgen.defaultSlopeStart(), defaultFallHeight = wasm_bindgen.defaultFallHeight();
     settings.slopeStart = defaultSlopeStart;
+    settings.fallHeight = defaultFallHeight;
     const hash = new URLSearchParams(location.hash.slice(1));
     if (hash.has("theta")) {
       const incline = { 0: false, 1: true }[hash.get("incline") ?? 0], anglesFrom = hash.get("angles_from") ?? "slope-normal";
       const slopeStart = hash.has("slope_start") ? Number(hash.get("slope_start")) : defaultSlopeStart;
       const legOffsets = hash.has("leg_offsets") ? hash.get("leg_offsets").split(",").map(Number) : [0, 0];
-      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, preset: "custom", learner: "default" };
+      const fallHeight = hash.has("fall_height") ? Number(hash.get("fall_height")) : defaultFallHeight;
+      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, fallHeight, preset: "custom", learner: "default" };
       if (s.theta.length === 8) s.theta.push(0);
       if (validSettings(s)) { settings = s; return; }
-      showError("the link's θ, u0, slope, slope_start, incline, angles_from, posture or leg_offsets is not valid; using the defaults");
+      showError("the link's θ, u0, slope, slope_start, incline, angles_from, posture, leg_offsets or fall_height is not valid; using the defaults");
     }
     try {
       const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
@@ -364,6 +373,7 @@
       if (s && s.legOffsets === undefined) s.legOffsets = [0, 0]; // saved before custom offsets
       if (s && s.incline === undefined) s.incline = false; // saved before the slope-form choice
       if (s && s.anglesFrom === undefined) s.anglesFrom = "slope-normal"; // saved before the angles-from choice
+      if (s && s.fallHeight === undefined) s.fallHeight = defaultFallHeight; // saved before the fall-height choice
       if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
       if (!(settings.learner in LEARNERS)) settings.learner = "default"; // saved before the learner choice
     } catch (e) { /* ignore a corrupt entry */ }
@@ -379,7 +389,7 @@
 
   /** The model choices for the walker, the learner and the test task (wasm's `model` JSON). */
   function modelJson() {
-    return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, leg_offsets: Array.from(legOffsets()) });
+    return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight });
   }
 
   function resetWalker() {
@@ -603,7 +613,7 @@
   /** While training, the learner sets θ and keeps its model and hyper-parameters, so the
    * controls of those are off; the slope start is off on the incline, which has none. */
   function lockLearnerControls() {
-    const ids = ["preset", "posture", "offset-right", "offset-left", "slope-form", "learner", "load-theta"];
+    const ids = ["preset", "posture", "offset-right", "offset-left", "slope-form", "fall-height", "learner", "load-theta"];
     for (const id of ids) $(id).disabled = training;
     for (const input of $("sliders").querySelectorAll("input")) input.disabled = training;
     $("slope-start").disabled = training || settings.incline;
@@ -685,7 +695,7 @@
 
   function shareLink() {
     const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&slope_start=${settings.slopeStart}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`
-      + (settings.posture === "custom" ? `&leg_offsets=${settings.legOffsets.join(",")}` : "");
+      + (settings.posture === "custom" ? `&leg_offsets=${settings.legOffsets.join(",")}` : "") + `&fall_height=${settings.fallHeight}`;
     history.replaceState(null, "", "#" + hash);
     const field = $("share-url");
     field.hidden = false;
@@ -743,6 +753,9 @@
     modelField("slope-start", " m", () => settings.slopeStart,
       (v, text) => (Number.isFinite(v) ? null : `slope start: enter a position in metres, got ${JSON.stringify(text)}`),
       (v) => { settings.slopeStart = v; });
+    modelField("fall-height", " m", () => settings.fallHeight,
+      (v, text) => (fallHeightError(v) === null ? null : `fall height: enter a height above 0 m, got ${JSON.stringify(text)}`),
+      (v) => { settings.fallHeight = v; });
     $("learner").onchange = () => {
       settings.learner = $("learner").value;
       trainerFresh = true;
@@ -757,7 +770,7 @@
       resetWalker();
       persist();
     };
-    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()) }, null, 2));
+    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight }, null, 2));
     $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
       const theta = thetaFromJson(json);
       const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
@@ -769,6 +782,10 @@
       const slopeStart = json.slope_start ?? (json.slope === undefined ? settings.slopeStart : wasm_bindgen.defaultSlopeStart());
       if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
       if (!Number.isFinite(slopeStart)) throw new Error(`slope_start must be a number of metres, got ${JSON.stringify(slopeStart)}`);
+      // A file with u0 but no fall_height was saved before that choice: MODEL.md's height.
+      const fallHeight = json.fall_height ?? (json.u0 === undefined ? settings.fallHeight : wasm_bindgen.defaultFallHeight());
+      const fallProblem = fallHeightError(fallHeight);
+      if (fallProblem) throw new Error(fallProblem.replace("fall height", "fall_height"));
       if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
       const anglesProblem = anglesFromError(incline, anglesFrom);
       if (anglesProblem) throw new Error(anglesProblem);
@@ -778,7 +795,7 @@
       const offsetsProblem = legOffsetsError(offsets);
       if (offsetsProblem) throw new Error(offsetsProblem);
       clearError();
-      settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice();
+      settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice(); settings.fallHeight = fallHeight;
       applyTheta(theta); // syncs the controls, posture and slope form included
       resetWalker();
     });

@@ -125,7 +125,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     }
     await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 50, null, { timeout: 60000 });
     // The learner sets θ and keeps its model while it trains: their controls are off.
-    const learnerControls = ["#theta-1", "#theta-9", "#slope", "#u0", "#preset", "#posture", "#slope-form", "#slope-start", "#learner", "#load-theta"];
+    const learnerControls = ["#theta-1", "#theta-9", "#slope", "#u0", "#preset", "#posture", "#slope-form", "#slope-start", "#fall-height", "#learner", "#load-theta"];
     for (const id of learnerControls) assert.equal(await page.isDisabled(id), true, `${id} is on while training`);
     assert.equal(await page.isDisabled("#test"), false, "the test task runs beside training");
     await page.click("#train-toggle");
@@ -148,6 +148,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.selectOption("#posture", "turned");
     await page.selectOption("#slope-form", "profile");
     await setNumber(page, "slope-start", 2);
+    await setNumber(page, "fall-height", 0.8);
     await page.selectOption("#slope-form", "incline-gravity");
     assert.equal(await page.isDisabled("#slope-start"), true, "an incline has no slope start");
     const saved = await page.evaluate(() => window.cpgBiped.settings());
@@ -161,7 +162,9 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).incline, true);
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).angles_from, "gravity");
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).slope_start, 2);
+    assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).fall_height, 0.8);
     await page.selectOption("#preset", "zero");
+    await setNumber(page, "fall-height", 0.7);
     await page.selectOption("#posture", "taga");
     await page.selectOption("#slope-form", "profile");
     await setNumber(page, "slope-start", 0.5);
@@ -175,6 +178,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.equal(await page.inputValue("#slope-form"), "incline-gravity", "the θ file's slope form was not restored");
     assert.equal(await page.inputValue("#theta-3"), String(saved.theta[2]));
     assert.equal(await page.inputValue("#slope-start"), "2", "the θ file's slope start was not restored");
+    assert.equal(await page.inputValue("#fall-height"), "0.8", "the θ file's fall height was not restored");
 
     await page.setInputFiles("#load-theta", { name: "broken.json", mimeType: "application/json", buffer: Buffer.from("{\"theta\": [1, 2,") });
     await page.waitForSelector("#error:not([hidden])");
@@ -197,6 +201,7 @@ for (const [scheme, url] of Object.entries(targets)) {
       ["start.json", { slope_start: "far" }, /start\.json.*slope_start must be a number of metres, got "far"/],
       ["legs.json", { posture: "custom" }, /legs\.json.*leg_offsets must be two numbers \(right, left; rad\), got undefined/],
       ["legs-far.json", { posture: "custom", leg_offsets: [0, -0.7] }, /legs-far\.json.*left leg offset must be a number of rad within ±0.5, got -0.7/],
+      ["fall.json", { fall_height: 0 }, /fall\.json.*fall_height must be a number of metres above 0, got 0/],
     ]) {
       await page.setInputFiles("#load-theta", { name, mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, ...bad })) });
       await page.waitForFunction((m) => new RegExp(m).test(document.getElementById("error").textContent), message.source);
@@ -216,6 +221,12 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.setInputFiles("#load-theta", { name: "oldest.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, slope: 2.9, incline: false })) });
     await page.waitForFunction(() => window.cpgBiped.settings().slopeStart === 0.5);
     assert.equal(await page.inputValue("#slope-start"), "0.5");
+    // One with u0 but saved before the fall-height choice had MODEL.md's 0.7 m.
+    await page.setInputFiles("#load-theta", { name: "unfallen.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, u0: 5.5, fall_height: 0.8 })) });
+    await page.waitForFunction(() => window.cpgBiped.settings().fallHeight === 0.8);
+    await page.setInputFiles("#load-theta", { name: "older-fall.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, u0: 5.5 })) });
+    await page.waitForFunction(() => window.cpgBiped.settings().fallHeight === 0.7);
+    assert.equal(await page.inputValue("#fall-height"), "0.7");
     await page.selectOption("#slope-form", "profile"); // later tests on this origin start from the profile
     await setRange(page, "slope", 0);
     assert.deepEqual(errors, []);
@@ -230,7 +241,7 @@ test("http: the page's wasm reproduces the native golden trajectory bit for bit"
   const golden = JSON.parse(fs.readFileSync(path.join(ROOT, "core", "tests", "golden", "ht_5s.json"), "utf8"));
   const rows = await page.evaluate(() => {
     const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]);
-    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, slope_start: 0.5, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0] });
+    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, slope_start: 0.5, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0], fall_height: 0.7 });
     const w = new wasm_bindgen.Walker(new Float64Array(ht), level, 0, false);
     const bits = new DataView(new ArrayBuffer(8));
     const hex = (v) => { bits.setFloat64(0, v); return bits.getBigUint64(0).toString(16).padStart(16, "0"); };
@@ -321,35 +332,62 @@ test("http: the test task takes a time limit, shows progress and stops", async (
   await page.close();
 });
 
+/** The model number field `id` (settings member `key`) against the CLI: 20 trials of θ_HT at
+ * the field's value on opening (`opening`) and at `value`, each the CLI's count with `args` and
+ * with `args` plus `option value`. A blank or bad `refused` is refused with `message`, the
+ * field keeping `value`; the link carries it (`linked`), and a page opened from the link has
+ * it. Returns the two counts. */
+async function fieldAgainstCli(page, { id, key, opening, value, option, args, refused, message, linked }) {
+  await page.fill("#trials", "20");
+  await page.fill("#limit", "20");
+  assert.equal(await page.inputValue("#" + id), String(opening));
+  const before = await pageTestTask(page);
+  await setNumber(page, id, value);
+  assert.equal(await page.evaluate((k) => window.cpgBiped.settings()[k], key), value);
+  const after = await pageTestTask(page);
+  assert.equal(before, cliTestTask("ht", args), `${id} ${opening}: page and CLI differ`);
+  assert.equal(after, cliTestTask("ht", [...args, option, String(value)]), `${id} ${value}: page and CLI differ`);
+  await setNumber(page, id, refused);
+  assert.match(await page.textContent("#error"), message);
+  assert.equal(await page.inputValue("#" + id), String(value));
+  const link = await page.evaluate(() => { document.getElementById("share").click(); return location.href; });
+  assert.match(link, linked);
+  const other = await open(browser.context, link);
+  assert.equal(await other.page.evaluate((k) => window.cpgBiped.settings()[k], key), value);
+  assert.equal(await other.page.inputValue("#" + id), String(value));
+  await other.page.close();
+  return [before, after];
+}
+
 // Where the height-profile slope starts reaches the walker and the test task, which counts
 // what the CLI's --slope-start counts; the link carries it; a blank start is refused.
 test("http: the slope start moves the slope; the test task matches the CLI's --slope-start", async () => {
   const { page, errors } = await open(browser.context, server.url);
   await setUpTest(page, "ht", -5.7);
-  await page.fill("#trials", "20");
-  await page.fill("#limit", "20");
-  assert.equal(await page.inputValue("#slope-start"), "0.5");
-  const near = await pageTestTask(page);
-  await setNumber(page, "slope-start", 2);
-  assert.equal(await page.evaluate(() => window.cpgBiped.settings().slopeStart), 2);
-  const far = await pageTestTask(page);
-  assert.equal(near, cliTestTask("ht", ["--slope", "-5.7"]), "slope from 0.5 m: page and CLI differ");
-  assert.equal(far, cliTestTask("ht", ["--slope", "-5.7", "--slope-start", "2"]), "slope from 2 m: page and CLI differ");
+  const [near, far] = await fieldAgainstCli(page, {
+    id: "slope-start", key: "slopeStart", opening: 0.5, value: 2, option: "--slope-start", args: ["--slope", "-5.7"],
+    refused: "", message: /^slope start: enter a position in metres, got ""; it stays 2 m/, linked: /slope_start=2&/,
+  });
   assert.ok(near >= far + 10, `θ_HT down 5.7° from 0.5 m ${near}, from 2 m ${far}`);
-  // A blank field is refused, naming it; the start stays.
-  await setNumber(page, "slope-start", "");
-  assert.match(await page.textContent("#error"), /^slope start: enter a position in metres, got ""; it stays 2 m/);
-  assert.equal(await page.inputValue("#slope-start"), "2");
-  // The link carries it, and a page opened from the link has it.
-  const link = await page.evaluate(() => { document.getElementById("share").click(); return location.href; });
-  assert.match(link, /slope_start=2&/);
-  const other = await open(browser.context, link);
-  assert.equal(await other.page.evaluate(() => window.cpgBiped.settings().slopeStart), 2);
-  assert.equal(await other.page.inputValue("#slope-start"), "2");
-  await other.page.close();
   // Later tests on this origin start from level ground and MODEL.md's slope start.
   await setNumber(page, "slope-start", 0.5);
   await setRange(page, "slope", 0);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// The fall height reaches the walker and the test task, which counts what the CLI's
+// --fall-height counts; the link carries it; a height of 0 is refused.
+test("http: the fall height ends trials where the CLI's --fall-height does", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setUpTest(page, "ht");
+  const [low, high] = await fieldAgainstCli(page, {
+    id: "fall-height", key: "fallHeight", opening: 0.7, value: 0.9, option: "--fall-height", args: [],
+    refused: 0, message: /^fall height: enter a height above 0 m, got "0"; it stays 0.9 m/, linked: /fall_height=0.9$/,
+  });
+  assert.ok(low >= high + 5, `θ_HT on level ground: ${low} of 20 with a fall below 0.7 m, ${high} below 0.9 m`);
+  // Later tests on this origin keep MODEL.md's fall height.
+  await setNumber(page, "fall-height", 0.7);
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -471,12 +509,13 @@ test("http: a loaded checkpoint shows its slope and posture, or says the page ca
   assert.equal(await page.isHidden("#error"), true);
 
   // A height-profile slope from another start: the page shows that start too.
-  await load("start.json", cliCheckpoint("--slope", "-5.7", "--slope-start", "2"));
+  await load("start.json", cliCheckpoint("--slope", "-5.7", "--slope-start", "2", "--fall-height", "0.8"));
   await page.waitForFunction(() => window.cpgBiped.settings().slope === -5.7);
   const started = await page.evaluate(() => window.cpgBiped.settings());
-  assert.deepEqual([started.incline, started.slopeStart, started.posture], [false, 2, "taga"]);
+  assert.deepEqual([started.incline, started.slopeStart, started.posture, started.fallHeight], [false, 2, "taga", 0.8]);
   assert.equal(await page.inputValue("#slope-form"), "profile");
   assert.equal(await page.inputValue("#slope-start"), "2");
+  assert.equal(await page.inputValue("#fall-height"), "0.8");
   assert.equal(await page.isHidden("#error"), true);
 
   // Legs turned by other offsets: the page's custom posture, with the walker's hip bit for bit.

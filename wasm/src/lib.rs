@@ -5,7 +5,7 @@
 use cpg_biped_core::best_window::{BestWindowTracker, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::evaluate::{TestTally, TestTask, Trial};
 use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset};
-use cpg_biped_core::params::{CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
+use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
 use cpg_biped_core::terrain::{InclineVertical, DEFAULT_SLOPE_START_X};
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use serde::{Deserialize, Serialize};
@@ -30,13 +30,14 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 
 /// The page's choices of the model, as JSON with every member given:
 /// `{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from":
-/// "slope-normal", "leg_offsets": [0, 0]}`. `slope_deg` is made by a height profile from x =
+/// "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7}`. `slope_deg` is made by a height profile from x =
 /// `slope_start` m (the CLI's `--slope-start`), or by tilting gravity if `incline`
 /// (`Terrain::Incline`, the CLI's `--incline`; `slope_start` is then `null`, since the robot
 /// starts on the slope), whose angles are read from `angles_from`: `"slope-normal"` or
 /// `"gravity"` (`InclineVertical`, the CLI's `--angles-from`; `"gravity"` needs `incline`);
 /// `leg_offsets` (right, left; rad) turn the legs of the initial posture (`[0, 0]` is
-/// MODEL.md's).
+/// MODEL.md's); a fall is the hip below `fall_height` m above the terrain (the CLI's
+/// `--fall-height`).
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PageModel {
@@ -49,6 +50,7 @@ struct PageModel {
     incline: bool,
     angles_from: InclineVertical,
     leg_offsets: Vec<f64>,
+    fall_height: f64,
 }
 
 /// Model parameters from the page's `model` JSON ([`PageModel`]): defaults with its
@@ -62,6 +64,7 @@ fn model(json: &str) -> Result<ModelParams, String> {
 fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
     m.oscillator.u0 = page.u0;
+    m.fall.min_hip_height = page.fall_height;
     let [right, left] = page.leg_offsets[..] else {
         return Err(format!(
             "model.leg_offsets: expected 2 numbers (right, left), got {}",
@@ -98,13 +101,14 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
             .replace("oscillator.u0", "model.u0")
             .replace("terrain.degrees", "model.slope_deg")
             .replace("terrain.start_x", "model.slope_start")
+            .replace("fall.min_hip_height", "model.fall_height")
     })?;
     Ok(m)
 }
 
 /// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain
 /// (level ground as a slope of 0° from the default x = 0.5 m; no general profile) with |slope|
-/// within the slider's 6°; its u0; a posture with MODEL.md's legs turned (as `--leg-offsets`
+/// within the slider's 6°; its u0 and fall height; a posture with MODEL.md's legs turned (as `--leg-offsets`
 /// does: MODEL.md's own, the calibrated one, or any other); every other parameter at its
 /// default. `None` for any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
@@ -145,6 +149,7 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
             incline,
             angles_from,
             leg_offsets: leg_offsets.to_vec(),
+            fall_height: m.fall.min_hip_height,
         })
         .find(|page| model_of_page(page).is_ok_and(|made| made == *m))
         .and_then(|page| serde_json::to_string(&page).ok())
@@ -177,6 +182,12 @@ pub fn learner_presets() -> String {
 #[wasm_bindgen(js_name = defaultSlopeStart)]
 pub fn default_slope_start() -> f64 {
     DEFAULT_SLOPE_START_X
+}
+
+/// MODEL.md's fall height, m (the page's on opening).
+#[wasm_bindgen(js_name = defaultFallHeight)]
+pub fn default_fall_height() -> f64 {
+    FallParams::default().min_hip_height
 }
 
 /// Episodes of the best stretch by default (`train --best-window`'s default).
@@ -505,10 +516,11 @@ mod tests {
     }
 
     #[test]
-    fn the_model_json_sets_u0_slope_form_and_posture() {
-        let json = r#"{"u0": 6, "slope_deg": 5.7, "slope_start": null, "incline": true, "angles_from": "slope-normal", "leg_offsets": [-0.08, -0.04]}"#;
+    fn the_model_json_sets_u0_slope_form_posture_and_fall_height() {
+        let json = r#"{"u0": 6, "slope_deg": 5.7, "slope_start": null, "incline": true, "angles_from": "slope-normal", "leg_offsets": [-0.08, -0.04], "fall_height": 0.8}"#;
         let m = model(json).unwrap();
         assert_eq!(m.oscillator.u0, 6.0);
+        assert_eq!(m.fall.min_hip_height, 0.8);
         assert_eq!(m.terrain, Terrain::incline(5.7));
         let turned = ModelParams::default()
             .posture
@@ -526,13 +538,15 @@ mod tests {
         );
     }
 
-    /// The page's model JSON of a model round-trips, for both postures and every slope form;
-    /// models the page has no control for give none.
+    /// The page's model JSON of a model round-trips, for every posture, slope form and two
+    /// fall heights; models the page has no control for give none.
     #[test]
     fn the_page_shows_the_models_it_can_make() {
         let json = |slope: f64, start: Option<f64>, angles: &str, offsets: [f64; 2]| {
+            let fall = if offsets[0] < 0.0 { 0.8 } else { 0.7 };
             serde_json::json!({"u0": 6.0, "slope_deg": slope, "slope_start": start,
-                "incline": start.is_none(), "angles_from": angles, "leg_offsets": offsets})
+                "incline": start.is_none(), "angles_from": angles, "leg_offsets": offsets,
+                "fall_height": fall})
             .to_string()
         };
         for offsets in [
@@ -572,7 +586,7 @@ mod tests {
 
     #[test]
     fn bad_model_json_names_the_member() {
-        let ok = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0]}"#;
+        let ok = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7}"#;
         assert!(model(ok).is_ok());
         assert!(error_of(&ok.replace("\"slope_start\": 0.5, ", ""))
             .contains("missing field `slope_start`"));
@@ -607,5 +621,9 @@ mod tests {
                 .contains("model.slope_deg")
         );
         assert!(error_of(&ok.replace("5.5", "null")).starts_with("model: invalid type: null"));
+        assert!(error_of(&ok.replace(", \"fall_height\": 0.7", ""))
+            .contains("missing field `fall_height`"));
+        assert!(error_of(&ok.replace("0.7}", "0}")).contains("`model.fall_height`"));
+        assert!(error_of(&ok.replace("0.7}", "-1}")).contains("`model.fall_height`"));
     }
 }
