@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 39 h on 2 cores): run on an idle
+# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 41 h on 2 cores): run on an idle
 # machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -402,7 +402,7 @@ done
 # The preset slow-td's members but its 1,000-episode warm-up, for files that change that or more.
 SLOW_TD='"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":3e-5'
 echo "{$SLOW_TD,\"critic_warmup_episodes\":4000}" > "$OUT/retrain-slow-td.json"
-for seed in 1 2 3 4 5 6; do
+for seed in 1 2 3 4 5 6 7 8; do
   d="$OUT/slow-td-one-stage-seed$seed"
   $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet
   $B train --from "$d/checkpoint.json" --variance 0.1 --episodes 50000 --seed 1 --out "$d-retrain" \
