@@ -4,13 +4,14 @@
 use cpg_biped_core::best_window::lowest_cost_window;
 use cpg_biped_core::golden::{ht_5s_trajectory, to_hex_json};
 use cpg_biped_core::learner::EpisodeRecord;
+use cpg_biped_core::{Control, ModelParams, Simulation, Theta};
 use cpg_biped_wasm::{calibrated_leg_offsets, learner_presets, presets, TestRun, Trainer, Walker};
 use wasm_bindgen_test::*;
 
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
 const HT: [f64; 9] = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0];
-/// The page's default model: u0 5.5, level ground, MODEL.md's posture.
-const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0]}"#;
+/// The page's default model: u0 5.5, level ground, MODEL.md's posture, a fall below 0.7 m.
+const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7}"#;
 
 /// The model JSON of a height profile from x = 0.5 m (`incline` false) or an incline read from
 /// its normal.
@@ -26,7 +27,7 @@ fn model_read_from(
 ) -> String {
     let slope_start = (!incline).then_some(0.5);
     serde_json::json!({"u0": 5.5, "slope_deg": slope_deg, "slope_start": slope_start, "incline": incline,
-        "angles_from": angles_from, "leg_offsets": leg_offsets})
+        "angles_from": angles_from, "leg_offsets": leg_offsets, "fall_height": 0.7})
     .to_string()
 }
 
@@ -258,6 +259,28 @@ fn the_slope_start_moves_where_the_ground_rises() {
     assert_eq!(near.physical(), far.physical());
 }
 
+/// θ_HT's gait keeps the hip at about 1.02 m: a fall below 0.7 m never comes in 3 s, one below
+/// 1.05 m does, at the time the core's own simulation gives.
+#[wasm_bindgen_test]
+fn the_fall_height_sets_when_the_walker_has_fallen() {
+    let high = LEVEL.replace("\"fall_height\": 0.7", "\"fall_height\": 1.05");
+    let mut low = Walker::new(&HT, LEVEL, 0, false).unwrap();
+    let mut early = Walker::new(&HT, &high, 0, false).unwrap();
+    low.step(300).unwrap();
+    early.step(300).unwrap();
+    assert!(!low.fallen());
+    assert!(early.fallen());
+    let mut params = ModelParams::default();
+    params.fall.min_hip_height = 1.05;
+    let mut sim = Simulation::new(params, 0).unwrap();
+    sim.reset(Some(0), false);
+    let control = Control::Stochastic(Theta(HT));
+    for _ in 0..300 {
+        sim.step(&control).unwrap();
+    }
+    assert_eq!(early.fall_time(), sim.fall().unwrap().time_s);
+}
+
 // Error paths (they return JsError, which is only constructible on a wasm target).
 #[wasm_bindgen_test]
 fn bad_input_is_an_error_not_a_panic() {
@@ -268,6 +291,9 @@ fn bad_input_is_an_error_not_a_panic() {
     // Leg offsets: two numbers within ±0.5 rad.
     assert!(Walker::new(&HT, &model(0.0, false, &[0.0]), 0, false).is_err());
     assert!(Walker::new(&HT, &model(0.0, false, &[0.6, 0.0]), 0, false).is_err());
+    // The fall height: above 0 m.
+    let zero = LEVEL.replace("\"fall_height\": 0.7", "\"fall_height\": 0");
+    assert!(Walker::new(&HT, &zero, 0, false).is_err());
     let mut w = Walker::new(&HT, LEVEL, 0, false).unwrap();
     assert!(w.restore("{not json").is_err());
     assert!(w.push(f64::NAN).is_err());
