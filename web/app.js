@@ -329,9 +329,9 @@
       && legOffsetsError(s.legOffsets) === null && fallHeightError(s.fallHeight) === null;
   }
 
-  /** Why this fall height (m) is not valid, or null. */
-  function fallHeightError(height) {
-    return Number.isFinite(height) && height > 0 ? null : `fall height must be a number of metres above 0, got ${JSON.stringify(height)}`;
+  /** Why this fall height (m) is not valid, or null; `name` names it in the message. */
+  function fallHeightError(height, name = "fall height") {
+    return Number.isFinite(height) && height > 0 ? null : `${name} must be a number of metres above 0, got ${JSON.stringify(height)}`;
   }
 
   /** Why these custom leg offsets (right, left; rad) are not valid, or null. */
@@ -784,8 +784,8 @@
       if (!Number.isFinite(slopeStart)) throw new Error(`slope_start must be a number of metres, got ${JSON.stringify(slopeStart)}`);
       // A file with u0 but no fall_height was saved before that choice: MODEL.md's height.
       const fallHeight = json.fall_height ?? (json.u0 === undefined ? settings.fallHeight : wasm_bindgen.defaultFallHeight());
-      const fallProblem = fallHeightError(fallHeight);
-      if (fallProblem) throw new Error(fallProblem.replace("fall height", "fall_height"));
+      const fallProblem = fallHeightError(fallHeight, "fall_height");
+      if (fallProblem) throw new Error(fallProblem);
       if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
       const anglesProblem = anglesFromError(incline, anglesFrom);
       if (anglesProblem) throw new Error(anglesProblem);

@@ -30,8 +30,8 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 
 /// The page's choices of the model, as JSON with every member given:
 /// `{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from":
-/// "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7}`. `slope_deg` is made by a height profile from x =
-/// `slope_start` m (the CLI's `--slope-start`), or by tilting gravity if `incline`
+/// "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7}`. `slope_deg` is made by a height
+/// profile from x = `slope_start` m (the CLI's `--slope-start`), or by tilting gravity if `incline`
 /// (`Terrain::Incline`, the CLI's `--incline`; `slope_start` is then `null`, since the robot
 /// starts on the slope), whose angles are read from `angles_from`: `"slope-normal"` or
 /// `"gravity"` (`InclineVertical`, the CLI's `--angles-from`; `"gravity"` needs `incline`);
@@ -108,9 +108,9 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
 
 /// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain
 /// (level ground as a slope of 0° from the default x = 0.5 m; no general profile) with |slope|
-/// within the slider's 6°; its u0 and fall height; a posture with MODEL.md's legs turned (as `--leg-offsets`
-/// does: MODEL.md's own, the calibrated one, or any other); every other parameter at its
-/// default. `None` for any other model.
+/// within the slider's 6°; its u0 and fall height; a posture with MODEL.md's legs turned (as
+/// `--leg-offsets` does: MODEL.md's own, the calibrated one, or any other); every other
+/// parameter at its default. `None` for any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
     let (slope_deg, slope_start, incline, angles_from) = match &m.terrain {
         Terrain::Level => (
@@ -543,6 +543,7 @@ mod tests {
     #[test]
     fn the_page_shows_the_models_it_can_make() {
         let json = |slope: f64, start: Option<f64>, angles: &str, offsets: [f64; 2]| {
+            // The two forward-turned postures also fall below 0.8 m, the others below 0.7 m.
             let fall = if offsets[0] < 0.0 { 0.8 } else { 0.7 };
             serde_json::json!({"u0": 6.0, "slope_deg": slope, "slope_start": start,
                 "incline": start.is_none(), "angles_from": angles, "leg_offsets": offsets,
