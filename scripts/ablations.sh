@@ -423,7 +423,7 @@ for seed in 1 2 3 4 5 6 7 8; do
   slow_retrain "$d/checkpoint.json" "$d-retrain"
 done
 # §3.21 (nineteenth session): the same re-training from each run's best window instead.
-for seed in 2 3 4 5 6 7 8; do
+for seed in 1 2 3 4 5 6 7 8; do
   slow_retrain "$OUT/slow-td-one-stage-seed$seed/best.json" "$OUT/slow-td-one-stage-seed$seed-retrain-best"
 done
 for seed in 6 9; do
