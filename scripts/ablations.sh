@@ -402,24 +402,18 @@ done
 # The preset slow-td's members but its 1,000-episode warm-up, for files that change that or more.
 SLOW_TD='"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":3e-5'
 echo "{$SLOW_TD,\"critic_warmup_episodes\":4000}" > "$OUT/retrain-slow-td.json"
-# slow_retrain FROM DIR: Fig. 8's re-training of the θ file FROM into DIR, the pick by walking,
-# and the 1000 s tests of DIR's last θ, best window and pick.
+# slow_retrain FROM DIR: Fig. 8's re-training of the θ file FROM into DIR, the 1000 s tests of
+# DIR's last θ and best window, and the pick by walking with its test.
 slow_retrain() {
   $B train --from "$1" --variance 0.1 --episodes 50000 --seed 1 --out "$2" \
     --learner "$OUT/retrain-slow-td.json" --quiet
-  $B evaluate --along "$2" --every 1000 --trials 20 --limit 100 --seed 11 > "$2/along.txt"
-  for f in checkpoint best tested; do
-    echo "slow-td $2 $f: $($B evaluate --theta "$2/$f.json" --variance 0.01 --limit 1000)" \
-      | tee -a "$OUT/summary.txt"
-  done
+  walk1000 "slow-td retrain $2" "$2"
+  along "$2"
 }
 for seed in 1 2 3 4 5 6 7 8; do
   d="$OUT/slow-td-one-stage-seed$seed"
   $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet
-  for f in checkpoint best; do
-    echo "slow-td one stage seed $seed $f: $($B evaluate --theta "$d/$f.json" --variance 0.01 --limit 1000)" \
-      | tee -a "$OUT/summary.txt"
-  done
+  walk1000 "slow-td one stage seed $seed" "$d"
   slow_retrain "$d/checkpoint.json" "$d-retrain"
 done
 # §3.21 (nineteenth session): the same re-training from each run's best window instead.
