@@ -401,12 +401,12 @@ done
 # The one-stage runs are then re-trained (Fig. 8; sixteenth session) and picked by walking.
 # The preset slow-td's members but its 1,000-episode warm-up, for files that change that or more.
 SLOW_TD='"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":3e-5'
-echo "{$SLOW_TD,\"critic_warmup_episodes\":4000}" > "$OUT/retrain-slow-td.json"
-# slow_retrain FROM DIR: Fig. 8's re-training of the θ file FROM into DIR, the 1000 s tests of
-# DIR's last θ and best window, and the pick by walking with its test.
+# slow_retrain FROM DIR: Fig. 8's re-training of the θ file FROM into DIR (the preset
+# slow-td-retrain: slow-td with a 4,000-episode warm-up), the 1000 s tests of DIR's last θ and
+# best window, and the pick by walking with its test.
 slow_retrain() {
   $B train --from "$1" --variance 0.1 --episodes 50000 --seed 1 --out "$2" \
-    --learner "$OUT/retrain-slow-td.json" --quiet
+    --learner slow-td-retrain --quiet
   walk1000 "slow-td retrain $2" "$2"
   along "$2"
 }

@@ -28,11 +28,11 @@ B=./target/release/cpg-biped
 held='"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":3e-5'
 case "$critic" in
   # Re-training: LSTD's learner is stage 2's (a 1,000-episode warm-up); the averaged TD
-  # critic's is the preset averaged-td (a 4,000-episode warm-up).
+  # critic's is the preset averaged-td, slow-td's slow-td-retrain (both a 4,000-episode warm-up).
   lstd) options='"lstd_critic":true,"trace_decay":0.99' retrain_learner="$out/stage2-lstd.json" ;;
   td-averaged) options='"trace_decay":0.99,"critic_rate":0.01,"critic_averaging_episodes":4000'
     retrain_learner=averaged-td ;;
-  slow-td) options='"trace_decay":0.99,"critic_rate":0.002' retrain_learner="$out/retrain-slow-td.json" ;;
+  slow-td) options='"trace_decay":0.99,"critic_rate":0.002' retrain_learner=slow-td-retrain ;;
   *) echo "CRITIC must be lstd, td-averaged or slow-td, not '$critic'" >&2; exit 2 ;;
 esac
 case "$retrain" in
@@ -42,10 +42,6 @@ cargo build -q --release -p cpg-biped-cli
 mkdir -p "$out"
 echo "{$held}" > "$out/stage1.json"
 echo "{$options,$held,\"critic_warmup_episodes\":1000}" > "$out/stage2-$critic.json"
-# Only slow-td's re-training reads a file of its own (a 4,000-episode warm-up).
-if [ "$critic" = slow-td ]; then
-  echo "{$options,$held,\"critic_warmup_episodes\":4000}" > "$retrain_learner"
-fi
 test_task() {
   for f in checkpoint best; do
     [ -f "$1/$f.json" ] || continue

@@ -56,9 +56,9 @@ pub struct TrainArgs {
     /// the lowest pooled cost per step (written once the run is that long).
     #[arg(long, default_value_t = DEFAULT_BEST_WINDOW)]
     best_window: usize,
-    /// Learner hyper-parameters: a preset (default, averaged-td, slow-td) or a JSON file
-    /// (LearnerParams; members left out keep their defaults). A preset name wins over a
-    /// file of that name.
+    /// Learner hyper-parameters: a preset (default, averaged-td, slow-td, slow-td-retrain) or
+    /// a JSON file (LearnerParams; members left out keep their defaults). A preset name wins
+    /// over a file of that name.
     #[arg(long, value_name = "PRESET|FILE")]
     learner: Option<String>,
     /// No progress bar (for logs).

@@ -181,13 +181,18 @@ pub enum LearnerPreset {
     /// directly by the actor), with λ = 0.99, a slow critic rate γ = 0.002, β = 3e-5, θ9 held
     /// at 0.1 (its floor raised to the default ceiling) and 1,000 critic-only episodes first.
     SlowTd,
+    /// docs/results.md §3.21's Fig. 8 re-training of slow-td's runs: [`LearnerPreset::SlowTd`]
+    /// with 4,000 critic-only episodes first, so the fresh critic learns the start's θ before
+    /// the actor moves it.
+    SlowTdRetrain,
 }
 
 impl LearnerPreset {
-    pub const ALL: [LearnerPreset; 3] = [
+    pub const ALL: [LearnerPreset; 4] = [
         LearnerPreset::Default,
         LearnerPreset::AveragedTd,
         LearnerPreset::SlowTd,
+        LearnerPreset::SlowTdRetrain,
     ];
     /// The preset's name as the CLI and the page spell it.
     pub fn name(self) -> &'static str {
@@ -195,6 +200,7 @@ impl LearnerPreset {
             LearnerPreset::Default => "default",
             LearnerPreset::AveragedTd => "averaged-td",
             LearnerPreset::SlowTd => "slow-td",
+            LearnerPreset::SlowTdRetrain => "slow-td-retrain",
         }
     }
     /// Every preset name, comma-separated, for error messages.
@@ -222,6 +228,10 @@ impl LearnerPreset {
                 critic_warmup_episodes: 1000,
                 actor_rate: 3e-5,
                 ..LearnerParams::default()
+            },
+            LearnerPreset::SlowTdRetrain => LearnerParams {
+                critic_warmup_episodes: 4000,
+                ..LearnerPreset::SlowTd.params()
             },
         }
     }

@@ -501,6 +501,21 @@ fn learner_presets_parse_by_name_and_validate() {
     assert_eq!(slow, serde_json::from_str::<LearnerParams>(file).unwrap());
     assert!(!slow.lstd_critic && slow.critic_averaging_episodes == 0);
     assert!(!slow.natural_gradient && !slow.value_baseline && slow.fall_penalty == 0.0);
+    // "slow-td-retrain" is the file §3.21's re-trainings read: slow-td with a 4,000-episode
+    // warm-up, and nothing else changed.
+    let retrain = LearnerPreset::SlowTdRetrain.params();
+    let file = r#"{"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":4000,"actor_rate":3e-5}"#;
+    assert_eq!(
+        retrain,
+        serde_json::from_str::<LearnerParams>(file).unwrap()
+    );
+    assert_eq!(
+        LearnerParams {
+            critic_warmup_episodes: slow.critic_warmup_episodes,
+            ..retrain
+        },
+        slow
+    );
 }
 
 #[test]

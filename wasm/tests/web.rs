@@ -3,7 +3,7 @@
 
 use cpg_biped_core::best_window::lowest_cost_window;
 use cpg_biped_core::golden::{ht_5s_trajectory, to_hex_json};
-use cpg_biped_core::learner::EpisodeRecord;
+use cpg_biped_core::learner::{EpisodeRecord, LearnerPreset};
 use cpg_biped_core::{Control, ModelParams, Simulation, Theta};
 use cpg_biped_wasm::{calibrated_leg_offsets, learner_presets, presets, TestRun, Trainer, Walker};
 use wasm_bindgen_test::*;
@@ -131,6 +131,16 @@ fn trainer_takes_the_learner_presets_hyper_parameters() {
     assert_eq!(presets["default"]["critic_averaging_episodes"], 0);
     let averaged = &presets["averaged-td"];
     assert_eq!(averaged["critic_warmup_episodes"], 4000);
+    // The page's menu lists every preset; slow-td-retrain differs from slow-td in its warm-up.
+    let names: Vec<&str> = presets
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    assert_eq!(names.len(), LearnerPreset::ALL.len(), "{names:?}");
+    assert_eq!(presets["slow-td"]["critic_warmup_episodes"], 1000);
+    assert_eq!(presets["slow-td-retrain"]["critic_warmup_episodes"], 4000);
     let start = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.1];
     let json = averaged.to_string();
     let mut t = Trainer::new(&start, LEVEL, 1, &json).unwrap();
