@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 44 h on 2 cores): run on an idle
+# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 47 h on 2 cores): run on an idle
 # machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -410,16 +410,27 @@ slow_retrain() {
   walk1000 "slow-td retrain $2" "$2"
   along "$2"
 }
-for seed in 1 2 3 4 5 6 7 8; do
+for seed in 1 2 3 4 5 6 7 8 9 10; do
   d="$OUT/slow-td-one-stage-seed$seed"
   $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet
   walk1000 "slow-td one stage seed $seed" "$d"
   slow_retrain "$d/checkpoint.json" "$d-retrain"
 done
 # §3.21 (nineteenth session): the same re-training from each run's best window instead.
-for seed in 1 2 3 4 5 6 7 8; do
+for seed in 1 2 3 4 5 6 7 8 9 10; do
   slow_retrain "$OUT/slow-td-one-stage-seed$seed/best.json" "$OUT/slow-td-one-stage-seed$seed-retrain-best"
 done
+# §3.21 (twentieth session): a faster actor, 100,000 episodes from θ ≈ 0; the β = 5e-5 run of
+# seed 1 then re-trained from its best window.
+for run in 1e-4:1 5e-5:1 5e-5:2 5e-5:3; do
+  beta=${run%:*} seed=${run#*:}
+  d="$OUT/slow-td-beta$beta-seed$seed"
+  echo "{${SLOW_TD/3e-5/$beta},\"critic_warmup_episodes\":1000}" > "$OUT/slow-td-beta$beta.json"
+  $B train --from random --episodes 100000 --seed "$seed" --out "$d" --learner "$OUT/slow-td-beta$beta.json" --quiet
+  walk1000 "slow-td beta $beta seed $seed" "$d"
+  along "$d"
+done
+slow_retrain "$OUT/slow-td-beta5e-5-seed1/best.json" "$OUT/slow-td-beta5e-5-seed1-retrain-best"
 for seed in 6 9; do
   CRITIC=slow-td RETRAIN=50000 bash scripts/from_zero.sh "$seed" "$OUT/from-zero-chain" | tee -a "$OUT/summary.txt"
 done
