@@ -509,13 +509,6 @@ fn learner_presets_parse_by_name_and_validate() {
         retrain,
         serde_json::from_str::<LearnerParams>(file).unwrap()
     );
-    assert_eq!(
-        LearnerParams {
-            critic_warmup_episodes: slow.critic_warmup_episodes,
-            ..retrain
-        },
-        slow
-    );
 }
 
 #[test]

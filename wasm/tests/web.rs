@@ -132,13 +132,8 @@ fn trainer_takes_the_learner_presets_hyper_parameters() {
     let averaged = &presets["averaged-td"];
     assert_eq!(averaged["critic_warmup_episodes"], 4000);
     // The page's menu lists every preset; slow-td-retrain differs from slow-td in its warm-up.
-    let names: Vec<&str> = presets
-        .as_object()
-        .unwrap()
-        .keys()
-        .map(String::as_str)
-        .collect();
-    assert_eq!(names.len(), LearnerPreset::ALL.len(), "{names:?}");
+    let count = presets.as_object().unwrap().len();
+    assert_eq!(count, LearnerPreset::ALL.len(), "{presets}");
     assert_eq!(presets["slow-td"]["critic_warmup_episodes"], 1000);
     assert_eq!(presets["slow-td-retrain"]["critic_warmup_episodes"], 4000);
     let start = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.1];
