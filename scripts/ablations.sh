@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 47 h on 2 cores): run on an idle
+# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 48 h on 2 cores): run on an idle
 # machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -154,11 +154,11 @@ chain() {
     | tee -a "$OUT/summary.txt"
 }
 for seed in 1 2 3 4 5 6 7 8 9 10 11; do chain lstd "$seed" "$LSTD"; done
-# walk1000 LABEL DIR: the 1000 s test task (θ9 = 0.01) of DIR's last θ and of its best window,
+# walk1000 LABEL DIR [ARGS...]: the 1000 s test task (θ9 = 0.01, and evaluate options ARGS) of DIR's last θ and of its best window,
 # one summary line each ("LABEL checkpoint: …", "LABEL best: …").
 walk1000() {
   for f in checkpoint best; do
-    echo "$1 $f: $($B evaluate --theta "$2/$f.json" --variance 0.01 --limit 1000 --json)" \
+    echo "$1 $f: $($B evaluate --theta "$2/$f.json" --variance 0.01 --limit 1000 --json "${@:3}")" \
       | tee -a "$OUT/summary.txt"
   done
 }
@@ -431,6 +431,37 @@ for run in 1e-4:1 5e-5:1 5e-5:2 5e-5:3; do
   along "$d"
 done
 slow_retrain "$OUT/slow-td-beta5e-5-seed1/best.json" "$OUT/slow-td-beta5e-5-seed1-retrain-best"
+# §3.21 (twenty-first session): β = 1e-4 again, with legs windmilling round the hip counted as
+# a fall (--fall-thigh-angle π/2), in training and in every test; then continued to 150,000
+# episodes in a copy.
+THIGH="--fall-thigh-angle 1.5707963267948966"
+# thigh_tests LABEL DIR: walk1000's tests and along's pick, all with the thigh limit.
+thigh_tests() {
+  walk1000 "$1" "$2" $THIGH
+  $B evaluate --along "$2" --every 1000 --trials 20 --limit 100 --seed 11 $THIGH > "$2/along.txt"
+  echo "along $2: $($B evaluate --theta "$2/tested.json" --limit 1000 --json $THIGH)" | tee -a "$OUT/summary.txt"
+}
+d="$OUT/slow-td-beta1e-4-thigh-limit-seed1"
+$B train --from random --episodes 100000 --seed 1 --out "$d" --learner "$OUT/slow-td-beta1e-4.json" --quiet $THIGH
+thigh_tests "slow-td beta 1e-4 thigh limit seed 1" "$d"
+rm -rf "$d-150k" && cp -r "$d" "$d-150k"
+$B train --resume "$d-150k" --episodes 50000 --quiet
+thigh_tests "slow-td beta 1e-4 thigh limit seed 1 150k" "$d-150k"
+# §3.21 (twenty-first session): one-stage seeds 9 and 10 continued to 400,000 episodes.
+for seed in 9 10; do
+  d="$OUT/slow-td-one-stage-seed$seed"
+  rm -rf "$d-400k" && cp -r "$d" "$d-400k"
+  $B train --resume "$d-400k" --episodes 150000 --quiet
+  walk1000 "slow-td one stage seed $seed 400k" "$d-400k"
+done
+# ... and seed 9 again with the thigh limit from episode 250,000 on (added to the checkpoint's
+# model: a resumed run keeps its model).
+d="$OUT/slow-td-one-stage-seed9"
+rm -rf "$d-400k-thigh-limit" && cp -r "$d" "$d-400k-thigh-limit"
+sed -i 's/"min_hip_height": 0.7$/"min_hip_height": 0.7,\n      "max_thigh_angle": 1.5707963267948966/' \
+  "$d-400k-thigh-limit/checkpoint.json"
+$B train --resume "$d-400k-thigh-limit" --episodes 150000 --quiet
+thigh_tests "slow-td one stage seed 9 400k thigh limit" "$d-400k-thigh-limit"
 for seed in 6 9; do
   CRITIC=slow-td RETRAIN=50000 bash scripts/from_zero.sh "$seed" "$OUT/from-zero-chain" | tee -a "$OUT/summary.txt"
 done

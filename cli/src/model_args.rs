@@ -1,12 +1,12 @@
 //! The model options besides the terrain, shared by `simulate`, `train` and `evaluate`:
-//! `--u0`, `--leg-offsets`, `--dt`, `--knee-stop` and `--fall-height`.
+//! `--u0`, `--leg-offsets`, `--dt`, `--knee-stop`, `--fall-height` and `--fall-thigh-angle`.
 
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use clap::Args;
 use cpg_biped_core::params::{FallParams, OscillatorParams, PassiveParams, TimingParams};
 use cpg_biped_core::{KneeStop, ModelParams};
 
-/// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S --fall-height H`.
+/// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S --fall-height H [--fall-thigh-angle A]`.
 #[derive(Args, Debug, Clone, Copy)]
 pub struct ModelArgs {
     /// Tonic drive u0 of the oscillators, the gait's speed parameter (MODEL.md section 4).
@@ -26,6 +26,11 @@ pub struct ModelArgs {
     /// A fall: the hip below this height above the terrain, m (MODEL.md section 8).
     #[arg(long, value_name = "M", default_value_t = FallParams::default().min_hip_height, allow_negative_numbers = true)]
     pub fall_height: f64,
+    /// A fall also: either thigh turned further than this from the vertical, rad (off by
+    /// default, as in MODEL.md section 8; π/2 = a leg above the hip's horizontal). It stops
+    /// counting legs that windmill with the hip held up as walking (docs/results.md §3.21).
+    #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
+    pub fall_thigh_angle: Option<f64>,
 }
 
 impl ModelArgs {
@@ -40,24 +45,30 @@ impl ModelArgs {
         model.timing.dt = self.dt;
         model.passive.knee_stop = self.knee_stop;
         model.fall.min_hip_height = self.fall_height;
+        model.fall.max_thigh_angle = self.fall_thigh_angle;
         offset_legs(model, self.leg_offsets)
     }
 
     /// These options for a human header: `u0 5.5, dt 0.0001 s, smooth knee stop, fall below
-    /// 0.7 m`.
+    /// 0.7 m` (and `or a thigh past 1.5708 rad` when set).
     pub fn describe(&self) -> String {
         let legs = match self.leg_offsets {
             Some([dr, dl]) => format!(", legs turned by {dr},{dl} rad"),
             None => String::new(),
         };
+        let thigh = match self.fall_thigh_angle {
+            Some(angle) => format!(" or a thigh past {angle} rad"),
+            None => String::new(),
+        };
         format!(
-            "u0 {}, dt {} s, {} knee stop, fall below {} m{legs}",
+            "u0 {}, dt {} s, {} knee stop, fall below {} m{thigh}{legs}",
             self.u0, self.dt, self.knee_stop, self.fall_height
         )
     }
 
     /// Adds these options to a JSON result object: `u0`, `leg_offsets_rad` (null for
-    /// MODEL.md's posture), `dt_s`, `knee_stop` and `fall_height_m`.
+    /// MODEL.md's posture), `dt_s`, `knee_stop`, `fall_height_m` and `fall_thigh_angle_rad`
+    /// (null when off).
     pub fn add_to_json(&self, result: &mut serde_json::Value) {
         if let Some(members) = result.as_object_mut() {
             members.insert("u0".into(), self.u0.into());
@@ -68,13 +79,18 @@ impl ModelArgs {
             members.insert("dt_s".into(), self.dt.into());
             members.insert("knee_stop".into(), self.knee_stop.to_string().into());
             members.insert("fall_height_m".into(), self.fall_height.into());
+            members.insert(
+                "fall_thigh_angle_rad".into(),
+                serde_json::json!(self.fall_thigh_angle),
+            );
         }
     }
 }
 
 /// A `ModelParams::validate` error with the options of [`ModelArgs`] named beside the
 /// fields they set: `timing.dt` → `--dt (timing.dt)`, `fall.min_hip_height` →
-/// `--fall-height (fall.min_hip_height)`.
+/// `--fall-height (fall.min_hip_height)`, `fall.max_thigh_angle` → `--fall-thigh-angle
+/// (fall.max_thigh_angle)`.
 pub fn name_options(error: impl std::fmt::Display) -> String {
     error
         .to_string()
@@ -82,5 +98,9 @@ pub fn name_options(error: impl std::fmt::Display) -> String {
         .replace(
             "`fall.min_hip_height`",
             "`--fall-height (fall.min_hip_height)`",
+        )
+        .replace(
+            "`fall.max_thigh_angle`",
+            "`--fall-thigh-angle (fall.max_thigh_angle)`",
         )
 }

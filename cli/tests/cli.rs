@@ -779,6 +779,51 @@ fn fall_height_sets_where_evaluate_and_train_count_a_fall() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--fall-height"));
 }
 
+/// `--fall-thigh-angle` counts legs windmilling round a held-up hip as a fall: without it
+/// `evaluate` counts that θ as walking; the JSON names it, `train` stores it, the default
+/// stores nothing and `--resume` refuses it.
+#[test]
+fn fall_thigh_angle_stops_a_windmill_counting_as_walking() {
+    let windmill = |extra: &[&str]| {
+        let base = [
+            "evaluate",
+            "--theta=-30,29,0.24,2.15,0.03,0.25,0.08,4.14",
+            "--trials",
+            "8",
+            "--limit",
+            "5",
+            "--json",
+        ];
+        cpg_biped_json(&[&base[..], extra].concat())
+    };
+    let (off, on) = (windmill(&[]), windmill(&["--fall-thigh-angle", "1.5"]));
+    assert_eq!(off["fall_thigh_angle_rad"], serde_json::Value::Null);
+    assert_eq!(on["fall_thigh_angle_rad"].as_f64(), Some(1.5));
+    assert!(off["successes"].as_u64().unwrap() >= 4, "{off}");
+    assert_eq!(on["successes"], 0, "{on}");
+    assert!(on["mean_walk_time_s"].as_f64().unwrap() < 0.5, "{on}");
+
+    let model = trained_model("thigh-angle", &["--fall-thigh-angle", "1.2"]);
+    assert_eq!(model["fall"]["max_thigh_angle"], 1.2);
+    let model = trained_model("no-thigh-angle", &[]);
+    assert!(model["fall"].get("max_thigh_angle").is_none(), "{model}");
+    let out = cpg_biped(&[
+        "train",
+        "--resume",
+        "runs/x",
+        "--fall-thigh-angle",
+        "1.2",
+        "--episodes",
+        "1",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--fall-thigh-angle"));
+    let out = cpg_biped(&["evaluate", "--theta", "ht", "--fall-thigh-angle", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr)
+        .contains("`--fall-thigh-angle (fall.max_thigh_angle)`"));
+}
+
 #[test]
 fn ctrl_c_writes_a_checkpoint_that_resumes_bit_identically() {
     let dir = scratch("sigint");

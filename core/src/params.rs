@@ -321,12 +321,18 @@ impl PostureParams {
 pub struct FallParams {
     /// A fall is the hip's height above the terrain dropping below this, m (a choice).
     pub min_hip_height: f64,
+    /// If set, a fall is also either thigh turning further than this from the model frame's
+    /// vertical (the slope's normal on an incline), rad. `None`, MODEL.md's fall, counts legs
+    /// that windmill with the hip held up as walking (docs/results.md §3.21).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_thigh_angle: Option<f64>,
 }
 
 impl Default for FallParams {
     fn default() -> Self {
         Self {
             min_hip_height: 0.7,
+            max_thigh_angle: None,
         }
     }
 }
@@ -419,6 +425,9 @@ impl ModelParams {
         }
 
         check_positive("fall.min_hip_height", self.fall.min_hip_height)?;
+        if let Some(angle) = self.fall.max_thigh_angle {
+            check_positive("fall.max_thigh_angle", angle)?;
+        }
         Ok(())
     }
 }

@@ -56,6 +56,8 @@ pub enum Control {
 pub enum FallCause {
     /// The hip dropped below `fall.min_hip_height` above the terrain.
     HipTooLow,
+    /// A thigh turned further than `fall.max_thigh_angle` from the vertical.
+    ThighOverturned,
     /// The state became non-finite.
     NonFinite,
 }
@@ -347,6 +349,17 @@ impl Model {
     pub fn hip_height(&self, x: &StateVector) -> f64 {
         x[HIP_Y] - self.params.terrain.height(x[HIP_X])
     }
+
+    /// True if `fall.max_thigh_angle` is set and a thigh is turned further than it from
+    /// the model frame's vertical (φ = π/2).
+    #[inline]
+    pub fn thigh_overturned(&self, x: &StateVector) -> bool {
+        self.params.fall.max_thigh_angle.is_some_and(|limit| {
+            Leg::BOTH
+                .iter()
+                .any(|leg| (x[leg.thigh()] - FRAC_PI_2).abs() > limit)
+        })
+    }
 }
 
 /// Entries `start..start + N` of a state, copied.
@@ -634,10 +647,17 @@ impl Simulation {
             }
             st.x = next;
             st.steps += 1;
-            if st.fall.is_none() && m.hip_height(&st.x) < m.params.fall.min_hip_height {
-                st.fall = Some(Fall {
+            if st.fall.is_none() {
+                let cause = if m.hip_height(&st.x) < m.params.fall.min_hip_height {
+                    Some(FallCause::HipTooLow)
+                } else if m.thigh_overturned(&st.x) {
+                    Some(FallCause::ThighOverturned)
+                } else {
+                    None
+                };
+                st.fall = cause.map(|cause| Fall {
                     time_s: st.steps as f64 * dt,
-                    cause: FallCause::HipTooLow,
+                    cause,
                 });
             }
         }

@@ -1,7 +1,7 @@
 //! Physics of the CPG-coupled biped against MODEL.md (sections 1–9, 11).
 
 use cpg_biped_core::run::{simulate, RunConfig};
-use cpg_biped_core::sim::{Model, StateVector};
+use cpg_biped_core::sim::{FallCause, Model, StateVector};
 use cpg_biped_core::terrain::InclineVertical;
 use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use nalgebra::Vector2;
@@ -265,6 +265,50 @@ fn paper_thetas_walk_on_level_ground() {
     }
 }
 
+/// θ1 ≈ −θ2 ≈ −30 feeds each hip about the sum of both thigh angles: the legs windmill round the
+/// hip, which stays up, and MODEL.md's fall (the hip height) never comes. With
+/// `fall.max_thigh_angle` it is a fall within the first swing, and the paper's θ walk on
+/// bit for bit (docs/results.md §3.21).
+#[test]
+fn windmilling_legs_fall_only_with_the_thigh_limit() {
+    let windmill = Theta::new([-30.0, 29.0, 0.24, 2.15, 0.03, 0.25, 0.08, 4.14], 0.0);
+    let p = ModelParams::default();
+    let s = run(&p, windmill, 5.0);
+    assert!(
+        !s.fell,
+        "the windmill fell by the hip at {:?}",
+        s.fall_time_s
+    );
+    assert!(
+        s.distance_m > 100.0,
+        "not a windmill: {} m in 5 s",
+        s.distance_m
+    );
+
+    let mut limited = p.clone();
+    limited.fall.max_thigh_angle = Some(std::f64::consts::FRAC_PI_2);
+    let mut sim = Simulation::new(limited.clone(), 0).unwrap();
+    while !sim.fallen() && sim.time() < 1.0 {
+        sim.step(&Control::Deterministic(windmill)).unwrap();
+    }
+    let fall = sim.fall().expect("no fall within 1 s with the thigh limit");
+    assert_eq!(fall.cause, FallCause::ThighOverturned);
+    assert!(fall.time_s < 0.5, "fell only at {} s", fall.time_s);
+    let thigh_from_vertical = sim.outputs().physical[2..4]
+        .iter()
+        .fold(0.0, |m: f64, a| m.max(a.abs()));
+    assert!(thigh_from_vertical > std::f64::consts::FRAC_PI_2);
+
+    for preset in [ThetaPreset::Ht, ThetaPreset::RlFlat, ThetaPreset::RlSlope] {
+        let theta = preset.theta(0.0);
+        assert_eq!(
+            run(&limited, theta, 20.0),
+            run(&p, theta, 20.0),
+            "{preset:?}"
+        );
+    }
+}
+
 #[test]
 fn theta_ht_falls_uphill_and_walks_downhill() {
     for deg in [2.9, 5.7] {
@@ -379,6 +423,10 @@ fn invalid_parameters_name_their_field() {
         (
             Box::new(|p| p.fall.min_hip_height = 0.0),
             "fall.min_hip_height",
+        ),
+        (
+            Box::new(|p| p.fall.max_thigh_angle = Some(f64::NAN)),
+            "fall.max_thigh_angle",
         ),
     ];
     for (mutate, field) in cases {

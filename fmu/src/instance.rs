@@ -47,6 +47,9 @@ pub struct Settings {
     /// A fall: the hip below this height above the terrain, m.
     #[serde(default = "default_fall_height")]
     pub fall_height: f64,
+    /// A fall also: a thigh turned further than this from the vertical, rad; 0 = off.
+    #[serde(default)]
+    pub fall_thigh_angle: f64,
 }
 
 /// MODEL.md section 8's fall height, for snapshots saved before `fall_height` existed.
@@ -72,6 +75,7 @@ impl Settings {
             incline: false,
             incline_from_gravity: false,
             fall_height: 0.0,
+            fall_thigh_angle: 0.0,
         };
         for v in d.reals.iter().chain(&d.integers).chain(&d.booleans) {
             if v.causality == Causality::Parameter {
@@ -97,6 +101,7 @@ impl Settings {
             Binding::SlopeIncline => self.incline = v != 0.0,
             Binding::SlopeInclineFromGravity => self.incline_from_gravity = v != 0.0,
             Binding::FallHeight => self.fall_height = v,
+            Binding::FallThighAngle => self.fall_thigh_angle = v,
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -118,6 +123,7 @@ impl Settings {
             Binding::SlopeIncline => flag(self.incline),
             Binding::SlopeInclineFromGravity => flag(self.incline_from_gravity),
             Binding::FallHeight => self.fall_height,
+            Binding::FallThighAngle => self.fall_thigh_angle,
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -144,6 +150,8 @@ impl Settings {
         };
         m.timing.dt = self.step_size;
         m.fall.min_hip_height = self.fall_height;
+        // 0 is off (MODEL.md's fall); fmi2SetReal refuses a negative one (its min), `validate` too.
+        m.fall.max_thigh_angle = (self.fall_thigh_angle != 0.0).then_some(self.fall_thigh_angle);
         m.passive.knee_stop = match self.knee_stop {
             0 => KneeStop::Smooth,
             1 => KneeStop::AsPrinted,
@@ -173,6 +181,7 @@ impl Settings {
                 .replace("`terrain.start_x`", "`slope_start`")
                 .replace("`timing.dt`", "`step_size`")
                 .replace("`fall.min_hip_height`", "`fall_height`")
+                .replace("`fall.max_thigh_angle`", "`fall_thigh_angle`")
         })?;
         Ok(m)
     }

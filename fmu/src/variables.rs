@@ -53,6 +53,7 @@ pub enum Binding {
     SlopeInclineFromGravity,
     /// A fall: the hip below this height above the terrain, m.
     FallHeight,
+    FallThighAngle,
     /// u_1..u_6.
     Input(usize),
     /// x1, h1, a2..a5 and their rates (MODEL.md section 1).
@@ -391,7 +392,7 @@ pub fn variables() -> Vec<Variable> {
         Boolean,
         B::Fallen,
         None,
-        "the hip has dropped below 0.7 m above the terrain",
+        "the robot has fallen: the hip below fall_height above the terrain, or a thigh past fall_thigh_angle",
     );
     for (j, name) in JOINTS.iter().enumerate() {
         for (axis, a) in ["x", "y"].iter().enumerate() {
@@ -457,6 +458,17 @@ pub fn variables() -> Vec<Variable> {
         Some(FallParams::default().min_hip_height),
         Some("m"),
         "the robot has fallen (fallen, stop_on_fall) once the hip is below this height above the terrain",
+    )
+    .min = Some(0.0);
+    b.add(
+        "fall_thigh_angle",
+        Real,
+        Parameter,
+        Fixed,
+        B::FallThighAngle,
+        Some(0.0),
+        Some("rad"),
+        "if above 0, the robot has also fallen once a thigh is turned further than this from the vertical, so that legs windmilling round a held-up hip do not count as walking (the CLI's --fall-thigh-angle; 0 = off, MODEL.md's fall; docs/results.md §3.21)",
     )
     .min = Some(0.0);
     b.0
@@ -569,13 +581,17 @@ mod tests {
         let d = Dispatch::new();
         assert_eq!(d.reals.len() + d.integers.len() + d.booleans.len(), n);
         // 9 θ + u0 + slope + slope start + step_size + 6 inputs + 12 + 8 + 12 + 6 + cost
-        // + 10 joints + 2 leg offsets + fall_height.
-        assert_eq!(d.reals.len(), 9 + 4 + 6 + 12 + 8 + 12 + 6 + 1 + 10 + 2 + 1);
+        // + 10 joints + 2 leg offsets + fall_height + fall_thigh_angle.
+        assert_eq!(
+            d.reals.len(),
+            9 + 4 + 6 + 12 + 8 + 12 + 6 + 1 + 10 + 2 + 1 + 1
+        );
         // The leg offsets come last, after the joints, so earlier value references are kept.
         let joint_vr = |name: &str| all.iter().find(|v| v.var.name == name).unwrap().vr;
         assert_eq!(joint_vr("leg_offset_right"), joint_vr("ankle_left_y") + 1);
         // And fall_height after them.
         assert_eq!(joint_vr("fall_height"), joint_vr("leg_offset_left") + 1);
+        assert_eq!(joint_vr("fall_thigh_angle"), joint_vr("fall_height") + 1);
         assert_eq!(d.integers.len(), 2);
         assert_eq!(d.booleans.len(), 8);
         // So are slope_incline and slope_incline_from_gravity, after the outputs.

@@ -147,6 +147,28 @@ def test_fall_height_sets_when_the_robot_has_fallen(capfd):
     assert "fall_height" in printed, printed
 
 
+def test_fall_thigh_angle_counts_windmilling_legs_as_fallen(capfd):
+    """fall_thigh_angle is the CLI's --fall-thigh-angle: with θ1 = -θ2 = -30 the legs windmill
+    round the held-up hip, which MODEL.md's fall (0, off) never counts; with π/2 the robot has
+    fallen at the CLI's time; a negative angle is refused by fmi2SetReal, naming the variable."""
+    windmill = [-30, 29, 0.24, 2.15, 0.03, 0.25, 0.08, 4.14]
+    theta = {f"theta_{i + 1}": v for i, v in enumerate(windmill)}
+    off = simulate_fmu(str(FMU), stop_time=2.0, start_values=theta, output=["h1", "a2", "fallen"])
+    assert not off["fallen"].any()
+    assert off["h1"].min() > 0.9 and abs(off["a2"][-1]) > 100, "the legs should windmill"
+    theta_arg = "--theta=" + ",".join(map(str, windmill))
+    fall = cli_fall_time(theta_arg, "--fall-thigh-angle", "1.5707963")
+    on = simulate_fmu(str(FMU), stop_time=2.0, start_values={**theta, "fall_thigh_angle": 1.5707963},
+                      output=["a2", "fallen"])
+    assert on["fallen"][-1] and fall < 0.5
+    assert on["time"][-1] == pytest.approx(fall, abs=0.011)
+    capfd.readouterr()
+    with pytest.raises(Exception, match="fmi2SetReal"):
+        simulate_fmu(str(FMU), stop_time=1.0, start_values={"fall_thigh_angle": -1.0})
+    printed = capfd.readouterr().out
+    assert "fall_thigh_angle: -1 is below its minimum 0" in printed, printed
+
+
 def test_leg_offsets_turn_the_initial_posture():
     turned = simulate_fmu(str(FMU), stop_time=1.0, output=["a2", "a5", "h1"],
                           start_values={"leg_offset_right": -0.08, "leg_offset_left": -0.04})
