@@ -27,8 +27,9 @@ pub struct ModelArgs {
     #[arg(long, value_name = "M", default_value_t = FallParams::default().min_hip_height, allow_negative_numbers = true)]
     pub fall_height: f64,
     /// A fall also: either thigh turned further than this from the vertical, rad (off by
-    /// default, as in MODEL.md section 8; π/2 = a leg above the hip's horizontal). It stops
-    /// counting legs that windmill with the hip held up as walking (docs/results.md §3.21).
+    /// default, as in MODEL.md section 8). π/2 is a horizontal thigh; walking thighs reach
+    /// 1.1–1.33 rad. It stops counting legs that windmill round a held-up hip as walking
+    /// (docs/results.md §3.21).
     #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
     pub fall_thigh_angle: Option<f64>,
 }
