@@ -6,6 +6,7 @@ use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::actor::parse_theta_weights;
 use cpg_biped_core::run::{simulate_with, RunConfig};
+use cpg_biped_core::sim::FallCause;
 use cpg_biped_core::{ModelParams, Theta};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -115,11 +116,18 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
             args.terrain.slope_label(),
             args.model.describe()
         );
-        match summary.fall_time_s {
-            Some(t) => {
-                outln!("  FELL at t = {t:.3} s (the figures below are of the walk until then)")
+        match (summary.fall_time_s, summary.fall_cause) {
+            (Some(t), cause) => {
+                let why = match cause {
+                    Some(FallCause::ThighOverturned) => "a thigh past the limit",
+                    Some(FallCause::NonFinite) => "a non-finite state",
+                    _ => "the hip too low",
+                };
+                outln!(
+                    "  FELL at t = {t:.3} s, {why} (the figures below are of the walk until then)"
+                )
             }
-            None => outln!("  walked {:.1} s without falling", summary.duration_s),
+            (None, _) => outln!("  walked {:.1} s without falling", summary.duration_s),
         }
         outln!("  distance        {:.3} m", summary.distance_m);
         outln!("  stride period   {}", opt(summary.stride_period_s, "s"));

@@ -23,6 +23,7 @@ fn simulate_json_is_one_object_with_the_gait() {
     for key in [
         "fell",
         "fall_time_s",
+        "fall_cause",
         "duration_s",
         "distance_m",
         "stride_period_s",
@@ -156,7 +157,7 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 25] = [
+    let cases: [(&[&str], &str); 27] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--fall-height", "0"], "--fall-height"),
         (
@@ -229,6 +230,22 @@ fn bad_arguments_name_the_argument_and_fail() {
                 "1",
             ],
             "--u0",
+        ),
+        (
+            &["evaluate", "--theta", "ht", "--fall-thigh-angle", "0"],
+            "`--fall-thigh-angle (fall.max_thigh_angle)`",
+        ),
+        (
+            &[
+                "train",
+                "--resume",
+                "runs/x",
+                "--fall-thigh-angle",
+                "1.2",
+                "--episodes",
+                "1",
+            ],
+            "--fall-thigh-angle",
         ),
     ];
     for (args, needle) in cases {
@@ -780,8 +797,8 @@ fn fall_height_sets_where_evaluate_and_train_count_a_fall() {
 }
 
 /// `--fall-thigh-angle` counts legs windmilling round a held-up hip as a fall: without it
-/// `evaluate` counts that θ as walking; the JSON names it, `train` stores it, the default
-/// stores nothing and `--resume` refuses it.
+/// `evaluate` counts that θ as walking; the JSON names it, `train` stores it and the default
+/// stores nothing.
 #[test]
 fn fall_thigh_angle_stops_a_windmill_counting_as_walking() {
     let windmill = |extra: &[&str]| {
@@ -807,21 +824,19 @@ fn fall_thigh_angle_stops_a_windmill_counting_as_walking() {
     assert_eq!(model["fall"]["max_thigh_angle"], 1.2);
     let model = trained_model("no-thigh-angle", &[]);
     assert!(model["fall"].get("max_thigh_angle").is_none(), "{model}");
-    let out = cpg_biped(&[
-        "train",
-        "--resume",
-        "runs/x",
-        "--fall-thigh-angle",
-        "1.2",
-        "--episodes",
-        "1",
-    ]);
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--fall-thigh-angle"));
-    let out = cpg_biped(&["evaluate", "--theta", "ht", "--fall-thigh-angle", "0"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr)
-        .contains("`--fall-thigh-angle (fall.max_thigh_angle)`"));
+    // `simulate` says why a run fell.
+    let cause = |args: &[&str]| {
+        let v = cpg_biped_json(&[&["simulate", "--duration", "1", "--json"], args].concat());
+        v["fall_cause"].clone()
+    };
+    let windmill_theta = "--theta=-30,29,0.24,2.15,0.03,0.25,0.08,4.14";
+    assert_eq!(
+        cause(&[windmill_theta, "--fall-thigh-angle", "1.5"]),
+        "ThighOverturned"
+    );
+    assert_eq!(cause(&[windmill_theta]), serde_json::Value::Null);
+    assert_eq!(cause(&["--theta", "zero"]), "HipTooLow");
+    // A bad limit and `--resume` with it: `bad_arguments_name_the_argument_and_fail`.
 }
 
 #[test]

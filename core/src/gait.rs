@@ -1,6 +1,6 @@
 //! Gait metrics of a run: strides from right-foot touch-downs, speed, hip height, cost.
 
-use crate::sim::{StepOutcome, Touchdown};
+use crate::sim::{Fall, FallCause, StepOutcome, Touchdown};
 use serde::{Deserialize, Serialize};
 
 /// Summary of a simulated run (the CLI's `--json` keys). After a fall the run may go on
@@ -10,6 +10,9 @@ use serde::{Deserialize, Serialize};
 pub struct RunSummary {
     pub fell: bool,
     pub fall_time_s: Option<f64>,
+    /// Why the run fell: the hip too low, a thigh past `fall.max_thigh_angle`, or a
+    /// non-finite state.
+    pub fall_cause: Option<FallCause>,
     pub duration_s: f64,
     /// Hip x at the end of the walk (at the fall, if any), m.
     pub distance_m: f64,
@@ -54,12 +57,7 @@ impl GaitRecorder {
     /// Strides are averaged over touch-downs in the second half of the recorded walk
     /// (`[0, last recorded step]`); fewer than 3 strides there give `None`. `duration_s`
     /// is the simulated time, which may go on past the walk.
-    pub fn summary(
-        &self,
-        duration_s: f64,
-        distance_m: f64,
-        fall_time_s: Option<f64>,
-    ) -> RunSummary {
+    pub fn summary(&self, duration_s: f64, distance_m: f64, fall: Option<Fall>) -> RunSummary {
         let half = self.hip_heights.last().map_or(duration_s, |h| h.0) / 2.0;
         let late: Vec<&Touchdown> = self
             .right_touchdowns
@@ -89,8 +87,9 @@ impl GaitRecorder {
             late_heights.iter().sum::<f64>() / late_heights.len() as f64
         };
         RunSummary {
-            fell: fall_time_s.is_some(),
-            fall_time_s,
+            fell: fall.is_some(),
+            fall_time_s: fall.map(|f| f.time_s),
+            fall_cause: fall.map(|f| f.cause),
             duration_s,
             distance_m,
             stride_period_s: period,

@@ -56,7 +56,7 @@ pub fn simulate_with(
         }
     }
     let x = walk_end_x.unwrap_or(sim.state().x[crate::body::HIP_X]);
-    Ok(gait.summary(sim.time(), x, sim.fall().map(|f| f.time_s)))
+    Ok(gait.summary(sim.time(), x, sim.fall()))
 }
 
 /// [`simulate_with`] without a per-step callback.
