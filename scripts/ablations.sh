@@ -454,6 +454,7 @@ for seed in 9 10; do
   $B train --resume "$d-400k" --episodes 150000 --quiet
   walk1000 "slow-td one stage seed $seed 400k" "$d-400k"
 done
+slow_retrain "$OUT/slow-td-one-stage-seed10-400k/best.json" "$OUT/slow-td-one-stage-seed10-400k-retrain-best"
 # ... and seed 9 again with the thigh limit from episode 250,000 on (added to the checkpoint's
 # model: a resumed run keeps its model).
 d="$OUT/slow-td-one-stage-seed9"
