@@ -154,11 +154,14 @@ chain() {
     | tee -a "$OUT/summary.txt"
 }
 for seed in 1 2 3 4 5 6 7 8 9 10 11; do chain lstd "$seed" "$LSTD"; done
-# walk1000 LABEL DIR [ARGS...]: the 1000 s test task (θ9 = 0.01, and evaluate options ARGS) of DIR's last θ and of its best window,
+# Model options of every test in walk1000 and along (none: MODEL.md's model); a run trained
+# with model options is tested with the same ones.
+TEST_MODEL=()
+# walk1000 LABEL DIR: the 1000 s test task (θ9 = 0.01) of DIR's last θ and of its best window,
 # one summary line each ("LABEL checkpoint: …", "LABEL best: …").
 walk1000() {
   for f in checkpoint best; do
-    echo "$1 $f: $($B evaluate --theta "$2/$f.json" --variance 0.01 --limit 1000 --json "${@:3}")" \
+    echo "$1 $f: $($B evaluate --theta "$2/$f.json" --variance 0.01 --limit 1000 --json "${TEST_MODEL[@]}")" \
       | tee -a "$OUT/summary.txt"
   done
 }
@@ -340,8 +343,9 @@ for seed in 1 2 3 4 5 7 8 9 10 12; do retrain_best td-averaged4000 "$seed" 2; do
 along() {
   local d=$1 name=${2:-along}
   shift $(($# < 2 ? $# : 2))
-  $B evaluate --along "$d" --every 1000 --trials 20 --limit 100 --seed 11 "$@" > "$d/$name.txt"
-  echo "$name $d: $($B evaluate --theta "$d/tested.json" --limit 1000 --json)" \
+  $B evaluate --along "$d" --every 1000 --trials 20 --limit 100 --seed 11 "${TEST_MODEL[@]}" "$@" \
+    > "$d/$name.txt"
+  echo "$name $d: $($B evaluate --theta "$d/tested.json" --limit 1000 --json "${TEST_MODEL[@]}")" \
     | tee -a "$OUT/summary.txt"
 }
 # each_run "RETRAIN_SEEDS" COMMAND...: COMMAND DIR for every chain run and its best-window
@@ -433,21 +437,28 @@ done
 slow_retrain "$OUT/slow-td-beta5e-5-seed1/best.json" "$OUT/slow-td-beta5e-5-seed1-retrain-best"
 # §3.21 (twenty-first session): β = 1e-4 again, with legs windmilling round the hip counted as
 # a fall (--fall-thigh-angle π/2), in training and in every test; then continued to 150,000
-# episodes in a copy.
-THIGH="--fall-thigh-angle 1.5707963267948966"
-# thigh_tests LABEL DIR: walk1000's tests and along's pick, all with the thigh limit.
-thigh_tests() {
-  walk1000 "$1" "$2" $THIGH
-  $B evaluate --along "$2" --every 1000 --trials 20 --limit 100 --seed 11 $THIGH > "$2/along.txt"
-  echo "along $2: $($B evaluate --theta "$2/tested.json" --limit 1000 --json $THIGH)" | tee -a "$OUT/summary.txt"
-}
+# episodes in a copy; and one-stage seed 9 again with the limit from episode 250,000 on (added
+# to the checkpoint's model: a resumed run keeps its model).
+TEST_MODEL=(--fall-thigh-angle 1.5707963267948966)
 d="$OUT/slow-td-beta1e-4-thigh-limit-seed1"
-$B train --from random --episodes 100000 --seed 1 --out "$d" --learner "$OUT/slow-td-beta1e-4.json" --quiet $THIGH
-thigh_tests "slow-td beta 1e-4 thigh limit seed 1" "$d"
+$B train --from random --episodes 100000 --seed 1 --out "$d" --learner "$OUT/slow-td-beta1e-4.json" \
+  --quiet "${TEST_MODEL[@]}"
+walk1000 "slow-td beta 1e-4 thigh limit seed 1" "$d"
+along "$d"
 rm -rf "$d-150k" && cp -r "$d" "$d-150k"
 $B train --resume "$d-150k" --episodes 50000 --quiet
-thigh_tests "slow-td beta 1e-4 thigh limit seed 1 150k" "$d-150k"
-# §3.21 (twenty-first session): one-stage seeds 9 and 10 continued to 400,000 episodes.
+walk1000 "slow-td beta 1e-4 thigh limit seed 1 150k" "$d-150k"
+along "$d-150k"
+d="$OUT/slow-td-one-stage-seed9"
+rm -rf "$d-400k-thigh-limit" && cp -r "$d" "$d-400k-thigh-limit"
+sed -i 's/"min_hip_height": 0.7$/"min_hip_height": 0.7,\n      "max_thigh_angle": 1.5707963267948966/' \
+  "$d-400k-thigh-limit/checkpoint.json"
+$B train --resume "$d-400k-thigh-limit" --episodes 150000 --quiet
+walk1000 "slow-td one stage seed 9 400k thigh limit" "$d-400k-thigh-limit"
+along "$d-400k-thigh-limit"
+TEST_MODEL=()
+# §3.21 (twenty-first session): one-stage seeds 9 and 10 continued to 400,000 episodes; seed
+# 10's best window then re-trained.
 for seed in 9 10; do
   d="$OUT/slow-td-one-stage-seed$seed"
   rm -rf "$d-400k" && cp -r "$d" "$d-400k"
@@ -455,14 +466,6 @@ for seed in 9 10; do
   walk1000 "slow-td one stage seed $seed 400k" "$d-400k"
 done
 slow_retrain "$OUT/slow-td-one-stage-seed10-400k/best.json" "$OUT/slow-td-one-stage-seed10-400k-retrain-best"
-# ... and seed 9 again with the thigh limit from episode 250,000 on (added to the checkpoint's
-# model: a resumed run keeps its model).
-d="$OUT/slow-td-one-stage-seed9"
-rm -rf "$d-400k-thigh-limit" && cp -r "$d" "$d-400k-thigh-limit"
-sed -i 's/"min_hip_height": 0.7$/"min_hip_height": 0.7,\n      "max_thigh_angle": 1.5707963267948966/' \
-  "$d-400k-thigh-limit/checkpoint.json"
-$B train --resume "$d-400k-thigh-limit" --episodes 150000 --quiet
-thigh_tests "slow-td one stage seed 9 400k thigh limit" "$d-400k-thigh-limit"
 for seed in 6 9; do
   CRITIC=slow-td RETRAIN=50000 bash scripts/from_zero.sh "$seed" "$OUT/from-zero-chain" | tee -a "$OUT/summary.txt"
 done

@@ -116,18 +116,18 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
             args.terrain.slope_label(),
             args.model.describe()
         );
-        match (summary.fall_time_s, summary.fall_cause) {
-            (Some(t), cause) => {
+        match summary.fall_time_s.zip(summary.fall_cause) {
+            Some((t, cause)) => {
                 let why = match cause {
-                    Some(FallCause::ThighOverturned) => "a thigh past the limit",
-                    Some(FallCause::NonFinite) => "a non-finite state",
-                    _ => "the hip too low",
+                    FallCause::HipTooLow => "the hip too low",
+                    FallCause::ThighOverturned => "a thigh past the limit",
+                    FallCause::NonFinite => "a non-finite state",
                 };
                 outln!(
                     "  FELL at t = {t:.3} s, {why} (the figures below are of the walk until then)"
                 )
             }
-            (None, _) => outln!("  walked {:.1} s without falling", summary.duration_s),
+            None => outln!("  walked {:.1} s without falling", summary.duration_s),
         }
         outln!("  distance        {:.3} m", summary.distance_m);
         outln!("  stride period   {}", opt(summary.stride_period_s, "s"));

@@ -801,10 +801,11 @@ fn fall_height_sets_where_evaluate_and_train_count_a_fall() {
 /// stores nothing.
 #[test]
 fn fall_thigh_angle_stops_a_windmill_counting_as_walking() {
+    let windmill_theta = "--theta=-30,29,0.24,2.15,0.03,0.25,0.08,4.14";
     let windmill = |extra: &[&str]| {
         let base = [
             "evaluate",
-            "--theta=-30,29,0.24,2.15,0.03,0.25,0.08,4.14",
+            windmill_theta,
             "--trials",
             "8",
             "--limit",
@@ -829,7 +830,6 @@ fn fall_thigh_angle_stops_a_windmill_counting_as_walking() {
         let v = cpg_biped_json(&[&["simulate", "--duration", "1", "--json"], args].concat());
         v["fall_cause"].clone()
     };
-    let windmill_theta = "--theta=-30,29,0.24,2.15,0.03,0.25,0.08,4.14";
     assert_eq!(
         cause(&[windmill_theta, "--fall-thigh-angle", "1.5"]),
         "ThighOverturned"

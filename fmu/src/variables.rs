@@ -53,6 +53,7 @@ pub enum Binding {
     SlopeInclineFromGravity,
     /// A fall: the hip below this height above the terrain, m.
     FallHeight,
+    /// A fall also: a thigh turned further than this from the vertical, rad; 0 = off.
     FallThighAngle,
     /// u_1..u_6.
     Input(usize),
