@@ -1,8 +1,8 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
 use crate::arg_checks::{at_least_one, positive_seconds};
-use crate::files::{read_theta, write_json_atomic};
-use crate::model_args::{name_options, ModelArgs};
+use crate::files::{read_checkpoint, read_theta, write_json_atomic};
+use crate::model_args::{check_trained_model, name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
@@ -57,6 +57,12 @@ pub struct EvaluateArgs {
     terrain: TerrainArgs,
     #[command(flatten)]
     model: ModelArgs,
+    /// Test a θ file's θ in this command's model even where the file is from another
+    /// (a checkpoint's, best.json's or tested.json's model, or with --along the run's).
+    /// Without it such a test is refused, naming the options that give the file's model;
+    /// the terrain and --perturbation are the test's own and never compared.
+    #[arg(long)]
+    other_model: bool,
     /// Half-width of the initial leg-angle perturbation, rad [default: posture.perturbation].
     #[arg(long, allow_negative_numbers = true)]
     perturbation: Option<f64>,
@@ -70,6 +76,9 @@ pub struct EvaluateArgs {
     #[arg(long)]
     json: bool,
 }
+
+/// The option that lets a test use another model than its θ file's.
+const OTHER_MODEL: &str = "--other-model";
 
 fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
@@ -107,13 +116,17 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
     if let Some(dir) = &args.along {
         return run_along(dir, &args);
     }
-    let (weights, file_variance) = read_theta(&args.theta)?;
+    let file = read_theta(&args.theta)?;
     let theta = Theta::new(
-        weights,
-        args.variance.or(file_variance).unwrap_or(TEST_VARIANCE),
+        file.weights,
+        args.variance.or(file.variance).unwrap_or(TEST_VARIANCE),
     );
     theta.validate("--variance").map_err(|e| e.to_string())?;
     let m = model(args.terrain.slope, &args)?;
+    if let Some(trained) = &file.model {
+        let source = format!("--theta {}", args.theta);
+        check_trained_model(&source, trained, &m, args.other_model, OTHER_MODEL)?;
+    }
     let task = test_task(theta, &args);
     let started = std::time::Instant::now();
     let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
@@ -262,6 +275,14 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         .validate("--variance")
         .map_err(|e| e.to_string())?;
     let m = model(args.terrain.slope, args)?;
+    let checkpoint_path = dir.join("checkpoint.json");
+    if checkpoint_path.is_file() {
+        let trained = read_checkpoint(&checkpoint_path)
+            .map_err(|e| format!("--along: {e}"))?
+            .model;
+        let source = format!("--along {} (its checkpoint.json)", dir.display());
+        check_trained_model(&source, &trained, &m, args.other_model, OTHER_MODEL)?;
+    }
     let started = std::time::Instant::now();
     // The test task of one θ of the run, with its own limit and seed.
     let test = |label: &str, episode: u64, theta: Theta, limit_s: f64, seed: u64| {
@@ -357,6 +378,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         "seed": seed,
         "perturbation_rad": m.posture.perturbation,
         "selected_by": selected_by,
+        "model": m,
     });
     args.model.add_to_json(&mut tested);
     args.terrain.add_to_json(&mut tested);

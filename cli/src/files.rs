@@ -2,6 +2,7 @@
 
 use cpg_biped_core::actor::{parse_theta_weights, Theta};
 use cpg_biped_core::learner::Checkpoint;
+use cpg_biped_core::ModelParams;
 use std::fs::{self, File};
 use std::io::Write;
 use std::path::Path;
@@ -45,11 +46,27 @@ pub fn read_checkpoint(path: &Path) -> Result<Checkpoint, String> {
     Checkpoint::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// θ read by [`read_theta`]: θ1..θ8, and θ9 and the model the source was trained or tested
+/// in where it has them.
+pub struct ThetaFile {
+    pub weights: [f64; 8],
+    pub variance: Option<f64>,
+    /// A checkpoint's model, or the `model` member of best.json and tested.json.
+    pub model: Option<ModelParams>,
+}
+
 /// θ from a preset name, eight numbers, or a JSON file: a checkpoint, `{"theta": [..9]}`
-/// or a bare array of 8 or 9 numbers. Returns θ1..θ8 and θ9 if the source has one.
-pub fn read_theta(spec: &str) -> Result<([f64; 8], Option<f64>), String> {
+/// (with an optional `"model"`, as `train` and `evaluate --along` write) or a bare array of
+/// 8 or 9 numbers. Errors start with `--theta SPEC`.
+pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
     let not_weights = match parse_theta_weights(spec) {
-        Ok(w) => return Ok((w, None)),
+        Ok(weights) => {
+            return Ok(ThetaFile {
+                weights,
+                variance: None,
+                model: None,
+            })
+        }
         Err(e) => e,
     };
     let path = Path::new(spec);
@@ -61,17 +78,26 @@ pub fn read_theta(spec: &str) -> Result<([f64; 8], Option<f64>), String> {
     let text = fs::read_to_string(path).map_err(|e| format!("--theta {spec}: {e}"))?;
     let value: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| format!("--theta {spec}: not JSON: {e}"))?;
-    let theta_value = if value.get("format").is_some() {
+    if value.get("format").is_some() {
         let c = Checkpoint::from_json(&text).map_err(|e| format!("--theta {spec}: {e}"))?;
-        return Ok((
-            c.state.theta.0[..8].try_into().unwrap(),
-            Some(c.state.theta.variance()),
-        ));
-    } else if let Some(t) = value.get("theta") {
-        t.clone()
-    } else {
-        value
+        return Ok(ThetaFile {
+            weights: c.state.theta.0[..8].try_into().unwrap(),
+            variance: Some(c.state.theta.variance()),
+            model: Some(c.model),
+        });
+    }
+    let model = match value.get("model") {
+        Some(m) => {
+            let model: ModelParams = serde_json::from_value(m.clone())
+                .map_err(|e| format!("--theta {spec}: model: {e}"))?;
+            model
+                .validate()
+                .map_err(|e| format!("--theta {spec}: model: {e}"))?;
+            Some(model)
+        }
+        None => None,
     };
+    let theta_value = value.get("theta").cloned().unwrap_or(value);
     let numbers: Vec<f64> = serde_json::from_value(theta_value)
         .map_err(|_| format!("--theta {spec}: expected a checkpoint, {{\"theta\": [...]}} or an array of 8 or 9 numbers"))?;
     if numbers.len() != 8 && numbers.len() != 9 {
@@ -85,5 +111,9 @@ pub fn read_theta(spec: &str) -> Result<([f64; 8], Option<f64>), String> {
         numbers.get(8).copied().unwrap_or(0.0),
     );
     theta.validate("--theta").map_err(|e| e.to_string())?;
-    Ok((numbers[..8].try_into().unwrap(), numbers.get(8).copied()))
+    Ok(ThetaFile {
+        weights: numbers[..8].try_into().unwrap(),
+        variance: numbers.get(8).copied(),
+        model,
+    })
 }

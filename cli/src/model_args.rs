@@ -3,7 +3,9 @@
 
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use clap::Args;
-use cpg_biped_core::params::{FallParams, OscillatorParams, PassiveParams, TimingParams};
+use cpg_biped_core::params::{
+    FallParams, OscillatorParams, PassiveParams, PostureParams, TimingParams,
+};
 use cpg_biped_core::{KneeStop, ModelParams};
 
 /// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S --fall-height H [--fall-thigh-angle A]`.
@@ -104,4 +106,191 @@ pub fn name_options(error: impl std::fmt::Display) -> String {
             "`fall.max_thigh_angle`",
             "`--fall-thigh-angle (fall.max_thigh_angle)`",
         )
+}
+
+/// Checks that `here`, the model a command builds from its options, is the model `trained`
+/// that a θ file (`option source`) was trained or tested in, the terrain and the initial
+/// perturbation aside: those are the test's own. The error names the options that would
+/// make them equal, and `allow_flag`, which lets the command go on in its own model; with
+/// `allow`, a difference is a note on stderr instead.
+pub fn check_trained_model(
+    source: &str,
+    trained: &ModelParams,
+    here: &ModelParams,
+    allow: bool,
+    allow_flag: &str,
+) -> Result<(), String> {
+    let mut trained = trained.clone();
+    trained.terrain = here.terrain.clone();
+    trained.posture.perturbation = here.posture.perturbation;
+    if trained == *here {
+        return Ok(());
+    }
+    let differences = ModelDifferences::between(&trained, here);
+    if allow {
+        crate::output::note(format_args!(
+            "note: {source} is from another model: this command's {differences}; {allow_flag} uses this command's"
+        ));
+        return Ok(());
+    }
+    let remedy = if differences.unset.is_empty() {
+        format!("give those options, or {allow_flag} to use this command's model")
+    } else {
+        format!("give {allow_flag} to use this command's model")
+    };
+    Err(format!(
+        "{source} is from another model: this command's {differences}; {remedy}"
+    ))
+}
+
+/// How a θ file's model differs from a command's: the `ModelArgs` it would take, and
+/// the sections that no option sets.
+struct ModelDifferences {
+    give: Vec<String>,
+    leave_out: Vec<&'static str>,
+    unset: Vec<&'static str>,
+}
+
+/// "with --u0 6 --leg-offsets=-0.08,-0.04, without --fall-thigh-angle, with another body,
+/// which no option sets".
+impl std::fmt::Display for ModelDifferences {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let mut parts = Vec::new();
+        if !self.give.is_empty() {
+            parts.push(format!("with {}", self.give.join(" ")));
+        }
+        if !self.leave_out.is_empty() {
+            parts.push(format!("without {}", self.leave_out.join(" and ")));
+        }
+        if !self.unset.is_empty() {
+            parts.push(format!(
+                "with another {}, which no option sets",
+                self.unset.join(" and ")
+            ));
+        }
+        write!(f, "{}", parts.join(", "))
+    }
+}
+
+impl ModelDifferences {
+    /// What makes `trained` differ from `here`.
+    fn between(trained: &ModelParams, here: &ModelParams) -> Self {
+        let mut give = Vec::new();
+        let mut leave_out = Vec::new();
+        let options = [
+            ("--u0", trained.oscillator.u0, here.oscillator.u0),
+            ("--dt", trained.timing.dt, here.timing.dt),
+            (
+                "--fall-height",
+                trained.fall.min_hip_height,
+                here.fall.min_hip_height,
+            ),
+        ];
+        for (option, trained, here) in options {
+            if trained != here {
+                give.push(format!("{option} {trained}"));
+            }
+        }
+        if trained.passive.knee_stop != here.passive.knee_stop {
+            give.push(format!("--knee-stop {}", trained.passive.knee_stop));
+        }
+        if trained.fall.max_thigh_angle != here.fall.max_thigh_angle {
+            match trained.fall.max_thigh_angle {
+                Some(angle) => give.push(format!("--fall-thigh-angle {angle}")),
+                None => leave_out.push("--fall-thigh-angle"),
+            }
+        }
+        // `here` with what the options set taken from `trained`: the rest differs unset.
+        let mut settable = here.clone();
+        settable.oscillator.u0 = trained.oscillator.u0;
+        settable.timing.dt = trained.timing.dt;
+        settable.passive.knee_stop = trained.passive.knee_stop;
+        settable.fall.min_hip_height = trained.fall.min_hip_height;
+        settable.fall.max_thigh_angle = trained.fall.max_thigh_angle;
+        if trained.posture != here.posture {
+            if let Some(offsets) = leg_offsets_of(&trained.posture) {
+                match offsets {
+                    [0.0, 0.0] => leave_out.push("--leg-offsets"),
+                    [dr, dl] => give.push(format!("--leg-offsets={dr},{dl}")),
+                }
+                settable.posture = trained.posture;
+            }
+        }
+        let sections = [
+            ("body", settable.body != trained.body),
+            ("passive elements", settable.passive != trained.passive),
+            ("ground", settable.ground != trained.ground),
+            ("CPG", settable.oscillator != trained.oscillator),
+            ("torque gains", settable.torque != trained.torque),
+            ("timing", settable.timing != trained.timing),
+            ("initial posture", settable.posture != trained.posture),
+            ("fall", settable.fall != trained.fall),
+        ];
+        let unset = sections
+            .iter()
+            .filter(|(_, differs)| *differs)
+            .map(|(name, _)| *name)
+            .collect();
+        Self {
+            give,
+            leave_out,
+            unset,
+        }
+    }
+}
+
+/// The `--leg-offsets` that turn MODEL.md's posture into `posture` (its perturbation
+/// aside), printed as short as they still give it exactly; `None` if no offsets do.
+fn leg_offsets_of(posture: &PostureParams) -> Option<[f64; 2]> {
+    let taga = PostureParams {
+        perturbation: posture.perturbation,
+        ..PostureParams::default()
+    };
+    let exact = [
+        posture.right_leg_angle - taga.right_leg_angle,
+        posture.left_leg_angle - taga.left_leg_angle,
+    ];
+    let gives = |offsets: [f64; 2]| {
+        taga.with_leg_offsets(offsets, ["DR", "DL"], &ModelParams::default().body)
+            .is_ok_and(|p| p == *posture)
+    };
+    // The shortest decimals that still give the same angles: -0.08 for -0.07999999999999996.
+    let shortest = (1..=17).find_map(|digits| {
+        let round = |x: f64| format!("{x:.digits$}").parse::<f64>().ok();
+        let offsets = [round(exact[0])?, round(exact[1])?];
+        gives(offsets).then_some(offsets)
+    });
+    shortest.or_else(|| gives(exact).then_some(exact))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The offsets read back from a turned posture are the shortest decimals that give it
+    /// exactly, so the option a refusal names makes the same model.
+    #[test]
+    fn leg_offsets_are_read_back_exactly_and_short() {
+        let taga = ModelParams::default();
+        for offsets in [[-0.08, -0.04], [0.1, 0.0], [0.0, -0.3], [0.123456789, -0.5]] {
+            let mut turned = ModelParams::default();
+            offset_legs(&mut turned, Some(offsets)).unwrap();
+            assert_ne!(turned.posture, taga.posture);
+            assert_eq!(leg_offsets_of(&turned.posture), Some(offsets));
+        }
+        assert_eq!(leg_offsets_of(&taga.posture), Some([0.0, 0.0]));
+        // A posture no offsets make: the hip moved.
+        let moved = PostureParams {
+            hip_x: 0.5,
+            ..taga.posture
+        };
+        assert_eq!(leg_offsets_of(&moved), None);
+        let mut trained = taga.clone();
+        trained.posture = moved;
+        let differences = ModelDifferences::between(&trained, &taga).to_string();
+        assert_eq!(
+            differences,
+            "with another initial posture, which no option sets"
+        );
+    }
 }

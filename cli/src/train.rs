@@ -3,7 +3,7 @@
 
 use crate::arg_checks::at_least_one;
 use crate::files::{read_checkpoint, read_theta, write_atomic, write_json_atomic};
-use crate::model_args::{name_options, ModelArgs};
+use crate::model_args::{check_trained_model, name_options, ModelArgs};
 use crate::plot::plot_curve;
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
@@ -61,6 +61,12 @@ pub struct TrainArgs {
     /// over a file of that name.
     #[arg(long, value_name = "PRESET|FILE")]
     learner: Option<String>,
+    /// Train from a θ file's θ in this command's model even where the file is from another
+    /// (a checkpoint's, best.json's or tested.json's model). Without it that is refused,
+    /// naming the options that give the file's model; the terrain and the perturbation are
+    /// the run's own and never compared.
+    #[arg(long, conflicts_with = "resume")]
+    other_model: bool,
     /// No progress bar (for logs).
     #[arg(long)]
     quiet: bool,
@@ -175,7 +181,12 @@ fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
         rng.set_stream(u64::MAX);
         (std::array::from_fn(|_| rng.random_range(-0.1..=0.1)), None)
     } else {
-        read_theta(&args.from).map_err(|e| e.replace("--theta", "--from"))?
+        let file = read_theta(&args.from).map_err(|e| e.replace("--theta", "--from"))?;
+        if let Some(trained) = &file.model {
+            let source = format!("--from {}", args.from);
+            check_trained_model(&source, trained, &model, args.other_model, "--other-model")?;
+        }
+        (file.weights, file.variance)
     };
     let theta = Theta::new(weights, file_variance.unwrap_or(args.variance));
     theta
@@ -217,6 +228,7 @@ fn save(
             "cost_per_step": best.cost_per_step,
             "mean_steps_to_failure": best.mean_steps,
             "selected_by": "lowest pooled cost per step (eq. 21) over a window of consecutive episodes; θ after its last episode",
+            "model": learner.model(),
         });
         write_json_atomic(&out.join("best.json"), &json)?;
     }

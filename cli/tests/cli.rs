@@ -157,7 +157,7 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 27] = [
+    let cases: [(&[&str], &str); 28] = [
         (&["simulate", "--dt", "0.003"], "timing.dt"),
         (&["simulate", "--fall-height", "0"], "--fall-height"),
         (
@@ -246,6 +246,17 @@ fn bad_arguments_name_the_argument_and_fail() {
                 "1",
             ],
             "--fall-thigh-angle",
+        ),
+        (
+            &[
+                "train",
+                "--resume",
+                "runs/x",
+                "--other-model",
+                "--episodes",
+                "1",
+            ],
+            "--other-model",
         ),
     ];
     for (args, needle) in cases {
@@ -837,6 +848,130 @@ fn fall_thigh_angle_stops_a_windmill_counting_as_walking() {
     assert_eq!(cause(&[windmill_theta]), serde_json::Value::Null);
     assert_eq!(cause(&["--theta", "zero"]), "HipTooLow");
     // A bad limit and `--resume` with it: `bad_arguments_name_the_argument_and_fail`.
+}
+
+/// A θ file from a run in another model (a checkpoint, best.json, tested.json, or `--along`'s
+/// run) is refused by `evaluate` and `train --from`, naming the options that give its
+/// model; with them, or with `--other-model`, it runs. The terrain and the perturbation are
+/// the test's own.
+#[test]
+fn a_theta_file_is_tested_in_its_own_model_or_refused() {
+    let dir = scratch("own-model");
+    let run = dir.join("run");
+    let run_str = run.to_str().unwrap();
+    let own = [
+        "--u0",
+        "6",
+        "--fall-thigh-angle",
+        "1.5",
+        "--leg-offsets=-0.08,-0.04",
+    ];
+    let base = ["--episodes", "3", "--best-window", "2", "--out", run_str];
+    train(&[&base[..], &own].concat());
+    let quick = ["--trials", "2", "--limit", "1", "--json"];
+    let evaluate = |theta: &str, extra: &[&str]| {
+        let args = [&["evaluate", "--theta", theta][..], &quick, extra].concat();
+        cpg_biped(&args)
+    };
+    let refusal = |out: std::process::Output, source: &str| {
+        assert!(!out.status.success(), "{source} was not refused");
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert!(
+            err.contains(&format!("{source} is from another model: this command's with --u0 6 --fall-thigh-angle 1.5 --leg-offsets=-0.08,-0.04; give those options, or --other-model")),
+            "{err}"
+        );
+    };
+    // A test that ran: its JSON and its stderr.
+    let tested = |out: std::process::Output| {
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert!(out.status.success(), "{err}");
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        (v, err)
+    };
+    for file in ["checkpoint.json", "best.json"] {
+        let theta = run.join(file);
+        let theta = theta.to_str().unwrap();
+        refusal(evaluate(theta, &[]), &format!("--theta {theta}"));
+        // The named options give its model; another slope and perturbation are the test's.
+        let (v, _) = tested(evaluate(
+            theta,
+            &[&own[..], &["--slope", "2", "--perturbation", "0.05"]].concat(),
+        ));
+        assert_eq!(v["u0"], 6.0);
+        // --other-model tests it in this command's model, and says so.
+        let (v, note) = tested(evaluate(theta, &["--other-model"]));
+        assert_eq!(v["u0"], 5.5);
+        assert!(note.contains("note: --theta"), "{note}");
+    }
+    // Only the options that differ are named.
+    let out = evaluate(
+        run.join("best.json").to_str().unwrap(),
+        &["--u0", "6", "--leg-offsets=-0.08,-0.04", "--dt", "5e-5"],
+    );
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("this command's with --dt 0.0001 --fall-thigh-angle 1.5; give"),
+        "{err}"
+    );
+    // train --from: the same check.
+    let checkpoint = run.join("checkpoint.json");
+    let from = [
+        "train",
+        "--quiet",
+        "--episodes",
+        "1",
+        "--from",
+        checkpoint.to_str().unwrap(),
+    ];
+    let retrain = dir.join("retrain");
+    let out_dir = ["--out", retrain.to_str().unwrap()];
+    refusal(
+        cpg_biped(&[&from[..], &out_dir].concat()),
+        &format!("--from {}", checkpoint.display()),
+    );
+    assert!(cpg_biped(&[&from[..], &out_dir, &own].concat())
+        .status
+        .success());
+    assert!(
+        cpg_biped(&[&from[..], &out_dir, &["--other-model"]].concat())
+            .status
+            .success()
+    );
+    // --along: the run's checkpoint; its tested.json keeps the model it was tested in.
+    let along = [
+        "evaluate", "--along", run_str, "--trials", "2", "--limit", "1",
+    ];
+    refusal(
+        cpg_biped(&along),
+        &format!("--along {run_str} (its checkpoint.json)"),
+    );
+    assert!(cpg_biped(&[&along[..], &own].concat()).status.success());
+    let tested_path = run.join("tested.json");
+    let tested_model: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&tested_path).unwrap()).unwrap();
+    let trained_model: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&checkpoint).unwrap()).unwrap();
+    assert_eq!(tested_model["model"], trained_model["model"]);
+    let tested_path = tested_path.to_str().unwrap();
+    refusal(
+        evaluate(tested_path, &[]),
+        &format!("--theta {tested_path}"),
+    );
+    tested(evaluate(tested_path, &own));
+    // A model no option makes: only --other-model runs it.
+    let mut edited = trained_model.clone();
+    edited["model"]["body"]["thigh_mass"] = 9.0.into();
+    let edited_path = dir.join("edited.json");
+    std::fs::write(&edited_path, edited.to_string()).unwrap();
+    let out = evaluate(edited_path.to_str().unwrap(), &own);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("this command's with another body, which no option sets; give --other-model"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
