@@ -27,8 +27,8 @@
   let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
   let walker = null;
   // slopeStart (m of x) and fallHeight (m), set from the core's defaults once the wasm is
-  // loaded (restoreSettings).
-  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], fallHeight: null, preset: "ht", learner: "default" };
+  // loaded (restoreSettings); fallThighAngle (rad) is null while off, as in MODEL.md.
+  let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], fallHeight: null, fallThighAngle: null, preset: "ht", learner: "default" };
   let playing = false;
   let lastFrame = 0;
   let owed = 0;
@@ -225,7 +225,7 @@
       return;
     }
     const model = JSON.parse(json);
-    Object.assign(settings, { u0: model.u0, slope: model.slope_deg, incline: model.incline, anglesFrom: model.angles_from, fallHeight: model.fall_height });
+    Object.assign(settings, { u0: model.u0, slope: model.slope_deg, incline: model.incline, anglesFrom: model.angles_from, fallHeight: model.fall_height, fallThighAngle: model.fall_thigh_angle });
     // Level ground and the incline have no slope start: the page keeps its own.
     if (model.slope_start !== null && model.slope_deg !== 0) settings.slopeStart = model.slope_start;
     const calibrated = Array.from(wasm_bindgen.calibratedLegOffsets());
@@ -288,6 +288,7 @@
     $("slope-form").value = slopeFormOf(settings.incline, settings.anglesFrom);
     $("slope-start").value = String(settings.slopeStart);
     $("fall-height").value = String(settings.fallHeight);
+    $("fall-thigh-angle").value = settings.fallThighAngle === null ? "" : String(settings.fallThighAngle);
     lockLearnerControls();
     $("learner").value = settings.learner;
   }
@@ -326,7 +327,13 @@
     return s && Array.isArray(s.theta) && s.theta.length === 9 && s.theta.every(Number.isFinite) && s.theta[8] >= 0
       && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6 && Number.isFinite(s.slopeStart)
       && typeof s.incline === "boolean" && anglesFromError(s.incline, s.anglesFrom) === null && POSTURES.includes(s.posture)
-      && legOffsetsError(s.legOffsets) === null && fallHeightError(s.fallHeight) === null;
+      && legOffsetsError(s.legOffsets) === null && fallHeightError(s.fallHeight) === null
+      && fallThighAngleError(s.fallThighAngle) === null;
+  }
+
+  /** Why this thigh limit (rad, or null for none) is not valid, or null. */
+  function fallThighAngleError(angle, name = "thigh limit") {
+    return angle === null || (Number.isFinite(angle) && angle > 0) ? null : `${name} must be a number of rad above 0, or none, got ${JSON.stringify(angle)}`;
   }
 
   /** Why this fall height (m) is not valid, or null; `name` names it in the message. */
@@ -361,10 +368,11 @@
       const slopeStart = hash.has("slope_start") ? Number(hash.get("slope_start")) : defaultSlopeStart;
       const legOffsets = hash.has("leg_offsets") ? hash.get("leg_offsets").split(",").map(Number) : [0, 0];
       const fallHeight = hash.has("fall_height") ? Number(hash.get("fall_height")) : defaultFallHeight;
-      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, fallHeight, preset: "custom", learner: "default" };
+      const fallThighAngle = hash.has("fall_thigh_angle") ? Number(hash.get("fall_thigh_angle")) : null;
+      const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, fallHeight, fallThighAngle, preset: "custom", learner: "default" };
       if (s.theta.length === 8) s.theta.push(0);
       if (validSettings(s)) { settings = s; return; }
-      showError("the link's θ, u0, slope, slope_start, incline, angles_from, posture, leg_offsets or fall_height is not valid; using the defaults");
+      showError("the link's θ, u0, slope, slope_start, incline, angles_from, posture, leg_offsets, fall_height or fall_thigh_angle is not valid; using the defaults");
     }
     try {
       const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
@@ -374,6 +382,7 @@
       if (s && s.incline === undefined) s.incline = false; // saved before the slope-form choice
       if (s && s.anglesFrom === undefined) s.anglesFrom = "slope-normal"; // saved before the angles-from choice
       if (s && s.fallHeight === undefined) s.fallHeight = defaultFallHeight; // saved before the fall-height choice
+      if (s && s.fallThighAngle === undefined) s.fallThighAngle = null; // saved before the thigh limit
       if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
       if (!(settings.learner in LEARNERS)) settings.learner = "default"; // saved before the learner choice
     } catch (e) { /* ignore a corrupt entry */ }
@@ -389,7 +398,7 @@
 
   /** The model choices for the walker, the learner and the test task (wasm's `model` JSON). */
   function modelJson() {
-    return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight });
+    return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle });
   }
 
   function resetWalker() {
@@ -613,7 +622,7 @@
   /** While training, the learner sets θ and keeps its model and hyper-parameters, so the
    * controls of those are off; the slope start is off on the incline, which has none. */
   function lockLearnerControls() {
-    const ids = ["preset", "posture", "offset-right", "offset-left", "slope-form", "fall-height", "learner", "load-theta"];
+    const ids = ["preset", "posture", "offset-right", "offset-left", "slope-form", "fall-height", "fall-thigh-angle", "learner", "load-theta"];
     for (const id of ids) $(id).disabled = training;
     for (const input of $("sliders").querySelectorAll("input")) input.disabled = training;
     $("slope-start").disabled = training || settings.incline;
@@ -695,7 +704,8 @@
 
   function shareLink() {
     const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&slope_start=${settings.slopeStart}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`
-      + (settings.posture === "custom" ? `&leg_offsets=${settings.legOffsets.join(",")}` : "") + `&fall_height=${settings.fallHeight}`;
+      + (settings.posture === "custom" ? `&leg_offsets=${settings.legOffsets.join(",")}` : "") + `&fall_height=${settings.fallHeight}`
+      + (settings.fallThighAngle === null ? "" : `&fall_thigh_angle=${settings.fallThighAngle}`);
     history.replaceState(null, "", "#" + hash);
     const field = $("share-url");
     field.hidden = false;
@@ -707,14 +717,16 @@
   // ---------- wiring ----------
   /** A number field of the model, in `unit`: on a change, `problem(value, text)` says what is
    * wrong with it (or null); then the field keeps `current()` and a message says why, else
-   * `apply(value)` and the walker starts again on the new model. */
-  function modelField(id, unit, current, problem, apply) {
+   * `apply(value)` and the walker starts again on the new model. An empty field is `empty`
+   * (NaN: refused; null: none, shown as "none"). */
+  function modelField(id, unit, current, problem, apply, empty = NaN) {
     $(id).onchange = () => {
-      const field = $(id), v = field.value === "" ? NaN : Number(field.value);
+      const field = $(id), v = field.value === "" ? empty : Number(field.value);
       const why = problem(v, field.value);
       if (why) {
-        showError(`${why}; it stays ${current()}${unit}`);
-        field.value = String(current());
+        const kept = current();
+        showError(`${why}; it stays ${kept === null ? "none" : kept + unit}`);
+        field.value = kept === null ? "" : String(kept);
         return;
       }
       clearError();
@@ -756,6 +768,9 @@
     modelField("fall-height", " m", () => settings.fallHeight,
       (v, text) => (fallHeightError(v) === null ? null : `fall height: enter a height above 0 m, got ${JSON.stringify(text)}`),
       (v) => { settings.fallHeight = v; });
+    modelField("fall-thigh-angle", " rad", () => settings.fallThighAngle,
+      (v, text) => (fallThighAngleError(v) === null ? null : `thigh limit: enter an angle above 0 rad, or nothing for none, got ${JSON.stringify(text)}`),
+      (v) => { settings.fallThighAngle = v; }, null);
     $("learner").onchange = () => {
       settings.learner = $("learner").value;
       trainerFresh = true;
@@ -770,7 +785,7 @@
       resetWalker();
       persist();
     };
-    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight }, null, 2));
+    $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle }, null, 2));
     $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
       const theta = thetaFromJson(json);
       const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
@@ -786,6 +801,10 @@
       const fallHeight = json.fall_height ?? (json.u0 === undefined ? settings.fallHeight : wasm_bindgen.defaultFallHeight());
       const fallProblem = fallHeightError(fallHeight, "fall_height");
       if (fallProblem) throw new Error(fallProblem);
+      // null is none; a file with u0 but no fall_thigh_angle was saved before the limit: none.
+      const fallThighAngle = "fall_thigh_angle" in json ? json.fall_thigh_angle : (json.u0 === undefined ? settings.fallThighAngle : null);
+      const thighProblem = fallThighAngleError(fallThighAngle, "fall_thigh_angle");
+      if (thighProblem) throw new Error(thighProblem);
       if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
       const anglesProblem = anglesFromError(incline, anglesFrom);
       if (anglesProblem) throw new Error(anglesProblem);
@@ -795,7 +814,7 @@
       const offsetsProblem = legOffsetsError(offsets);
       if (offsetsProblem) throw new Error(offsetsProblem);
       clearError();
-      settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice(); settings.fallHeight = fallHeight;
+      settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice(); settings.fallHeight = fallHeight; settings.fallThighAngle = fallThighAngle;
       applyTheta(theta); // syncs the controls, posture and slope form included
       resetWalker();
     });

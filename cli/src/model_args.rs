@@ -3,9 +3,7 @@
 
 use crate::posture_args::{offset_legs, parse_leg_offsets};
 use clap::Args;
-use cpg_biped_core::params::{
-    FallParams, OscillatorParams, PassiveParams, PostureParams, TimingParams,
-};
+use cpg_biped_core::params::{FallParams, OscillatorParams, PassiveParams, TimingParams};
 use cpg_biped_core::{KneeStop, ModelParams};
 
 /// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S --fall-height H [--fall-thigh-angle A]`.
@@ -208,7 +206,7 @@ impl ModelDifferences {
         settable.fall.min_hip_height = trained.fall.min_hip_height;
         settable.fall.max_thigh_angle = trained.fall.max_thigh_angle;
         if trained.posture != here.posture {
-            if let Some(offsets) = leg_offsets_of(&trained.posture) {
+            if let Some(offsets) = trained.posture.leg_offsets(&ModelParams::default().body) {
                 match offsets {
                     [0.0, 0.0] => leave_out.push("--leg-offsets"),
                     [dr, dl] => give.push(format!("--leg-offsets={dr},{dl}")),
@@ -239,58 +237,34 @@ impl ModelDifferences {
     }
 }
 
-/// The `--leg-offsets` that turn MODEL.md's posture into `posture` (its perturbation
-/// aside), printed as short as they still give it exactly; `None` if no offsets do.
-fn leg_offsets_of(posture: &PostureParams) -> Option<[f64; 2]> {
-    let taga = PostureParams {
-        perturbation: posture.perturbation,
-        ..PostureParams::default()
-    };
-    let exact = [
-        posture.right_leg_angle - taga.right_leg_angle,
-        posture.left_leg_angle - taga.left_leg_angle,
-    ];
-    let gives = |offsets: [f64; 2]| {
-        taga.with_leg_offsets(offsets, ["DR", "DL"], &ModelParams::default().body)
-            .is_ok_and(|p| p == *posture)
-    };
-    // The shortest decimals that still give the same angles: -0.08 for -0.07999999999999996.
-    let shortest = (1..=17).find_map(|digits| {
-        let round = |x: f64| format!("{x:.digits$}").parse::<f64>().ok();
-        let offsets = [round(exact[0])?, round(exact[1])?];
-        gives(offsets).then_some(offsets)
-    });
-    shortest.or_else(|| gives(exact).then_some(exact))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The offsets read back from a turned posture are the shortest decimals that give it
-    /// exactly, so the option a refusal names makes the same model.
+    /// A model differs by the options that make it, or by a section no option sets.
     #[test]
-    fn leg_offsets_are_read_back_exactly_and_short() {
+    fn differences_name_the_options_or_the_unset_section() {
         let taga = ModelParams::default();
-        for offsets in [[-0.08, -0.04], [0.1, 0.0], [0.0, -0.3], [0.123456789, -0.5]] {
-            let mut turned = ModelParams::default();
-            offset_legs(&mut turned, Some(offsets)).unwrap();
-            assert_ne!(turned.posture, taga.posture);
-            assert_eq!(leg_offsets_of(&turned.posture), Some(offsets));
-        }
-        assert_eq!(leg_offsets_of(&taga.posture), Some([0.0, 0.0]));
-        // A posture no offsets make: the hip moved.
-        let moved = PostureParams {
-            hip_x: 0.5,
-            ..taga.posture
+        let mut turned = taga.clone();
+        offset_legs(&mut turned, Some([-0.08, -0.04])).unwrap();
+        turned.fall.max_thigh_angle = Some(1.5);
+        let between = |trained: &ModelParams, here: &ModelParams| {
+            ModelDifferences::between(trained, here).to_string()
         };
-        assert_eq!(leg_offsets_of(&moved), None);
-        let mut trained = taga.clone();
-        trained.posture = moved;
-        let differences = ModelDifferences::between(&trained, &taga).to_string();
         assert_eq!(
-            differences,
-            "with another initial posture, which no option sets"
+            between(&turned, &taga),
+            "with --fall-thigh-angle 1.5 --leg-offsets=-0.08,-0.04"
+        );
+        assert_eq!(
+            between(&taga, &turned),
+            "without --fall-thigh-angle and --leg-offsets"
+        );
+        let mut moved = taga.clone();
+        moved.posture.hip_x = 0.5;
+        moved.body.thigh_mass *= 2.0;
+        assert_eq!(
+            between(&moved, &taga),
+            "with another body and initial posture, which no option sets"
         );
     }
 }

@@ -299,6 +299,32 @@ impl PostureParams {
         ))
     }
 
+    /// The offsets that [`Self::with_leg_offsets`] turns MODEL.md's posture (with this one's
+    /// perturbation) by to give this posture exactly, as short decimals as still do: [-0.08,
+    /// -0.04], not their differences' -0.07999999999999996; `[0, 0]` for MODEL.md's own.
+    /// `None` if no offsets give it (the hip moved, the legs bent, another body).
+    pub fn leg_offsets(&self, body: &BodyParams) -> Option<[f64; 2]> {
+        let taga = Self {
+            perturbation: self.perturbation,
+            ..Self::default()
+        };
+        let gives = |offsets: [f64; 2]| {
+            taga.with_leg_offsets(offsets, ["right", "left"], body)
+                .is_ok_and(|p| p == *self)
+        };
+        // The differences are exact (the angles lie within a factor of 2 of each other).
+        let exact = [
+            self.right_leg_angle - taga.right_leg_angle,
+            self.left_leg_angle - taga.left_leg_angle,
+        ];
+        let shortest = (0..=17).find_map(|digits| {
+            let round = |x: f64| format!("{x:.digits$}").parse::<f64>().ok();
+            let offsets = [round(exact[0])?, round(exact[1])?];
+            gives(offsets).then_some(offsets)
+        });
+        shortest.or_else(|| gives(exact).then_some(exact))
+    }
+
     /// The same posture with the right and left legs at `right` and `left` rad (each leg
     /// straight, φ_thigh = φ_shank) and the hip raised or lowered so that the lower ankle
     /// keeps this posture's clearance above level ground.

@@ -1,5 +1,6 @@
 //! Physics of the CPG-coupled biped against MODEL.md (sections 1–9, 11).
 
+use cpg_biped_core::params::PostureParams;
 use cpg_biped_core::run::{simulate, RunConfig};
 use cpg_biped_core::sim::{FallCause, Model, StateVector};
 use cpg_biped_core::terrain::InclineVertical;
@@ -485,6 +486,41 @@ fn leg_offsets_turn_straight_legs_and_are_bounded_by_name() {
             .to_string();
         assert!(err.contains(&format!("`{field}`")), "{err}");
     }
+}
+
+/// `leg_offsets` reads back the shortest offsets that give a turned posture exactly, so
+/// that a model can be named by the `--leg-offsets` that make it.
+#[test]
+fn leg_offsets_are_read_back_exactly_and_short() {
+    let p = ModelParams::default();
+    for offsets in [[-0.08, -0.04], [0.1, 0.0], [0.0, -0.3], [0.123456789, -0.5]] {
+        let turned = p
+            .posture
+            .with_leg_offsets(offsets, ["right", "left"], &p.body)
+            .unwrap();
+        assert_ne!(turned, p.posture);
+        assert_eq!(turned.leg_offsets(&p.body), Some(offsets));
+    }
+    // -0.08 is not the difference of the angles, but gives the same one.
+    let calibrated = p.posture.right_leg_angle - 0.08;
+    assert_ne!(calibrated - p.posture.right_leg_angle, -0.08);
+    assert_eq!(p.posture.leg_offsets(&p.body), Some([0.0, 0.0]));
+    // The perturbation is not the posture's shape; a moved hip or a bent knee is.
+    let wider = PostureParams {
+        perturbation: 0.05,
+        ..p.posture
+    };
+    assert_eq!(wider.leg_offsets(&p.body), Some([0.0, 0.0]));
+    let moved = PostureParams {
+        hip_x: 0.5,
+        ..p.posture
+    };
+    assert_eq!(moved.leg_offsets(&p.body), None);
+    let bent = PostureParams {
+        hip_height: 1.0,
+        ..p.posture
+    };
+    assert_eq!(bent.leg_offsets(&p.body), None);
 }
 
 #[test]

@@ -125,7 +125,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     }
     await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 50, null, { timeout: 60000 });
     // The learner sets θ and keeps its model while it trains: their controls are off.
-    const learnerControls = ["#theta-1", "#theta-9", "#slope", "#u0", "#preset", "#posture", "#slope-form", "#slope-start", "#fall-height", "#learner", "#load-theta"];
+    const learnerControls = ["#theta-1", "#theta-9", "#slope", "#u0", "#preset", "#posture", "#slope-form", "#slope-start", "#fall-height", "#fall-thigh-angle", "#learner", "#load-theta"];
     for (const id of learnerControls) assert.equal(await page.isDisabled(id), true, `${id} is on while training`);
     assert.equal(await page.isDisabled("#test"), false, "the test task runs beside training");
     await page.click("#train-toggle");
@@ -149,6 +149,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.selectOption("#slope-form", "profile");
     await setNumber(page, "slope-start", 2);
     await setNumber(page, "fall-height", 0.8);
+    await setNumber(page, "fall-thigh-angle", 1.5);
     await page.selectOption("#slope-form", "incline-gravity");
     assert.equal(await page.isDisabled("#slope-start"), true, "an incline has no slope start");
     const saved = await page.evaluate(() => window.cpgBiped.settings());
@@ -163,8 +164,10 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).angles_from, "gravity");
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).slope_start, 2);
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).fall_height, 0.8);
+    assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).fall_thigh_angle, 1.5);
     await page.selectOption("#preset", "zero");
     await setNumber(page, "fall-height", 0.7);
+    await setNumber(page, "fall-thigh-angle", "");
     await page.selectOption("#posture", "taga");
     await page.selectOption("#slope-form", "profile");
     await setNumber(page, "slope-start", 0.5);
@@ -179,6 +182,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.equal(await page.inputValue("#theta-3"), String(saved.theta[2]));
     assert.equal(await page.inputValue("#slope-start"), "2", "the θ file's slope start was not restored");
     assert.equal(await page.inputValue("#fall-height"), "0.8", "the θ file's fall height was not restored");
+    assert.equal(await page.inputValue("#fall-thigh-angle"), "1.5", "the θ file's thigh limit was not restored");
 
     await page.setInputFiles("#load-theta", { name: "broken.json", mimeType: "application/json", buffer: Buffer.from("{\"theta\": [1, 2,") });
     await page.waitForSelector("#error:not([hidden])");
@@ -202,6 +206,7 @@ for (const [scheme, url] of Object.entries(targets)) {
       ["legs.json", { posture: "custom" }, /legs\.json.*leg_offsets must be two numbers \(right, left; rad\), got undefined/],
       ["legs-far.json", { posture: "custom", leg_offsets: [0, -0.7] }, /legs-far\.json.*left leg offset must be a number of rad within ±0.5, got -0.7/],
       ["fall.json", { fall_height: 0 }, /fall\.json.*fall_height must be a number of metres above 0, got 0/],
+      ["thigh.json", { fall_thigh_angle: -1 }, /thigh\.json.*fall_thigh_angle must be a number of rad above 0, or none, got -1/],
     ]) {
       await page.setInputFiles("#load-theta", { name, mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, ...bad })) });
       await page.waitForFunction((m) => new RegExp(m).test(document.getElementById("error").textContent), message.source);
@@ -227,6 +232,9 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.setInputFiles("#load-theta", { name: "older-fall.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, u0: 5.5 })) });
     await page.waitForFunction(() => window.cpgBiped.settings().fallHeight === 0.7);
     assert.equal(await page.inputValue("#fall-height"), "0.7");
+    // ... and no thigh limit.
+    assert.equal(await page.evaluate(() => window.cpgBiped.settings().fallThighAngle), null);
+    assert.equal(await page.inputValue("#fall-thigh-angle"), "");
     await page.selectOption("#slope-form", "profile"); // later tests on this origin start from the profile
     await setRange(page, "slope", 0);
     assert.deepEqual(errors, []);
@@ -241,7 +249,7 @@ test("http: the page's wasm reproduces the native golden trajectory bit for bit"
   const golden = JSON.parse(fs.readFileSync(path.join(ROOT, "core", "tests", "golden", "ht_5s.json"), "utf8"));
   const rows = await page.evaluate(() => {
     const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]);
-    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, slope_start: 0.5, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0], fall_height: 0.7 });
+    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, slope_start: 0.5, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0], fall_height: 0.7, fall_thigh_angle: null });
     const w = new wasm_bindgen.Walker(new Float64Array(ht), level, 0, false);
     const bits = new DataView(new ArrayBuffer(8));
     const hex = (v) => { bits.setFloat64(0, v); return bits.getBigUint64(0).toString(16).padStart(16, "0"); };
@@ -337,7 +345,7 @@ test("http: the test task takes a time limit, shows progress and stops", async (
  * with `args` plus `option value`. A blank or bad `refused` is refused with `message`, the
  * field keeping `value`; the link carries it (`linked`), and a page opened from the link has
  * it. Returns the two counts. */
-async function fieldAgainstCli(page, { id, key, opening, value, option, args, refused, message, linked }) {
+async function fieldAgainstCli(page, { id, key, opening, value, option, args, refused, message, linked, theta = "ht" }) {
   await page.fill("#trials", "20");
   await page.fill("#limit", "20");
   assert.equal(await page.inputValue("#" + id), String(opening));
@@ -345,8 +353,8 @@ async function fieldAgainstCli(page, { id, key, opening, value, option, args, re
   await setNumber(page, id, value);
   assert.equal(await page.evaluate((k) => window.cpgBiped.settings()[k], key), value);
   const after = await pageTestTask(page);
-  assert.equal(before, cliTestTask("ht", args), `${id} ${opening}: page and CLI differ`);
-  assert.equal(after, cliTestTask("ht", [...args, option, String(value)]), `${id} ${value}: page and CLI differ`);
+  assert.equal(before, cliTestTask(theta, args), `${id} ${opening}: page and CLI differ`);
+  assert.equal(after, cliTestTask(theta, [...args, option, String(value)]), `${id} ${value}: page and CLI differ`);
   await setNumber(page, id, refused);
   assert.match(await page.textContent("#error"), message);
   assert.equal(await page.inputValue("#" + id), String(value));
@@ -388,6 +396,31 @@ test("http: the fall height ends trials where the CLI's --fall-height does", asy
   assert.ok(low >= high + 5, `θ_HT on level ground: ${low} of 20 with a fall below 0.7 m, ${high} below 0.9 m`);
   // Later tests on this origin keep MODEL.md's fall height.
   await setNumber(page, "fall-height", 0.7);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// The thigh limit (none on opening) reaches the test task, which counts what the CLI's
+// --fall-thigh-angle counts: the windmill θ of docs/results.md §3.21 walks without it and
+// falls with it. The link carries it; 0 is refused; an empty field is none again.
+test("http: the thigh limit ends the windmill's trials where the CLI's --fall-thigh-angle does", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setUpTest(page, "ht");
+  const windmill = [-30, 29, 0.24, 2.15, 0.03, 0.25, 0.08, 4.14];
+  await page.setInputFiles("#load-theta", { name: "windmill.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: [...windmill, 0.01] })) });
+  await page.waitForFunction(() => window.cpgBiped.settings().theta[0] === -30);
+  assert.equal(await page.evaluate(() => window.cpgBiped.settings().fallThighAngle), null);
+  const [free, limited] = await fieldAgainstCli(page, {
+    id: "fall-thigh-angle", key: "fallThighAngle", opening: "", value: 1.5, option: "--fall-thigh-angle", args: [],
+    refused: 0, message: /^thigh limit: enter an angle above 0 rad, or nothing for none, got "0"; it stays 1.5 rad/,
+    linked: /fall_height=0.7&fall_thigh_angle=1.5$/, theta: windmill.join(","),
+  });
+  assert.ok(free >= 3 && limited === 0, `the windmill walks ${free} of 20 without the limit, ${limited} with it`);
+  // Empty is none again, and the link leaves it out.
+  await setNumber(page, "fall-thigh-angle", "");
+  assert.equal(await page.evaluate(() => window.cpgBiped.settings().fallThighAngle), null);
+  const link = await page.evaluate(() => { document.getElementById("share").click(); return location.href; });
+  assert.doesNotMatch(link, /fall_thigh_angle/);
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -509,10 +542,11 @@ test("http: a loaded checkpoint shows its slope and posture, or says the page ca
   assert.equal(await page.isHidden("#error"), true);
 
   // A height-profile slope from another start: the page shows that start too.
-  await load("start.json", cliCheckpoint("--slope", "-5.7", "--slope-start", "2", "--fall-height", "0.8"));
+  await load("start.json", cliCheckpoint("--slope", "-5.7", "--slope-start", "2", "--fall-height", "0.8", "--fall-thigh-angle", "1.4"));
   await page.waitForFunction(() => window.cpgBiped.settings().slope === -5.7);
   const started = await page.evaluate(() => window.cpgBiped.settings());
-  assert.deepEqual([started.incline, started.slopeStart, started.posture, started.fallHeight], [false, 2, "taga", 0.8]);
+  assert.deepEqual([started.incline, started.slopeStart, started.posture, started.fallHeight, started.fallThighAngle], [false, 2, "taga", 0.8, 1.4]);
+  assert.equal(await page.inputValue("#fall-thigh-angle"), "1.4");
   assert.equal(await page.inputValue("#slope-form"), "profile");
   assert.equal(await page.inputValue("#slope-start"), "2");
   assert.equal(await page.inputValue("#fall-height"), "0.8");
@@ -528,6 +562,7 @@ test("http: a loaded checkpoint shows its slope and posture, or says the page ca
   assert.equal(await page.evaluate(() => window.cpgBiped.physical()[1]), JSON.parse(legs).model.posture.hip_height);
   const later = await page.evaluate(() => window.cpgBiped.settings());
   assert.equal(later.slope, 2.9);
+  assert.equal(later.fallThighAngle, null, "a checkpoint without the thigh limit has none");
   assert.equal(await page.isHidden("#error"), true);
 
   await load("elsewhere.json", cliCheckpoint("--slope", "8"));

@@ -30,14 +30,15 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 
 /// The page's choices of the model, as JSON with every member given:
 /// `{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from":
-/// "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7}`. `slope_deg` is made by a height
+/// "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}`. `slope_deg` is made by a height
 /// profile from x = `slope_start` m (the CLI's `--slope-start`), or by tilting gravity if `incline`
 /// (`Terrain::Incline`, the CLI's `--incline`; `slope_start` is then `null`, since the robot
 /// starts on the slope), whose angles are read from `angles_from`: `"slope-normal"` or
 /// `"gravity"` (`InclineVertical`, the CLI's `--angles-from`; `"gravity"` needs `incline`);
 /// `leg_offsets` (right, left; rad) turn the legs of the initial posture (`[0, 0]` is
 /// MODEL.md's); a fall is the hip below `fall_height` m above the terrain (the CLI's
-/// `--fall-height`).
+/// `--fall-height`), or, unless `fall_thigh_angle` is `null`, a thigh turned further than it
+/// from the vertical, rad (the CLI's `--fall-thigh-angle`).
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PageModel {
@@ -51,6 +52,9 @@ struct PageModel {
     angles_from: InclineVertical,
     leg_offsets: Vec<f64>,
     fall_height: f64,
+    /// Required even though it may be `null`, as `slope_start`.
+    #[serde(deserialize_with = "Option::deserialize")]
+    fall_thigh_angle: Option<f64>,
 }
 
 /// Model parameters from the page's `model` JSON ([`PageModel`]): defaults with its
@@ -65,6 +69,7 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
     m.oscillator.u0 = page.u0;
     m.fall.min_hip_height = page.fall_height;
+    m.fall.max_thigh_angle = page.fall_thigh_angle;
     let [right, left] = page.leg_offsets[..] else {
         return Err(format!(
             "model.leg_offsets: expected 2 numbers (right, left), got {}",
@@ -102,13 +107,14 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
             .replace("terrain.degrees", "model.slope_deg")
             .replace("terrain.start_x", "model.slope_start")
             .replace("fall.min_hip_height", "model.fall_height")
+            .replace("fall.max_thigh_angle", "model.fall_thigh_angle")
     })?;
     Ok(m)
 }
 
 /// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain
 /// (level ground as a slope of 0° from the default x = 0.5 m; no general profile) with |slope|
-/// within the slider's 6°; its u0 and fall height; a posture with MODEL.md's legs turned (as
+/// within the slider's 6°; its u0, fall height and thigh limit; a posture with MODEL.md's legs turned (as
 /// `--leg-offsets` does: MODEL.md's own, the calibrated one, or any other); every other
 /// parameter at its default. `None` for any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
@@ -131,28 +137,23 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
     if slope_deg.abs() > 6.0 {
         return None;
     }
-    // The offsets of m's legs from MODEL.md's (exact: the angles are within a factor of 2;
-    // [0, 0] for MODEL.md's posture). The calibrated offsets are tried first, so that a
-    // posture turned by them shows as the page's "legs turned" rather than as their
-    // differences, which may differ from them in the last bit.
-    let taga = ModelParams::default().posture;
-    let turned = [
-        m.posture.right_leg_angle - taga.right_leg_angle,
-        m.posture.left_leg_angle - taga.left_leg_angle,
-    ];
-    [CALIBRATED_LEG_OFFSETS, turned]
-        .into_iter()
-        .map(|leg_offsets| PageModel {
-            u0: m.oscillator.u0,
-            slope_deg,
-            slope_start,
-            incline,
-            angles_from,
-            leg_offsets: leg_offsets.to_vec(),
-            fall_height: m.fall.min_hip_height,
-        })
-        .find(|page| model_of_page(page).is_ok_and(|made| made == *m))
-        .and_then(|page| serde_json::to_string(&page).ok())
+    // The offsets of m's legs from MODEL.md's, as short as still exact: the calibrated
+    // [-0.08, -0.04], not their differences, which differ in the last bit.
+    let leg_offsets = m.posture.leg_offsets(&m.body)?;
+    let page = PageModel {
+        u0: m.oscillator.u0,
+        slope_deg,
+        slope_start,
+        incline,
+        angles_from,
+        leg_offsets: leg_offsets.to_vec(),
+        fall_height: m.fall.min_hip_height,
+        fall_thigh_angle: m.fall.max_thigh_angle,
+    };
+    model_of_page(&page)
+        .is_ok_and(|made| made == *m)
+        .then(|| serde_json::to_string(&page).ok())
+        .flatten()
 }
 
 /// θ1..θ8 of the paper's presets as JSON: {"ht": [...], "rl": [...], ...}.
@@ -516,11 +517,12 @@ mod tests {
     }
 
     #[test]
-    fn the_model_json_sets_u0_slope_form_posture_and_fall_height() {
-        let json = r#"{"u0": 6, "slope_deg": 5.7, "slope_start": null, "incline": true, "angles_from": "slope-normal", "leg_offsets": [-0.08, -0.04], "fall_height": 0.8}"#;
+    fn the_model_json_sets_u0_slope_form_posture_and_fall() {
+        let json = r#"{"u0": 6, "slope_deg": 5.7, "slope_start": null, "incline": true, "angles_from": "slope-normal", "leg_offsets": [-0.08, -0.04], "fall_height": 0.8, "fall_thigh_angle": 1.5}"#;
         let m = model(json).unwrap();
         assert_eq!(m.oscillator.u0, 6.0);
         assert_eq!(m.fall.min_hip_height, 0.8);
+        assert_eq!(m.fall.max_thigh_angle, Some(1.5));
         assert_eq!(m.terrain, Terrain::incline(5.7));
         let turned = ModelParams::default()
             .posture
@@ -538,16 +540,19 @@ mod tests {
         );
     }
 
-    /// The page's model JSON of a model round-trips, for every posture, slope form and two
-    /// fall heights; models the page has no control for give none.
+    /// The page's model JSON of a model round-trips, for every posture, slope form, two
+    /// fall heights and the thigh limit on and off; models the page has no control for give
+    /// none.
     #[test]
     fn the_page_shows_the_models_it_can_make() {
         let json = |slope: f64, start: Option<f64>, angles: &str, offsets: [f64; 2]| {
-            // The two forward-turned postures also fall below 0.8 m, the others below 0.7 m.
+            // The two forward-turned postures fall below 0.8 m and have the thigh limit; the
+            // others fall below 0.7 m and have none.
             let fall = if offsets[0] < 0.0 { 0.8 } else { 0.7 };
+            let thigh = (offsets[0] < 0.0).then_some(1.5);
             serde_json::json!({"u0": 6.0, "slope_deg": slope, "slope_start": start,
                 "incline": start.is_none(), "angles_from": angles, "leg_offsets": offsets,
-                "fall_height": fall})
+                "fall_height": fall, "fall_thigh_angle": thigh})
             .to_string()
         };
         for offsets in [
@@ -587,7 +592,7 @@ mod tests {
 
     #[test]
     fn bad_model_json_names_the_member() {
-        let ok = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7}"#;
+        let ok = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}"#;
         assert!(model(ok).is_ok());
         assert!(error_of(&ok.replace("\"slope_start\": 0.5, ", ""))
             .contains("missing field `slope_start`"));
@@ -624,7 +629,15 @@ mod tests {
         assert!(error_of(&ok.replace("5.5", "null")).starts_with("model: invalid type: null"));
         assert!(error_of(&ok.replace(", \"fall_height\": 0.7", ""))
             .contains("missing field `fall_height`"));
-        assert!(error_of(&ok.replace("0.7}", "0}")).contains("`model.fall_height`"));
-        assert!(error_of(&ok.replace("0.7}", "-1}")).contains("`model.fall_height`"));
+        assert!(error_of(&ok.replace("0.7,", "0,")).contains("`model.fall_height`"));
+        assert!(error_of(&ok.replace("0.7,", "-1,")).contains("`model.fall_height`"));
+        // The thigh limit: null (none) or above 0 rad, and given.
+        assert!(error_of(&ok.replace(", \"fall_thigh_angle\": null", ""))
+            .contains("missing field `fall_thigh_angle`"));
+        for bad in ["0}", "-1}"] {
+            let err = error_of(&ok.replace("null}", bad));
+            assert!(err.contains("`model.fall_thigh_angle`"), "{err}");
+        }
+        assert!(error_of(&ok.replace("null}", "\"1.5\"}")).starts_with("model: invalid type"));
     }
 }

@@ -11,7 +11,7 @@ use wasm_bindgen_test::*;
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
 const HT: [f64; 9] = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0];
 /// The page's default model: u0 5.5, level ground, MODEL.md's posture, a fall below 0.7 m.
-const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7}"#;
+const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}"#;
 
 /// The model JSON of a height profile from x = 0.5 m (`incline` false) or an incline read from
 /// its normal.
@@ -27,7 +27,7 @@ fn model_read_from(
 ) -> String {
     let slope_start = (!incline).then_some(0.5);
     serde_json::json!({"u0": 5.5, "slope_deg": slope_deg, "slope_start": slope_start, "incline": incline,
-        "angles_from": angles_from, "leg_offsets": leg_offsets, "fall_height": 0.7})
+        "angles_from": angles_from, "leg_offsets": leg_offsets, "fall_height": 0.7, "fall_thigh_angle": null})
     .to_string()
 }
 
@@ -286,6 +286,33 @@ fn the_fall_height_sets_when_the_walker_has_fallen() {
     assert_eq!(early.fall_time(), sim.fall().unwrap().time_s);
 }
 
+/// The windmill θ of docs/results.md §3.21 (the legs turning round a held-up hip) stays up
+/// for 2 s; with the thigh limit at π/2 it falls, at the time the core's own simulation gives.
+#[wasm_bindgen_test]
+fn the_thigh_limit_ends_the_windmill() {
+    let windmill = [-30.0, 29.0, 0.24, 2.15, 0.03, 0.25, 0.08, 4.14, 0.0];
+    let limited = LEVEL.replace(
+        "\"fall_thigh_angle\": null",
+        "\"fall_thigh_angle\": 1.5707963267948966",
+    );
+    let mut free = Walker::new(&windmill, LEVEL, 0, false).unwrap();
+    let mut stopped = Walker::new(&windmill, &limited, 0, false).unwrap();
+    free.step(200).unwrap();
+    stopped.step(200).unwrap();
+    assert!(!free.fallen());
+    assert!(stopped.fallen());
+    let mut params = ModelParams::default();
+    params.fall.max_thigh_angle = Some(std::f64::consts::FRAC_PI_2);
+    let mut sim = Simulation::new(params, 0).unwrap();
+    sim.reset(Some(0), false);
+    let control = Control::Stochastic(Theta(windmill));
+    while sim.fall().is_none() {
+        sim.step(&control).unwrap();
+    }
+    assert_eq!(stopped.fall_time(), sim.fall().unwrap().time_s);
+    assert!(stopped.fall_time() < 0.5, "{}", stopped.fall_time());
+}
+
 // Error paths (they return JsError, which is only constructible on a wasm target).
 #[wasm_bindgen_test]
 fn bad_input_is_an_error_not_a_panic() {
@@ -298,6 +325,9 @@ fn bad_input_is_an_error_not_a_panic() {
     assert!(Walker::new(&HT, &model(0.0, false, &[0.6, 0.0]), 0, false).is_err());
     // The fall height: above 0 m.
     let zero = LEVEL.replace("\"fall_height\": 0.7", "\"fall_height\": 0");
+    assert!(Walker::new(&HT, &zero, 0, false).is_err());
+    // The thigh limit: none (null) or above 0 rad.
+    let zero = LEVEL.replace("\"fall_thigh_angle\": null", "\"fall_thigh_angle\": 0");
     assert!(Walker::new(&HT, &zero, 0, false).is_err());
     let mut w = Walker::new(&HT, LEVEL, 0, false).unwrap();
     assert!(w.restore("{not json").is_err());
