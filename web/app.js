@@ -283,8 +283,8 @@
     $("preset").value = settings.preset;
     $("posture").value = settings.posture;
     $("custom-offsets").hidden = settings.posture !== "custom";
-    $("offset-right").value = String(+settings.legOffsets[0].toPrecision(12)); // a checkpoint's offsets are differences of angles
-    $("offset-left").value = String(+settings.legOffsets[1].toPrecision(12));
+    $("offset-right").value = String(settings.legOffsets[0]); // a checkpoint's: the shortest exact decimals
+    $("offset-left").value = String(settings.legOffsets[1]);
     $("slope-form").value = slopeFormOf(settings.incline, settings.anglesFrom);
     $("slope-start").value = String(settings.slopeStart);
     $("fall-height").value = String(settings.fallHeight);

@@ -557,8 +557,9 @@ test("http: a loaded checkpoint shows its slope and posture, or says the page ca
   await load("legs.json", legs);
   await page.waitForFunction(() => window.cpgBiped.settings().posture === "custom");
   assert.equal(await page.isHidden("#custom-offsets"), false);
-  assert.ok(Math.abs(Number(await page.inputValue("#offset-right")) + 0.04) < 1e-12);
-  assert.ok(Math.abs(Number(await page.inputValue("#offset-left")) - 0.02) < 1e-12);
+  // The offsets as given, not their angles' differences (-0.040000000000000036).
+  assert.equal(await page.inputValue("#offset-right"), "-0.04");
+  assert.equal(await page.inputValue("#offset-left"), "0.02");
   assert.equal(await page.evaluate(() => window.cpgBiped.physical()[1]), JSON.parse(legs).model.posture.hip_height);
   const later = await page.evaluate(() => window.cpgBiped.settings());
   assert.equal(later.slope, 2.9);
