@@ -1,10 +1,10 @@
 //! `cpg-biped simulate`.
 
 use crate::arg_checks::positive_seconds;
-use crate::model_args::{name_options, ModelArgs};
+use crate::files::read_theta;
+use crate::model_args::{check_trained_model, name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
-use cpg_biped_core::actor::parse_theta_weights;
 use cpg_biped_core::run::{simulate_with, RunConfig};
 use cpg_biped_core::sim::FallCause;
 use cpg_biped_core::{ModelParams, Theta};
@@ -14,12 +14,17 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
-    /// θ1..θ8: a preset (ht, rl, rl-flat, rl-slope, zero) or eight comma-separated numbers.
-    #[arg(long, default_value = "ht", value_parser = parse_theta_weights, allow_hyphen_values = true)]
-    theta: [f64; 8],
-    /// θ9, the policy variance; 0 is the deterministic controller.
+    /// θ1..θ8: a preset (ht, rl, rl-flat, rl-slope, zero), eight comma-separated numbers, or
+    /// a θ/checkpoint file (its model is checked as `evaluate --theta` checks it).
+    #[arg(long, default_value = "ht", allow_hyphen_values = true)]
+    theta: String,
+    /// θ9, the policy variance; 0 is the deterministic controller (also for a θ file's θ).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     variance: f64,
+    /// Simulate a θ file's θ in this command's model even where the file is from another
+    /// (see `evaluate --other-model`).
+    #[arg(long)]
+    other_model: bool,
     #[command(flatten)]
     model: ModelArgs,
     #[command(flatten)]
@@ -51,7 +56,12 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     params.terrain = args.terrain.terrain()?;
     args.model.apply(&mut params)?;
     params.validate().map_err(name_options)?;
-    let theta = Theta::new(args.theta, args.variance);
+    let file = read_theta(&args.theta)?;
+    if let Some(trained) = &file.model {
+        let source = format!("--theta {}", args.theta);
+        check_trained_model(&source, trained, &params, args.other_model, "--other-model")?;
+    }
+    let theta = Theta::new(file.weights, args.variance);
     theta
         .validate("--variance/--theta")
         .map_err(|e| e.to_string())?;
@@ -111,7 +121,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
             |v: Option<f64>, unit: &str| v.map_or("n/a".to_string(), |v| format!("{v:.3} {unit}"));
         outln!(
             "cpg-biped simulate: θ = {:?}, θ9 = {}, slope {}, {}",
-            args.theta,
+            file.weights,
             args.variance,
             args.terrain.slope_label(),
             args.model.describe()

@@ -959,6 +959,22 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
         &format!("--theta {tested_path}"),
     );
     tested(evaluate(tested_path, &own));
+    // simulate: the same check; the file's θ1..θ8 are what typing them gives.
+    let checkpoint_str = checkpoint.to_str().unwrap();
+    let simulate = ["simulate", "--duration", "1", "--json"];
+    refusal(
+        cpg_biped(&[&simulate[..], &["--theta", checkpoint_str]].concat()),
+        &format!("--theta {checkpoint_str}"),
+    );
+    let weights: Vec<String> = trained_model["state"]["theta"].as_array().unwrap()[..8]
+        .iter()
+        .map(|w| w.as_f64().unwrap().to_string())
+        .collect();
+    let typed = format!("--theta={}", weights.join(","));
+    assert_eq!(
+        cpg_biped_json(&[&simulate[..], &["--theta", checkpoint_str], &own].concat()),
+        cpg_biped_json(&[&simulate[..], &[typed.as_str()], &own].concat())
+    );
     // A model no option makes: only --other-model runs it.
     let mut edited = trained_model.clone();
     edited["model"]["body"]["thigh_mass"] = 9.0.into();
