@@ -264,30 +264,41 @@ fn the_slope_start_moves_where_the_ground_rises() {
     assert_eq!(near.physical(), far.physical());
 }
 
+/// A walker of `theta` (unperturbed, seed 0) on `model` after `steps` control steps.
+fn walker_after(theta: &[f64; 9], model: &str, steps: u32) -> Walker {
+    let mut walker = Walker::new(theta, model, 0, false).unwrap();
+    walker.step(steps).unwrap();
+    walker
+}
+
+/// When the core's own simulation of `params` under `theta` falls within `steps` control
+/// steps, s.
+fn core_fall_time(params: ModelParams, theta: [f64; 9], steps: u32) -> Option<f64> {
+    let mut sim = Simulation::new(params, 0).unwrap();
+    sim.reset(Some(0), false);
+    let control = Control::Stochastic(Theta(theta));
+    for _ in 0..steps {
+        sim.step(&control).unwrap();
+    }
+    sim.fall().map(|fall| fall.time_s)
+}
+
 /// θ_HT's gait keeps the hip at about 1.02 m: a fall below 0.7 m never comes in 3 s, one below
 /// 1.05 m does, at the time the core's own simulation gives.
 #[wasm_bindgen_test]
 fn the_fall_height_sets_when_the_walker_has_fallen() {
     let high = LEVEL.replace("\"fall_height\": 0.7", "\"fall_height\": 1.05");
-    let mut low = Walker::new(&HT, LEVEL, 0, false).unwrap();
-    let mut early = Walker::new(&HT, &high, 0, false).unwrap();
-    low.step(300).unwrap();
-    early.step(300).unwrap();
-    assert!(!low.fallen());
+    assert!(!walker_after(&HT, LEVEL, 300).fallen());
+    let early = walker_after(&HT, &high, 300);
     assert!(early.fallen());
     let mut params = ModelParams::default();
     params.fall.min_hip_height = 1.05;
-    let mut sim = Simulation::new(params, 0).unwrap();
-    sim.reset(Some(0), false);
-    let control = Control::Stochastic(Theta(HT));
-    for _ in 0..300 {
-        sim.step(&control).unwrap();
-    }
-    assert_eq!(early.fall_time(), sim.fall().unwrap().time_s);
+    assert_eq!(Some(early.fall_time()), core_fall_time(params, HT, 300));
 }
 
 /// The windmill θ of docs/results.md §3.21 (the legs turning round a held-up hip) stays up
-/// for 2 s; with the thigh limit at π/2 it falls, at the time the core's own simulation gives.
+/// for 2 s; with the thigh limit at π/2 it falls within 0.5 s, at the time the core's own
+/// simulation gives.
 #[wasm_bindgen_test]
 fn the_thigh_limit_ends_the_windmill() {
     let windmill = [-30.0, 29.0, 0.24, 2.15, 0.03, 0.25, 0.08, 4.14, 0.0];
@@ -295,22 +306,16 @@ fn the_thigh_limit_ends_the_windmill() {
         "\"fall_thigh_angle\": null",
         "\"fall_thigh_angle\": 1.5707963267948966",
     );
-    let mut free = Walker::new(&windmill, LEVEL, 0, false).unwrap();
-    let mut stopped = Walker::new(&windmill, &limited, 0, false).unwrap();
-    free.step(200).unwrap();
-    stopped.step(200).unwrap();
-    assert!(!free.fallen());
+    assert!(!walker_after(&windmill, LEVEL, 200).fallen());
+    let stopped = walker_after(&windmill, &limited, 200);
     assert!(stopped.fallen());
+    assert!(stopped.fall_time() < 0.5, "{}", stopped.fall_time());
     let mut params = ModelParams::default();
     params.fall.max_thigh_angle = Some(std::f64::consts::FRAC_PI_2);
-    let mut sim = Simulation::new(params, 0).unwrap();
-    sim.reset(Some(0), false);
-    let control = Control::Stochastic(Theta(windmill));
-    while sim.fall().is_none() {
-        sim.step(&control).unwrap();
-    }
-    assert_eq!(stopped.fall_time(), sim.fall().unwrap().time_s);
-    assert!(stopped.fall_time() < 0.5, "{}", stopped.fall_time());
+    assert_eq!(
+        Some(stopped.fall_time()),
+        core_fall_time(params, windmill, 200)
+    );
 }
 
 // Error paths (they return JsError, which is only constructible on a wasm target).
