@@ -77,9 +77,6 @@ pub struct EvaluateArgs {
     json: bool,
 }
 
-/// The option that lets a test use another model than its θ file's.
-const OTHER_MODEL: &str = "--other-model";
-
 fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
     m.terrain = args.terrain.terrain_with_slope(slope)?;
@@ -125,7 +122,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
     let m = model(args.terrain.slope, &args)?;
     if let Some(trained) = &file.model {
         let source = format!("--theta {}", args.theta);
-        check_trained_model(&source, trained, &m, args.other_model, OTHER_MODEL)?;
+        check_trained_model(&source, trained, &m, args.other_model)?;
     }
     let task = test_task(theta, &args);
     let started = std::time::Instant::now();
@@ -281,7 +278,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             .map_err(|e| format!("--along: {e}"))?
             .model;
         let source = format!("--along {} (its checkpoint.json)", dir.display());
-        check_trained_model(&source, &trained, &m, args.other_model, OTHER_MODEL)?;
+        check_trained_model(&source, &trained, &m, args.other_model)?;
     }
     let started = std::time::Instant::now();
     // The test task of one θ of the run, with its own limit and seed.

@@ -109,14 +109,13 @@ pub fn name_options(error: impl std::fmt::Display) -> String {
 /// Checks that `here`, the model a command builds from its options, is the model `trained`
 /// that a θ file (`option source`) was trained or tested in, the terrain and the initial
 /// perturbation aside: those are the test's own. The error names the options that would
-/// make them equal, and `allow_flag`, which lets the command go on in its own model; with
-/// `allow`, a difference is a note on stderr instead.
+/// make them equal, and `--other-model`, which lets the command go on in its own model; with
+/// `other_model` (that option given), a difference is a note on stderr instead.
 pub fn check_trained_model(
     source: &str,
     trained: &ModelParams,
     here: &ModelParams,
-    allow: bool,
-    allow_flag: &str,
+    other_model: bool,
 ) -> Result<(), String> {
     let mut trained = trained.clone();
     trained.terrain = here.terrain.clone();
@@ -125,16 +124,16 @@ pub fn check_trained_model(
         return Ok(());
     }
     let differences = ModelDifferences::between(&trained, here);
-    if allow {
+    if other_model {
         crate::output::note(format_args!(
-            "note: {source} is from another model: this command's {differences}; {allow_flag} uses this command's"
+            "note: {source} is from another model: this command's {differences}; --other-model uses this command's"
         ));
         return Ok(());
     }
     let remedy = if differences.unset.is_empty() {
-        format!("give those options, or {allow_flag} to use this command's model")
+        "give those options, or --other-model to use this command's model"
     } else {
-        format!("give {allow_flag} to use this command's model")
+        "give --other-model to use this command's model"
     };
     Err(format!(
         "{source} is from another model: this command's {differences}; {remedy}"

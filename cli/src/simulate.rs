@@ -59,7 +59,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     let file = read_theta(&args.theta)?;
     if let Some(trained) = &file.model {
         let source = format!("--theta {}", args.theta);
-        check_trained_model(&source, trained, &params, args.other_model, "--other-model")?;
+        check_trained_model(&source, trained, &params, args.other_model)?;
     }
     let theta = Theta::new(file.weights, args.variance);
     theta

@@ -184,7 +184,7 @@ fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
         let file = read_theta(&args.from).map_err(|e| e.replace("--theta", "--from"))?;
         if let Some(trained) = &file.model {
             let source = format!("--from {}", args.from);
-            check_trained_model(&source, trained, &model, args.other_model, "--other-model")?;
+            check_trained_model(&source, trained, &model, args.other_model)?;
         }
         (file.weights, file.variance)
     };

@@ -987,6 +987,20 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
         err.contains("this command's with another body, which no option sets; give --other-model"),
         "{err}"
     );
+    // A broken model member is an error naming the file and the member.
+    let broken_path = dir.join("broken.json");
+    let mut best: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("best.json")).unwrap()).unwrap();
+    best["model"]["fall"]["min_hip_height"] = (-1.0).into();
+    std::fs::write(&broken_path, best.to_string()).unwrap();
+    let out = evaluate(broken_path.to_str().unwrap(), &own);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(&format!("--theta {}: model:", broken_path.display()))
+            && err.contains("fall.min_hip_height"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
