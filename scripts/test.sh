@@ -9,9 +9,9 @@ bash scripts/build.sh
 cargo fmt --all -- --check
 cargo clippy --release --workspace --all-targets -q -- -D warnings
 cargo test --release --workspace
-# The bindings in wasm, in Node: bit-identical to the native golden trajectory.
-CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-    cargo test --release -p cpg-biped-wasm --target wasm32-unknown-unknown
+# The bindings in wasm, in Node (.cargo/config.toml's runner): bit-identical to the native
+# golden trajectory.
+cargo test --release -p cpg-biped-wasm --target wasm32-unknown-unknown
 
 setup_python
 CPG_BIPED_FMU="$PWD/cpg_biped.fmu" "$VENV/bin/python" -m pytest -q tests/fmu
