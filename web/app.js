@@ -186,7 +186,7 @@
       showBest(null);
       showLearner(m.learner);
       $("episodes").textContent = String(m.episodes);
-      showCheckpointModel(m.model);
+      showModel(m.model, "the checkpoint trains on a model the page has no controls for (its own terrain, posture or parameters): the learner keeps it, while the walker and the test task use the page's settings");
       applyTheta(m.theta, { fromTrainer: true });
       resetWalker();
     } else if (m.type === "error") {
@@ -217,11 +217,12 @@
     setTesting(null);
   }
 
-  /** A loaded checkpoint trains on its own model: the controls show it (wasm's `model` JSON),
-   * or, if the page has no controls for it, a message says so. */
-  function showCheckpointModel(json) {
+  /** A loaded checkpoint trains on its own model, and a θ file from the CLI comes with one:
+   * the controls show it (wasm's `model` JSON), or, if the page has no controls for it
+   * (`json` null), the message `unshown` says so. */
+  function showModel(json, unshown) {
     if (json === null) {
-      showError("the checkpoint trains on a model the page has no controls for (its own terrain, posture or parameters): the learner keeps it, while the walker and the test task use the page's settings");
+      showError(unshown);
       return;
     }
     const model = JSON.parse(json);
@@ -788,6 +789,9 @@
     $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle }, null, 2));
     $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
       const theta = thetaFromJson(json);
+      // The CLI's θ files (best.json, tested.json, a checkpoint) carry the model they came from:
+      // the controls take it after the page's own members below (null: the page cannot show it).
+      const cliModel = json.model === undefined ? undefined : wasm_bindgen.pageModelOfParams(JSON.stringify(json.model)) ?? null;
       const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
       // Files saved before the posture or slope-form choice carry none: keep the current one.
       // A file with an incline but no angles_from was saved before that choice: slope normal.
@@ -809,12 +813,14 @@
       const anglesProblem = anglesFromError(incline, anglesFrom);
       if (anglesProblem) throw new Error(anglesProblem);
       if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
-      // A custom posture needs its offsets; the other two have theirs.
-      const offsets = posture === "custom" ? json.leg_offsets : settings.legOffsets;
+      // A file's custom posture needs its offsets; the other two have theirs, and a file with
+      // no posture keeps the page's, offsets and all.
+      const offsets = json.posture === "custom" ? json.leg_offsets : settings.legOffsets;
       const offsetsProblem = legOffsetsError(offsets);
       if (offsetsProblem) throw new Error(offsetsProblem);
       clearError();
       settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice(); settings.fallHeight = fallHeight; settings.fallThighAngle = fallThighAngle;
+      if (cliModel !== undefined) showModel(cliModel, "the θ file comes from a model the page has no controls for (its own terrain, posture or parameters): its θ is loaded, and the walker and the test task use the page's settings");
       applyTheta(theta); // syncs the controls, posture and slope form included
       resetWalker();
     });

@@ -87,14 +87,10 @@ pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
         });
     }
     let model = match value.get("model") {
-        Some(m) => {
-            let model: ModelParams = serde_json::from_value(m.clone())
-                .map_err(|e| format!("--theta {spec}: model: {e}"))?;
-            model
-                .validate()
-                .map_err(|e| format!("--theta {spec}: model: {e}"))?;
-            Some(model)
-        }
+        Some(m) => Some(
+            ModelParams::from_json(&m.to_string())
+                .map_err(|e| format!("--theta {spec}: model: {e}"))?,
+        ),
         None => None,
     };
     let theta_value = value.get("theta").cloned().unwrap_or(value);

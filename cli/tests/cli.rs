@@ -881,6 +881,12 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
             "{err}"
         );
     };
+    // A run that failed with `needle` in its error.
+    let fails_with = |out: std::process::Output, needle: &str| {
+        assert!(!out.status.success(), "{needle}: it ran");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{err}");
+    };
     // A test that ran: its JSON and its stderr.
     let tested = |out: std::process::Output| {
         let err = String::from_utf8_lossy(&out.stderr).into_owned();
@@ -904,15 +910,12 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
         assert!(note.contains("note: --theta"), "{note}");
     }
     // Only the options that differ are named.
-    let out = evaluate(
-        run.join("best.json").to_str().unwrap(),
-        &["--u0", "6", "--leg-offsets=-0.08,-0.04", "--dt", "5e-5"],
-    );
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("this command's with --dt 0.0001 --fall-thigh-angle 1.5; give"),
-        "{err}"
+    fails_with(
+        evaluate(
+            run.join("best.json").to_str().unwrap(),
+            &["--u0", "6", "--leg-offsets=-0.08,-0.04", "--dt", "5e-5"],
+        ),
+        "this command's with --dt 0.0001 --fall-thigh-angle 1.5; give",
     );
     // train --from: the same check.
     let checkpoint = run.join("checkpoint.json");
@@ -937,6 +940,11 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
         cpg_biped(&[&from[..], &out_dir, &["--other-model"]].concat())
             .status
             .success()
+    );
+    // That re-training is in MODEL.md's model: the options it lacks are named.
+    fails_with(
+        evaluate(retrain.join("checkpoint.json").to_str().unwrap(), &own),
+        "this command's with --u0 5.5, without --fall-thigh-angle and --leg-offsets; give",
     );
     // --along: the run's checkpoint; its tested.json keeps the model it was tested in.
     let along = [
@@ -980,12 +988,9 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
     edited["model"]["body"]["thigh_mass"] = 9.0.into();
     let edited_path = dir.join("edited.json");
     std::fs::write(&edited_path, edited.to_string()).unwrap();
-    let out = evaluate(edited_path.to_str().unwrap(), &own);
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("this command's with another body, which no option sets; give --other-model"),
-        "{err}"
+    fails_with(
+        evaluate(edited_path.to_str().unwrap(), &own),
+        "this command's with another body, which no option sets; give --other-model",
     );
     // A broken model member is an error naming the file and the member.
     let broken_path = dir.join("broken.json");
@@ -993,13 +998,12 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
         serde_json::from_str(&std::fs::read_to_string(run.join("best.json")).unwrap()).unwrap();
     best["model"]["fall"]["min_hip_height"] = (-1.0).into();
     std::fs::write(&broken_path, best.to_string()).unwrap();
-    let out = evaluate(broken_path.to_str().unwrap(), &own);
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains(&format!("--theta {}: model:", broken_path.display()))
-            && err.contains("fall.min_hip_height"),
-        "{err}"
+    fails_with(
+        evaluate(broken_path.to_str().unwrap(), &own),
+        &format!(
+            "--theta {}: model: invalid parameter `fall.min_hip_height`",
+            broken_path.display()
+        ),
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

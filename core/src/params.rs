@@ -379,6 +379,15 @@ pub struct ModelParams {
 }
 
 impl ModelParams {
+    /// A model from its JSON (as a checkpoint's `model`), checked; the error says what is
+    /// wrong with it.
+    pub fn from_json(text: &str) -> Result<Self> {
+        let model: Self = serde_json::from_str(text)
+            .map_err(|e| crate::Error::InvalidState(format!("not a model: {e}")))?;
+        model.validate()?;
+        Ok(model)
+    }
+
     /// Checks every field; the error names the first invalid one.
     pub fn validate(&self) -> Result<()> {
         let b = &self.body;

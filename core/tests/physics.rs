@@ -523,6 +523,23 @@ fn leg_offsets_are_read_back_exactly_and_short() {
     assert_eq!(bent.leg_offsets(&p.body), None);
 }
 
+/// A model round-trips through its JSON; a member it does not have or an invalid value is
+/// an error naming it.
+#[test]
+fn a_model_reads_back_from_its_json_or_names_the_problem() {
+    let mut turned = ModelParams::default();
+    turned.fall.max_thigh_angle = Some(1.5);
+    turned.terrain = Terrain::slope(2.9);
+    let text = serde_json::to_string(&turned).unwrap();
+    assert_eq!(ModelParams::from_json(&text).unwrap(), turned);
+    let unknown = text.replace("\"fall\":{", "\"fall\":{\"max_hip\":1,");
+    let err = ModelParams::from_json(&unknown).unwrap_err().to_string();
+    assert!(err.contains("unknown field `max_hip`"), "{err}");
+    let negative = text.replace("\"max_thigh_angle\":1.5", "\"max_thigh_angle\":-1");
+    let err = ModelParams::from_json(&negative).unwrap_err().to_string();
+    assert!(err.contains("`fall.max_thigh_angle`"), "{err}");
+}
+
 #[test]
 fn divergent_state_is_reported_not_returned() {
     let mut sim = Simulation::new(ModelParams::default(), 0).unwrap();

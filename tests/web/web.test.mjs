@@ -217,6 +217,11 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.waitForFunction(() => window.cpgBiped.settings().posture === "custom");
     assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings().legOffsets), [-0.02, 0.03]);
     assert.equal(await page.inputValue("#offset-left"), "0.03");
+    // A file with θ alone keeps that custom posture and its offsets.
+    await page.setInputFiles("#load-theta", { name: "bare.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: [...saved.theta.slice(0, 8), 0.015] })) });
+    await page.waitForFunction(() => window.cpgBiped.settings().theta[8] === 0.015);
+    assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings().legOffsets), [-0.02, 0.03]);
+    assert.equal(await page.isHidden("#error"), true);
     await page.selectOption("#posture", "turned");
     // A file saved before the angles-from choice, with an incline, reads it from the normal.
     await page.setInputFiles("#load-theta", { name: "older.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, incline: true })) });
@@ -506,6 +511,57 @@ test("http: the learner choice reaches the learner and its checkpoint", async ()
   });
   await page.waitForTimeout(1000);
   assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [1.46, 0.96, 1.39, 1.49, 2.73, 1.33, 2.72, 1.23]);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// A θ file of the CLI (train's best.json) keeps the model it was trained in: loading it sets
+// the page's controls to that model, or, for one the page cannot make, loads θ and says so; a
+// broken model changes nothing.
+test("http: a θ file from the CLI brings its model, or says the page cannot", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setUpTest(page, "ht");
+  const cliBest = (...args) => {
+    const dir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-page-best-model-"));
+    execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
+      ["train", "--from", "ht", "--episodes", "3", "--best-window", "2", "--seed", "1", "--out", dir, "--quiet", ...args]);
+    const text = fs.readFileSync(path.join(dir, "best.json"), "utf8");
+    fs.rmSync(dir, { recursive: true });
+    return text;
+  };
+  const load = (name, text) => page.setInputFiles("#load-theta", { name, mimeType: "application/json", buffer: Buffer.from(text) });
+  const best = cliBest("--slope", "2.9", "--leg-offsets=-0.04,0.02", "--fall-height", "0.8", "--fall-thigh-angle", "1.4", "--u0", "6");
+  await load("best.json", best);
+  await page.waitForFunction(() => window.cpgBiped.settings().posture === "custom");
+  const shown = await page.evaluate(() => window.cpgBiped.settings());
+  assert.deepEqual(shown.theta, JSON.parse(best).theta);
+  assert.deepEqual([shown.slope, shown.u0, shown.legOffsets, shown.fallHeight, shown.fallThighAngle], [2.9, 6, [-0.04, 0.02], 0.8, 1.4]);
+  assert.equal(await page.inputValue("#fall-thigh-angle"), "1.4");
+  assert.equal(await page.inputValue("#offset-right"), "-0.04");
+  assert.equal(await page.isHidden("#error"), true);
+  // The walker starts from the file's posture: its hip height, bit for bit.
+  assert.equal(await page.evaluate(() => window.cpgBiped.physical()[1]), JSON.parse(best).model.posture.hip_height);
+  // A model the page cannot make: θ is loaded, the controls stay, a message says why.
+  const steep = JSON.parse(cliBest("--slope", "8"));
+  steep.theta[0] = 1.25;
+  await load("steep.json", JSON.stringify(steep));
+  await page.waitForFunction(() => window.cpgBiped.settings().theta[0] === 1.25);
+  assert.match(await page.textContent("#error"), /θ file comes from a model the page has no controls for/);
+  const { theta: _t, ...kept } = await page.evaluate(() => window.cpgBiped.settings());
+  const { theta: _s, ...before } = shown;
+  assert.deepEqual(kept, before);
+  // A broken model is refused by name, and nothing changes.
+  steep.model.fall.min_hip_height = -1;
+  steep.theta[0] = 1.75;
+  await load("broken.json", JSON.stringify(steep));
+  await page.waitForFunction(() => /broken\.json: model:.*fall\.min_hip_height.*nothing was changed/.test(document.getElementById("error").textContent));
+  assert.equal(await page.evaluate(() => window.cpgBiped.settings().theta[0]), 1.25);
+  // Later tests on this origin start from level ground, MODEL.md's posture, u0 and fall.
+  await setRange(page, "slope", 0);
+  await setRange(page, "u0", 5.5);
+  await page.selectOption("#posture", "taga");
+  await setNumber(page, "fall-height", 0.7);
+  await setNumber(page, "fall-thigh-angle", "");
   assert.deepEqual(errors, []);
   await page.close();
 });

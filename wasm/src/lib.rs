@@ -156,6 +156,16 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
         .flatten()
 }
 
+/// The page's `model` JSON ([`PageModel`]) of a model given as `ModelParams` JSON (a
+/// checkpoint's `model`, or the `model` member of the CLI's best.json and tested.json), if
+/// the page can show it (see `page_model_of`); `undefined` if it cannot; an error naming the
+/// member if it is not a valid model.
+#[wasm_bindgen(js_name = pageModelOfParams)]
+pub fn page_model_of_params(model: &str) -> Result<Option<String>, JsError> {
+    let m = ModelParams::from_json(model).map_err(|e| js(format!("model: {e}")))?;
+    Ok(page_model_of(&m))
+}
+
 /// θ1..θ8 of the paper's presets as JSON: {"ht": [...], "rl": [...], ...}.
 #[wasm_bindgen]
 pub fn presets() -> String {
