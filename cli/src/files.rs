@@ -55,9 +55,9 @@ pub struct ThetaFile {
     pub model: Option<ModelParams>,
 }
 
-/// θ from a preset name, eight numbers, or a JSON file: a checkpoint, `{"theta": [..9]}`
-/// (with an optional `"model"`, as `train` and `evaluate --along` write) or a bare array of
-/// 8 or 9 numbers. Errors start with `--theta SPEC`.
+/// θ from a preset name, eight numbers, or a JSON file: a checkpoint, the page's "Save θ"
+/// file, `{"theta": [..9]}` (with an optional `"model"`, as `train` and `evaluate --along`
+/// write) or a bare array of 8 or 9 numbers. Errors start with `--theta SPEC`.
 pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
     let not_weights = match parse_theta_weights(spec) {
         Ok(weights) => {
@@ -78,6 +78,9 @@ pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
     let text = fs::read_to_string(path).map_err(|e| format!("--theta {spec}: {e}"))?;
     let value: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| format!("--theta {spec}: not JSON: {e}"))?;
+    if value.get("format").and_then(|f| f.as_str()) == Some(PAGE_THETA_FORMAT) {
+        return read_page_theta(value).map_err(|e| format!("--theta {spec}: {e}"));
+    }
     if value.get("format").is_some() {
         let c = Checkpoint::from_json(&text).map_err(|e| format!("--theta {spec}: {e}"))?;
         return Ok(ThetaFile {
@@ -111,5 +114,55 @@ pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
         weights: numbers[..8].try_into().unwrap(),
         variance: numbers.get(8).copied(),
         model,
+    })
+}
+
+/// The `format` of the θ files the page saves ("Save θ", web/app.js).
+const PAGE_THETA_FORMAT: &str = "cpg-biped-theta";
+
+/// θ and the model of a page θ file: θ1..θ9 and the model choices that are not the
+/// terrain's (a test's own). A member an older page did not write is MODEL.md's; the others
+/// (slope, the posture's name, ...) are the page's own. Errors name the member.
+fn read_page_theta(value: serde_json::Value) -> Result<ThetaFile, String> {
+    // A member, or `None` if it is missing or null.
+    fn member<T: serde::de::DeserializeOwned>(
+        value: &serde_json::Value,
+        name: &str,
+    ) -> Result<Option<T>, String> {
+        match value.get(name) {
+            None | Some(serde_json::Value::Null) => Ok(None),
+            Some(v) => serde_json::from_value(v.clone())
+                .map(Some)
+                .map_err(|e| format!("{name}: {e}")),
+        }
+    }
+    let weights: [f64; 9] = member(&value, "theta")?.ok_or("theta: missing")?;
+    let theta = Theta(weights);
+    theta.validate("theta").map_err(|e| e.to_string())?;
+    let mut model = ModelParams::default();
+    if let Some(u0) = member(&value, "u0")? {
+        model.oscillator.u0 = u0;
+    }
+    if let Some(offsets) = member(&value, "leg_offsets")? {
+        let legs = ["leg_offsets[0] (right leg)", "leg_offsets[1] (left leg)"];
+        model.posture = model
+            .posture
+            .with_leg_offsets(offsets, legs, &model.body)
+            .map_err(|e| e.to_string())?;
+    }
+    if let Some(height) = member(&value, "fall_height")? {
+        model.fall.min_hip_height = height;
+    }
+    model.fall.max_thigh_angle = member(&value, "fall_thigh_angle")?;
+    model.validate().map_err(|e| {
+        e.to_string()
+            .replace("oscillator.u0", "u0")
+            .replace("fall.min_hip_height", "fall_height")
+            .replace("fall.max_thigh_angle", "fall_thigh_angle")
+    })?;
+    Ok(ThetaFile {
+        weights: weights[..8].try_into().unwrap(),
+        variance: Some(weights[8]),
+        model: Some(model),
     })
 }

@@ -992,6 +992,20 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
         evaluate(edited_path.to_str().unwrap(), &own),
         "this command's with another body, which no option sets; give --other-model",
     );
+    // The page's θ file ("Save θ"): its model is checked too, and its members named.
+    let page_path = dir.join("page.json");
+    let page = serde_json::json!({"format": "cpg-biped-theta", "theta": [1.5, 1, 1.5, 1.5, 3, 1.5, 3, 1.5, 0.01],
+        "u0": 6, "slope": 2.9, "posture": "custom", "leg_offsets": [-0.08, -0.04], "fall_height": 0.7,
+        "fall_thigh_angle": 1.5});
+    std::fs::write(&page_path, page.to_string()).unwrap();
+    let page_str = page_path.to_str().unwrap();
+    refusal(evaluate(page_str, &[]), &format!("--theta {page_str}"));
+    let (v, _) = tested(evaluate(page_str, &own));
+    assert_eq!(v["theta"][8], 0.01);
+    let mut older = page.clone();
+    older["u0"] = "fast".into();
+    std::fs::write(&page_path, older.to_string()).unwrap();
+    fails_with(evaluate(page_str, &own), "u0: invalid type");
     // A broken model member is an error naming the file and the member.
     let broken_path = dir.join("broken.json");
     let mut best: serde_json::Value =

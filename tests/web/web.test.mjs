@@ -165,6 +165,13 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).slope_start, 2);
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).fall_height, 0.8);
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).fall_thigh_angle, 1.5);
+    // The CLI reads the page's θ file with its model: refused without the page's options,
+    // tested with them (θ9 the file's).
+    const evaluateFile = (...args) => execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
+      ["evaluate", "--theta", file, "--trials", "1", "--limit", "1", "--json", ...args], { stdio: "pipe" }).toString();
+    assert.throws(() => evaluateFile(), (e) => /is from another model: this command's with --fall-height 0.8 --fall-thigh-angle 1.5 --leg-offsets=-0.08,-0.04; give those options/.test(e.stderr.toString()));
+    const cli = JSON.parse(evaluateFile("--fall-height", "0.8", "--fall-thigh-angle", "1.5", "--leg-offsets=-0.08,-0.04"));
+    assert.deepEqual(cli.theta, saved.theta);
     await page.selectOption("#preset", "zero");
     await setNumber(page, "fall-height", 0.7);
     await setNumber(page, "fall-thigh-angle", "");
