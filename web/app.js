@@ -427,7 +427,7 @@
     $("time").textContent = walker.time().toFixed(2);
     $("distance").textContent = walker.joints()[0].toFixed(2);
     const fallen = walker.fallen();
-    $("status").textContent = fallen ? `fell at t = ${walker.fallTime().toFixed(2)} s` : (playing ? "walking" : "paused");
+    $("status").textContent = fallen ? `fell at t = ${walker.fallTime().toFixed(2)} s, ${walker.fallCause()}` : (playing ? "walking" : "paused");
     $("status").dataset.fallen = fallen ? "1" : "0";
   }
 

@@ -6,7 +6,6 @@ use crate::model_args::{check_trained_model, name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::run::{simulate_with, RunConfig};
-use cpg_biped_core::sim::FallCause;
 use cpg_biped_core::{ModelParams, Theta};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -128,13 +127,9 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         );
         match summary.fall_time_s.zip(summary.fall_cause) {
             Some((t, cause)) => {
-                let why = match cause {
-                    FallCause::HipTooLow => "the hip too low",
-                    FallCause::ThighOverturned => "a thigh past the limit",
-                    FallCause::NonFinite => "a non-finite state",
-                };
                 outln!(
-                    "  FELL at t = {t:.3} s, {why} (the figures below are of the walk until then)"
+                    "  FELL at t = {t:.3} s, {} (the figures below are of the walk until then)",
+                    cause.describe()
                 )
             }
             None => outln!("  walked {:.1} s without falling", summary.duration_s),

@@ -62,6 +62,17 @@ pub enum FallCause {
     NonFinite,
 }
 
+impl FallCause {
+    /// Why, for people: "the hip too low", "a thigh past the limit", "a non-finite state".
+    pub fn describe(self) -> &'static str {
+        match self {
+            FallCause::HipTooLow => "the hip too low",
+            FallCause::ThighOverturned => "a thigh past the limit",
+            FallCause::NonFinite => "a non-finite state",
+        }
+    }
+}
+
 /// A fall: when and why.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Fall {

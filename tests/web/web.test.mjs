@@ -428,6 +428,10 @@ test("http: the thigh limit ends the windmill's trials where the CLI's --fall-th
     linked: /fall_height=0.7&fall_thigh_angle=1.5$/, theta: windmill.join(","),
   });
   assert.ok(free >= 3 && limited === 0, `the windmill walks ${free} of 20 without the limit, ${limited} with it`);
+  // The walker falls too, and says why.
+  await page.click("#play");
+  await page.waitForFunction(() => window.cpgBiped.fallen(), null, { timeout: 10000 });
+  assert.match(await page.textContent("#status"), /^fell at t = 0\.\d\d s, a thigh past the limit$/);
   // Empty is none again, and the link leaves it out.
   await setNumber(page, "fall-thigh-angle", "");
   assert.equal(await page.evaluate(() => window.cpgBiped.settings().fallThighAngle), null);

@@ -271,6 +271,11 @@ impl Walker {
     pub fn fall_time(&self) -> f64 {
         self.sim.fall().map_or(f64::NAN, |f| f.time_s)
     }
+    /// Why it fell ("the hip too low", "a thigh past the limit", ...), or `undefined`.
+    #[wasm_bindgen(js_name = fallCause)]
+    pub fn fall_cause(&self) -> Option<String> {
+        self.sim.fall().map(|f| f.cause.describe().to_string())
+    }
     /// Hip, knee R, knee L, ankle R, ankle L as x, y pairs (10 numbers), m.
     pub fn joints(&self) -> Vec<f64> {
         self.sim

@@ -291,6 +291,7 @@ fn the_fall_height_sets_when_the_walker_has_fallen() {
     assert!(!walker_after(&HT, LEVEL, 300).fallen());
     let early = walker_after(&HT, &high, 300);
     assert!(early.fallen());
+    assert_eq!(early.fall_cause().as_deref(), Some("the hip too low"));
     let mut params = ModelParams::default();
     params.fall.min_hip_height = 1.05;
     assert_eq!(Some(early.fall_time()), core_fall_time(params, HT, 300));
@@ -309,6 +310,10 @@ fn the_thigh_limit_ends_the_windmill() {
     assert!(!walker_after(&windmill, LEVEL, 200).fallen());
     let stopped = walker_after(&windmill, &limited, 200);
     assert!(stopped.fallen());
+    assert_eq!(
+        stopped.fall_cause().as_deref(),
+        Some("a thigh past the limit")
+    );
     assert!(stopped.fall_time() < 0.5, "{}", stopped.fall_time());
     let mut params = ModelParams::default();
     params.fall.max_thigh_angle = Some(std::f64::consts::FRAC_PI_2);
