@@ -107,10 +107,10 @@ pub fn name_options(error: impl std::fmt::Display) -> String {
 }
 
 /// Checks that `here`, the model a command builds from its options, is the model `trained`
-/// that a θ file (named by `source`: `--theta FILE`) was trained or tested in, the terrain and the initial
-/// perturbation aside: those are the test's own. The error names the options that would
-/// make them equal, and `--other-model`, which lets the command go on in its own model; with
-/// `other_model` (that option given), a difference is a note on stderr instead.
+/// that a θ file (named by `source`, as `--theta FILE`) was trained or tested in, the
+/// terrain and the initial perturbation aside: those are the test's own. The error names the
+/// options that would make them equal, and `--other-model`, which lets the command go on in
+/// its own model; with `other_model` (that option given), a difference is a note on stderr.
 pub fn check_trained_model(
     source: &str,
     trained: &ModelParams,

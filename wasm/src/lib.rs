@@ -30,10 +30,10 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 
 /// The page's choices of the model, as JSON with every member given:
 /// `{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from":
-/// "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}`. `slope_deg` is made by a height
-/// profile from x = `slope_start` m (the CLI's `--slope-start`), or by tilting gravity if `incline`
-/// (`Terrain::Incline`, the CLI's `--incline`; `slope_start` is then `null`, since the robot
-/// starts on the slope), whose angles are read from `angles_from`: `"slope-normal"` or
+/// "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}`.
+/// `slope_deg` is made by a height profile from x = `slope_start` m (the CLI's
+/// `--slope-start`), or by tilting gravity if `incline` (`Terrain::Incline`, the CLI's
+/// `--incline`; `slope_start` is then `null`, since the robot starts on the slope), whose angles are read from `angles_from`: `"slope-normal"` or
 /// `"gravity"` (`InclineVertical`, the CLI's `--angles-from`; `"gravity"` needs `incline`);
 /// `leg_offsets` (right, left; rad) turn the legs of the initial posture (`[0, 0]` is
 /// MODEL.md's); a fall is the hip below `fall_height` m above the terrain (the CLI's
@@ -114,9 +114,9 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
 
 /// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain
 /// (level ground as a slope of 0° from the default x = 0.5 m; no general profile) with |slope|
-/// within the slider's 6°; its u0, fall height and thigh limit; a posture with MODEL.md's legs turned (as
-/// `--leg-offsets` does: MODEL.md's own, the calibrated one, or any other); every other
-/// parameter at its default. `None` for any other model.
+/// within the slider's 6°; its u0, fall height and thigh limit; a posture with MODEL.md's
+/// legs turned (as `--leg-offsets` does: MODEL.md's own, the calibrated one, or any other);
+/// every other parameter at its default. `None` for any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
     let (slope_deg, slope_start, incline, angles_from) = match &m.terrain {
         Terrain::Level => (
