@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 48 h on 2 cores): run on an idle
+# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 52 h on 2 cores): run on an idle
 # machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -154,8 +154,9 @@ chain() {
     | tee -a "$OUT/summary.txt"
 }
 for seed in 1 2 3 4 5 6 7 8 9 10 11; do chain lstd "$seed" "$LSTD"; done
-# Model options of every test in walk1000 and along (none: MODEL.md's model); a run trained
-# with model options is tested with the same ones.
+# Model options of every test in walk1000 and along, and of slow_retrain's training (none:
+# MODEL.md's model); a run trained with model options is tested and re-trained with the same
+# ones (evaluate and train refuse a θ file from another model).
 TEST_MODEL=()
 # walk1000 LABEL DIR: the 1000 s test task (θ9 = 0.01) of DIR's last θ and of its best window,
 # one summary line each ("LABEL checkpoint: …", "LABEL best: …").
@@ -406,11 +407,11 @@ done
 # The preset slow-td's members but its 1,000-episode warm-up, for files that change that or more.
 SLOW_TD='"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"actor_rate":3e-5'
 # slow_retrain FROM DIR: Fig. 8's re-training of the θ file FROM into DIR (the preset
-# slow-td-retrain: slow-td with a 4,000-episode warm-up), the 1000 s tests of DIR's last θ and
-# best window, and the pick by walking with its test.
+# slow-td-retrain: slow-td with a 4,000-episode warm-up; in the model of $TEST_MODEL, as FROM's
+# run), the 1000 s tests of DIR's last θ and best window, and the pick by walking with its test.
 slow_retrain() {
   $B train --from "$1" --variance 0.1 --episodes 50000 --seed 1 --out "$2" \
-    --learner slow-td-retrain --quiet
+    --learner slow-td-retrain --quiet "${TEST_MODEL[@]}"
   walk1000 "slow-td retrain $2" "$2"
   along "$2"
 }
@@ -466,6 +467,20 @@ for seed in 9 10; do
   walk1000 "slow-td one stage seed $seed 400k" "$d-400k"
 done
 slow_retrain "$OUT/slow-td-one-stage-seed10-400k/best.json" "$OUT/slow-td-one-stage-seed10-400k-retrain-best"
+# §3.21 (twenty-second session): one stage with the thigh limit from episode 0 (seeds 5, 7 and
+# 1), each re-trained from its best window with it, seed 7 also from its last θ; every test
+# with the limit.
+TEST_MODEL=(--fall-thigh-angle 1.5707963267948966)
+for seed in 5 7 1; do
+  d="$OUT/slow-td-one-stage-thigh-limit-seed$seed"
+  $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet \
+    "${TEST_MODEL[@]}"
+  walk1000 "slow-td one stage thigh limit seed $seed" "$d"
+  slow_retrain "$d/best.json" "$d-retrain-best"
+done
+d="$OUT/slow-td-one-stage-thigh-limit-seed7"
+slow_retrain "$d/checkpoint.json" "$d-retrain"
+TEST_MODEL=()
 for seed in 6 9; do
   CRITIC=slow-td RETRAIN=50000 bash scripts/from_zero.sh "$seed" "$OUT/from-zero-chain" | tee -a "$OUT/summary.txt"
 done

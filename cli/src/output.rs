@@ -20,7 +20,7 @@ pub fn note(text: std::fmt::Arguments) {
     let _ = writeln!(io::stderr().lock(), "{text}");
 }
 
-/// `println!` through [`line`].
+/// `println!` through [`line()`].
 macro_rules! outln {
     ($($arg:tt)*) => {
         $crate::output::line(format_args!($($arg)*))

@@ -156,7 +156,7 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
         .flatten()
 }
 
-/// The page's `model` JSON ([`PageModel`]) of a model given as `ModelParams` JSON (a
+/// The page's `model` JSON (`PageModel`) of a model given as `ModelParams` JSON (a
 /// checkpoint's `model`, or the `model` member of the CLI's best.json and tested.json), if
 /// the page can show it (see `page_model_of`); `undefined` if it cannot; an error naming the
 /// member if it is not a valid model.
@@ -228,7 +228,7 @@ pub struct Walker {
 
 #[wasm_bindgen]
 impl Walker {
-    /// A walker at the initial posture of `model` (JSON, see [`PageModel`]). `theta` has 9
+    /// A walker at the initial posture of `model` (JSON, see `PageModel`). `theta` has 9
     /// entries; `perturb` randomises the initial leg angles from `seed`.
     #[wasm_bindgen(constructor)]
     pub fn new(

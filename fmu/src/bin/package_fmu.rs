@@ -1,5 +1,5 @@
 //! Writes cpg_biped.fmu: modelDescription.xml, binaries/linux64/cpg_biped.so and
-//! documentation/index.html. Usage: package-fmu [SHARED_LIBRARY] [OUTPUT.fmu]
+//! documentation/index.html. Usage: package-fmu `[SHARED_LIBRARY] [OUTPUT.fmu]`
 //! (defaults: target/release/libcpg_biped.so, cpg_biped.fmu).
 
 use cpg_biped::package::write_fmu;
