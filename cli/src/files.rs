@@ -78,10 +78,10 @@ pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
     let text = fs::read_to_string(path).map_err(|e| format!("--theta {spec}: {e}"))?;
     let value: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| format!("--theta {spec}: not JSON: {e}"))?;
-    if value.get("format").and_then(|f| f.as_str()) == Some(PAGE_THETA_FORMAT) {
-        return read_page_theta(value).map_err(|e| format!("--theta {spec}: {e}"));
-    }
-    if value.get("format").is_some() {
+    if let Some(format) = value.get("format") {
+        if format == PAGE_THETA_FORMAT {
+            return read_page_theta(value).map_err(|e| format!("--theta {spec}: {e}"));
+        }
         let c = Checkpoint::from_json(&text).map_err(|e| format!("--theta {spec}: {e}"))?;
         return Ok(ThetaFile {
             weights: c.state.theta.0[..8].try_into().unwrap(),

@@ -33,8 +33,9 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 /// "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}`.
 /// `slope_deg` is made by a height profile from x = `slope_start` m (the CLI's
 /// `--slope-start`), or by tilting gravity if `incline` (`Terrain::Incline`, the CLI's
-/// `--incline`; `slope_start` is then `null`, since the robot starts on the slope), whose angles are read from `angles_from`: `"slope-normal"` or
-/// `"gravity"` (`InclineVertical`, the CLI's `--angles-from`; `"gravity"` needs `incline`);
+/// `--incline`; `slope_start` is then `null`, since the robot starts on the slope), whose
+/// angles are read from `angles_from`: `"slope-normal"` or `"gravity"` (`InclineVertical`,
+/// the CLI's `--angles-from`; `"gravity"` needs `incline`);
 /// `leg_offsets` (right, left; rad) turn the legs of the initial posture (`[0, 0]` is
 /// MODEL.md's); a fall is the hip below `fall_height` m above the terrain (the CLI's
 /// `--fall-height`), or, unless `fall_thigh_angle` is `null`, a thigh turned further than it
@@ -150,10 +151,10 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
         fall_height: m.fall.min_hip_height,
         fall_thigh_angle: m.fall.max_thigh_angle,
     };
-    model_of_page(&page)
-        .is_ok_and(|made| made == *m)
-        .then(|| serde_json::to_string(&page).ok())
-        .flatten()
+    if !model_of_page(&page).is_ok_and(|made| made == *m) {
+        return None;
+    }
+    serde_json::to_string(&page).ok()
 }
 
 /// The page's `model` JSON (`PageModel`) of a model given as `ModelParams` JSON (a
