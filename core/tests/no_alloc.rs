@@ -2,14 +2,23 @@
 
 use cpg_biped_core::{Control, ModelParams, Simulation, ThetaPreset};
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Allocations are counted on the stepping thread only: the test harness's own threads
+    /// allocate at times of their own (once 4 times during the loop, in CI).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        if COUNTING.try_with(Cell::get).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -26,12 +35,14 @@ fn stepping_does_not_allocate() {
     sim.reset(Some(1), true);
     let stochastic = Control::Stochastic(ThetaPreset::Ht.theta(0.02));
     sim.step(&stochastic).unwrap();
+    COUNTING.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     for _ in 0..300 {
         sim.step(&stochastic).unwrap();
         sim.step(&Control::External([0.1; 6])).unwrap();
     }
     let after = ALLOCATIONS.load(Ordering::SeqCst);
+    COUNTING.with(|c| c.set(false));
     assert_eq!(
         after - before,
         0,
