@@ -109,20 +109,34 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.close();
   });
 
-  test(`${scheme}: training updates the curves and counter while the UI responds`, async () => {
+  test(`${scheme}: training updates the curves and counter while the UI responds`, async (t) => {
     const { page, errors } = await open(browser.context, url());
     const blank = await page.locator("#curve-steps").screenshot();
     await page.click("#train-toggle");
-    // Responsive during training: a click is handled within 200 ms.
-    const latencies = [];
+    // Responsive during training: a click is handled within 200 ms, timed in the page from the
+    // click event's timestamp to the first frame after the readout changed (so the test
+    // harness's own round trips, which grow with the machine's load, are not counted).
+    await page.evaluate(() => {
+      window.stepLatencies = [];
+      let clickedAt = null;
+      document.getElementById("step").addEventListener("click", (e) => { clickedAt = e.timeStamp; }, true);
+      new MutationObserver(() => {
+        if (clickedAt === null) return;
+        const at = clickedAt;
+        clickedAt = null;
+        requestAnimationFrame(() => window.stepLatencies.push(performance.now() - at));
+      }).observe(document.getElementById("time"), { childList: true, characterData: true, subtree: true });
+    });
     for (let i = 0; i < 3; i++) {
       await page.waitForTimeout(300);
       const t0 = await num(page, "time");
-      const start = Date.now();
       await page.click("#step");
       await page.waitForFunction((t) => Number(document.getElementById("time").textContent) > t, t0, { timeout: 2000 });
-      latencies.push(Date.now() - start);
+      await page.waitForFunction((n) => window.stepLatencies.length > n, i, { timeout: 2000 });
     }
+    const latencies = (await page.evaluate(() => window.stepLatencies)).map(Math.round);
+    assert.equal(latencies.length, 3, `click latencies ${latencies} ms`);
+    t.diagnostic(`click latencies ${latencies} ms`);
     await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 50, null, { timeout: 60000 });
     // The learner sets θ and keeps its model while it trains: their controls are off.
     const learnerControls = ["#theta-1", "#theta-9", "#slope", "#u0", "#preset", "#posture", "#slope-form", "#slope-start", "#fall-height", "#fall-thigh-angle", "#learner", "#load-theta"];
