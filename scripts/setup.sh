@@ -46,8 +46,15 @@ setup_python() {
 }
 
 setup_browser() {
-    apt_install chromium chromium-driver
-    if [ ! -d "$ROOT_DIR/tests/web/node_modules/playwright-core" ]; then
-        (cd "$ROOT_DIR/tests/web" && npm install --no-audit --no-fund --silent)
+    # Firefox ESR is driven over WebDriver BiDi (playwright-core's moz-firefox channel).
+    apt_install chromium chromium-driver firefox-esr
+    # playwright-core as pinned in tests/web/package.json (1.62.1: later ones send BiDi
+    # commands that Firefox ESR 153 does not know).
+    local web="$ROOT_DIR/tests/web" pinned installed
+    pinned=$(sed -n 's/.*"playwright-core": "\([^"]*\)".*/\1/p' "$web/package.json")
+    installed=$(sed -n 's/^  "version": "\([^"]*\)".*/\1/p' "$web/node_modules/playwright-core/package.json" 2>/dev/null || true)
+    if [ "$installed" != "$pinned" ]; then
+        echo "setup: npm install playwright-core $pinned"
+        (cd "$web" && npm install --no-audit --no-fund --silent)
     fi
 }

@@ -1,5 +1,6 @@
-// Shared helpers: Debian's Chromium through playwright-core, and a loopback http server.
-import { chromium } from "playwright-core";
+// Shared helpers: Debian's Chromium and Firefox ESR through playwright-core, and a loopback
+// http server.
+import { chromium, firefox } from "playwright-core";
 import http from "node:http";
 import fs from "node:fs";
 import os from "node:os";
@@ -9,9 +10,40 @@ import { fileURLToPath } from "node:url";
 export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
 export const WEB = path.join(ROOT, "web");
 
-export async function launch() {
-  const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), "cpg-biped-chromium-"));
-  const context = await chromium.launchPersistentContext(userDataDir, {
+/** A fresh headless browser: `chromium` (the default) or `firefox`; returns { context,
+ * downloads, close }, `downloads` the folder Firefox saves to (null for Chromium). */
+export async function launch(kind = "chromium") {
+  const userDataDir = fs.mkdtempSync(path.join(os.tmpdir(), `cpg-biped-${kind}-`));
+  const downloads = kind === "firefox" ? fs.mkdtempSync(path.join(os.tmpdir(), "cpg-biped-downloads-")) : null;
+  const context = kind === "firefox" ? await launchFirefox(userDataDir, downloads) : await launchChromium(userDataDir);
+  const close = async () => {
+    await context.close();
+    for (const dir of [userDataDir, downloads]) if (dir) fs.rmSync(dir, { recursive: true, force: true });
+  };
+  return { context, downloads, close };
+}
+
+/** Clicks `selector` and returns the path of the file the page saved. Firefox ESR's WebDriver
+ * BiDi download events carry no download id, which Playwright's download event needs, so for
+ * Firefox (`downloads` given) the new file is looked for in its downloads folder. */
+export async function downloadBy(page, selector, downloads) {
+  if (!downloads) {
+    const [download] = await Promise.all([page.waitForEvent("download"), page.click(selector)]);
+    return download.path();
+  }
+  const before = new Set(fs.readdirSync(downloads));
+  await page.click(selector);
+  for (const t0 = Date.now(); Date.now() - t0 < 10000; await new Promise((r) => setTimeout(r, 50))) {
+    const files = fs.readdirSync(downloads);
+    const added = files.filter((f) => !before.has(f));
+    const done = added.length === 1 && !files.some((f) => f.endsWith(".part"));
+    if (done && fs.statSync(path.join(downloads, added[0])).size > 0) return path.join(downloads, added[0]);
+  }
+  throw new Error(`${selector} saved no file in 10 s`);
+}
+
+function launchChromium(userDataDir) {
+  return chromium.launchPersistentContext(userDataDir, {
     executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
     headless: true,
     acceptDownloads: true,
@@ -22,7 +54,19 @@ export async function launch() {
       "--allow-file-access-from-files",
     ],
   });
-  return { context, close: async () => { await context.close(); fs.rmSync(userDataDir, { recursive: true, force: true }); } };
+}
+
+/** Debian's Firefox ESR over WebDriver BiDi (playwright-core's `moz-firefox` channel, which
+ * drives a stock Firefox rather than Playwright's own build). */
+function launchFirefox(userDataDir, downloads) {
+  return firefox.launchPersistentContext(userDataDir, {
+    channel: "moz-firefox",
+    downloadsPath: downloads,
+    executablePath: process.env.FIREFOX || "/usr/bin/firefox-esr",
+    headless: true,
+    acceptDownloads: true,
+    viewport: { width: 1280, height: 900 },
+  });
 }
 
 const TYPES = { ".html": "text/html", ".js": "text/javascript", ".css": "text/css", ".json": "application/json" };

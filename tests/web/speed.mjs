@@ -1,5 +1,6 @@
-// Benchmark (not a test): the wasm build's speed in headless Chromium, for the README.
-// `node tests/web/speed.mjs` after scripts/build-web.sh. Prints three figures:
+// Benchmark (not a test): the wasm build's speed in headless Chromium, or Firefox ESR with
+// `firefox` as the argument, for the README.
+// `node tests/web/speed.mjs [firefox]` after scripts/build-web.sh. Prints three figures:
 // - raw: `Walker.step` in a loop on the page's main thread (θ_HT, level ground), simulated s per s;
 // - page: the page playing at speed "max" (stepping, trail, drawing), simulated s per s;
 // - training: the page's worker training from θ_HT, episodes per s (5 s episodes, one core).
@@ -7,7 +8,7 @@ import { launch, open, serve } from "./browser.mjs";
 
 const WALL_S = Number(process.env.SPEED_WALL_S || 10);
 
-const browser = await launch();
+const browser = await launch(process.argv[2] === "firefox" ? "firefox" : "chromium");
 const server = await serve();
 try {
   const { page, errors } = await open(browser.context, server.url);

@@ -1,19 +1,21 @@
 // End-to-end tests of web/index.html in Debian's Chromium (headless), opened from file://
-// and served over http on 127.0.0.1.
+// and served over http on 127.0.0.1; the first group also in Debian's Firefox ESR.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import fs from "node:fs";
 import { execFileSync } from "node:child_process";
 import path from "node:path";
-import { launch, open, serve, WEB, ROOT } from "./browser.mjs";
+import { downloadBy, launch, open, serve, WEB, ROOT } from "./browser.mjs";
 
-let browser, server;
+let browser, firefox, server;
 before(async () => {
   browser = await launch();
+  firefox = await launch("firefox");
   server = await serve();
 });
 after(async () => {
   await browser.close();
+  await firefox.close();
   await server.close();
 });
 
@@ -72,9 +74,14 @@ async function runModelTime(page, seconds) {
   if (!(await page.evaluate(() => window.cpgBiped.fallen()))) await page.click("#play");
 }
 
-for (const [scheme, url] of Object.entries(targets)) {
-  test(`${scheme}: loads without console errors, plays, animates`, async () => {
-    const { page, errors } = await open(browser.context, url());
+// The page's own tests: each in Chromium and in Firefox, from file:// and over http.
+for (const [engine, scheme, url] of ["Chromium", "Firefox"].flatMap((engine) =>
+  Object.entries(targets).map(([scheme, url]) => [engine, scheme, url]))) {
+  const name = engine === "Chromium" ? scheme : `${engine} ${scheme}`;
+  const engineOf = () => (engine === "Chromium" ? browser : firefox);
+  const context = () => engineOf().context;
+  test(`${name}: loads without console errors, plays, animates`, async () => {
+    const { page, errors } = await open(context(), url());
     assert.equal(await page.textContent("#status"), "paused");
     const before = await page.locator("#scene").screenshot();
     const x0 = await num(page, "distance");
@@ -83,7 +90,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     const after = await page.locator("#scene").screenshot();
     assert.ok((await num(page, "distance")) > x0, "hip x did not increase");
     assert.notDeepEqual(before, after, "the canvas did not change");
-    if (scheme === "http") {
+    if (name === "http") {
       fs.mkdirSync(path.join(ROOT, "target"), { recursive: true });
       await page.waitForTimeout(1500);
       await page.screenshot({ path: path.join(ROOT, "target", "page.png") });
@@ -92,8 +99,8 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.close();
   });
 
-  test(`${scheme}: θ_HT walks 20 s of model time; +2.9° up-slope makes it fall`, async () => {
-    const { page, errors } = await open(browser.context, url());
+  test(`${name}: θ_HT walks 20 s of model time; +2.9° up-slope makes it fall`, async () => {
+    const { page, errors } = await open(context(), url());
     await page.selectOption("#preset", "ht");
     await runModelTime(page, 20);
     assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), false, "θ_HT fell on level ground");
@@ -109,8 +116,8 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.close();
   });
 
-  test(`${scheme}: training updates the curves and counter while the UI responds`, async (t) => {
-    const { page, errors } = await open(browser.context, url());
+  test(`${name}: training updates the curves and counter while the UI responds`, async (t) => {
+    const { page, errors } = await open(context(), url());
     const blank = await page.locator("#curve-steps").screenshot();
     await page.click("#train-toggle");
     // Responsive during training: a click is handled within 200 ms, timed in the page from the
@@ -155,8 +162,8 @@ for (const [scheme, url] of Object.entries(targets)) {
     await page.close();
   });
 
-  test(`${scheme}: save then load θ round-trips; malformed JSON is refused visibly`, async () => {
-    const { page, errors } = await open(browser.context, url());
+  test(`${name}: save then load θ round-trips; malformed JSON is refused visibly`, async () => {
+    const { page, errors } = await open(context(), url());
     await page.selectOption("#preset", "rl-slope");
     await setRange(page, "theta-9", 0.012);
     await page.selectOption("#posture", "turned");
@@ -171,8 +178,7 @@ for (const [scheme, url] of Object.entries(targets)) {
     assert.equal(saved.posture, "turned");
     assert.equal(saved.incline, true);
     assert.equal(saved.anglesFrom, "gravity");
-    const [download] = await Promise.all([page.waitForEvent("download"), page.click("#save-theta")]);
-    const file = await download.path();
+    const file = await downloadBy(page, "#save-theta", engineOf().downloads);
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).posture, "turned");
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).incline, true);
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).angles_from, "gravity");
@@ -269,9 +275,9 @@ for (const [scheme, url] of Object.entries(targets)) {
 }
 
 // The shipped bundle (wasm-opt -O3) computes what the native core computes, bit for bit: the
-// golden θ_HT trajectory that core/tests/golden.rs checks natively.
-test("http: the page's wasm reproduces the native golden trajectory bit for bit", async () => {
-  const { page, errors } = await open(browser.context, server.url);
+// golden θ_HT trajectory that core/tests/golden.rs checks natively; in both engines.
+for (const engine of ["Chromium", "Firefox"]) test(`${engine === "Chromium" ? "" : "Firefox "}http: the page's wasm reproduces the native golden trajectory bit for bit`, async () => {
+  const { page, errors } = await open((engine === "Chromium" ? browser : firefox).context, server.url);
   const golden = JSON.parse(fs.readFileSync(path.join(ROOT, "core", "tests", "golden", "ht_5s.json"), "utf8"));
   const rows = await page.evaluate(() => {
     const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]);
