@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 52 h on 2 cores): run on an idle
+# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 56 h on 2 cores): run on an idle
 # machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -468,10 +468,10 @@ for seed in 9 10; do
 done
 slow_retrain "$OUT/slow-td-one-stage-seed10-400k/best.json" "$OUT/slow-td-one-stage-seed10-400k-retrain-best"
 # §3.21 (twenty-second session): one stage with the thigh limit from episode 0 (seeds 5, 7 and
-# 1), each re-trained from its best window with it, seed 7 also from its last θ; every test
-# with the limit.
+# 1; seeds 2 and 3 in the twenty-third), each re-trained from its best window with it, seed 7
+# also from its last θ; every test with the limit.
 TEST_MODEL=(--fall-thigh-angle 1.5707963267948966)
-for seed in 5 7 1; do
+for seed in 5 7 1 2 3; do
   d="$OUT/slow-td-one-stage-thigh-limit-seed$seed"
   $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet \
     "${TEST_MODEL[@]}"
