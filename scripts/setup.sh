@@ -51,8 +51,8 @@ setup_browser() {
     # playwright-core as pinned in tests/web/package.json (1.62.1: later ones send BiDi
     # commands that Firefox ESR 153 does not know).
     local web="$ROOT_DIR/tests/web" pinned installed
-    pinned=$(sed -n 's/.*"playwright-core": "\([^"]*\)".*/\1/p' "$web/package.json")
-    installed=$(sed -n 's/^  "version": "\([^"]*\)".*/\1/p' "$web/node_modules/playwright-core/package.json" 2>/dev/null || true)
+    pinned=$(node -p "require('$web/package.json').dependencies['playwright-core']")
+    installed=$(node -p "require('$web/node_modules/playwright-core/package.json').version" 2>/dev/null || true)
     if [ "$installed" != "$pinned" ]; then
         echo "setup: npm install playwright-core $pinned"
         (cd "$web" && npm install --no-audit --no-fund --silent)

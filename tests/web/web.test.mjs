@@ -19,6 +19,11 @@ after(async () => {
   await server.close();
 });
 
+/** The browsers (launched in `before`), and a test title in one: Chromium's bare, as before
+ * Firefox was added. */
+const engines = { Chromium: () => browser, Firefox: () => firefox };
+const titled = (engine, title) => (engine === "Chromium" ? title : `${engine} ${title}`);
+
 const targets = {
   "file://": () => "file://" + path.join(WEB, "index.html"),
   http: () => server.url,
@@ -75,11 +80,9 @@ async function runModelTime(page, seconds) {
 }
 
 // The page's own tests: each in Chromium and in Firefox, from file:// and over http.
-for (const [engine, scheme, url] of ["Chromium", "Firefox"].flatMap((engine) =>
-  Object.entries(targets).map(([scheme, url]) => [engine, scheme, url]))) {
-  const name = engine === "Chromium" ? scheme : `${engine} ${scheme}`;
-  const engineOf = () => (engine === "Chromium" ? browser : firefox);
-  const context = () => engineOf().context;
+for (const [engine, launched] of Object.entries(engines)) for (const [scheme, url] of Object.entries(targets)) {
+  const name = titled(engine, scheme);
+  const context = () => launched().context;
   test(`${name}: loads without console errors, plays, animates`, async () => {
     const { page, errors } = await open(context(), url());
     assert.equal(await page.textContent("#status"), "paused");
@@ -90,7 +93,7 @@ for (const [engine, scheme, url] of ["Chromium", "Firefox"].flatMap((engine) =>
     const after = await page.locator("#scene").screenshot();
     assert.ok((await num(page, "distance")) > x0, "hip x did not increase");
     assert.notDeepEqual(before, after, "the canvas did not change");
-    if (name === "http") {
+    if (engine === "Chromium" && scheme === "http") {
       fs.mkdirSync(path.join(ROOT, "target"), { recursive: true });
       await page.waitForTimeout(1500);
       await page.screenshot({ path: path.join(ROOT, "target", "page.png") });
@@ -178,7 +181,7 @@ for (const [engine, scheme, url] of ["Chromium", "Firefox"].flatMap((engine) =>
     assert.equal(saved.posture, "turned");
     assert.equal(saved.incline, true);
     assert.equal(saved.anglesFrom, "gravity");
-    const file = await downloadBy(page, "#save-theta", engineOf().downloads);
+    const file = await downloadBy(page, "#save-theta", launched().downloads);
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).posture, "turned");
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).incline, true);
     assert.equal(JSON.parse(fs.readFileSync(file, "utf8")).angles_from, "gravity");
@@ -276,8 +279,8 @@ for (const [engine, scheme, url] of ["Chromium", "Firefox"].flatMap((engine) =>
 
 // The shipped bundle (wasm-opt -O3) computes what the native core computes, bit for bit: the
 // golden θ_HT trajectory that core/tests/golden.rs checks natively; in both engines.
-for (const engine of ["Chromium", "Firefox"]) test(`${engine === "Chromium" ? "" : "Firefox "}http: the page's wasm reproduces the native golden trajectory bit for bit`, async () => {
-  const { page, errors } = await open((engine === "Chromium" ? browser : firefox).context, server.url);
+for (const [engine, launched] of Object.entries(engines)) test(titled(engine, "http: the page's wasm reproduces the native golden trajectory bit for bit"), async () => {
+  const { page, errors } = await open(launched().context, server.url);
   const golden = JSON.parse(fs.readFileSync(path.join(ROOT, "core", "tests", "golden", "ht_5s.json"), "utf8"));
   const rows = await page.evaluate(() => {
     const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]);
