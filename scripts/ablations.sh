@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 56 h on 2 cores): run on an idle
+# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 57 h on 2 cores): run on an idle
 # machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -183,6 +183,15 @@ for t in 1 2; do
   echo "turned posture, table $t: $($B evaluate --table $t --leg-offsets=-0.08,-0.04 --json)" \
     | tee -a "$OUT/summary.txt"
 done
+# §2: the same tables against the slope start and the test seed (twenty-fourth session; ≈ 45 min).
+for seed in 1 2 3; do
+  for xs in 0.5 1 1.5 2 2.5 3 3.5 4 5 6 8; do
+    for t in 1 2; do
+      echo "turned posture, slope start $xs m, seed $seed, table $t: $($B evaluate --table $t \
+        --leg-offsets=-0.08,-0.04 --slope-start $xs --seed $seed --json)"
+    done
+  done
+done | tee "$OUT/slope-start-turned.txt"
 # §2: the same tables with the slopes made by tilting gravity, from both postures.
 for t in 1 2; do
   for lo in 0,0 -0.08,-0.04; do
