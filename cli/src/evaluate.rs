@@ -6,7 +6,9 @@ use crate::model_args::{check_trained_model, name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
-use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
+use cpg_biped_core::evaluate::{
+    paper_table, run_test_task, TestTask, CELL_TOLERANCE, TEST_VARIANCE,
+};
 use cpg_biped_core::{ModelParams, Theta, ThetaPreset};
 use std::path::{Path, PathBuf};
 
@@ -174,6 +176,8 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
         rows.push((name, slope, paper_ht, paper_rl, ours));
     }
     let secs = started.elapsed().as_secs_f64();
+    let ours = [rows[0].4, rows[1].4, rows[2].4];
+    let within = table.cells_within_tolerance(&ours, args.trials);
     if args.json {
         let cells: Vec<_> = rows
             .iter()
@@ -181,7 +185,7 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
                 serde_json::json!({"terrain": name, "slope_deg": slope, "paper": [pht, prl], "ours": ours})
             })
             .collect();
-        let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "rows": cells, "wall_time_s": secs});
+        let mut v = serde_json::json!({"table": n, "learned": table.learned.name(), "trials": args.trials, "variance": variance, "rows": cells, "cells_within_tolerance": within, "tolerance": CELL_TOLERANCE, "wall_time_s": secs});
         args.model.add_to_json(&mut v);
         args.terrain.add_form_to_json(&mut v); // each row has its own slope_deg
         outln!("{v}");
@@ -209,7 +213,7 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
                 ours[1]
             );
         }
-        outln!("({secs:.1} s)");
+        outln!("cells within ±{CELL_TOLERANCE} of the paper's (per 100 trials): {within} of 6 ({secs:.1} s)");
     }
     Ok(())
 }

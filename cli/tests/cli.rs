@@ -715,6 +715,64 @@ fn evaluate_json_counts_successes() {
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--trials"));
 }
 
+/// `evaluate --table 1` runs θ_HT and θ_RL^flat on the paper's three terrains, as `evaluate
+/// --theta` does one at a time, and counts its cells within ±10 of the paper's per 100 trials.
+#[test]
+fn evaluate_table_is_the_test_tasks_beside_the_papers_counts() {
+    let brief = ["--trials", "8", "--limit", "4", "--json"];
+    let table = cpg_biped_json(&[&["evaluate", "--table", "1"][..], &brief].concat());
+    assert_eq!(table["learned"], "rl-flat");
+    assert_eq!(table["tolerance"], 10);
+    let rows = table["rows"].as_array().unwrap();
+    let slopes: Vec<f64> = rows
+        .iter()
+        .map(|r| r["slope_deg"].as_f64().unwrap())
+        .collect();
+    assert_eq!(slopes, [0.0, 2.9, -2.9]);
+    let paper: Vec<&serde_json::Value> = rows.iter().map(|r| &r["paper"]).collect();
+    assert_eq!(
+        paper,
+        [
+            &serde_json::json!([94, 96]),
+            &serde_json::json!([17, 44]),
+            &serde_json::json!([95, 95])
+        ]
+    );
+    let mut within = 0;
+    for row in rows {
+        let slope = row["slope_deg"].to_string();
+        for (k, theta) in ["ht", "rl-flat"].into_iter().enumerate() {
+            let single = cpg_biped_json(
+                &[
+                    &["evaluate", "--theta", theta, "--slope", &slope][..],
+                    &brief,
+                ]
+                .concat(),
+            );
+            let ours = row["ours"][k].as_u64().unwrap();
+            assert_eq!(
+                single["successes"].as_u64().unwrap(),
+                ours,
+                "{theta} on {slope}°"
+            );
+            let paper = row["paper"][k].as_u64().unwrap();
+            within += usize::from((ours * 100).abs_diff(paper * 8) <= 10 * 8);
+        }
+    }
+    assert_eq!(
+        table["cells_within_tolerance"].as_u64().unwrap() as usize,
+        within
+    );
+    let text = cpg_biped(&["evaluate", "--table", "1", "--trials", "8", "--limit", "4"]);
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains(&format!(
+            "cells within ±10 of the paper's (per 100 trials): {within} of 6"
+        )),
+        "{text}"
+    );
+}
+
 /// `--u0` reaches the test task and the learner's model: θ_RL^flat climbs the 2.9° slope far
 /// more often with the faster gait of u0 = 6 (docs/results.md §2).
 #[test]

@@ -197,6 +197,30 @@ pub struct PaperTable {
     pub rows: [(&'static str, f64, u32, u32); 3],
 }
 
+/// How far from the paper's a success count may be and still count as reproduced: ±10 of 100
+/// trials (issue 3's goal for Tables 1 and 2).
+pub const CELL_TOLERANCE: u32 = 10;
+
+impl PaperTable {
+    /// Cells of `ours` (successes of θ_HT and of the learned θ per row, in `rows`' order, each
+    /// of `trials`) within `CELL_TOLERANCE` of the paper's, of six. The paper ran 100 trials;
+    /// other counts are compared per 100 (|ours·100 − paper·trials| ≤ 10·trials, exactly).
+    pub fn cells_within_tolerance(&self, ours: &[[u32; 2]; 3], trials: u32) -> usize {
+        let trials = u64::from(trials);
+        self.rows
+            .iter()
+            .zip(ours)
+            .flat_map(|(&(_, _, paper_ht, paper_learned), ours)| {
+                [(paper_ht, ours[0]), (paper_learned, ours[1])]
+            })
+            .filter(|&(paper, ours)| {
+                (u64::from(ours) * 100).abs_diff(u64::from(paper) * trials)
+                    <= u64::from(CELL_TOLERANCE) * trials
+            })
+            .count()
+    }
+}
+
 /// Table 1 (θ_RL^flat, ±2.9°) or Table 2 (θ_RL^slope, ±5.7°) of the paper.
 pub fn paper_table(number: u8) -> Option<PaperTable> {
     use crate::actor::ThetaPreset;
@@ -220,5 +244,68 @@ pub fn paper_table(number: u8) -> Option<PaperTable> {
             ],
         }),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper's own counts, with `shift` added to the cells named by `(row, column)`.
+    fn paper_counts_shifted(
+        table: &PaperTable,
+        cells: &[(usize, usize)],
+        shift: i64,
+    ) -> [[u32; 2]; 3] {
+        let mut counts = table.rows.map(|(_, _, ht, learned)| [ht, learned]);
+        for &(row, column) in cells {
+            counts[row][column] = (i64::from(counts[row][column]) + shift) as u32;
+        }
+        counts
+    }
+
+    #[test]
+    fn cells_within_tolerance_counts_each_cell_against_its_own_paper_value() {
+        for n in [1, 2] {
+            let table = paper_table(n).unwrap();
+            let exact = paper_counts_shifted(&table, &[], 0);
+            assert_eq!(table.cells_within_tolerance(&exact, 100), 6);
+            // ±10 is still within, ±11 is not, whichever cell and side.
+            for row in 0..3 {
+                for column in 0..2 {
+                    let edge = paper_counts_shifted(&table, &[(row, column)], -10);
+                    assert_eq!(
+                        table.cells_within_tolerance(&edge, 100),
+                        6,
+                        "table {n} ({row}, {column}) −10"
+                    );
+                    let off = paper_counts_shifted(&table, &[(row, column)], -11);
+                    assert_eq!(
+                        table.cells_within_tolerance(&off, 100),
+                        5,
+                        "table {n} ({row}, {column}) −11"
+                    );
+                }
+            }
+        }
+        // Table 1's paper up-slope pair (17, 44) read as θ_HT 44 and learned 17: both off.
+        let table = paper_table(1).unwrap();
+        assert_eq!(
+            table.cells_within_tolerance(&[[94, 96], [44, 17], [95, 95]], 100),
+            4
+        );
+        // Upward shifts count the same as downward ones.
+        let up = paper_counts_shifted(&table, &[(1, 0), (1, 1)], 11);
+        assert_eq!(table.cells_within_tolerance(&up, 100), 4);
+        // Of 20 trials, compared per 100: 19 is 95, 3 is 15 (17 ± 10), 7 is 35 (44 ± 10); 1 is 5
+        // and 6 is 30, both off.
+        assert_eq!(
+            table.cells_within_tolerance(&[[19, 19], [3, 7], [19, 19]], 20),
+            6
+        );
+        assert_eq!(
+            table.cells_within_tolerance(&[[19, 19], [1, 6], [19, 19]], 20),
+            4
+        );
     }
 }
