@@ -192,6 +192,12 @@ for seed in 1 2 3; do
     done
   done
 done | tee "$OUT/slope-start-turned.txt"
+for seed in 4 5 6; do
+  for t in 1 2; do
+    echo "turned posture, slope start 3 m, seed $seed, table $t: $($B evaluate --table $t \
+      --leg-offsets=-0.08,-0.04 --slope-start 3 --seed $seed --json)"
+  done
+done | tee -a "$OUT/slope-start-turned.txt"
 # §2: the same tables with the slopes made by tilting gravity, from both postures.
 for t in 1 2; do
   for lo in 0,0 -0.08,-0.04; do
