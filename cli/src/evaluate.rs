@@ -162,26 +162,26 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
 fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
     let table = paper_table(n).ok_or_else(|| format!("--table: no table {n}"))?;
     let variance = args.variance.unwrap_or(TEST_VARIANCE);
-    let mut rows = Vec::new();
+    // Successes of θ_HT and of the learned θ, one pair per row of `table.rows`.
+    let mut ours = [[0u32; 2]; 3];
     let started = std::time::Instant::now();
-    for (name, slope, paper_ht, paper_rl) in table.rows {
-        let m = model(slope, args)?;
-        let mut ours = [0u32; 2];
+    for ((_, slope, _, _), row) in table.rows.iter().zip(&mut ours) {
+        let m = model(*slope, args)?;
         for (k, preset) in [ThetaPreset::Ht, table.learned].into_iter().enumerate() {
             let task = test_task(preset.theta(variance), args);
-            ours[k] = run_test_task(&m, &task)
+            row[k] = run_test_task(&m, &task)
                 .map_err(|e| e.to_string())?
                 .successes;
         }
-        rows.push((name, slope, paper_ht, paper_rl, ours));
     }
     let secs = started.elapsed().as_secs_f64();
-    let ours = [rows[0].4, rows[1].4, rows[2].4];
     let within = table.cells_within_tolerance(&ours, args.trials);
     if args.json {
-        let cells: Vec<_> = rows
+        let cells: Vec<_> = table
+            .rows
             .iter()
-            .map(|(name, slope, pht, prl, ours)| {
+            .zip(&ours)
+            .map(|((name, slope, pht, prl), ours)| {
                 serde_json::json!({"terrain": name, "slope_deg": slope, "paper": [pht, prl], "ours": ours})
             })
             .collect();
@@ -206,7 +206,7 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
             format!("θ_{} paper", table.learned.name()),
             format!("θ_{} ours", table.learned.name())
         );
-        for (name, _, pht, prl, ours) in &rows {
+        for ((name, _, pht, prl), ours) in table.rows.iter().zip(&ours) {
             outln!(
                 "{name:<18} {pht:>12} {:>12} {prl:>14} {:>14}",
                 ours[0],
