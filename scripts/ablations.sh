@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop and fall-height rows of §2. Long (≈ 57 h on 2 cores): run on an idle
-# machine after scripts/main.sh.
+# u0, RK4-step, knee-stop, fall-height and uphill-gait rows of §2. Long (≈ 57 h on 2 cores):
+# run on an idle machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -543,3 +543,12 @@ done
 # §3.22 (seventeenth session): the six slope runs again with 20 s episodes instead of 5 s.
 echo "{$SLOW_TD,\"critic_warmup_episodes\":1000,\"episode_s\":20}" > "$OUT/slow-td-20s.json"
 for seed in 1 2 3 4 5 6; do LEARNER="$OUT/slow-td-20s.json" slowtd slope20s "$seed" 5.7 15000; done
+# §2 (twenty-fifth session): how θ_HT and θ_RL^slope meet the 5.7° up-slope, stride by stride,
+# on level ground, the height profile from 3 m and the incline, from both postures, and §3.11's
+# seed 5 (learnt on that slope) from MODEL.md's posture (≈ 4 min).
+for theta in ht rl-slope; do
+  CPG_BIPED="$B" python3 scripts/uphill_gait.py "$theta" 50 | tee -a "$OUT/summary.txt"
+  CPG_BIPED="$B" python3 scripts/uphill_gait.py "$theta" 50 "$TURNED" | tee -a "$OUT/summary.txt"
+done
+CPG_BIPED="$B" python3 scripts/uphill_gait.py 2.53,1.16,2.58,2.55,2.44,1.47,2.89,1.43 50 |
+  tee -a "$OUT/summary.txt"
