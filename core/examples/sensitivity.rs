@@ -1,0 +1,135 @@
+//! Which of MODEL.md's constants do the 5.7° up-slope cells depend on? (docs/results.md §2)
+//!
+//! Usage: sensitivity SCALE,... TRIALS [turned] [CONSTANT,...]
+//!
+//! Each constant that MODEL.md reads off Taga's re-implementations (masses, passive elements,
+//! ground, oscillator, torque gains; not the lengths, which the 2004 paper prints) is scaled by
+//! each SCALE on its own, and the paper's θ_HT and θ_RL^slope are tested on level ground and on
+//! MODEL.md's 5.7° up-slope: TRIALS trials of 20 s, θ9 = 0.01, ±0.02 rad starts, seed 1, from
+//! MODEL.md's posture or with `turned` from `--leg-offsets=-0.08,-0.04`'s. One line per
+//! constant and scale: θ_HT flat / up, θ_RL^slope flat / up (paper: 96 / 13, 96 / 41 of 100).
+//!
+//! Usage: sensitivity tables SCALE,... TRIALS [turned] CONSTANT,...
+//!
+//! The same scalings, each with Tables 1 and 2 whole, as `cpg-biped evaluate --table 1|2`: per
+//! table θ_HT flat / up / down | the learned θ flat / up / down, and the cells within ±10 of the
+//! paper's (per 100 trials) of twelve.
+use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
+use cpg_biped_core::{ModelParams, Terrain, ThetaPreset};
+
+type Scaler = fn(&mut ModelParams, f64);
+
+/// The constants, each with a function that scales it.
+const CONSTANTS: [(&str, Scaler); 23] = [
+    ("upper_body_mass", |m, s| m.body.upper_body_mass *= s),
+    ("thigh_mass", |m, s| m.body.thigh_mass *= s),
+    ("shank_mass", |m, s| m.body.shank_mass *= s),
+    ("hip_damping", |m, s| m.passive.hip_damping *= s),
+    ("knee_damping", |m, s| m.passive.knee_damping *= s),
+    ("knee_stop_damping", |m, s| m.passive.knee_stop_damping *= s),
+    ("knee_stop_stiffness", |m, s| {
+        m.passive.knee_stop_stiffness *= s
+    }),
+    ("ground_stiffness", |m, s| m.ground.stiffness *= s),
+    ("ground_damping", |m, s| m.ground.damping *= s),
+    ("tau_hip", |m, s| m.oscillator.tau_hip *= s),
+    ("tau_adapt_hip", |m, s| m.oscillator.tau_adapt_hip *= s),
+    ("tau_distal", |m, s| m.oscillator.tau_distal *= s),
+    ("tau_adapt_distal", |m, s| {
+        m.oscillator.tau_adapt_distal *= s
+    }),
+    ("beta", |m, s| m.oscillator.beta *= s),
+    ("w_flexor_extensor", |m, s| {
+        m.oscillator.w_flexor_extensor *= s
+    }),
+    ("w_hip_hip", |m, s| m.oscillator.w_hip_hip *= s),
+    ("w_hip_to_extensor", |m, s| {
+        m.oscillator.w_hip_to_extensor *= s
+    }),
+    ("hip_flexor", |m, s| m.torque.hip_flexor *= s),
+    ("hip_extensor", |m, s| m.torque.hip_extensor *= s),
+    ("knee_flexor", |m, s| m.torque.knee_flexor *= s),
+    ("knee_extensor", |m, s| m.torque.knee_extensor *= s),
+    ("ankle_flexor", |m, s| m.torque.ankle_flexor *= s),
+    ("ankle_extensor", |m, s| m.torque.ankle_extensor *= s),
+];
+
+fn successes(model: &ModelParams, preset: ThetaPreset, slope: f64, trials: u32) -> u32 {
+    let mut m = model.clone();
+    m.terrain = Terrain::slope(slope);
+    let task = TestTask {
+        theta: preset.theta(TEST_VARIANCE),
+        trials,
+        limit_s: 20.0,
+        seed: 1,
+        perturb: true,
+    };
+    run_test_task(&m, &task).unwrap().successes
+}
+
+/// Tables 1 and 2: `HT flat/up/down | learned flat/up/down` each, and the cells within ±10.
+fn tables(model: &ModelParams, trials: u32) -> String {
+    let mut line = String::new();
+    let mut within = 0;
+    for number in [1, 2] {
+        let table = paper_table(number).unwrap();
+        let ours = table.rows.map(|(_, slope, _, _)| {
+            [ThetaPreset::Ht, table.learned].map(|p| successes(model, p, slope, trials))
+        });
+        within += table.cells_within_tolerance(&ours, trials);
+        let column = |i: usize| ours.map(|row| row[i].to_string()).join("/");
+        line += &format!("  T{number} {} | {}", column(0), column(1));
+    }
+    format!("{line}  within ±10: {within} of 12")
+}
+
+fn main() {
+    let mut args: Vec<String> = std::env::args().collect();
+    let whole_tables = args.get(1).map(String::as_str) == Some("tables");
+    if whole_tables {
+        args.remove(1);
+    }
+    let usage = "usage: sensitivity SCALE,... TRIALS [turned] [CONSTANT,...]";
+    let scales: Vec<f64> = args
+        .get(1)
+        .expect(usage)
+        .split(',')
+        .map(|v| v.parse().expect("SCALE: a number"))
+        .collect();
+    let trials: u32 = args.get(2).expect(usage).parse().expect("TRIALS: a count");
+    let turned = args.get(3).map(String::as_str) == Some("turned");
+    let only: Option<Vec<&str>> = args
+        .get(if turned { 4 } else { 3 })
+        .map(|list| list.split(',').collect());
+    let mut base = ModelParams::default();
+    if turned {
+        base.posture = base
+            .posture
+            .with_leg_offsets([-0.08, -0.04], ["DR", "DL"], &base.body)
+            .unwrap();
+    }
+    let cells = |model: &ModelParams| {
+        if whole_tables {
+            return tables(model, trials);
+        }
+        let mut line = String::new();
+        for preset in [ThetaPreset::Ht, ThetaPreset::RlSlope] {
+            for slope in [0.0, 5.7] {
+                line += &format!(" {:>3}", successes(model, preset, slope, trials));
+            }
+            line += " |";
+        }
+        line
+    };
+    println!("{:<22} {:>5} {}", "MODEL.md", 1.0, cells(&base));
+    for (name, scale_it) in CONSTANTS {
+        if only.as_ref().is_some_and(|o| !o.contains(&name)) {
+            continue;
+        }
+        for &scale in &scales {
+            let mut m = base.clone();
+            scale_it(&mut m, scale);
+            println!("{name:<22} {scale:>5} {}", cells(&m));
+        }
+    }
+}
