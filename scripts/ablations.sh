@@ -553,10 +553,12 @@ done
 CPG_BIPED="$B" python3 scripts/uphill_gait.py 2.53,1.16,2.58,2.55,2.44,1.47,2.89,1.43 50 |
   tee -a "$OUT/summary.txt"
 # §2 (twenty-fifth session): each of Taga's constants scaled by 0.8 and 1.25 (≈ 10 min per
-# posture), and the two torque gains that open the 5.7° up-slope with both tables whole (≈ 15 min).
+# posture, ≈ 11 min down the slope), and the two torque gains that open the 5.7° up-slope
+# with both tables whole (≈ 15 min).
 S=./target/release/examples/sensitivity
 cargo build --release -q -p cpg-biped-core --example sensitivity
 $S 0.8,1.25 50 | tee -a "$OUT/summary.txt"
 $S 0.8,1.25 50 turned | tee -a "$OUT/summary.txt"
+$S down 0.8,1.25 50 turned | tee -a "$OUT/summary.txt"
 $S tables 1.1,1.2,1.25,1.3,1.4 100 turned hip_flexor | tee -a "$OUT/summary.txt"
 $S tables 0.7,0.75,0.8,0.85,0.9 100 turned knee_flexor | tee -a "$OUT/summary.txt"

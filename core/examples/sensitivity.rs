@@ -1,4 +1,4 @@
-//! Which of MODEL.md's constants do the 5.7° up-slope cells depend on? (docs/results.md §2)
+//! Which of MODEL.md's constants do the 5.7° slope cells depend on? (docs/results.md §2)
 //!
 //! Usage: sensitivity SCALE,... TRIALS [turned] [CONSTANT,...]
 //!
@@ -8,6 +8,10 @@
 //! MODEL.md's 5.7° up-slope: TRIALS trials of 20 s, θ9 = 0.01, ±0.02 rad starts, seed 1, from
 //! MODEL.md's posture or with `turned` from `--leg-offsets=-0.08,-0.04`'s. One line per
 //! constant and scale: θ_HT flat / up, θ_RL^slope flat / up (paper: 96 / 13, 96 / 41 of 100).
+//!
+//! Usage: sensitivity down SCALE,... TRIALS [turned] [CONSTANT,...]
+//!
+//! The same on MODEL.md's 5.7° down-slope instead (paper: θ_HT 41, θ_RL^slope 98 of 100).
 //!
 //! Usage: sensitivity tables SCALE,... TRIALS [turned] CONSTANT,...
 //!
@@ -85,8 +89,10 @@ fn tables(model: &ModelParams, trials: u32) -> String {
 
 fn main() {
     let mut args: Vec<String> = std::env::args().collect();
-    let whole_tables = args.get(1).map(String::as_str) == Some("tables");
-    if whole_tables {
+    let mode = args.get(1).cloned().unwrap_or_default();
+    let whole_tables = mode == "tables";
+    let slope = if mode == "down" { -5.7 } else { 5.7 };
+    if whole_tables || mode == "down" {
         args.remove(1);
     }
     let usage = "usage: sensitivity SCALE,... TRIALS [turned] [CONSTANT,...]";
@@ -114,7 +120,7 @@ fn main() {
         }
         let mut line = String::new();
         for preset in [ThetaPreset::Ht, ThetaPreset::RlSlope] {
-            for slope in [0.0, 5.7] {
+            for slope in [0.0, slope] {
                 line += &format!(" {:>3}", successes(model, preset, slope, trials));
             }
             line += " |";
