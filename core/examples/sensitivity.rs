@@ -58,6 +58,7 @@ const CONSTANTS: [(&str, Scaler); 23] = [
     ("ankle_extensor", |m, s| m.torque.ankle_extensor *= s),
 ];
 
+/// Successes of `preset` in `trials` test tasks of 20 s on `slope` degrees (MODEL.md section 8).
 fn successes(model: &ModelParams, preset: ThetaPreset, slope: f64, trials: u32) -> u32 {
     let mut m = model.clone();
     m.terrain = Terrain::slope(slope);
@@ -95,7 +96,7 @@ fn main() {
     if whole_tables || mode == "down" {
         args.remove(1);
     }
-    let usage = "usage: sensitivity SCALE,... TRIALS [turned] [CONSTANT,...]";
+    let usage = "usage: sensitivity [down|tables] SCALE,... TRIALS [turned] [CONSTANT,...]";
     let scales: Vec<f64> = args
         .get(1)
         .expect(usage)
@@ -107,6 +108,12 @@ fn main() {
     let only: Option<Vec<&str>> = args
         .get(if turned { 4 } else { 3 })
         .map(|list| list.split(',').collect());
+    for name in only.iter().flatten() {
+        assert!(
+            CONSTANTS.iter().any(|(known, _)| known == name),
+            "CONSTANT: no constant `{name}`"
+        );
+    }
     let mut base = ModelParams::default();
     if turned {
         base.posture = base
