@@ -9,7 +9,7 @@ use clap::Args;
 use cpg_biped_core::evaluate::{
     paper_table, run_test_task, TestTask, CELL_TOLERANCE, TEST_VARIANCE,
 };
-use cpg_biped_core::{ModelParams, Theta, ThetaPreset};
+use cpg_biped_core::{ModelParams, Theta};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -162,18 +162,13 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
 fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
     let table = paper_table(n).ok_or_else(|| format!("--table: no table {n}"))?;
     let variance = args.variance.unwrap_or(TEST_VARIANCE);
-    // Successes of θ_HT and of the learned θ, one pair per row of `table.rows`.
-    let mut ours = [[0u32; 2]; 3];
     let started = std::time::Instant::now();
-    for ((_, slope, _, _), row) in table.rows.iter().zip(&mut ours) {
-        let m = model(*slope, args)?;
-        for (k, preset) in [ThetaPreset::Ht, table.learned].into_iter().enumerate() {
-            let task = test_task(preset.theta(variance), args);
-            row[k] = run_test_task(&m, &task)
-                .map_err(|e| e.to_string())?
-                .successes;
-        }
-    }
+    let ours = table.successes(|slope, preset| {
+        let task = test_task(preset.theta(variance), args);
+        run_test_task(&model(slope, args)?, &task)
+            .map(|s| s.successes)
+            .map_err(|e| e.to_string())
+    })?;
     let secs = started.elapsed().as_secs_f64();
     let within = table.cells_within_tolerance(&ours, args.trials);
     if args.json {

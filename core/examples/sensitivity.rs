@@ -20,6 +20,7 @@
 //! paper's (per 100 trials) of twelve.
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
 use cpg_biped_core::{ModelParams, Terrain, ThetaPreset};
+use std::convert::Infallible;
 
 type Scaler = fn(&mut ModelParams, f64);
 
@@ -78,9 +79,9 @@ fn tables(model: &ModelParams, trials: u32) -> String {
     let mut within = 0;
     for number in [1, 2] {
         let table = paper_table(number).unwrap();
-        let ours = table.rows.map(|(_, slope, _, _)| {
-            [ThetaPreset::Ht, table.learned].map(|p| successes(model, p, slope, trials))
-        });
+        let ours = table
+            .successes(|slope, p| Ok::<_, Infallible>(successes(model, p, slope, trials)))
+            .unwrap();
         within += table.cells_within_tolerance(&ours, trials);
         let column = |i: usize| ours.map(|row| row[i].to_string()).join("/");
         line += &format!("  T{number} {} | {}", column(0), column(1));

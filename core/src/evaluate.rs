@@ -4,7 +4,7 @@
 //! Trial k draws everything from ChaCha8 seeded with the run's seed on stream k, so the
 //! counts do not depend on how trials are spread over threads.
 
-use crate::actor::Theta;
+use crate::actor::{Theta, ThetaPreset};
 use crate::error::{check_positive, Error, Result};
 use crate::params::ModelParams;
 use crate::sim::{Control, Simulation};
@@ -192,7 +192,7 @@ pub const TEST_VARIANCE: f64 = 0.01;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperTable {
     pub number: u8,
-    pub learned: crate::actor::ThetaPreset,
+    pub learned: ThetaPreset,
     /// (terrain name, slope in degrees, paper's successes for θ_HT, for the learned θ).
     pub rows: [(&'static str, f64, u32, u32); 3],
 }
@@ -202,6 +202,23 @@ pub struct PaperTable {
 pub const CELL_TOLERANCE: u32 = 10;
 
 impl PaperTable {
+    /// Our successes in the layout [`Self::cells_within_tolerance`] takes: per row of `rows`,
+    /// θ_HT's and then the learned θ's, each `run(the row's slope in degrees, θ)`. The first
+    /// error stops it.
+    pub fn successes<E>(
+        &self,
+        mut run: impl FnMut(f64, ThetaPreset) -> std::result::Result<u32, E>,
+    ) -> std::result::Result<[[u32; 2]; 3], E> {
+        let mut ours = [[0; 2]; 3];
+        for (&(_, slope, _, _), row) in self.rows.iter().zip(&mut ours) {
+            let presets = [ThetaPreset::Ht, self.learned];
+            for (cell, preset) in row.iter_mut().zip(presets) {
+                *cell = run(slope, preset)?;
+            }
+        }
+        Ok(ours)
+    }
+
     /// Cells of `ours` (successes of θ_HT and of the learned θ per row, in `rows`' order, each
     /// of `trials`) within `CELL_TOLERANCE` of the paper's, of six. The paper ran 100 trials;
     /// other counts are compared per 100 (|ours·100 − paper·trials| ≤ 10·trials, exactly).
@@ -223,7 +240,6 @@ impl PaperTable {
 
 /// Table 1 (θ_RL^flat, ±2.9°) or Table 2 (θ_RL^slope, ±5.7°) of the paper.
 pub fn paper_table(number: u8) -> Option<PaperTable> {
-    use crate::actor::ThetaPreset;
     match number {
         1 => Some(PaperTable {
             number,
@@ -262,6 +278,44 @@ mod tests {
             counts[row][column] = (i64::from(counts[row][column]) + shift) as u32;
         }
         counts
+    }
+
+    /// Each cell is run with its row's slope and its column's θ, in `rows`' order.
+    #[test]
+    fn successes_run_each_rows_slope_for_theta_ht_then_the_learned_theta() {
+        let table = paper_table(2).unwrap();
+        let mut calls = Vec::new();
+        let ours = table
+            .successes(|slope, preset| {
+                calls.push((slope, preset));
+                Ok::<_, ()>(calls.len() as u32)
+            })
+            .unwrap();
+        assert_eq!(ours, [[1, 2], [3, 4], [5, 6]]);
+        let learned = ThetaPreset::RlSlope;
+        assert_eq!(
+            calls,
+            [
+                (0.0, ThetaPreset::Ht),
+                (0.0, learned),
+                (5.7, ThetaPreset::Ht),
+                (5.7, learned),
+                (-5.7, ThetaPreset::Ht),
+                (-5.7, learned)
+            ]
+        );
+        // The first error is returned, and no cell runs after it.
+        let mut runs = 0;
+        let failed = table.successes(|slope, _| {
+            runs += 1;
+            if slope > 0.0 {
+                Err("up-slope")
+            } else {
+                Ok(0)
+            }
+        });
+        assert_eq!(failed, Err("up-slope"));
+        assert_eq!(runs, 3);
     }
 
     #[test]
