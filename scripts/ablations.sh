@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop, fall-height, uphill-gait and constants rows of §2. Long (≈ 57 h on
-# 2 cores): run on an idle machine after scripts/main.sh.
+# u0, RK4-step, knee-stop, fall-height, uphill-gait, constants and θ-direction rows of §2.
+# Long (≈ 57 h on 2 cores): run on an idle machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -562,3 +562,16 @@ $S 0.8,1.25 50 turned | tee -a "$OUT/summary.txt"
 $S down 0.8,1.25 50 turned | tee -a "$OUT/summary.txt"
 $S tables 1.1,1.2,1.25,1.3,1.4 100 turned hip_flexor | tee -a "$OUT/summary.txt"
 $S tables 0.7,0.75,0.8,0.85,0.9 100 turned knee_flexor | tee -a "$OUT/summary.txt"
+# §2 (twenty-sixth session): directions in θ on level ground and ±2.9°, ±5.7°, turned posture:
+# the paper's learnt direction from θ_HT and beyond, θ1 × θ4 on θ_RL^slope, and θ1 and θ4 of
+# each paper θ scaled together (≈ 3 + 8 + 9 min).
+HT=1.5,1.0,1.5,1.5,3.0,1.5,3.0,1.5
+RL_FLAT=1.46,0.96,1.39,1.49,2.73,1.33,2.72,1.23
+RL_SLOPE=1.51,1.00,2.55,1.51,1.66,1.39,2.87,1.47
+D=scripts/theta_directions.py
+CPG_BIPED="$B" python3 $D line $HT $RL_SLOPE 0,0.5,1,1.5,2,2.5,3 "$TURNED" | tee -a "$OUT/summary.txt"
+CPG_BIPED="$B" python3 $D grid $RL_SLOPE 1,4 1.51,2,2.5,3 "$TURNED" | tee -a "$OUT/summary.txt"
+for theta in $HT $RL_FLAT $RL_SLOPE; do
+  CPG_BIPED="$B" python3 $D scale "$theta" 1,4 1,1.2,1.33,1.5,1.67 "$TURNED" |
+    tee -a "$OUT/summary.txt"
+done

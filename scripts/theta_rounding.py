@@ -9,23 +9,10 @@ draw is tested on level ground and on ±2.9° and ±5.7° (`cpg-biped evaluate`,
 20 s, θ9 = 0.01); one line per draw: NAME, draw, θ1..θ8, then the five success counts.
 The CLI is $CPG_BIPED, default target/release/cpg-biped. Standard library only.
 """
-import json
-import os
 import random
-import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CLI = os.environ.get("CPG_BIPED", os.path.join(ROOT, "target", "release", "cpg-biped"))
-SLOPES = (0, 2.9, -2.9, 5.7, -5.7)
-
-
-def successes(theta, slope, extra):
-    out = subprocess.run(
-        [CLI, "evaluate", "--theta", ",".join(f"{v:.6f}" for v in theta), "--variance", "0.01",
-         "--slope", str(slope), "--json", *extra],
-        capture_output=True, text=True, check=True).stdout
-    return json.loads(out)["successes"]
+from cpg_cli import SLOPES, successes
 
 
 def main():

@@ -21,8 +21,7 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CLI = os.environ.get("CPG_BIPED", os.path.join(ROOT, "target", "release", "cpg-biped"))
+from cpg_cli import CLI
 ALPHA = math.radians(5.7)
 SLOPE_START = 3.0
 LIMIT = 20.0
