@@ -565,13 +565,10 @@ $S tables 0.7,0.75,0.8,0.85,0.9 100 turned knee_flexor | tee -a "$OUT/summary.tx
 # §2 (twenty-sixth session): directions in θ on level ground and ±2.9°, ±5.7°, turned posture:
 # the paper's learnt direction from θ_HT and beyond, θ1 × θ4 on θ_RL^slope, and θ1 and θ4 of
 # each paper θ scaled together (≈ 3 + 8 + 9 min).
-HT=1.5,1.0,1.5,1.5,3.0,1.5,3.0,1.5
-RL_FLAT=1.46,0.96,1.39,1.49,2.73,1.33,2.72,1.23
-RL_SLOPE=1.51,1.00,2.55,1.51,1.66,1.39,2.87,1.47
 D=scripts/theta_directions.py
-CPG_BIPED="$B" python3 $D line $HT $RL_SLOPE 0,0.5,1,1.5,2,2.5,3 "$TURNED" | tee -a "$OUT/summary.txt"
-CPG_BIPED="$B" python3 $D grid $RL_SLOPE 1,4 1.51,2,2.5,3 "$TURNED" | tee -a "$OUT/summary.txt"
-for theta in $HT $RL_FLAT $RL_SLOPE; do
+CPG_BIPED="$B" python3 $D line ht rl-slope 0,0.5,1,1.5,2,2.5,3 "$TURNED" | tee -a "$OUT/summary.txt"
+CPG_BIPED="$B" python3 $D grid rl-slope 1,4 1.51,2,2.5,3 "$TURNED" | tee -a "$OUT/summary.txt"
+for theta in ht rl-flat rl-slope; do
   CPG_BIPED="$B" python3 $D scale "$theta" 1,4 1,1.2,1.33,1.5,1.67 "$TURNED" |
     tee -a "$OUT/summary.txt"
 done

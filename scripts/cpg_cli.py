@@ -3,6 +3,7 @@ target/release/cpg-biped. Standard library only."""
 import json
 import os
 import subprocess
+import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CLI = os.environ.get("CPG_BIPED", os.path.join(ROOT, "target", "release", "cpg-biped"))
@@ -17,3 +18,14 @@ def successes(theta, slope, extra):
          "--slope", str(slope), "--json", *extra],
         capture_output=True, text=True, check=True).stdout
     return json.loads(out)["successes"]
+
+
+def theta(arg, what):
+    """θ1..θ8 of a `--theta` argument (a preset, eight numbers or a θ file) as the CLI reads it;
+    the CLI's error, prefixed with `what`, ends the script."""
+    out = subprocess.run(
+        [CLI, "evaluate", "--theta=" + arg, "--trials", "1", "--limit", "0.01", "--json"],
+        capture_output=True, text=True)
+    if out.returncode:
+        sys.exit(f"{what}: {out.stderr.strip()}")
+    return json.loads(out.stdout)["theta"][:8]
