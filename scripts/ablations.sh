@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop, fall-height, uphill-gait, constants and θ-direction rows of §2.
+# u0, RK4-step, knee-stop, fall-height, uphill-gait, constants, θ-direction and perturbation
+# rows of §2.
 # Long (≈ 57 h on 2 cores): run on an idle machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -572,3 +573,18 @@ for theta in ht rl-flat rl-slope; do
   CPG_BIPED="$B" python3 $D scale "$theta" 1,4 1,1.2,1.33,1.5,1.67 "$TURNED" |
     tee -a "$OUT/summary.txt"
 done
+# §2 (twenty-seventh session): the two calibrated unknowns, the perturbation's range and θ9,
+# from the turned posture, and the slope starting under the front foot (≈ 20 min).
+for pv in 0.01,0.003 0.01,0.01 0.01,0.03 0.01,0.1 0.02,0.1 0.04,0.003 0.04,0.01 0.04,0.03 \
+  0.06,0.003 0.06,0.01 0.06,0.03 0.1,0.003 0.1,0.01 0.1,0.03; do
+  for t in 1 2; do
+    echo "turned posture, perturbation ${pv%,*}, variance ${pv#*,}, table $t: $($B evaluate \
+      --table $t "$TURNED" --perturbation "${pv%,*}" --variance "${pv#*,}" --json)"
+  done
+done | tee -a "$OUT/summary.txt"
+for xs in 0 0.2; do
+  for t in 1 2; do
+    echo "turned posture, slope start $xs m, table $t: $($B evaluate --table $t "$TURNED" \
+      --slope-start $xs --json)"
+  done
+done | tee -a "$OUT/summary.txt"
