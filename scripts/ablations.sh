@@ -574,7 +574,7 @@ for theta in ht rl-flat rl-slope; do
     tee -a "$OUT/summary.txt"
 done
 # §2 (twenty-seventh session): the two calibrated unknowns, the perturbation's range and θ9,
-# from the turned posture, and the slope starting under the front foot (≈ 20 min).
+# from the turned posture, and the slope starting under the front foot (≈ 25 min).
 for pv in 0.01,0.003 0.01,0.01 0.01,0.03 0.01,0.1 0.02,0.1 0.04,0.003 0.04,0.01 0.04,0.03 \
   0.06,0.003 0.06,0.01 0.06,0.03 0.1,0.003 0.1,0.01 0.1,0.03; do
   for t in 1 2; do
