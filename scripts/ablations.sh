@@ -588,3 +588,13 @@ for xs in 0 0.2; do
       --slope-start $xs --json)"
   done
 done | tee -a "$OUT/summary.txt"
+# §2 (twenty-seventh session): the paper's three θ on slopes from +1° to −14°, both postures
+# (72 test tasks, ≈ 8 min).
+for lo in "$TURNED" ""; do
+  for theta in ht rl-flat rl-slope; do
+    for slope in 1 2 2.9 4 5.7 -2.9 -5.7 -8.5 -10 -11 -12 -14; do
+      echo "slope profile, $theta, ${lo:-MODEL.md posture}, $slope°: $($B evaluate \
+        --theta $theta --slope $slope $lo --json)"
+    done
+  done
+done | tee -a "$OUT/summary.txt"
