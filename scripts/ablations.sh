@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The learner ablations of docs/results.md §3.4–3.22 and the slope-start, slope-form, posture,
-# u0, RK4-step, knee-stop, fall-height, uphill-gait, constants, θ-direction and perturbation
-# rows of §2.
+# u0, RK4-step, knee-stop, fall-height, uphill-gait, constants, θ-direction, perturbation and
+# finite-ramp rows of §2.
 # Long (≈ 57 h on 2 cores): run on an idle machine after scripts/main.sh.
 # Outputs in runs/ablations/; one summary line per run in runs/ablations/summary.txt.
 set -euo pipefail
@@ -598,3 +598,7 @@ for lo in "$TURNED" ""; do
     done
   done
 done | tee -a "$OUT/summary.txt"
+# §2 (twenty-eighth session): both tables on a finite ramp, level again after L m (≈ 20 min).
+cargo build --release -q -p cpg-biped-core --example finite_slope
+R=./target/release/examples/finite_slope
+{ $R 1000,1,2,3,4,5 turned 1; $R 3,4 turned 2; $R 2,3,5 model 1; } | tee -a "$OUT/summary.txt"
