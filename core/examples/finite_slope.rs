@@ -2,6 +2,7 @@
 //! again (a reading the paper leaves open; docs/results.md §2).
 //! Usage: finite_slope LENGTHS_M POSTURE(model|turned) [SEED] [SLOPE_START_M]
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
+use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
 use cpg_biped_core::{ModelParams, Terrain};
 
 fn main() {
@@ -18,7 +19,7 @@ fn main() {
     if turned {
         base.posture = base
             .posture
-            .with_leg_offsets([-0.08, -0.04], ["right", "left"], &base.body)
+            .with_leg_offsets(CALIBRATED_LEG_OFFSETS, ["right", "left"], &base.body)
             .unwrap();
     }
     for &length in &lengths {

@@ -19,6 +19,7 @@
 //! table θ_HT flat / up / down | the learned θ flat / up / down, and the cells within ±10 of the
 //! paper's (per 100 trials) of twelve.
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
+use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
 use cpg_biped_core::{ModelParams, Terrain, ThetaPreset};
 use std::convert::Infallible;
 
@@ -119,7 +120,7 @@ fn main() {
     if turned {
         base.posture = base
             .posture
-            .with_leg_offsets([-0.08, -0.04], ["DR", "DL"], &base.body)
+            .with_leg_offsets(CALIBRATED_LEG_OFFSETS, ["DR", "DL"], &base.body)
             .unwrap();
     }
     let cells = |model: &ModelParams| {
