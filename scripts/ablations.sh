@@ -598,7 +598,7 @@ for lo in "$TURNED" ""; do
     done
   done
 done | tee -a "$OUT/summary.txt"
-# §2 (twenty-eighth session): both tables on a finite ramp, level again after L m (≈ 20 min).
+# §2 (twenty-eighth session): both tables on a finite ramp, level again after L m (≈ 15 min).
 cargo build --release -q -p cpg-biped-core --example finite_slope
 R=./target/release/examples/finite_slope
 { $R 1000,1,2,3,4,5 turned 1; $R 3,4 turned 2; $R 2,3,5 model 1; } | tee -a "$OUT/summary.txt"

@@ -3,7 +3,8 @@
 //! Usage: finite_slope LENGTHS_M POSTURE(model|turned) [SEED] [SLOPE_START_M]
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
 use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;
-use cpg_biped_core::{ModelParams, Terrain};
+use cpg_biped_core::{ModelParams, Terrain, ThetaPreset};
+use std::convert::Infallible;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -22,6 +23,26 @@ fn main() {
             .with_leg_offsets(CALIBRATED_LEG_OFFSETS, ["right", "left"], &base.body)
             .unwrap();
     }
+    let successes = |terrain: Terrain, preset: ThetaPreset| {
+        let model = ModelParams {
+            terrain,
+            ..base.clone()
+        };
+        let task = TestTask {
+            theta: preset.theta(TEST_VARIANCE),
+            trials: 100,
+            limit_s: 20.0,
+            seed,
+            perturb: true,
+        };
+        run_test_task(&model, &task).unwrap().successes
+    };
+    // The level-ground cells do not depend on the ramp: each θ's runs once.
+    let level: Vec<(ThetaPreset, u32)> =
+        [ThetaPreset::Ht, ThetaPreset::RlFlat, ThetaPreset::RlSlope]
+            .into_iter()
+            .map(|preset| (preset, successes(Terrain::Level, preset)))
+            .collect();
     for &length in &lengths {
         let mut line = format!("L {length:<5} x_s {start} seed {seed}");
         let mut cells = 0;
@@ -29,23 +50,15 @@ fn main() {
             let table = paper_table(number).unwrap();
             let ours = table
                 .successes(|slope, preset| {
-                    let mut m = base.clone();
-                    m.terrain = if slope == 0.0 {
-                        Terrain::Level
-                    } else {
-                        let rise = slope.to_radians().tan() * length;
-                        Terrain::Profile {
-                            points: vec![(start, 0.0), (start + length, rise)],
-                        }
+                    if slope == 0.0 {
+                        let &(_, level) = level.iter().find(|(p, _)| *p == preset).unwrap();
+                        return Ok::<_, Infallible>(level);
+                    }
+                    let rise = slope.to_radians().tan() * length;
+                    let ramp = Terrain::Profile {
+                        points: vec![(start, 0.0), (start + length, rise)],
                     };
-                    let task = TestTask {
-                        theta: preset.theta(TEST_VARIANCE),
-                        trials: 100,
-                        limit_s: 20.0,
-                        seed,
-                        perturb: true,
-                    };
-                    run_test_task(&m, &task).map(|s| s.successes)
+                    Ok(successes(ramp, preset))
                 })
                 .unwrap();
             cells += table.cells_within_tolerance(&ours, 100);
