@@ -2,7 +2,7 @@
 
 use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_checkpoint, read_theta, write_json_atomic};
-use crate::model_args::{check_trained_model, name_options, ModelArgs};
+use crate::model_args::{check_trained_model, file_model, name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
@@ -46,7 +46,8 @@ pub struct EvaluateArgs {
     /// With --finalists: seed of the finalists' trials [default: --seed + 1].
     #[arg(long, requires = "finalists")]
     final_seed: Option<u64>,
-    /// Test-time policy variance θ9 [default: the file's θ9, else the calibrated 0.01].
+    /// Test-time policy variance θ9 [default: the file's test variance (a θ file's
+    /// `test_variance`, a checkpoint's recommendation, else its θ9), else the calibrated 0.01].
     #[arg(long, allow_negative_numbers = true)]
     variance: Option<f64>,
     /// Number of trials.
@@ -65,6 +66,10 @@ pub struct EvaluateArgs {
     /// the terrain and --perturbation are the test's own and never compared.
     #[arg(long)]
     other_model: bool,
+    /// Test in the θ file's own model (e.g. the constants a CPG search found), with this
+    /// command's terrain and perturbation.
+    #[arg(long, conflicts_with_all = ["other_model", "table", "along"])]
+    file_model: bool,
     /// Half-width of the initial leg-angle perturbation, rad [default: posture.perturbation].
     #[arg(long, allow_negative_numbers = true)]
     perturbation: Option<f64>,
@@ -118,12 +123,16 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
     let file = read_theta(&args.theta)?;
     let theta = Theta::new(
         file.weights,
-        args.variance.or(file.variance).unwrap_or(TEST_VARIANCE),
+        args.variance
+            .or(file.test_variance)
+            .unwrap_or(TEST_VARIANCE),
     );
     theta.validate("--variance").map_err(|e| e.to_string())?;
-    let m = model(args.terrain.slope, &args)?;
-    if let Some(trained) = &file.model {
-        let source = format!("--theta {}", args.theta);
+    let mut m = model(args.terrain.slope, &args)?;
+    let source = format!("--theta {}", args.theta);
+    if args.file_model {
+        m = file_model(&source, file.model.as_ref(), &m)?;
+    } else if let Some(trained) = &file.model {
         check_trained_model(&source, trained, &m, args.other_model)?;
     }
     let task = test_task(theta, &args);

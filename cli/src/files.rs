@@ -1,7 +1,8 @@
 //! File I/O of the CLI: atomic writes, θ and checkpoint files.
 
 use cpg_biped_core::actor::{parse_theta_weights, Theta};
-use cpg_biped_core::learner::Checkpoint;
+use cpg_biped_core::evaluate::TEST_VARIANCE;
+use cpg_biped_core::learner::{self, Checkpoint, Learner, CHECKPOINT_FORMAT};
 use cpg_biped_core::ModelParams;
 use std::fs::{self, File};
 use std::io::Write;
@@ -46,11 +47,21 @@ pub fn read_checkpoint(path: &Path) -> Result<Checkpoint, String> {
     Checkpoint::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
+/// Reads the checkpoint of any learner; the error names the file and what is wrong with it.
+pub fn read_learner(path: &Path) -> Result<Box<dyn Learner>, String> {
+    let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    learner::from_checkpoint_json(&text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// θ read by [`read_theta`]: θ1..θ8, and θ9 and the model the source was trained or tested
 /// in where it has them.
 pub struct ThetaFile {
     pub weights: [f64; 8],
+    /// θ9 as the source holds it (a checkpoint's: the one it trains with).
     pub variance: Option<f64>,
+    /// θ9 the source is meant to be tested with: a file's `test_variance`, a checkpoint's
+    /// recommendation (the calibrated 0.01 for the actor-critic), else its θ9.
+    pub test_variance: Option<f64>,
     /// A checkpoint's model, or the `model` member of best.json and tested.json.
     pub model: Option<ModelParams>,
 }
@@ -64,6 +75,7 @@ pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
             return Ok(ThetaFile {
                 weights,
                 variance: None,
+                test_variance: None,
                 model: None,
             })
         }
@@ -82,11 +94,22 @@ pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
         if format == PAGE_THETA_FORMAT {
             return read_page_theta(value).map_err(|e| format!("--theta {spec}: {e}"));
         }
-        let c = Checkpoint::from_json(&text).map_err(|e| format!("--theta {spec}: {e}"))?;
+        if format == CHECKPOINT_FORMAT {
+            let c = Checkpoint::from_json(&text).map_err(|e| format!("--theta {spec}: {e}"))?;
+            return Ok(ThetaFile {
+                weights: c.state.theta.0[..8].try_into().unwrap(),
+                variance: Some(c.state.theta.variance()),
+                test_variance: Some(TEST_VARIANCE),
+                model: Some(c.model),
+            });
+        }
+        let l = learner::from_checkpoint_json(&text).map_err(|e| format!("--theta {spec}: {e}"))?;
+        let r = l.recommended();
         return Ok(ThetaFile {
-            weights: c.state.theta.0[..8].try_into().unwrap(),
-            variance: Some(c.state.theta.variance()),
-            model: Some(c.model),
+            weights: r.theta.0[..8].try_into().unwrap(),
+            variance: None,
+            test_variance: Some(r.theta.variance()),
+            model: Some(r.model),
         });
     }
     let model = match value.get("model") {
@@ -110,10 +133,25 @@ pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
         numbers.get(8).copied().unwrap_or(0.0),
     );
     theta.validate("--theta").map_err(|e| e.to_string())?;
+    let test_variance = match value_test_variance(&text) {
+        Some(v) => Some(v.map_err(|e| format!("--theta {spec}: {e}"))?),
+        None => numbers.get(8).copied(),
+    };
     Ok(ThetaFile {
         weights: numbers[..8].try_into().unwrap(),
         variance: numbers.get(8).copied(),
+        test_variance,
         model,
+    })
+}
+
+/// A θ file's `test_variance`, if it has one: a number of at least 0.
+fn value_test_variance(text: &str) -> Option<Result<f64, String>> {
+    let value: serde_json::Value = serde_json::from_str(text).ok()?;
+    let v = value.get("test_variance")?;
+    Some(match v.as_f64() {
+        Some(x) if x >= 0.0 && x.is_finite() => Ok(x),
+        _ => Err(format!("test_variance: expected a number >= 0, got {v}")),
     })
 }
 
@@ -163,6 +201,7 @@ fn read_page_theta(value: serde_json::Value) -> Result<ThetaFile, String> {
     Ok(ThetaFile {
         weights: weights[..8].try_into().unwrap(),
         variance: Some(weights[8]),
+        test_variance: Some(weights[8]),
         model: Some(model),
     })
 }

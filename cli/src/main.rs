@@ -4,6 +4,7 @@
 mod output;
 
 mod arg_checks;
+mod compare;
 mod evaluate;
 mod files;
 mod model_args;
@@ -31,10 +32,14 @@ struct Cli {
 enum Command {
     /// Simulate one run under a fixed θ and print its gait summary.
     Simulate(simulate::SimulateArgs),
-    /// Train θ with the CPG-actor-critic (writes curve.csv, checkpoint.json, curve.svg).
+    /// Learn θ with CMA-ES, the natural actor-critic or the paper's CPG-actor-critic (writes
+    /// curve.csv, checkpoint.json, curve.svg, best.json).
     Train(train::TrainArgs),
     /// Run the paper's test task (or its Table 1 or 2) and count successes.
     Evaluate(evaluate::EvaluateArgs),
+    /// Benchmark learners: train each for several seeds, test the runs, write a table and
+    /// a figure (docs/learners.md).
+    Compare(compare::CompareArgs),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +48,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Train(args) => train::run(args),
         Command::Evaluate(args) => evaluate::run(args),
+        Command::Compare(args) => compare::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

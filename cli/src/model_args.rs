@@ -140,6 +140,23 @@ pub fn check_trained_model(
     ))
 }
 
+/// `--file-model`: the θ file's own model (a CPG search's constants included) with this
+/// command's terrain and perturbation; an error if the file has none.
+pub fn file_model(
+    source: &str,
+    file: Option<&ModelParams>,
+    here: &ModelParams,
+) -> Result<ModelParams, String> {
+    let mut m = file
+        .ok_or_else(|| format!("--file-model: {source} holds no model"))?
+        .clone();
+    m.terrain = here.terrain.clone();
+    m.posture.perturbation = here.posture.perturbation;
+    m.validate()
+        .map_err(|e| format!("--file-model: {source}: {e}"))?;
+    Ok(m)
+}
+
 /// How a θ file's model differs from a command's: the `ModelArgs` it would take, and
 /// the sections that no option sets.
 struct ModelDifferences {

@@ -1,7 +1,7 @@
 //! curve.svg: the four panels of the paper's Fig. 5 (cost per step, steps to failure,
 //! θ, critic output) against episodes, averaged over blocks of episodes.
 
-use cpg_biped_core::learner::EpisodeRecord;
+use cpg_biped_core::learner::{EpisodeRecord, IterationRecord};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -104,6 +104,78 @@ pub fn plot_curve(path: &Path, records: &[EpisodeRecord]) -> Result<(), String> 
             }
             root.present().map_err(|e| err(&e))?;
         }
+    }
+    std::fs::rename(&tmp, path).map_err(|e| err(&e))
+}
+
+/// A series of points with its legend.
+type NamedSeries<'a> = (String, &'a [(f64, f64)]);
+
+/// curve.svg of a batch learner: (a) the best and the mean walking time of each batch and
+/// (b) the recommended θ1..θ8, against episodes.
+pub fn plot_iterations(path: &Path, records: &[IterationRecord]) -> Result<(), String> {
+    let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+    let tmp = path.with_extension("svg.tmp");
+    {
+        let root = SVGBackend::new(&tmp, (1000, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        if !records.is_empty() {
+            let x_max = records.last().unwrap().episode as f64;
+            let point = |f: &dyn Fn(&IterationRecord) -> f64| -> Vec<(f64, f64)> {
+                records.iter().map(|r| (r.episode as f64, f(r))).collect()
+            };
+            let best = point(&|r| r.best_walk_s);
+            let mean = point(&|r| r.mean_walk_s);
+            let thetas: Vec<Vec<(f64, f64)>> = (0..8).map(|i| point(&|r| r.theta.0[i])).collect();
+            let panels = root.split_evenly((2, 1));
+            let walks: Vec<(&str, &[(f64, f64)])> = vec![("best", &best), ("mean", &mean)];
+            let theta_series: Vec<(String, &[(f64, f64)])> = thetas
+                .iter()
+                .enumerate()
+                .map(|(i, t)| (format!("θ{}", i + 1), t.as_slice()))
+                .collect();
+            let named: [(&str, Vec<NamedSeries>); 2] = [
+                (
+                    "(a) walking time of each batch, s",
+                    walks.iter().map(|(n, s)| (n.to_string(), *s)).collect(),
+                ),
+                ("(b) recommended θ", theta_series),
+            ];
+            for (area, (title, series)) in panels.iter().zip(named) {
+                let slices: Vec<&[(f64, f64)]> = series.iter().map(|(_, s)| *s).collect();
+                let (lo, hi) = range(&slices);
+                let mut chart = ChartBuilder::on(area)
+                    .caption(title, ("sans-serif", 16))
+                    .margin(8)
+                    .x_label_area_size(24)
+                    .y_label_area_size(60)
+                    .build_cartesian_2d(0.0..x_max, lo..hi)
+                    .map_err(|e| err(&e))?;
+                chart
+                    .configure_mesh()
+                    .x_desc("episode")
+                    .x_label_formatter(&|x| format!("{x:.0}"))
+                    .draw()
+                    .map_err(|e| err(&e))?;
+                for (i, (name, s)) in series.iter().enumerate() {
+                    let color = Palette99::pick(i).to_rgba();
+                    chart
+                        .draw_series(LineSeries::new(s.iter().copied(), color.stroke_width(2)))
+                        .map_err(|e| err(&e))?
+                        .label(name.clone())
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
+                        });
+                }
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperLeft)
+                    .background_style(WHITE.mix(0.8))
+                    .draw()
+                    .map_err(|e| err(&e))?;
+            }
+        }
+        root.present().map_err(|e| err(&e))?;
     }
     std::fs::rename(&tmp, path).map_err(|e| err(&e))
 }

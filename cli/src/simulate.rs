@@ -2,7 +2,7 @@
 
 use crate::arg_checks::positive_seconds;
 use crate::files::read_theta;
-use crate::model_args::{check_trained_model, name_options, ModelArgs};
+use crate::model_args::{check_trained_model, file_model, name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::run::{simulate_with, RunConfig};
@@ -24,6 +24,10 @@ pub struct SimulateArgs {
     /// (see `evaluate --other-model`).
     #[arg(long)]
     other_model: bool,
+    /// Simulate in the θ file's own model (e.g. the constants a CPG search found), with this
+    /// command's terrain.
+    #[arg(long, conflicts_with = "other_model")]
+    file_model: bool,
     #[command(flatten)]
     model: ModelArgs,
     #[command(flatten)]
@@ -56,8 +60,10 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     args.model.apply(&mut params)?;
     params.validate().map_err(name_options)?;
     let file = read_theta(&args.theta)?;
-    if let Some(trained) = &file.model {
-        let source = format!("--theta {}", args.theta);
+    let source = format!("--theta {}", args.theta);
+    if args.file_model {
+        params = file_model(&source, file.model.as_ref(), &params)?;
+    } else if let Some(trained) = &file.model {
         check_trained_model(&source, trained, &params, args.other_model)?;
     }
     let theta = Theta::new(file.weights, args.variance);

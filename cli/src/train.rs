@@ -1,15 +1,19 @@
-//! `cpg-biped train`: the CPG-actor-critic with curve.csv, checkpoint.json, curve.svg and
-//! best.json.
+//! `cpg-biped train`: any learner (CMA-ES, the natural actor-critic, the paper's
+//! CPG-actor-critic) with curve.csv, checkpoint.json, curve.svg and best.json.
 
 use crate::arg_checks::at_least_one;
-use crate::files::{read_checkpoint, read_theta, write_atomic, write_json_atomic};
+use crate::files::{read_learner, read_theta, write_atomic, write_json_atomic};
 use crate::model_args::{check_trained_model, name_options, ModelArgs};
-use crate::plot::plot_curve;
+use crate::plot::{plot_curve, plot_iterations};
 use crate::terrain_args::TerrainArgs;
-use clap::Args;
+use clap::{Args, ValueEnum};
 use cpg_biped_core::best_window::{lowest_cost_window, DEFAULT_BEST_WINDOW};
+use cpg_biped_core::evaluate::TEST_VARIANCE;
+use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams, Objective, SearchSpace};
+use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
 use cpg_biped_core::learner::{
-    Checkpoint, EpisodeRecord, Learner, LearnerParams, LearnerPreset, Phase,
+    learner_names, ActorCritic, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerParams,
+    LearnerPreset, Phase,
 };
 use cpg_biped_core::{ModelParams, Theta};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -37,9 +41,10 @@ pub struct TrainArgs {
     /// Seed of every random draw of the run.
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Initial policy variance θ9 (raised to the learner's floor).
-    #[arg(long, default_value_t = 0.02)]
-    variance: f64,
+    /// Initial policy variance θ9 of the actor-critic (raised to its floor) [default: the
+    /// --from file's θ9, else 0.02]. CMA-ES and the natural actor-critic hold their own.
+    #[arg(long)]
+    variance: Option<f64>,
     /// Output folder for curve.csv, checkpoint.json, curve.svg and best.json.
     #[arg(long, default_value = "runs/train")]
     out: PathBuf,
@@ -56,11 +61,20 @@ pub struct TrainArgs {
     /// the lowest pooled cost per step (written once the run is that long).
     #[arg(long, default_value_t = DEFAULT_BEST_WINDOW)]
     best_window: usize,
-    /// Learner hyper-parameters: a preset (default, averaged-td, slow-td, slow-td-retrain) or
-    /// a JSON file (LearnerParams; members left out keep their defaults). A preset name wins
-    /// over a file of that name.
-    #[arg(long, value_name = "PRESET|FILE")]
+    /// The learner: cma-es (CMA-ES over θ1..θ8, the fastest), nac (the episodic natural
+    /// actor-critic), or the paper's actor-critic as a preset (default, averaged-td,
+    /// slow-td, slow-td-retrain) or a JSON file (LearnerParams, or {"cma_es": {...}} or
+    /// {"nac": {...}}; members left out keep their defaults) [default: the paper's
+    /// actor-critic, `default`]. A name wins over a file of that name.
+    #[arg(long, value_name = "NAME|FILE")]
     learner: Option<String>,
+    /// With --learner cma-es: search θ1..θ8 only (feedback) or also the CPG's u0, torque
+    /// gains and weights (feedback-and-cpg).
+    #[arg(long, value_enum)]
+    search: Option<SearchArg>,
+    /// With --learner cma-es: what a walk scores beyond walking time.
+    #[arg(long, value_enum)]
+    objective: Option<ObjectiveArg>,
     /// Train from a θ file's θ in this command's model even where the file is from another
     /// (a checkpoint's, best.json's or tested.json's model). Without it that is refused,
     /// naming the options that give the file's model; the terrain and the perturbation are
@@ -70,28 +84,79 @@ pub struct TrainArgs {
     /// No progress bar (for logs).
     #[arg(long)]
     quiet: bool,
+    /// The command line recorded in best.json [default: this process's].
+    #[arg(skip)]
+    pub(crate) command: Option<String>,
+}
+
+/// θ9 of an actor-critic run from a source without one.
+const DEFAULT_TRAIN_VARIANCE: f64 = 0.02;
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum SearchArg {
+    Feedback,
+    FeedbackAndCpg,
+}
+
+impl From<SearchArg> for SearchSpace {
+    fn from(s: SearchArg) -> Self {
+        match s {
+            SearchArg::Feedback => SearchSpace::Feedback,
+            SearchArg::FeedbackAndCpg => SearchSpace::FeedbackAndCpg,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum ObjectiveArg {
+    Walk,
+    Speed,
+    CostOfTransport,
+}
+
+impl From<ObjectiveArg> for Objective {
+    fn from(o: ObjectiveArg) -> Self {
+        match o {
+            ObjectiveArg::Walk => Objective::Walk,
+            ObjectiveArg::Speed => Objective::Speed,
+            ObjectiveArg::CostOfTransport => Objective::CostOfTransport,
+        }
+    }
 }
 
 const CURVE_HEADER: &str = "episode,phase,steps,fell,mean_cost,mean_critic,td_variance,average_cost,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9";
+
+/// The learner named by `--learner`: the paper's actor-critic with its parameters, or a
+/// new learner with its own.
+enum LearnerChoice {
+    ActorCritic(LearnerParams),
+    CmaEs(CmaEsParams),
+    Nac(NacParams),
+}
 
 pub fn run(args: TrainArgs) -> Result<(), String> {
     at_least_one("--episodes", args.episodes)?;
     at_least_one("--checkpoint-every", args.checkpoint_every)?;
     at_least_one("--best-window", args.best_window as u64)?;
     let (mut learner, out) = match &args.resume {
-        Some(dir) => {
-            let c = read_checkpoint(&dir.join("checkpoint.json"))?;
-            (c.into_learner().map_err(|e| e.to_string())?, dir.clone())
-        }
+        Some(dir) => (read_learner(&dir.join("checkpoint.json"))?, dir.clone()),
         None => (new_learner(&args)?, args.out.clone()),
     };
+    // A resumed run keeps the command that started it.
+    let command = match (&args.command, &args.resume) {
+        (Some(c), _) => c.clone(),
+        (None, Some(dir)) => started_by(&dir.join("best.json")).unwrap_or_else(process_command),
+        (None, None) => process_command(),
+    };
     if args.reset_critic {
-        learner.reset_critic();
+        learner
+            .reset_critic()
+            .map_err(|e| format!("--reset-critic: {e}"))?;
     }
     fs::create_dir_all(&out).map_err(|e| format!("--out {}: {e}", out.display()))?;
     let curve_path = out.join("curve.csv");
-    let mut history = load_curve(&curve_path, learner.state().episodes)?;
-    let mut curve = open_curve(&curve_path, &history)?;
+    let mut history = Curve::load(&curve_path, learner.as_ref())?;
+    let mut curve = history.open(&curve_path)?;
 
     let interrupted = Arc::new(AtomicBool::new(false));
     {
@@ -108,54 +173,70 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
         ProgressStyle::with_template("{bar:30} {pos}/{len} episodes  {per_sec}  ETA {eta}  {msg}")
             .map_err(|e| e.to_string())?,
     );
+    let save = |learner: &dyn Learner, curve: &mut fs::File, history: &Curve| {
+        save(learner, &out, curve, history, args.best_window, &command)
+    };
     let mut recent: VecDeque<EpisodeRecord> = VecDeque::new();
     let started = std::time::Instant::now();
-    for i in 0..args.episodes {
+    let first_episode = learner.episodes();
+    let mut since_checkpoint = 0;
+    let mut iterations = 0u64;
+    while learner.episodes() - first_episode < args.episodes && !learner.finished() {
         if interrupted.load(Ordering::SeqCst) {
-            save(&learner, &out, &mut curve, &history, args.best_window)?;
+            save(learner.as_ref(), &mut curve, &history)?;
             bar.abandon_with_message("interrupted: checkpoint written");
             return Err(format!(
                 "interrupted after {} episodes; resume with --resume {}",
-                learner.state().episodes,
+                learner.episodes(),
                 out.display()
             ));
         }
-        let record = learner.run_episode().map_err(|e| e.to_string())?;
-        let row = curve_row(&record);
-        writeln!(curve, "{row}").map_err(|e| format!("{}: {e}", curve_path.display()))?;
-        // The history holds what curve.csv holds, so a resumed run, which reads it back,
-        // picks the same best window as an uninterrupted one.
-        history.push(parse_curve_row(&row).expect("a row this function just wrote"));
-        recent.push_back(record);
-        if recent.len() > 100 {
-            recent.pop_front();
+        let before = learner.episodes();
+        let row = learner.iterate().map_err(|e| e.to_string())?;
+        let text = history.push(&row);
+        writeln!(curve, "{text}").map_err(|e| format!("{}: {e}", curve_path.display()))?;
+        match &row {
+            CurveRow::Episode(record) => {
+                recent.push_back(*record);
+                if recent.len() > 100 {
+                    recent.pop_front();
+                }
+                if iterations.is_multiple_of(20) {
+                    let n = recent.len() as f64;
+                    let steps = recent.iter().map(|r| r.steps as f64).sum::<f64>() / n;
+                    let cost = recent.iter().map(|r| r.mean_cost).sum::<f64>() / n;
+                    bar.set_message(format!("steps to failure {steps:.0}  cost {cost:.4}"));
+                }
+            }
+            CurveRow::Iteration(r) => bar.set_message(iteration_message(r)),
         }
-        if (i + 1) % args.checkpoint_every == 0 {
-            save(&learner, &out, &mut curve, &history, args.best_window)?;
+        iterations += 1;
+        let done = learner.episodes() - before;
+        since_checkpoint += done;
+        if since_checkpoint >= args.checkpoint_every {
+            save(learner.as_ref(), &mut curve, &history)?;
+            since_checkpoint = 0;
         }
-        if i % 20 == 0 || i + 1 == args.episodes {
-            let n = recent.len() as f64;
-            let steps = recent.iter().map(|r| r.steps as f64).sum::<f64>() / n;
-            let cost = recent.iter().map(|r| r.mean_cost).sum::<f64>() / n;
-            bar.set_message(format!("steps to failure {steps:.0}  cost {cost:.4}"));
-        }
-        bar.inc(1);
+        bar.inc(done);
     }
     bar.finish();
-    save(&learner, &out, &mut curve, &history, args.best_window)?;
+    save(learner.as_ref(), &mut curve, &history)?;
     let secs = started.elapsed().as_secs_f64();
-    let theta = learner.theta();
+    let run = learner.episodes() - first_episode;
     outln!(
-        "trained {} episodes in {secs:.1} s ({:.0} episodes/s); {} in total",
-        args.episodes,
-        args.episodes as f64 / secs,
-        learner.state().episodes
+        "trained {run} episodes in {secs:.1} s ({:.0} episodes/s); {} in total, {:.0} simulated s",
+        run as f64 / secs,
+        learner.episodes(),
+        learner.simulated_s()
     );
-    outln!("θ = {:?}", theta.0);
+    if learner.finished() {
+        outln!("stopped: {}", learner.recommended().selected_by);
+    }
+    outln!("θ = {:?}", learner.recommended().theta.0);
     outln!(
         "wrote {}/{{curve.csv,checkpoint.json,curve.svg{}}}",
         out.display(),
-        if history.len() >= args.best_window {
+        if history.has_best(args.best_window) {
             ",best.json"
         } else {
             ""
@@ -164,18 +245,33 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
+/// The progress bar's message after a batch: `generation 12 · best walk 8.4 s · check 20/20`.
+fn iteration_message(r: &IterationRecord) -> String {
+    let check = match r.check {
+        Some([s, n]) => format!(" · check {s}/{n}"),
+        None => String::new(),
+    };
+    format!(
+        "iteration {} · best walk {:.1} s · mean {:.1} s{check}",
+        r.iteration, r.best_walk_s, r.mean_walk_s
+    )
+}
+
+fn new_learner(args: &TrainArgs) -> Result<Box<dyn Learner>, String> {
     let mut model = ModelParams::default();
     model.terrain = args.terrain.terrain()?;
     args.model.apply(&mut model)?;
     model.validate().map_err(name_options)?;
-    let params = match args.learner.as_deref() {
-        None => LearnerParams::default(),
+    let choice = match args.learner.as_deref() {
+        None => LearnerChoice::ActorCritic(LearnerParams::default()),
+        Some(cma_es::NAME) => LearnerChoice::CmaEs(CmaEsParams::default()),
+        Some(natural_ac::NAME) => LearnerChoice::Nac(NacParams::default()),
         Some(name) => match name.parse::<LearnerPreset>() {
-            Ok(preset) => preset.params(),
-            Err(not_a_preset) => read_learner_file(name, &not_a_preset)?,
+            Ok(preset) => LearnerChoice::ActorCritic(preset.params()),
+            Err(_) => read_learner_file(name)?,
         },
     };
+    let choice = apply_search_options(choice, args)?;
     let (weights, file_variance) = if args.from == "random" {
         let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
         rng.set_stream(u64::MAX);
@@ -188,51 +284,299 @@ fn new_learner(args: &TrainArgs) -> Result<Learner, String> {
         }
         (file.weights, file.variance)
     };
-    let theta = Theta::new(weights, file_variance.unwrap_or(args.variance));
+    let variance = args
+        .variance
+        .or(file_variance)
+        .unwrap_or(DEFAULT_TRAIN_VARIANCE);
+    let theta = Theta::new(weights, variance);
     theta
         .validate("--from/--variance")
         .map_err(|e| e.to_string())?;
-    Learner::new(model, params, theta, args.seed).map_err(|e| e.to_string())
+    let learner: Box<dyn Learner> = match choice {
+        LearnerChoice::ActorCritic(p) => {
+            Box::new(ActorCritic::new(model, p, theta, args.seed).map_err(|e| e.to_string())?)
+        }
+        LearnerChoice::CmaEs(p) => {
+            Box::new(CmaEs::new(model, p, &theta, args.seed).map_err(|e| e.to_string())?)
+        }
+        LearnerChoice::Nac(p) => Box::new(
+            NaturalActorCritic::new(model, p, &theta, args.seed).map_err(|e| e.to_string())?,
+        ),
+    };
+    Ok(learner)
 }
 
-/// `--learner FILE`: LearnerParams as JSON, validated. `not_a_preset` is why `path` is not
-/// a preset name, for the error when it is not a file either.
-fn read_learner_file(path: &str, not_a_preset: &str) -> Result<LearnerParams, String> {
-    let text = fs::read_to_string(path)
-        .map_err(|e| format!("--learner {path}: {not_a_preset}, and not a readable file: {e}"))?;
-    let params: LearnerParams =
+/// `--search` and `--objective` set CMA-ES's; with another learner they are an error.
+fn apply_search_options(choice: LearnerChoice, args: &TrainArgs) -> Result<LearnerChoice, String> {
+    match choice {
+        LearnerChoice::CmaEs(mut p) => {
+            if let Some(s) = args.search {
+                p.search = s.into();
+            }
+            if let Some(o) = args.objective {
+                p.objective = o.into();
+            }
+            Ok(LearnerChoice::CmaEs(p))
+        }
+        other => {
+            for (flag, given) in [
+                ("--search", args.search.is_some()),
+                ("--objective", args.objective.is_some()),
+            ] {
+                if given {
+                    return Err(format!("{flag}: only --learner cma-es takes it"));
+                }
+            }
+            Ok(other)
+        }
+    }
+}
+
+/// `--learner FILE`: JSON of the paper's learner's LearnerParams, or `{"cma_es": {...}}` or
+/// `{"nac": {...}}` with CMA-ES's or the natural actor-critic's settings; members left out
+/// keep their defaults. Validated; errors name the file and the member.
+fn read_learner_file(path: &str) -> Result<LearnerChoice, String> {
+    let text = fs::read_to_string(path).map_err(|e| {
+        format!(
+            "--learner {path}: not a learner (one of {}), and not a readable file: {e}",
+            learner_names()
+        )
+    })?;
+    let value: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| format!("--learner {path}: {e}"))?;
-    params
-        .validate()
-        .map_err(|e| format!("--learner {path}: {e}"))?;
-    Ok(params)
+    let err = |e: &dyn std::fmt::Display| format!("--learner {path}: {e}");
+    let choice = if let Some(v) = value.get("cma_es") {
+        let p: CmaEsParams = serde_json::from_value(v.clone()).map_err(|e| err(&e))?;
+        p.validate().map_err(|e| err(&e))?;
+        LearnerChoice::CmaEs(p)
+    } else if let Some(v) = value.get("nac") {
+        let p: NacParams = serde_json::from_value(v.clone()).map_err(|e| err(&e))?;
+        p.validate().map_err(|e| err(&e))?;
+        LearnerChoice::Nac(p)
+    } else {
+        let p: LearnerParams = serde_json::from_value(value).map_err(|e| err(&e))?;
+        p.validate().map_err(|e| err(&e))?;
+        LearnerChoice::ActorCritic(p)
+    };
+    Ok(choice)
 }
 
+/// Writes the checkpoint, best.json (the actor-critic's lowest-cost window, or the learner's
+/// recommendation) and curve.svg.
 fn save(
-    learner: &Learner,
+    learner: &dyn Learner,
     out: &Path,
     curve: &mut fs::File,
-    history: &[EpisodeRecord],
+    history: &Curve,
     best_window: usize,
+    command: &str,
 ) -> Result<(), String> {
     curve.sync_data().map_err(|e| format!("curve.csv: {e}"))?;
     write_atomic(
         &out.join("checkpoint.json"),
-        Checkpoint::of(learner).to_json().as_bytes(),
+        learner.checkpoint_json().as_bytes(),
     )?;
-    if let Some(best) = lowest_cost_window(history, best_window) {
-        let json = serde_json::json!({
-            "theta": best.theta.0,
-            "episode": best.last_episode,
-            "window_episodes": best.window,
-            "cost_per_step": best.cost_per_step,
-            "mean_steps_to_failure": best.mean_steps,
-            "selected_by": "lowest pooled cost per step (eq. 21) over a window of consecutive episodes; θ after its last episode",
-            "model": learner.model(),
-        });
-        write_json_atomic(&out.join("best.json"), &json)?;
+    let run = serde_json::json!({
+        "learner": learner.name(),
+        "episodes": learner.episodes(),
+        "simulated_s": learner.simulated_s(),
+        "command": command,
+    });
+    let best = match history {
+        Curve::Episodes(records) => lowest_cost_window(records, best_window).map(|best| {
+            serde_json::json!({
+                "theta": best.theta.0,
+                "test_variance": TEST_VARIANCE,
+                "episode": best.last_episode,
+                "window_episodes": best.window,
+                "cost_per_step": best.cost_per_step,
+                "mean_steps_to_failure": best.mean_steps,
+                "selected_by": "lowest pooled cost per step (eq. 21) over a window of consecutive episodes; θ after its last episode",
+                "model": learner.model(),
+            })
+        }),
+        Curve::Iterations(_) => {
+            let r = learner.recommended();
+            Some(serde_json::json!({
+                "theta": r.theta.0,
+                "test_variance": r.theta.variance(),
+                "episode": learner.episodes(),
+                "selected_by": r.selected_by,
+                "model": r.model,
+            }))
+        }
+    };
+    if let Some(mut best) = best {
+        best["run"] = run;
+        write_json_atomic(&out.join("best.json"), &best)?;
     }
-    plot_curve(&out.join("curve.svg"), history)
+    match history {
+        Curve::Episodes(records) => plot_curve(&out.join("curve.svg"), records),
+        Curve::Iterations(records) => plot_iterations(&out.join("curve.svg"), records),
+    }
+}
+
+/// This process's command line.
+fn process_command() -> String {
+    let mut words = vec!["cpg-biped".to_string()];
+    words.extend(std::env::args().skip(1));
+    words.join(" ")
+}
+
+/// The command a run's best.json says started it.
+fn started_by(best: &Path) -> Option<String> {
+    let text = fs::read_to_string(best).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    Some(v["run"]["command"].as_str()?.to_string())
+}
+
+/// A run's learning curve as curve.csv holds it: episodes of the actor-critic, or the
+/// batches of a batch learner.
+enum Curve {
+    Episodes(Vec<EpisodeRecord>),
+    Iterations(Vec<IterationRecord>),
+}
+
+impl Curve {
+    /// The rows of an existing curve up to the learner's episodes (rows past the checkpoint
+    /// are from an interrupted stretch that the resumed run repeats).
+    fn load(path: &Path, learner: &dyn Learner) -> Result<Curve, String> {
+        let episodes = learner.episodes();
+        let episodic = learner.name() == "actor-critic";
+        if episodic {
+            return load_curve(path, episodes).map(Curve::Episodes);
+        }
+        let mut out = Vec::new();
+        if episodes > 0 && path.exists() {
+            let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            for (n, line) in text.lines().enumerate().skip(1) {
+                let r = parse_iteration_row(line).ok_or_else(|| {
+                    format!("{}: line {} is not a curve row", path.display(), n + 1)
+                })?;
+                if r.episode > episodes {
+                    break;
+                }
+                out.push(r);
+            }
+        }
+        Ok(Curve::Iterations(out))
+    }
+
+    /// Rewrites curve.csv with these rows and opens it for appending.
+    fn open(&self, path: &Path) -> Result<fs::File, String> {
+        let mut text = String::new();
+        match self {
+            Curve::Episodes(records) => {
+                text.push_str(CURVE_HEADER);
+                text.push('\n');
+                for r in records {
+                    text.push_str(&curve_row(r));
+                    text.push('\n');
+                }
+            }
+            Curve::Iterations(records) => {
+                text.push_str(ITERATION_HEADER);
+                text.push('\n');
+                for r in records {
+                    text.push_str(&iteration_row(r));
+                    text.push('\n');
+                }
+            }
+        }
+        write_atomic(path, text.as_bytes())?;
+        fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// Adds a row; returns its curve.csv line. The curve holds what curve.csv holds, so a
+    /// resumed run, which reads it back, picks the same best window as an uninterrupted one.
+    fn push(&mut self, row: &CurveRow) -> String {
+        match (self, row) {
+            (Curve::Episodes(records), CurveRow::Episode(r)) => {
+                let text = curve_row(r);
+                records.push(parse_curve_row(&text).expect("a row this function just wrote"));
+                text
+            }
+            (Curve::Iterations(records), CurveRow::Iteration(r)) => {
+                let text = iteration_row(r);
+                records.push(parse_iteration_row(&text).expect("a row just written"));
+                text
+            }
+            _ => unreachable!("a learner's rows are all of one kind"),
+        }
+    }
+
+    /// Whether best.json is written (the actor-critic's once its first window is full).
+    fn has_best(&self, best_window: usize) -> bool {
+        match self {
+            Curve::Episodes(records) => records.len() >= best_window,
+            Curve::Iterations(_) => true,
+        }
+    }
+}
+
+/// θ1..θ8 after each row of a run's curve.csv, with the episodes so far (either layout).
+pub(crate) fn thetas_along(path: &Path) -> Result<Vec<(u64, [f64; 8])>, String> {
+    let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let iterations = text.starts_with(ITERATION_HEADER);
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .map(|(n, line)| {
+            let row = if iterations {
+                parse_iteration_row(line).map(|r| (r.episode, r.theta))
+            } else {
+                parse_curve_row(line).map(|r| (r.episode, r.theta))
+            };
+            row.map(|(e, t)| (e, t.0[..8].try_into().expect("eight")))
+                .ok_or_else(|| format!("{}: line {} is not a curve row", path.display(), n + 1))
+        })
+        .collect()
+}
+
+const ITERATION_HEADER: &str = "episode,simulated_s,iteration,mean_walk_s,best_walk_s,step_size,check_successes,check_trials,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9";
+
+fn iteration_row(r: &IterationRecord) -> String {
+    let (s, n) = match r.check {
+        Some([s, n]) => (s.to_string(), n.to_string()),
+        None => (String::new(), String::new()),
+    };
+    let mut row = format!(
+        "{},{:.6},{},{:.6},{:.6},{:.9e},{s},{n}",
+        r.episode, r.simulated_s, r.iteration, r.mean_walk_s, r.best_walk_s, r.step_size
+    );
+    for t in r.theta.0 {
+        row.push_str(&format!(",{t:.9}"));
+    }
+    row
+}
+
+fn parse_iteration_row(line: &str) -> Option<IterationRecord> {
+    let f: Vec<&str> = line.split(',').collect();
+    if f.len() != 17 {
+        return None;
+    }
+    let num = |i: usize| f[i].parse::<f64>().ok();
+    let check = match (f[6], f[7]) {
+        ("", "") => None,
+        (s, n) => Some([s.parse().ok()?, n.parse().ok()?]),
+    };
+    let mut theta = [0.0; 9];
+    for (k, t) in theta.iter_mut().enumerate() {
+        *t = num(8 + k)?;
+    }
+    Some(IterationRecord {
+        episode: f[0].parse().ok()?,
+        simulated_s: num(1)?,
+        iteration: f[2].parse().ok()?,
+        mean_walk_s: num(3)?,
+        best_walk_s: num(4)?,
+        step_size: num(5)?,
+        check,
+        theta: Theta(theta),
+    })
 }
 
 fn curve_row(r: &EpisodeRecord) -> String {
@@ -305,19 +649,4 @@ fn parse_curve_row(line: &str) -> Option<EpisodeRecord> {
         average_cost: num(7)?,
         theta: Theta(theta),
     })
-}
-
-/// Rewrites curve.csv with `history` and opens it for appending.
-fn open_curve(path: &Path, history: &[EpisodeRecord]) -> Result<fs::File, String> {
-    let mut text = String::from(CURVE_HEADER);
-    text.push('\n');
-    for r in history {
-        text.push_str(&curve_row(r));
-        text.push('\n');
-    }
-    write_atomic(path, text.as_bytes())?;
-    fs::OpenOptions::new()
-        .append(true)
-        .open(path)
-        .map_err(|e| format!("{}: {e}", path.display()))
 }

@@ -350,8 +350,17 @@ fn train_resume_is_bit_identical_and_writes_its_files() {
     assert_eq!(read(a, "curve.csv"), read(b, "curve.csv"));
     assert_eq!(read(a, "curve.csv").lines().count(), 41);
     assert!(read(a, "curve.svg").contains("<svg"));
-    // best.json: the same after resuming, and the lowest-cost window of curve.csv.
-    assert_eq!(read(a, "best.json"), read(b, "best.json"));
+    // best.json: the same after resuming but for the command that started each run, and
+    // the lowest-cost window of curve.csv.
+    let without_command = |d: &str| {
+        let mut v: serde_json::Value = serde_json::from_str(&read(d, "best.json")).unwrap();
+        let command = v["run"]["command"].take();
+        (v, command.as_str().unwrap().to_string())
+    };
+    let ((best_a, command_a), (best_b, command_b)) = (without_command(a), without_command(b));
+    assert_eq!(best_a, best_b);
+    assert!(command_a.contains("--episodes 40") && command_a.ends_with("--best-window 10"));
+    assert!(command_b.contains("--episodes 15") && !command_b.contains("--resume"));
     let best: serde_json::Value = serde_json::from_str(&read(a, "best.json")).unwrap();
     let rows: Vec<Vec<f64>> = read(a, "curve.csv")
         .lines()
@@ -1169,4 +1178,150 @@ fn a_closed_stdout_ends_quietly_instead_of_panicking() {
         out.status
     );
     assert!(stderr.is_empty(), "stderr: {stderr}");
+}
+
+/// CMA-ES and the natural actor-critic through `train`: best.json carries the θ9 to test
+/// with and the run's command, `evaluate` tests with it, and `--resume` goes on.
+#[test]
+fn train_runs_the_new_learners_and_best_json_carries_its_test_variance() {
+    let dir = scratch("new-learners");
+    for (name, settings) in [
+        (
+            "cma-es",
+            r#"{"cma_es": {"population": 4, "trials": 1, "episode_s": 2.0, "check_trials": 2, "check_s": 2.0}}"#,
+        ),
+        (
+            "nac",
+            r#"{"nac": {"batch": 10, "episode_s": 2.0, "check_trials": 2}}"#,
+        ),
+    ] {
+        let file = dir.join(format!("{name}.json"));
+        std::fs::write(&file, settings).unwrap();
+        let out = dir.join(name);
+        let out_s = out.to_str().unwrap();
+        train(&[
+            "--learner",
+            file.to_str().unwrap(),
+            "--from",
+            "zero",
+            "--episodes",
+            "8",
+            "--seed",
+            "3",
+            "--out",
+            out_s,
+        ]);
+        let best: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("best.json")).unwrap()).unwrap();
+        assert_eq!(best["test_variance"], 0.01, "{name}: {best}");
+        assert_eq!(best["theta"][8], 0.01, "{name}");
+        assert_eq!(best["run"]["learner"], name);
+        let episodes = best["run"]["episodes"].as_u64().unwrap();
+        assert!(episodes >= 8, "{name}: {episodes}");
+        assert!(best["run"]["command"]
+            .as_str()
+            .unwrap()
+            .contains("--seed 3"));
+        let curve = std::fs::read_to_string(out.join("curve.csv")).unwrap();
+        assert!(curve.starts_with("episode,simulated_s,"), "{curve}");
+        let tested = evaluate_briefly(out.join("best.json").to_str().unwrap());
+        assert_eq!(tested["theta"][8], 0.01);
+        for i in 0..8 {
+            assert_eq!(tested["theta"][i], best["theta"][i]);
+        }
+        // The checkpoint names its learner's format and resumes.
+        let checkpoint = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
+        assert!(checkpoint.contains(&format!("cpg-biped-{name}-checkpoint")));
+        train(&["--resume", out_s, "--episodes", "5"]);
+        let resumed: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("best.json")).unwrap()).unwrap();
+        assert!(resumed["run"]["episodes"].as_u64().unwrap() >= episodes + 5);
+        let rows = std::fs::read_to_string(out.join("curve.csv")).unwrap();
+        let last: u64 = rows
+            .lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert_eq!(last, resumed["run"]["episodes"].as_u64().unwrap());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A checkpoint of the paper's learner trains with its θ9 but is tested with the calibrated
+/// 0.01, not its training variance.
+#[test]
+fn evaluate_tests_an_actor_critic_checkpoint_with_the_test_variance() {
+    let dir = scratch("checkpoint-variance");
+    let out = dir.join("run");
+    train(&[
+        "--from",
+        "ht",
+        "--episodes",
+        "2",
+        "--variance",
+        "0.05",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let checkpoint = out.join("checkpoint.json");
+    let text = std::fs::read_to_string(&checkpoint).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // θ9 learns from 0.05 in the run; the test uses 0.01 all the same.
+    assert!(v["state"]["theta"][8].as_f64().unwrap() > 0.04, "{v}");
+    let tested = evaluate_briefly(checkpoint.to_str().unwrap());
+    assert_eq!(tested["theta"][8], 0.01);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_learner_names_files_and_options_are_refused_by_name() {
+    let dir = scratch("bad-learners");
+    let typo = dir.join("typo.json");
+    std::fs::write(&typo, r#"{"cma_es": {"populaton": 4}}"#).unwrap();
+    let small = dir.join("small.json");
+    std::fs::write(&small, r#"{"nac": {"batch": 3}}"#).unwrap();
+    let typo_s = typo.to_str().unwrap();
+    let small_s = small.to_str().unwrap();
+    for (args, needles) in [
+        (
+            vec!["train", "--episodes", "1", "--learner", "cma"],
+            vec!["--learner cma", "cma-es"],
+        ),
+        (
+            vec!["train", "--episodes", "1", "--learner", typo_s],
+            vec![typo_s, "populaton"],
+        ),
+        (
+            vec!["train", "--episodes", "1", "--learner", small_s],
+            vec![small_s, "nac.batch"],
+        ),
+        (
+            vec![
+                "train",
+                "--episodes",
+                "1",
+                "--learner",
+                "nac",
+                "--search",
+                "feedback-and-cpg",
+            ],
+            vec!["--search"],
+        ),
+        (
+            vec!["compare", "--task", "zero", "--learners", "cma-es,bogus"],
+            vec!["--learners", "bogus"],
+        ),
+    ] {
+        let out = cpg_biped(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: {err}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -1,5 +1,5 @@
 //! Quick learning probe: learn N episodes from a preset, print every K-th record.
-use cpg_biped_core::learner::{Learner, LearnerParams};
+use cpg_biped_core::learner::{ActorCritic, LearnerParams};
 use cpg_biped_core::{ModelParams, Terrain, ThetaPreset};
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -15,7 +15,7 @@ fn main() {
     if let Some(v) = a.get(6) {
         lp.critic_rate = v.parse().unwrap();
     }
-    let mut l = Learner::new(m, lp, preset.theta(var), 1).unwrap();
+    let mut l = ActorCritic::new(m, lp, preset.theta(var), 1).unwrap();
     let (mut steps, mut cost, mut falls, mut crit) = (0u64, 0.0, 0, 0.0);
     let k = (n / 20).max(1);
     let t0 = std::time::Instant::now();

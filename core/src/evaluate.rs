@@ -173,14 +173,101 @@ impl TestTally {
     }
 }
 
+/// One learning walk: trial `index` of `seed`'s streams under the stochastic policy θ, until
+/// a fall or `limit_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Walk {
+    /// Time walked until the fall, or the limit, s.
+    pub walk_time_s: f64,
+    pub fell: bool,
+    /// Hip x travelled until the fall or the limit, m.
+    pub distance_m: f64,
+    /// Σ|τ·rate| over the six joints, sampled at each control instant and held over the
+    /// interval (hip: the thigh's rate; knee: the shank's relative to the thigh; ankle: the
+    /// shank's), J; 0 unless asked for.
+    pub joint_work_j: f64,
+    /// The lowest hip height above the terrain at the control instants, m.
+    pub min_hip_height_m: f64,
+}
+
+/// The slowest mean hip speed that counts as walking, m/s. A θ that stands still never
+/// falls, so it passes the paper's test task; the learners' scores and checks ask for this
+/// much progress too (walking θ go 0.8–1.4 m/s).
+pub const MIN_WALKING_SPEED: f64 = 0.3;
+
+impl Walk {
+    /// The share of [`MIN_WALKING_SPEED`]'s distance the walk covered, in [0, 1].
+    pub fn progress(&self) -> f64 {
+        if self.walk_time_s <= 0.0 {
+            return 0.0;
+        }
+        (self.distance_m / (MIN_WALKING_SPEED * self.walk_time_s)).clamp(0.0, 1.0)
+    }
+
+    /// Walked the whole `limit_s` without a fall, at least at [`MIN_WALKING_SPEED`].
+    pub fn walked(&self) -> bool {
+        !self.fell && self.progress() >= 1.0
+    }
+}
+
+/// Walks trial `index` of `seed` (as [`trial_start`]) under θ, measuring the joints' work
+/// when `measure_work`.
+pub fn walk(
+    model: &ModelParams,
+    theta: &Theta,
+    seed: u64,
+    index: u64,
+    limit_s: f64,
+    measure_work: bool,
+) -> Result<Walk> {
+    let mut sim = trial_start(model, seed, index, true)?;
+    let control = Control::Stochastic(*theta);
+    let dtc = model.timing.control_interval;
+    let steps = (limit_s / dtc).round() as u64;
+    let start_x = sim.state().x[crate::body::HIP_X];
+    let mut work = 0.0;
+    let mut min_hip = f64::INFINITY;
+    for _ in 0..steps {
+        if measure_work {
+            let o = sim.outputs();
+            let r = &o.physical[8..12]; // ȧ2, ȧ3, ȧ4, ȧ5
+            let rates = [r[0], r[1], r[2] - r[0], r[3] - r[1], r[2], r[3]];
+            work += o
+                .torques
+                .iter()
+                .zip(rates)
+                .map(|(t, w)| (t * w).abs())
+                .sum::<f64>()
+                * dtc;
+        }
+        match sim.step(&control) {
+            Ok(o) if o.fallen => break,
+            Ok(_) => {}
+            Err(Error::NonFinite { .. }) => break,
+            Err(e) => return Err(e),
+        }
+        min_hip = min_hip.min(sim.model().hip_height(&sim.state().x));
+    }
+    let fall = sim.fall();
+    Ok(Walk {
+        min_hip_height_m: min_hip,
+        walk_time_s: fall.map_or(sim.time(), |f| f.time_s),
+        fell: fall.is_some(),
+        distance_m: sim.state().x[crate::body::HIP_X] - start_x,
+        joint_work_j: work,
+    })
+}
+
+/// `f(0..n)` in parallel with the `parallel` feature, in index order either way.
 #[cfg(feature = "parallel")]
-fn map_trials<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync + Send) -> Vec<T> {
+pub(crate) fn map_trials<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync + Send) -> Vec<T> {
     use rayon::prelude::*;
     (0..n).into_par_iter().map(f).collect()
 }
 
+/// `f(0..n)` in index order.
 #[cfg(not(feature = "parallel"))]
-fn map_trials<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync + Send) -> Vec<T> {
+pub(crate) fn map_trials<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync + Send) -> Vec<T> {
     (0..n).map(f).collect()
 }
 
@@ -266,6 +353,46 @@ pub fn paper_table(number: u8) -> Option<PaperTable> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn walk_of(walk_time_s: f64, fell: bool, distance_m: f64) -> Walk {
+        Walk {
+            walk_time_s,
+            fell,
+            distance_m,
+            joint_work_j: 0.0,
+            min_hip_height_m: 1.0,
+        }
+    }
+
+    /// Standing still never falls but is no walk; a fall is none either, however fast.
+    #[test]
+    fn a_walk_needs_the_least_walking_speed_and_no_fall() {
+        let at_speed = walk_of(10.0, false, MIN_WALKING_SPEED * 10.0);
+        assert_eq!(at_speed.progress(), 1.0);
+        assert!(at_speed.walked());
+        let standing = walk_of(10.0, false, 0.2);
+        assert!(standing.progress() < 0.1);
+        assert!(!standing.walked());
+        let backwards = walk_of(10.0, false, -3.0);
+        assert_eq!(backwards.progress(), 0.0);
+        let fell = walk_of(4.0, true, 5.0);
+        assert_eq!(fell.progress(), 1.0);
+        assert!(!fell.walked());
+        assert_eq!(walk_of(0.0, true, 0.0).progress(), 0.0);
+    }
+
+    /// θ_HT walks forward at the least walking speed; θ = 0 falls within a second.
+    #[test]
+    fn walk_measures_time_distance_and_work() {
+        let model = ModelParams::default();
+        let ht = walk(&model, &ThetaPreset::Ht.theta(0.01), 1, 0, 3.0, true).unwrap();
+        assert!(ht.walked(), "{ht:?}");
+        assert!(ht.distance_m > 2.0 && ht.joint_work_j > 0.0, "{ht:?}");
+        assert!(ht.min_hip_height_m > model.fall.min_hip_height);
+        let zero = walk(&model, &ThetaPreset::Zero.theta(0.01), 1, 0, 3.0, false).unwrap();
+        assert!(zero.fell && zero.walk_time_s < 1.0, "{zero:?}");
+        assert_eq!(zero.joint_work_j, 0.0);
+    }
 
     /// The paper's own counts, with `shift` added to the cells named by `(row, column)`.
     fn paper_counts_shifted(

@@ -3,7 +3,7 @@
 use cpg_biped_core::actor::{log_policy, score_function, Feedback, Theta};
 use cpg_biped_core::evaluate::{run_test_task, run_trial, TestTally, TestTask, Trial};
 use cpg_biped_core::learner::{
-    actor_update, critic_update, lstd_accumulate, solve_lstd, td_error, Checkpoint, Learner,
+    actor_update, critic_update, lstd_accumulate, solve_lstd, td_error, ActorCritic, Checkpoint,
     LearnerParams, LearnerPreset, LearnerState, ParamMatrix, ParamVector, Phase, ValueVector,
 };
 use cpg_biped_core::{ModelParams, ThetaPreset};
@@ -186,7 +186,7 @@ fn lstd_critic_solves_the_markov_chain() {
 
 /// Saves `l` as a checkpoint, reloads it, and checks that the next `episodes` episodes and
 /// the final states of both agree exactly.
-fn assert_resumes_bit_identically(l: &mut Learner, episodes: usize) {
+fn assert_resumes_bit_identically(l: &mut ActorCritic, episodes: usize) {
     let saved = Checkpoint::of(l).to_json();
     let mut resumed = Checkpoint::from_json(&saved)
         .unwrap()
@@ -237,7 +237,7 @@ fn lstd_critic_learner_solves_after_each_critic_episode_and_resets() {
         value_baseline: true,
         ..LearnerParams::default()
     };
-    let err = Learner::new(ModelParams::default(), bad, start, 8).expect_err("accepted");
+    let err = ActorCritic::new(ModelParams::default(), bad, start, 8).expect_err("accepted");
     assert!(err.to_string().contains("learner.lstd_critic"), "{err}");
 }
 
@@ -289,8 +289,9 @@ fn critic_averaging_keeps_eq14_and_feeds_the_actor_the_mean() {
             lstd_b: ParamVector::zeros(),
             critic_mean: mean,
             critic_mean_episodes: 2,
+            simulated_s: 0.0,
         };
-        let mut l = Learner::from_state(ModelParams::default(), params, state).unwrap();
+        let mut l = ActorCritic::from_state(ModelParams::default(), params, state).unwrap();
         let record = l.run_episode().unwrap();
         assert_eq!(record.phase, Phase::Actor);
         assert_eq!(l.state().critic_mean, mean, "an actor episode changed r̄");
@@ -334,7 +335,7 @@ fn critic_averaging_keeps_eq14_and_feeds_the_actor_the_mean() {
         critic_averaging_episodes: 10,
         ..LearnerParams::default()
     };
-    let err = Learner::new(ModelParams::default(), bad, start, 8).expect_err("accepted");
+    let err = ActorCritic::new(ModelParams::default(), bad, start, 8).expect_err("accepted");
     assert!(
         err.to_string()
             .contains("learner.critic_averaging_episodes"),
@@ -374,18 +375,18 @@ fn actor_update_moves_theta_by_beta_q_psi() {
     assert_eq!(floored.0[8], tight.variance_floor);
 }
 
-fn learner(seed: u64) -> Learner {
+fn learner(seed: u64) -> ActorCritic {
     learner_with(LearnerParams::default(), seed)
 }
 
 /// A learner on level ground from θ_HT with θ9 = 0.02.
-fn learner_with(params: LearnerParams, seed: u64) -> Learner {
+fn learner_with(params: LearnerParams, seed: u64) -> ActorCritic {
     learner_from(params, ThetaPreset::Ht, seed)
 }
 
 /// A learner on level ground from `preset` with θ9 = 0.02.
-fn learner_from(params: LearnerParams, preset: ThetaPreset, seed: u64) -> Learner {
-    Learner::new(ModelParams::default(), params, preset.theta(0.02), seed).unwrap()
+fn learner_from(params: LearnerParams, preset: ThetaPreset, seed: u64) -> ActorCritic {
+    ActorCritic::new(ModelParams::default(), params, preset.theta(0.02), seed).unwrap()
 }
 
 #[test]
@@ -403,7 +404,7 @@ fn training_is_bit_identical_repeated_and_resumed() {
     let saved = serde_json::to_string(c.state()).unwrap();
     let state: LearnerState = serde_json::from_str(&saved).unwrap();
     let mut d =
-        Learner::from_state(ModelParams::default(), LearnerParams::default(), state).unwrap();
+        ActorCritic::from_state(ModelParams::default(), LearnerParams::default(), state).unwrap();
     rec_c.extend((77..episodes).map(|_| d.run_episode().unwrap()));
     assert_eq!(rec_a, rec_c);
     assert_eq!(a.state(), d.state());
@@ -488,7 +489,7 @@ fn learner_presets_parse_by_name_and_validate() {
     // "averaged-td" starts with critic-only episodes and keeps θ9 at 0.1.
     let start = ThetaPreset::Ht.theta(0.1);
     let params = LearnerPreset::AveragedTd.params();
-    let mut l = Learner::new(ModelParams::default(), params, start, 4).unwrap();
+    let mut l = ActorCritic::new(ModelParams::default(), params, start, 4).unwrap();
     for _ in 0..3 {
         let r = l.run_episode().unwrap();
         assert_eq!((r.phase, r.theta), (Phase::Critic, start));
@@ -518,7 +519,7 @@ fn critic_warmup_updates_only_the_critic_then_alternates() {
         ..LearnerParams::default()
     };
     let start = ThetaPreset::Ht.theta(0.02);
-    let mut l = Learner::new(ModelParams::default(), params, start, 3).unwrap();
+    let mut l = ActorCritic::new(ModelParams::default(), params, start, 3).unwrap();
     let records: Vec<_> = (0..9).map(|_| l.run_episode().unwrap()).collect();
     for r in &records[..5] {
         assert_eq!(r.phase, Phase::Critic, "episode {}", r.episode);
@@ -558,8 +559,9 @@ fn natural_gradient_ablation_steps_along_the_critic_weights() {
         lstd_b: ParamVector::zeros(),
         critic_mean: ParamVector::zeros(),
         critic_mean_episodes: 0,
+        simulated_s: 0.0,
     };
-    let mut l = Learner::from_state(ModelParams::default(), params, state).unwrap();
+    let mut l = ActorCritic::from_state(ModelParams::default(), params, state).unwrap();
     let record = l.run_episode().unwrap();
     assert_eq!(record.phase, Phase::Actor);
     // One update per learnt transition: steps − 1, plus the terminal one after a fall.
@@ -601,7 +603,8 @@ fn actor_rate_schedule_decays_as_one_over_episodes() {
         actor_rate_decay_episodes: 0,
         ..params
     };
-    let mut twin = Learner::from_state(ModelParams::default(), fixed, l.state().clone()).unwrap();
+    let mut twin =
+        ActorCritic::from_state(ModelParams::default(), fixed, l.state().clone()).unwrap();
     assert_eq!(l.next_phase(), Phase::Critic);
     l.run_episode().unwrap();
     twin.run_episode().unwrap();
@@ -618,7 +621,7 @@ fn actor_rate_schedule_decays_as_one_over_episodes() {
         l2.run_episode().unwrap();
     }
     let mut twin2 =
-        Learner::from_state(ModelParams::default(), constant, l2.state().clone()).unwrap();
+        ActorCritic::from_state(ModelParams::default(), constant, l2.state().clone()).unwrap();
     assert_eq!(l2.run_episode().unwrap(), twin2.run_episode().unwrap());
 }
 
@@ -685,7 +688,7 @@ fn fall_penalty_ablation_costs_only_the_falling_transition() {
         fall_penalty: -1.0,
         ..LearnerParams::default()
     };
-    let err = Learner::new(ModelParams::default(), bad, ThetaPreset::Ht.theta(0.02), 5)
+    let err = ActorCritic::new(ModelParams::default(), bad, ThetaPreset::Ht.theta(0.02), 5)
         .expect_err("a negative fall penalty was accepted");
     assert!(err.to_string().contains("learner.fall_penalty"), "{err}");
 }

@@ -236,3 +236,22 @@ def test_fmugym_environment_runs_episodes_with_reset():
     assert episodes[0][-1][0] > 1.0, "the walker should advance in 1.5 s"
     np.testing.assert_array_equal(episodes[0], episodes[1])
     env.close()
+
+
+SHIPPED = sorted((ROOT / "thetas").glob("*.json"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
+def test_shipped_walkers_walk_20_s_through_the_documented_fmpy_line(path, tmp_path):
+    """thetas/README.md's line: fmpy simulate FMU --start-values $(fmu_start_values.py FILE)."""
+    values = subprocess.run([sys.executable, str(ROOT / "scripts" / "fmu_start_values.py"), str(path)],
+                            check=True, capture_output=True, text=True).stdout.split()
+    data = json.loads(path.read_text())
+    assert values[values.index("theta_9") + 1] == repr(float(data["test_variance"]))
+    out = tmp_path / "result.csv"
+    subprocess.run([BIN / "fmpy", "simulate", str(FMU), "--start-values", *values, "--output-file", str(out)],
+                   check=True)
+    r = np.genfromtxt(out, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    assert r["time"][-1] == pytest.approx(20.0)
+    assert set(r["fallen"].tolist()) == {False}, f"{path.name} fell"
+    assert r["x1"][-1] > 0.3 * 20.0, f"{path.name} reached {r['x1'][-1]} m"

@@ -600,6 +600,28 @@ test("http: a θ file from the CLI brings its model, or says the page cannot", a
   await page.close();
 });
 
+// The shipped walkers (thetas/) load with "Load θ" and walk 20 s of model time.
+test("http: the shipped walkers load and walk", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  const files = fs.readdirSync(path.join(ROOT, "thetas")).filter((f) => f.endsWith(".json"));
+  assert.ok(files.length >= 2, `thetas/ holds ${files}`);
+  for (const name of files) {
+    const text = fs.readFileSync(path.join(ROOT, "thetas", name), "utf8");
+    const file = JSON.parse(text);
+    await page.setInputFiles("#load-theta", { name, mimeType: "application/json", buffer: Buffer.from(text) });
+    await page.waitForFunction((t) => window.cpgBiped.settings().theta[0] === t, file.theta[0]);
+    assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings().theta), file.theta, name);
+    assert.equal(await page.isHidden("#error"), true, `${name}: ${await page.textContent("#error")}`);
+    await runModelTime(page, 20);
+    assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), false, `${name} fell`);
+    assert.ok((await num(page, "distance")) > 6, `${name} did not walk forward`);
+  }
+  // Later tests on this origin start from level ground.
+  await setRange(page, "slope", 0);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 // A checkpoint trains on its own model. Loading one the CLI trained on a slope the page can
 // make sets the page's controls and walker to it; for one it cannot make, a message says so and
 // the controls stay.

@@ -4,7 +4,7 @@
 
 use cpg_biped_core::best_window::{BestWindowTracker, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::evaluate::{TestTally, TestTask, Trial};
-use cpg_biped_core::learner::{Checkpoint, Learner, LearnerParams, LearnerPreset};
+use cpg_biped_core::learner::{ActorCritic, Checkpoint, LearnerParams, LearnerPreset};
 use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
 use cpg_biped_core::terrain::{InclineVertical, DEFAULT_SLOPE_START_X};
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
@@ -348,7 +348,7 @@ impl Walker {
 /// The CPG-actor-critic learner, for the page's training worker.
 #[wasm_bindgen]
 pub struct Trainer {
-    learner: Learner,
+    learner: ActorCritic,
     best: BestWindowTracker,
 }
 
@@ -367,7 +367,7 @@ impl Trainer {
         let params: LearnerParams =
             serde_json::from_str(learner).map_err(|e| js(format!("learner: {e}")))?;
         params.validate().map_err(js)?;
-        let learner = Learner::new(
+        let learner = ActorCritic::new(
             model(model_json).map_err(js)?,
             params,
             theta_from(theta)?,

@@ -1,4 +1,4 @@
-//! The CPG-actor-critic (MODEL.md section 10; the paper's eqs. 10–17).
+//! The paper's CPG-actor-critic (MODEL.md section 10; the paper's eqs. 10–17).
 //!
 //! Policy π_θ(u|s) = N(μ(θ, ω), θ9·I) (eq. 20). Critic Q^r(s, u) = r·ψ(s, u) (eq. 13)
 //! trained by TD(λ) with the average-cost estimate α (eqs. 14, 15); actor
@@ -307,6 +307,9 @@ pub struct LearnerState {
     /// Critic episodes averaged into r̄ since the critic started.
     #[serde(default)]
     pub critic_mean_episodes: u64,
+    /// Simulated seconds of all episodes so far.
+    #[serde(default)]
+    pub simulated_s: f64,
 }
 
 /// φ(s): 1, h1 − 1 m, ẋ1 − 1 m/s, ḣ1, a2..a5, Ξ4, Ξ5, ȧ2/10, ȧ3/10.
@@ -350,13 +353,13 @@ struct Traces {
 
 /// The CPG-actor-critic learner on one terrain.
 #[derive(Debug, Clone)]
-pub struct Learner {
+pub struct ActorCritic {
     params: LearnerParams,
     sim: Simulation,
     state: LearnerState,
 }
 
-impl Learner {
+impl ActorCritic {
     /// A learner starting from `theta` (θ9 raised to the floor), with r = 0, α = 0.
     pub fn new(model: ModelParams, params: LearnerParams, theta: Theta, seed: u64) -> Result<Self> {
         params.validate()?;
@@ -378,6 +381,7 @@ impl Learner {
                 lstd_b: ParamVector::zeros(),
                 critic_mean: ParamVector::zeros(),
                 critic_mean_episodes: 0,
+                simulated_s: 0.0,
             },
         })
     }
@@ -567,6 +571,7 @@ impl Learner {
         self.state.theta = theta;
         self.state.rng = self.sim.state().rng.clone();
         self.state.episodes += 1;
+        self.state.simulated_s += steps as f64 * self.sim.params().timing.control_interval;
         let n = steps.max(1) as f64;
         let td_mean = td_sum / td_count.max(1) as f64;
         Ok(EpisodeRecord {
@@ -751,7 +756,7 @@ pub struct Checkpoint {
 }
 
 impl Checkpoint {
-    pub fn of(learner: &Learner) -> Self {
+    pub fn of(learner: &ActorCritic) -> Self {
         Self {
             format: CHECKPOINT_FORMAT.into(),
             version: CHECKPOINT_VERSION,
@@ -787,7 +792,7 @@ impl Checkpoint {
     }
 
     /// The learner this checkpoint describes.
-    pub fn into_learner(self) -> Result<Learner> {
-        Learner::from_state(self.model, self.learner, self.state)
+    pub fn into_learner(self) -> Result<ActorCritic> {
+        ActorCritic::from_state(self.model, self.learner, self.state)
     }
 }

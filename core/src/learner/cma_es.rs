@@ -1,0 +1,722 @@
+//! CMA-ES over θ1..θ8 (and optionally the CPG's constants), each candidate scored by short
+//! walks of the stochastic policy.
+//!
+//! [`CmaEsOptimizer`] is the (μ/μ_w, λ)-CMA-ES of Hansen, "The CMA Evolution Strategy: A
+//! Tutorial" (2016, arXiv:1604.00772), with positive recombination weights: eqs. (49)–(58)
+//! and the default parameters of its Table 1. It minimises; [`CmaEs`] is the learner that
+//! minimises minus the mean walking score. exp and ln come from `libm`, so that native and
+//! wasm runs agree bit for bit.
+
+use super::{CurveRow, IterationRecord, Learner, Recommendation};
+use crate::actor::Theta;
+use crate::error::{check_positive, invalid, Error, Result};
+use crate::evaluate::{map_trials, walk, Walk, TEST_VARIANCE};
+use crate::params::ModelParams;
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+/// The name `train --learner` takes.
+pub const NAME: &str = "cma-es";
+/// Format tag of a CMA-ES checkpoint.
+pub const CHECKPOINT_FORMAT: &str = "cpg-biped-cma-es-checkpoint";
+
+/// The optimiser's whole state between generations.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CmaEsOptimizer {
+    /// m, the distribution mean.
+    pub mean: DVector<f64>,
+    /// σ, the overall step size.
+    pub sigma: f64,
+    /// C, the covariance matrix.
+    pub covariance: DMatrix<f64>,
+    /// p_σ, the conjugate evolution path.
+    pub path_sigma: DVector<f64>,
+    /// p_c, the evolution path of C.
+    pub path_c: DVector<f64>,
+    /// λ, candidates per generation.
+    pub population: usize,
+    /// Generations completed.
+    pub generation: u64,
+    pub rng: ChaCha8Rng,
+}
+
+/// The strategy parameters of Hansen's Table 1 for dimension n and population λ.
+struct Strategy {
+    weights: Vec<f64>,
+    mu_eff: f64,
+    c_sigma: f64,
+    d_sigma: f64,
+    c_c: f64,
+    c_1: f64,
+    c_mu: f64,
+    /// E‖N(0, I)‖.
+    chi_n: f64,
+}
+
+impl Strategy {
+    fn new(n: usize, lambda: usize) -> Self {
+        let nf = n as f64;
+        let mu = lambda / 2;
+        let raw: Vec<f64> = (1..=mu)
+            .map(|i| libm::log((lambda as f64 + 1.0) / 2.0) - libm::log(i as f64))
+            .collect();
+        let sum: f64 = raw.iter().sum();
+        let weights: Vec<f64> = raw.iter().map(|w| w / sum).collect();
+        let mu_eff = 1.0 / weights.iter().map(|w| w * w).sum::<f64>();
+        let c_sigma = (mu_eff + 2.0) / (nf + mu_eff + 5.0);
+        let d_sigma = 1.0 + 2.0 * (((mu_eff - 1.0) / (nf + 1.0)).sqrt() - 1.0).max(0.0) + c_sigma;
+        let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
+        let c_1 = 2.0 / ((nf + 1.3) * (nf + 1.3) + mu_eff);
+        let c_mu = (1.0 - c_1)
+            .min(2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0) * (nf + 2.0) + mu_eff));
+        let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
+        Strategy {
+            weights,
+            mu_eff,
+            c_sigma,
+            d_sigma,
+            c_c,
+            c_1,
+            c_mu,
+            chi_n,
+        }
+    }
+}
+
+/// Hansen's default population, 4 + ⌊3 ln n⌋.
+pub fn default_population(dimension: usize) -> usize {
+    4 + (3.0 * libm::log(dimension as f64)).floor() as usize
+}
+
+impl CmaEsOptimizer {
+    /// A search around `mean` with step size `sigma` and λ = `population` (≥ 2), C = I.
+    pub fn new(mean: DVector<f64>, sigma: f64, population: usize, seed: u64) -> Result<Self> {
+        check_positive("sigma0", sigma)?;
+        if population < 2 {
+            return Err(invalid("population", "must be at least 2"));
+        }
+        if mean.is_empty() || mean.iter().any(|v| !v.is_finite()) {
+            return Err(invalid("mean", "must be a non-empty finite vector"));
+        }
+        let n = mean.len();
+        Ok(Self {
+            sigma,
+            covariance: DMatrix::identity(n, n),
+            path_sigma: DVector::zeros(n),
+            path_c: DVector::zeros(n),
+            population,
+            generation: 0,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            mean,
+        })
+    }
+
+    pub fn dimension(&self) -> usize {
+        self.mean.len()
+    }
+
+    /// B and D of C = B·D²·Bᵀ (eigenvalues floored at 0).
+    fn decompose(&self) -> (DMatrix<f64>, DVector<f64>) {
+        let eig = SymmetricEigen::new(self.covariance.clone());
+        let d = eig.eigenvalues.map(|l| l.max(0.0).sqrt());
+        (eig.eigenvectors, d)
+    }
+
+    /// The next generation's λ candidates x_k = m + σ·B·D·z_k, z_k ~ N(0, I) (eqs. 38–40).
+    pub fn ask(&mut self) -> Vec<DVector<f64>> {
+        let (b, d) = self.decompose();
+        let n = self.dimension();
+        (0..self.population)
+            .map(|_| {
+                let z = DVector::from_fn(n, |_, _| StandardNormal.sample(&mut self.rng));
+                &self.mean + (&b * d.component_mul(&z)) * self.sigma
+            })
+            .collect()
+    }
+
+    /// Updates m, p_σ, p_c, C and σ from `candidates` (as [`Self::ask`] returned them) and
+    /// their `fitness` (lower is better; ties keep the candidates' order).
+    pub fn tell(&mut self, candidates: &[DVector<f64>], fitness: &[f64]) -> Result<()> {
+        if candidates.len() != self.population || fitness.len() != self.population {
+            return Err(invalid(
+                "fitness",
+                format!("expected {} candidates and values", self.population),
+            ));
+        }
+        if fitness.iter().any(|f| f.is_nan()) {
+            return Err(invalid("fitness", "must not be NaN"));
+        }
+        let n = self.dimension();
+        let s = Strategy::new(n, self.population);
+        let mut order: Vec<usize> = (0..self.population).collect();
+        order.sort_by(|&a, &b| fitness[a].total_cmp(&fitness[b]));
+        // y_i = (x_i:λ − m)/σ, and the weighted step y_w (eqs. 41–42).
+        let steps: Vec<DVector<f64>> = order
+            .iter()
+            .take(s.weights.len())
+            .map(|&k| (&candidates[k] - &self.mean) / self.sigma)
+            .collect();
+        let mut y_w = DVector::zeros(n);
+        for (w, y) in s.weights.iter().zip(&steps) {
+            y_w += y * *w;
+        }
+        self.mean += &y_w * self.sigma;
+        // p_σ ← (1 − c_σ)p_σ + √(c_σ(2 − c_σ)μ_eff)·C^(−1/2)·y_w (eq. 43).
+        let (b, d) = self.decompose();
+        let d_inv = d.map(|v| if v > 0.0 { 1.0 / v } else { 0.0 });
+        let c_inv_sqrt_y = &b * d_inv.component_mul(&(b.transpose() * &y_w));
+        self.path_sigma = &self.path_sigma * (1.0 - s.c_sigma)
+            + c_inv_sqrt_y * (s.c_sigma * (2.0 - s.c_sigma) * s.mu_eff).sqrt();
+        // h_σ (eq. 45's condition), then p_c (eq. 45).
+        let g = self.generation as f64 + 1.0;
+        let norm = self.path_sigma.norm();
+        let decay = (1.0 - libm::pow(1.0 - s.c_sigma, 2.0 * g)).sqrt();
+        let h_sigma = norm / decay < (1.4 + 2.0 / (n as f64 + 1.0)) * s.chi_n;
+        let h = if h_sigma { 1.0 } else { 0.0 };
+        self.path_c =
+            &self.path_c * (1.0 - s.c_c) + &y_w * (h * (s.c_c * (2.0 - s.c_c) * s.mu_eff).sqrt());
+        // C (eq. 47, positive weights summing to 1).
+        let delta_h = (1.0 - h) * s.c_c * (2.0 - s.c_c);
+        let mut c = &self.covariance * (1.0 + s.c_1 * delta_h - s.c_1 - s.c_mu)
+            + (&self.path_c * self.path_c.transpose()) * s.c_1;
+        for (w, y) in s.weights.iter().zip(&steps) {
+            c += (y * y.transpose()) * (s.c_mu * w);
+        }
+        self.covariance = (&c + c.transpose()) * 0.5;
+        // σ ← σ·exp((c_σ/d_σ)(‖p_σ‖/E‖N(0, I)‖ − 1)) (eq. 44).
+        self.sigma *= libm::exp((s.c_sigma / s.d_sigma) * (norm / s.chi_n - 1.0));
+        self.generation += 1;
+        if !self.sigma.is_finite() || self.mean.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidState("CMA-ES diverged".into()));
+        }
+        Ok(())
+    }
+}
+
+/// What the walks' score rewards beyond walking time (the objective of the CPG search).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Objective {
+    /// Walking time, then the lowest hip height's margin above the fall height, (h_min −
+    /// h_fall)/(standing height − h_fall), in walks that do not fall: a walker that never
+    /// stumbles beats one that nearly falls.
+    Walk,
+    /// Walking time, then speed (m/s) in walks that do not fall.
+    Speed,
+    /// Walking time, then a low cost of transport, joint work / (m·g·distance).
+    CostOfTransport,
+}
+
+/// Which parameters CMA-ES searches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchSpace {
+    /// θ1..θ8.
+    Feedback,
+    /// θ1..θ8, the tonic drive u0, the six torque gains and the three kinds of CPG weight
+    /// (flexor–extensor, hip–hip, hip to extensor), each constant as base·exp(s·g) with gene g
+    /// starting at 0 (s = 0.1 for u0, 0.2 for the others).
+    FeedbackAndCpg,
+}
+
+/// Genes after θ1..θ8 in [`SearchSpace::FeedbackAndCpg`], with their scales.
+const CPG_GENES: [(&str, f64); 10] = [
+    ("oscillator.u0", 0.1),
+    ("torque.hip_flexor", 0.2),
+    ("torque.hip_extensor", 0.2),
+    ("torque.knee_flexor", 0.2),
+    ("torque.knee_extensor", 0.2),
+    ("torque.ankle_flexor", 0.2),
+    ("torque.ankle_extensor", 0.2),
+    ("oscillator.w_flexor_extensor", 0.2),
+    ("oscillator.w_hip_hip", 0.2),
+    ("oscillator.w_hip_to_extensor", 0.2),
+];
+
+/// CMA-ES's settings; the defaults are this project's choices (docs/learners.md).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct CmaEsParams {
+    /// λ, candidates per generation.
+    pub population: usize,
+    /// σ0, the initial step size in θ.
+    pub sigma0: f64,
+    /// Walks per candidate.
+    pub trials: u32,
+    /// Length limit of a walk, s (at most 10).
+    pub episode_s: f64,
+    /// θ9 of the walks that score candidates.
+    pub variance: f64,
+    /// θ9 of the check's walks: noisier than the test's, so that a θ that passes walks on
+    /// for long at the test variance.
+    pub check_variance: f64,
+    /// θ9 the recommended θ is meant to be tested with.
+    pub test_variance: f64,
+    /// Walks of the check of the mean, on fresh seeds; it passes when all walk `check_s`
+    /// at [`crate::evaluate::MIN_WALKING_SPEED`] or faster. Checked in generations whose
+    /// best candidate walked so in all its walks.
+    pub check_trials: u32,
+    /// Length of a check walk, s. Each `episode_s` of it that the walk starts counts as an
+    /// episode: a 100 s walk is ten episodes of 10 s, one continuing the other. Gaits that
+    /// drift away from their cycle over tens of strides walk 10 s but not 1000 s; a 100 s
+    /// walk shows them.
+    pub check_s: f64,
+    pub objective: Objective,
+    pub search: SearchSpace,
+    /// After this many failed checks in a row, the search starts again from its first mean
+    /// and σ0 with C = I (a restart, as in Auger & Hansen's IPOP-CMA-ES without the larger
+    /// population): its population has settled on a gait that drifts off its cycle, and
+    /// 10 s walks give no pressure away from it. 0: never.
+    pub restart_after_failed_checks: u32,
+}
+
+impl Default for CmaEsParams {
+    fn default() -> Self {
+        Self {
+            population: 12,
+            sigma0: 1.0,
+            trials: 2,
+            episode_s: 10.0,
+            variance: 0.02,
+            check_variance: 0.02,
+            test_variance: TEST_VARIANCE,
+            check_trials: 4,
+            check_s: 100.0,
+            objective: Objective::Walk,
+            search: SearchSpace::Feedback,
+            restart_after_failed_checks: 5,
+        }
+    }
+}
+
+impl CmaEsParams {
+    pub fn validate(&self) -> Result<()> {
+        if self.population < 2 {
+            return Err(invalid("cma_es.population", "must be at least 2"));
+        }
+        check_positive("cma_es.sigma0", self.sigma0)?;
+        if self.trials == 0 {
+            return Err(invalid("cma_es.trials", "must be at least 1"));
+        }
+        check_positive("cma_es.episode_s", self.episode_s)?;
+        if self.episode_s > 10.0 {
+            return Err(invalid("cma_es.episode_s", "must be at most 10 s"));
+        }
+        check_positive("cma_es.variance", self.variance)?;
+        check_positive("cma_es.check_variance", self.check_variance)?;
+        crate::error::check_non_negative("cma_es.test_variance", self.test_variance)?;
+        if self.check_trials == 0 {
+            return Err(invalid("cma_es.check_trials", "must be at least 1"));
+        }
+        check_positive("cma_es.check_s", self.check_s)?;
+        Ok(())
+    }
+
+    fn dimension(&self) -> usize {
+        match self.search {
+            SearchSpace::Feedback => 8,
+            SearchSpace::FeedbackAndCpg => 8 + CPG_GENES.len(),
+        }
+    }
+}
+
+/// The learner's state between generations.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CmaEsState {
+    pub optimizer: CmaEsOptimizer,
+    pub episodes: u64,
+    pub simulated_s: f64,
+    /// The genome of the mean at its last passed check, once one has passed (with
+    /// [`Objective::Walk`] the run stops there).
+    pub passed: Option<Vec<f64>>,
+    /// The first mean, where a restart begins again.
+    pub start: Vec<f64>,
+    /// Checks failed since the last passed one or restart.
+    pub failed_checks: u32,
+    /// Restarts so far.
+    pub restarts: u32,
+}
+
+/// A CMA-ES checkpoint: everything to continue the run bit-identically.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CmaEsCheckpoint {
+    format: String,
+    model: ModelParams,
+    params: CmaEsParams,
+    state: CmaEsState,
+}
+
+/// CMA-ES as a learner of θ.
+#[derive(Debug, Clone)]
+pub struct CmaEs {
+    model: ModelParams,
+    params: CmaEsParams,
+    state: CmaEsState,
+}
+
+impl CmaEs {
+    /// A run from θ1..θ8 of `start` (the CPG genes at 0: the model's own constants).
+    pub fn new(model: ModelParams, params: CmaEsParams, start: &Theta, seed: u64) -> Result<Self> {
+        params.validate()?;
+        model.validate()?;
+        start.validate("theta")?;
+        let mut mean = DVector::zeros(params.dimension());
+        for i in 0..8 {
+            mean[i] = start.0[i];
+        }
+        Ok(Self {
+            state: CmaEsState {
+                start: mean.iter().copied().collect(),
+                optimizer: CmaEsOptimizer::new(mean, params.sigma0, params.population, seed)?,
+                episodes: 0,
+                simulated_s: 0.0,
+                passed: None,
+                failed_checks: 0,
+                restarts: 0,
+            },
+            model,
+            params,
+        })
+    }
+
+    pub fn from_checkpoint_json(text: &str) -> Result<Self> {
+        let c: CmaEsCheckpoint = serde_json::from_str(text)
+            .map_err(|e| Error::InvalidState(format!("not a CMA-ES checkpoint: {e}")))?;
+        if c.format != CHECKPOINT_FORMAT {
+            return Err(Error::InvalidState(format!(
+                "format is `{}`, expected `{CHECKPOINT_FORMAT}`",
+                c.format
+            )));
+        }
+        c.model.validate()?;
+        c.params.validate()?;
+        let o = &c.state.optimizer;
+        if o.mean.len() != c.params.dimension()
+            || o.covariance.shape() != (o.mean.len(), o.mean.len())
+            || o.population != c.params.population
+        {
+            return Err(Error::InvalidState(
+                "checkpoint state does not match its parameters".into(),
+            ));
+        }
+        Ok(Self {
+            model: c.model,
+            params: c.params,
+            state: c.state,
+        })
+    }
+
+    pub fn params(&self) -> &CmaEsParams {
+        &self.params
+    }
+    pub fn state(&self) -> &CmaEsState {
+        &self.state
+    }
+
+    /// θ (with θ9 = `variance`) and the model of a genome.
+    fn decode(&self, genome: &[f64], variance: f64) -> Result<(Theta, ModelParams)> {
+        let theta = Theta::new(genome[..8].try_into().expect("eight weights"), variance);
+        let mut model = self.model.clone();
+        for (&(name, scale), g) in CPG_GENES.iter().zip(&genome[8..]) {
+            let value = cpg_constant(&mut model, name);
+            *value *= libm::exp(scale * g);
+        }
+        model.validate()?;
+        Ok((theta, model))
+    }
+
+    /// Walks θ of `genome` with θ9 = `variance` for up to `limit_s` on `count` fresh trials
+    /// of `seed` (walk k on stream k).
+    fn walks(
+        &self,
+        genome: &[f64],
+        variance: f64,
+        seed: u64,
+        count: u64,
+        limit_s: f64,
+    ) -> Result<Vec<Walk>> {
+        let (theta, model) = self.decode(genome, variance)?;
+        let cot = self.params.objective == Objective::CostOfTransport;
+        map_trials(count as u32, |k| {
+            walk(&model, &theta, seed, k as u64, limit_s, cot)
+        })
+        .into_iter()
+        .collect()
+    }
+
+    /// A new search from the first mean with σ0 and C = I; the generator, the counts and
+    /// the generation number go on.
+    fn restart(&mut self) {
+        let o = &mut self.state.optimizer;
+        let n = o.mean.len();
+        o.mean = DVector::from_column_slice(&self.state.start);
+        o.sigma = self.params.sigma0;
+        o.covariance = DMatrix::identity(n, n);
+        o.path_sigma = DVector::zeros(n);
+        o.path_c = DVector::zeros(n);
+        self.state.failed_checks = 0;
+        self.state.restarts += 1;
+    }
+
+    /// Episodes of `episode_s` a walk started: ⌈walk time / episode_s⌉, at least 1.
+    fn episodes_of(&self, w: &Walk) -> u64 {
+        ((w.walk_time_s / self.params.episode_s).ceil() as u64).max(1)
+    }
+
+    /// A walk's score (higher is better): walking time, plus in a walk that did not fall
+    /// `episode_s` times the objective's bonus; all times its progress (a walk slower than
+    /// [`crate::evaluate::MIN_WALKING_SPEED`] scores less, standing still nothing).
+    fn score(&self, w: &Walk, model: &ModelParams) -> f64 {
+        let t = self.params.episode_s;
+        let bonus = match (self.params.objective, w.fell) {
+            (_, true) => 0.0,
+            (Objective::Walk, false) => {
+                let fall = model.fall.min_hip_height;
+                ((w.min_hip_height_m - fall) / (model.posture.hip_height - fall)).clamp(0.0, 1.0)
+            }
+            (Objective::Speed, false) => w.distance_m / t,
+            (Objective::CostOfTransport, false) => {
+                let cot = cost_of_transport(w, model);
+                1.0 / (1.0 + cot.max(0.0))
+            }
+        };
+        w.progress() * (w.walk_time_s + t * bonus)
+    }
+}
+
+/// Joint work per weight and distance, J/(N·m).
+pub fn cost_of_transport(w: &Walk, model: &ModelParams) -> f64 {
+    let b = &model.body;
+    let mass = b.upper_body_mass + 2.0 * (b.thigh_mass + b.shank_mass);
+    w.joint_work_j / (mass * b.gravity * w.distance_m.max(1e-9))
+}
+
+/// The constant a CPG gene scales.
+fn cpg_constant<'a>(model: &'a mut ModelParams, name: &str) -> &'a mut f64 {
+    let (o, t) = (&mut model.oscillator, &mut model.torque);
+    match name {
+        "oscillator.u0" => &mut o.u0,
+        "torque.hip_flexor" => &mut t.hip_flexor,
+        "torque.hip_extensor" => &mut t.hip_extensor,
+        "torque.knee_flexor" => &mut t.knee_flexor,
+        "torque.knee_extensor" => &mut t.knee_extensor,
+        "torque.ankle_flexor" => &mut t.ankle_flexor,
+        "torque.ankle_extensor" => &mut t.ankle_extensor,
+        "oscillator.w_flexor_extensor" => &mut o.w_flexor_extensor,
+        "oscillator.w_hip_hip" => &mut o.w_hip_hip,
+        "oscillator.w_hip_to_extensor" => &mut o.w_hip_to_extensor,
+        _ => unreachable!("CPG_GENES names only these"),
+    }
+}
+
+impl Learner for CmaEs {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+    fn model(&self) -> &ModelParams {
+        &self.model
+    }
+    fn episodes(&self) -> u64 {
+        self.state.episodes
+    }
+    fn simulated_s(&self) -> f64 {
+        self.state.simulated_s
+    }
+
+    /// One generation: λ candidates × `trials` walks, then, if the best candidate walked all
+    /// of them, `check_trials` fresh walks of the new mean.
+    fn iterate(&mut self) -> Result<CurveRow> {
+        let trials = self.params.trials as u64;
+        let candidates = self.state.optimizer.ask();
+        let seed: u64 = self.state.optimizer.rng.next_u64();
+        let check_seed: u64 = self.state.optimizer.rng.next_u64();
+        // Candidate c walks streams c·trials .. (c + 1)·trials of this generation's seed.
+        let lambda = candidates.len() as u64;
+        let all = {
+            let flat: Vec<Result<(Walk, f64)>> = map_trials((lambda * trials) as u32, |i| {
+                let c = &candidates[i as usize / trials as usize];
+                let (theta, model) = self.decode(c.as_slice(), self.params.variance)?;
+                let cot = self.params.objective == Objective::CostOfTransport;
+                let w = walk(&model, &theta, seed, i as u64, self.params.episode_s, cot)?;
+                Ok((w, self.score(&w, &model)))
+            });
+            flat.into_iter().collect::<Result<Vec<_>>>()?
+        };
+        let mut fitness = vec![0.0; lambda as usize];
+        let mut walked_all = vec![true; lambda as usize];
+        let mut walk_sum = 0.0;
+        for (i, (w, score)) in all.iter().enumerate() {
+            let c = i / trials as usize;
+            fitness[c] -= score / trials as f64;
+            walked_all[c] &= w.walked();
+            walk_sum += w.walk_time_s;
+        }
+        let best = (0..lambda as usize)
+            .min_by(|&a, &b| fitness[a].total_cmp(&fitness[b]))
+            .expect("λ ≥ 2");
+        let best_walk_s = all[best * trials as usize..(best + 1) * trials as usize]
+            .iter()
+            .map(|(w, _)| w.walk_time_s)
+            .sum::<f64>()
+            / trials as f64;
+        self.state.episodes += lambda * trials;
+        self.state.simulated_s += walk_sum;
+        self.state.optimizer.tell(&candidates, &fitness)?;
+
+        let mut check = None;
+        if walked_all[best] {
+            let mean: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
+            let walks = self.walks(
+                &mean,
+                self.params.check_variance,
+                check_seed,
+                self.params.check_trials as u64,
+                self.params.check_s,
+            )?;
+            let successes = walks.iter().filter(|w| w.walked()).count() as u32;
+            self.state.episodes += walks.iter().map(|w| self.episodes_of(w)).sum::<u64>();
+            self.state.simulated_s += walks.iter().map(|w| w.walk_time_s).sum::<f64>();
+            if successes == self.params.check_trials {
+                self.state.passed = Some(mean);
+                self.state.failed_checks = 0;
+            } else {
+                self.state.failed_checks += 1;
+                let limit = self.params.restart_after_failed_checks;
+                if limit > 0 && self.state.failed_checks >= limit {
+                    self.restart();
+                }
+            }
+            check = Some([successes, self.params.check_trials]);
+        }
+        Ok(CurveRow::Iteration(IterationRecord {
+            iteration: self.state.optimizer.generation,
+            episode: self.state.episodes,
+            simulated_s: self.state.simulated_s,
+            mean_walk_s: walk_sum / (lambda * trials) as f64,
+            best_walk_s,
+            step_size: self.state.optimizer.sigma,
+            check,
+            theta: self.recommended().theta,
+        }))
+    }
+
+    /// The mean that passed the check, else the current mean.
+    fn recommended(&self) -> Recommendation {
+        let current: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
+        let (genome, selected_by) = match &self.state.passed {
+            Some(g) => (
+                g.clone(),
+                format!(
+                    "CMA-ES mean that walked {} s in {} of {} fresh trials",
+                    self.params.check_s, self.params.check_trials, self.params.check_trials
+                ),
+            ),
+            None => (current, "CMA-ES mean (no check passed yet)".to_string()),
+        };
+        let (theta, model) = self
+            .decode(&genome, self.params.test_variance)
+            .unwrap_or_else(|_| {
+                (
+                    Theta::new([0.0; 8], self.params.test_variance),
+                    self.model.clone(),
+                )
+            });
+        Recommendation {
+            theta,
+            model,
+            selected_by,
+        }
+    }
+
+    /// With [`Objective::Walk`], once a check has passed; the other objectives optimise on
+    /// to the budget.
+    fn finished(&self) -> bool {
+        self.params.objective == Objective::Walk && self.state.passed.is_some()
+    }
+
+    fn checkpoint_json(&self) -> String {
+        serde_json::to_string_pretty(&CmaEsCheckpoint {
+            format: CHECKPOINT_FORMAT.into(),
+            model: self.model.clone(),
+            params: self.params,
+            state: self.state.clone(),
+        })
+        .expect("checkpoints serialise")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn minimise(
+        f: impl Fn(&DVector<f64>) -> f64,
+        start: DVector<f64>,
+        sigma: f64,
+        target: f64,
+        max_evaluations: usize,
+    ) -> (f64, usize) {
+        let n = start.len();
+        let mut o = CmaEsOptimizer::new(start, sigma, default_population(n), 7).unwrap();
+        let mut evaluations = 0;
+        let mut best = f64::INFINITY;
+        while evaluations < max_evaluations {
+            let xs = o.ask();
+            let fs: Vec<f64> = xs.iter().map(&f).collect();
+            evaluations += xs.len();
+            best = fs.iter().copied().fold(best, f64::min);
+            if best <= target {
+                break;
+            }
+            o.tell(&xs, &fs).unwrap();
+        }
+        (best, evaluations)
+    }
+
+    /// Hansen's tutorial reports ≈ 1,000–1,500 evaluations for the 8-D sphere to 1e-8 from
+    /// σ0 = 1; we allow 3,000.
+    #[test]
+    fn reaches_1e_8_on_the_8d_sphere() {
+        let sphere = |x: &DVector<f64>| x.norm_squared();
+        let (best, evaluations) = minimise(sphere, DVector::from_element(8, 1.0), 1.0, 1e-8, 3000);
+        assert!(best <= 1e-8, "best {best} after {evaluations}");
+    }
+
+    /// The 8-D Rosenbrock function to 1e-8 from 0 (its minimum is 1 at every coordinate)
+    /// within 10,000 evaluations (typically ≈ 5,000).
+    #[test]
+    fn solves_the_8d_rosenbrock_function() {
+        let rosenbrock = |x: &DVector<f64>| {
+            (0..x.len() - 1)
+                .map(|i| 100.0 * (x[i + 1] - x[i] * x[i]).powi(2) + (1.0 - x[i]).powi(2))
+                .sum::<f64>()
+        };
+        let (best, evaluations) = minimise(rosenbrock, DVector::zeros(8), 0.5, 1e-8, 10_000);
+        assert!(best <= 1e-8, "best {best} after {evaluations}");
+    }
+
+    #[test]
+    fn bad_settings_are_refused_by_name() {
+        let bad = CmaEsParams {
+            episode_s: 20.0,
+            ..CmaEsParams::default()
+        };
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("cma_es.episode_s"), "{e}");
+        let e = CmaEsOptimizer::new(DVector::zeros(3), 1.0, 1, 0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("population"), "{e}");
+        let mut o = CmaEsOptimizer::new(DVector::zeros(3), 1.0, 4, 0).unwrap();
+        let xs = o.ask();
+        let e = o
+            .tell(&xs, &[0.0, f64::NAN, 1.0, 2.0])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("fitness"), "{e}");
+    }
+}

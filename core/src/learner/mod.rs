@@ -1,0 +1,159 @@
+//! Learners of the feedback weights θ, behind one interface, [`Learner`]:
+//!
+//! - [`actor_critic`]: the paper's CPG-actor-critic (eqs. 10–17) and its presets, the
+//!   reproduction;
+//! - [`cma_es`]: CMA-ES (Hansen 2016) over θ1..θ8, each candidate scored by short walks
+//!   (optionally over the CPG's own constants too);
+//! - [`natural_ac`]: the episodic natural actor-critic of Peters & Schaal (2008) with the
+//!   paper's policy (eq. 20) and score function ψ.
+//!
+//! Every learner runs episodes (one walk of at most its episode length from the perturbed
+//! posture), counts them and the simulated seconds, saves its whole state as JSON and resumes
+//! from it bit-identically, and names the θ it recommends with the variance θ9 it is meant to
+//! be tested with. Learners that evaluate several walks at once run them in parallel (rayon,
+//! with the `parallel` feature); every walk draws from its own ChaCha8 stream, so results do
+//! not depend on the thread count.
+
+pub mod actor_critic;
+pub mod cma_es;
+pub mod natural_ac;
+
+pub use actor_critic::*;
+
+use crate::actor::Theta;
+use crate::error::{Error, Result};
+use crate::params::ModelParams;
+use serde::{Deserialize, Serialize};
+
+/// The θ a learner recommends for testing, in the model it is meant for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Recommendation {
+    /// θ1..θ8 and, as θ9, the variance to test with.
+    pub theta: Theta,
+    /// The model the θ is for: the training model, or with a CPG search its found constants.
+    pub model: ModelParams,
+    /// How the θ was chosen, for people.
+    pub selected_by: String,
+}
+
+/// One iteration of a learner that works in batches of episodes (a CMA-ES generation, a
+/// natural-gradient update).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct IterationRecord {
+    /// 1-based iteration number.
+    pub iteration: u64,
+    /// Episodes run by the end of this iteration, counted over the whole run.
+    pub episode: u64,
+    /// Simulated seconds walked by the end of this iteration, over the whole run.
+    pub simulated_s: f64,
+    /// Mean walking time of this iteration's learning episodes, s.
+    pub mean_walk_s: f64,
+    /// The best walking time of the iteration: the best candidate's mean (CMA-ES) or the
+    /// longest episode (natural actor-critic), s.
+    pub best_walk_s: f64,
+    /// σ (CMA-ES) or the natural-gradient step's length in θ (natural actor-critic).
+    pub step_size: f64,
+    /// The learner's own check of its recommended θ in this iteration: successes of trials.
+    pub check: Option<[u32; 2]>,
+    /// The recommended θ after this iteration (θ9: the test variance).
+    pub theta: Theta,
+}
+
+/// What one call of [`Learner::iterate`] adds to the learning curve.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CurveRow {
+    /// One episode of the paper's actor-critic.
+    Episode(EpisodeRecord),
+    /// One batch of episodes.
+    Iteration(IterationRecord),
+}
+
+/// A learner of θ.
+pub trait Learner: Send {
+    /// The learner's name as `train --learner` spells it.
+    fn name(&self) -> &'static str;
+    /// The model it trains in.
+    fn model(&self) -> &ModelParams;
+    /// Episodes run so far.
+    fn episodes(&self) -> u64;
+    /// Simulated seconds walked so far.
+    fn simulated_s(&self) -> f64;
+    /// Runs the next iteration (one episode, or one batch of episodes).
+    fn iterate(&mut self) -> Result<CurveRow>;
+    /// The θ it recommends now.
+    fn recommended(&self) -> Recommendation;
+    /// True once the recommended θ has passed the learner's own check: the run is done.
+    fn finished(&self) -> bool;
+    /// The whole state as JSON; [`from_checkpoint_json`] continues it bit-identically.
+    fn checkpoint_json(&self) -> String;
+    /// Re-training (Fig. 8): forget the critic. An error for learners without one.
+    fn reset_critic(&mut self) -> Result<()> {
+        Err(crate::error::invalid(
+            "reset_critic",
+            format!("the {} learner has no critic to reset", self.name()),
+        ))
+    }
+}
+
+/// The learner a checkpoint of any learner describes; the error says what is wrong.
+pub fn from_checkpoint_json(text: &str) -> Result<Box<dyn Learner>> {
+    let value: serde_json::Value = serde_json::from_str(text)
+        .map_err(|e| Error::InvalidState(format!("not a checkpoint: {e}")))?;
+    match value.get("format").and_then(|f| f.as_str()) {
+        Some(cma_es::CHECKPOINT_FORMAT) => Ok(Box::new(cma_es::CmaEs::from_checkpoint_json(text)?)),
+        Some(natural_ac::CHECKPOINT_FORMAT) => Ok(Box::new(
+            natural_ac::NaturalActorCritic::from_checkpoint_json(text)?,
+        )),
+        _ => Ok(Box::new(Checkpoint::from_json(text)?.into_learner()?)),
+    }
+}
+
+/// Every learner name `train --learner` takes: the new learners, then the actor-critic's
+/// presets.
+pub fn learner_names() -> String {
+    format!(
+        "{}, {}, {}",
+        cma_es::NAME,
+        natural_ac::NAME,
+        LearnerPreset::names()
+    )
+}
+
+impl Learner for ActorCritic {
+    fn name(&self) -> &'static str {
+        "actor-critic"
+    }
+    fn model(&self) -> &ModelParams {
+        ActorCritic::model(self)
+    }
+    fn episodes(&self) -> u64 {
+        self.state().episodes
+    }
+    fn simulated_s(&self) -> f64 {
+        self.state().simulated_s
+    }
+    fn iterate(&mut self) -> Result<CurveRow> {
+        self.run_episode().map(CurveRow::Episode)
+    }
+    /// The last θ, with the calibrated test variance (the CLI's best.json picks a window).
+    fn recommended(&self) -> Recommendation {
+        Recommendation {
+            theta: Theta::new(
+                self.theta().0[..8].try_into().expect("eight weights"),
+                crate::evaluate::TEST_VARIANCE,
+            ),
+            model: ActorCritic::model(self).clone(),
+            selected_by: "the actor's last θ".into(),
+        }
+    }
+    fn finished(&self) -> bool {
+        false
+    }
+    fn checkpoint_json(&self) -> String {
+        Checkpoint::of(self).to_json()
+    }
+    fn reset_critic(&mut self) -> Result<()> {
+        ActorCritic::reset_critic(self);
+        Ok(())
+    }
+}

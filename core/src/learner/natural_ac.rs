@@ -1,0 +1,441 @@
+//! The episodic natural actor-critic (eNAC) of Peters & Schaal, "Natural Actor-Critic",
+//! Neurocomputing 71 (2008), Table 2, with the paper's policy π_θ = N(μ(θ, ω), θ9·I)
+//! (eq. 20) and its score function ψ.
+//!
+//! Each update runs a batch of episodes. Episode i gives Ψ_i = Σ_t ψ_t (θ1..θ8; θ9 is held)
+//! and its return R_i = p_i·Σ_t (1 − c_t): eq. 21's cost with a survival bonus of 1 per
+//! control step, so that falling is never cheaper than walking on, times the episode's
+//! progress p_i ([`crate::evaluate::Walk::progress`]), so that standing still earns nothing
+//! (choices). The critic is the
+//! least-squares fit R_i ≈ Ψ_i·w + J over the batch; by the compatible-features theorem w is
+//! the natural gradient F⁻¹∇J (Peters & Schaal, eq. 17). The actor steps
+//! θ ← θ + η·w with η = √(2κ / wᵀF̂w), F̂ = mean Ψ_iΨ_iᵀ: a step of about κ in KL divergence
+//! (a choice; Peters & Schaal use a fixed rate).
+
+use super::{CurveRow, IterationRecord, Learner, Recommendation};
+use crate::actor::{score_function, Theta};
+use crate::error::{check_positive, invalid, Error, Result};
+use crate::evaluate::{map_trials, trial_start, walk, Walk, TEST_VARIANCE};
+use crate::params::ModelParams;
+use crate::sim::Control;
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// The name `train --learner` takes.
+pub const NAME: &str = "nac";
+/// Format tag of a natural actor-critic checkpoint.
+pub const CHECKPOINT_FORMAT: &str = "cpg-biped-nac-checkpoint";
+
+/// Settings of the natural actor-critic; the defaults are this project's choices.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct NacParams {
+    /// Episodes per update.
+    pub batch: u32,
+    /// Length limit of an episode, s (at most 10).
+    pub episode_s: f64,
+    /// θ9 while learning (held). Wide exploration is what lets it leave θ ≈ 0: from zero,
+    /// 0.05 still falls at 0.33 s after 2,000 episodes (docs/learners.md).
+    pub variance: f64,
+    /// κ, the KL divergence of one update between the episodes' distributions (a whole
+    /// episode's, so much larger than a per-step bound).
+    pub kl_step: f64,
+    /// θ9 the recommended θ is meant to be tested with.
+    pub test_variance: f64,
+    /// Walks of the check, on fresh seeds, at `variance`; it passes when all walk
+    /// `episode_s` at the least walking speed. Checked after updates whose whole batch did.
+    pub check_trials: u32,
+}
+
+impl Default for NacParams {
+    fn default() -> Self {
+        Self {
+            batch: 20,
+            episode_s: 10.0,
+            variance: 0.5,
+            kl_step: 20.0,
+            test_variance: TEST_VARIANCE,
+            check_trials: 20,
+        }
+    }
+}
+
+impl NacParams {
+    pub fn validate(&self) -> Result<()> {
+        if self.batch < 10 {
+            return Err(invalid(
+                "nac.batch",
+                "must be at least 10 (more episodes than θ1..θ8 and J)",
+            ));
+        }
+        check_positive("nac.episode_s", self.episode_s)?;
+        if self.episode_s > 10.0 {
+            return Err(invalid("nac.episode_s", "must be at most 10 s"));
+        }
+        check_positive("nac.variance", self.variance)?;
+        check_positive("nac.kl_step", self.kl_step)?;
+        crate::error::check_non_negative("nac.test_variance", self.test_variance)?;
+        if self.check_trials == 0 {
+            return Err(invalid("nac.check_trials", "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+/// The eNAC critic: the least-squares solution of Ψ_i·w + J = R_i over a batch, returned as
+/// (w, J). `None` if the batch does not determine it.
+pub fn episodic_natural_gradient(
+    score_sums: &[DVector<f64>],
+    returns: &[f64],
+) -> Option<(DVector<f64>, f64)> {
+    let n = score_sums.first()?.len();
+    let rows = score_sums.len();
+    if rows != returns.len() || rows <= n {
+        return None;
+    }
+    let phi = DMatrix::from_fn(
+        rows,
+        n + 1,
+        |i, j| {
+            if j < n {
+                score_sums[i][j]
+            } else {
+                1.0
+            }
+        },
+    );
+    let r = DVector::from_column_slice(returns);
+    // Normal equations (ΦᵀΦ)x = ΦᵀR, with a tiny ridge for a batch of collinear Ψ.
+    let mut a = phi.transpose() * &phi;
+    let ridge = 1e-10 * a.trace() / (n + 1) as f64;
+    for i in 0..n {
+        a[(i, i)] += ridge;
+    }
+    let x = a.cholesky()?.solve(&(phi.transpose() * r));
+    x.iter()
+        .all(|v| v.is_finite())
+        .then(|| (x.rows(0, n).into_owned(), x[n]))
+}
+
+/// The learner's state between updates.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NacState {
+    pub theta: Theta,
+    pub updates: u64,
+    pub episodes: u64,
+    pub simulated_s: f64,
+    pub rng: ChaCha8Rng,
+    /// θ1..θ8 at the last passed check, once one has passed.
+    pub passed: Option<[f64; 8]>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NacCheckpoint {
+    format: String,
+    model: ModelParams,
+    params: NacParams,
+    state: NacState,
+}
+
+/// One learning episode: Ψ = Σψ, the return and the walking time.
+struct Episode {
+    score_sum: DVector<f64>,
+    reward: f64,
+    walk_time_s: f64,
+    /// Walked the whole episode at the least walking speed.
+    walked: bool,
+}
+
+/// The episodic natural actor-critic as a learner of θ.
+#[derive(Debug, Clone)]
+pub struct NaturalActorCritic {
+    model: ModelParams,
+    params: NacParams,
+    state: NacState,
+}
+
+impl NaturalActorCritic {
+    pub fn new(model: ModelParams, params: NacParams, start: &Theta, seed: u64) -> Result<Self> {
+        params.validate()?;
+        model.validate()?;
+        start.validate("theta")?;
+        Ok(Self {
+            state: NacState {
+                theta: Theta::new(start.0[..8].try_into().expect("eight"), params.variance),
+                updates: 0,
+                episodes: 0,
+                simulated_s: 0.0,
+                rng: ChaCha8Rng::seed_from_u64(seed),
+                passed: None,
+            },
+            model,
+            params,
+        })
+    }
+
+    pub fn from_checkpoint_json(text: &str) -> Result<Self> {
+        let c: NacCheckpoint = serde_json::from_str(text).map_err(|e| {
+            Error::InvalidState(format!("not a natural actor-critic checkpoint: {e}"))
+        })?;
+        if c.format != CHECKPOINT_FORMAT {
+            return Err(Error::InvalidState(format!(
+                "format is `{}`, expected `{CHECKPOINT_FORMAT}`",
+                c.format
+            )));
+        }
+        c.model.validate()?;
+        c.params.validate()?;
+        c.state.theta.validate("checkpoint.theta")?;
+        Ok(Self {
+            model: c.model,
+            params: c.params,
+            state: c.state,
+        })
+    }
+
+    pub fn state(&self) -> &NacState {
+        &self.state
+    }
+
+    /// Episode `index` of `seed`'s streams under the current θ.
+    fn episode(&self, seed: u64, index: u64) -> Result<Episode> {
+        let mut sim = trial_start(&self.model, seed, index, true)?;
+        let theta = self.state.theta;
+        let control = Control::Stochastic(theta);
+        let steps = (self.params.episode_s / self.model.timing.control_interval).round() as u64;
+        let start_x = sim.state().x[crate::body::HIP_X];
+        let mut score_sum = DVector::zeros(8);
+        let mut reward = 0.0;
+        for _ in 0..steps {
+            let o = match sim.step(&control) {
+                Ok(o) => o,
+                Err(Error::NonFinite { .. }) => break,
+                Err(e) => return Err(e),
+            };
+            let psi = score_function(&theta, &o.feedback, &o.action);
+            for i in 0..8 {
+                score_sum[i] += psi[i];
+            }
+            reward += 1.0 - o.cost;
+            if o.fallen {
+                break;
+            }
+        }
+        let fall = sim.fall();
+        let walked = Walk {
+            walk_time_s: fall.map_or(sim.time(), |f| f.time_s),
+            fell: fall.is_some(),
+            distance_m: sim.state().x[crate::body::HIP_X] - start_x,
+            joint_work_j: 0.0,
+            min_hip_height_m: 0.0,
+        };
+        Ok(Episode {
+            score_sum,
+            reward: reward * walked.progress(),
+            walk_time_s: walked.walk_time_s,
+            walked: walked.walked(),
+        })
+    }
+}
+
+impl Learner for NaturalActorCritic {
+    fn name(&self) -> &'static str {
+        NAME
+    }
+    fn model(&self) -> &ModelParams {
+        &self.model
+    }
+    fn episodes(&self) -> u64 {
+        self.state.episodes
+    }
+    fn simulated_s(&self) -> f64 {
+        self.state.simulated_s
+    }
+
+    /// One update: a batch of episodes, the critic's fit, the actor's natural step; then,
+    /// if the whole batch walked `episode_s`, the check.
+    fn iterate(&mut self) -> Result<CurveRow> {
+        let seed: u64 = self.state.rng.next_u64();
+        let check_seed: u64 = self.state.rng.next_u64();
+        let batch: Vec<Episode> = map_trials(self.params.batch, |i| self.episode(seed, i as u64))
+            .into_iter()
+            .collect::<Result<_>>()?;
+        let walked: f64 = batch.iter().map(|e| e.walk_time_s).sum();
+        self.state.episodes += batch.len() as u64;
+        self.state.simulated_s += walked;
+        let scores: Vec<DVector<f64>> = batch.iter().map(|e| e.score_sum.clone()).collect();
+        let returns: Vec<f64> = batch.iter().map(|e| e.reward).collect();
+        let mut step_size = 0.0;
+        if let Some((w, _)) = episodic_natural_gradient(&scores, &returns) {
+            // wᵀF̂w with F̂ = mean Ψ_iΨ_iᵀ.
+            let fisher_norm =
+                scores.iter().map(|s| s.dot(&w).powi(2)).sum::<f64>() / scores.len() as f64;
+            if fisher_norm > 0.0 && fisher_norm.is_finite() {
+                let eta = (2.0 * self.params.kl_step / fisher_norm).sqrt();
+                for i in 0..8 {
+                    self.state.theta.0[i] += eta * w[i];
+                }
+                step_size = eta * w.norm();
+            }
+        }
+        self.state.updates += 1;
+        let mut check = None;
+        if batch.iter().all(|e| e.walked) {
+            let trials = self.params.check_trials;
+            let walks: Vec<_> = map_trials(trials, |k| {
+                walk(
+                    &self.model,
+                    &self.state.theta,
+                    check_seed,
+                    k as u64,
+                    self.params.episode_s,
+                    false,
+                )
+            })
+            .into_iter()
+            .collect::<Result<_>>()?;
+            let successes = walks.iter().filter(|w| w.walked()).count() as u32;
+            self.state.episodes += walks.len() as u64;
+            self.state.simulated_s += walks.iter().map(|w| w.walk_time_s).sum::<f64>();
+            if successes == trials {
+                self.state.passed = Some(self.state.theta.0[..8].try_into().expect("eight"));
+            }
+            check = Some([successes, trials]);
+        }
+        Ok(CurveRow::Iteration(IterationRecord {
+            iteration: self.state.updates,
+            episode: self.state.episodes,
+            simulated_s: self.state.simulated_s,
+            mean_walk_s: walked / batch.len() as f64,
+            best_walk_s: batch.iter().map(|e| e.walk_time_s).fold(0.0, f64::max),
+            step_size,
+            check,
+            theta: self.recommended().theta,
+        }))
+    }
+
+    /// θ at its passed check, else the current θ.
+    fn recommended(&self) -> Recommendation {
+        let (weights, selected_by) = match self.state.passed {
+            Some(w) => (
+                w,
+                format!(
+                    "θ that walked {} s in {} of {} fresh trials",
+                    self.params.episode_s, self.params.check_trials, self.params.check_trials
+                ),
+            ),
+            None => (
+                self.state.theta.0[..8].try_into().expect("eight"),
+                "the actor's θ (no check passed yet)".to_string(),
+            ),
+        };
+        Recommendation {
+            theta: Theta::new(weights, self.params.test_variance),
+            model: self.model.clone(),
+            selected_by,
+        }
+    }
+
+    fn finished(&self) -> bool {
+        self.state.passed.is_some()
+    }
+
+    fn checkpoint_json(&self) -> String {
+        serde_json::to_string_pretty(&NacCheckpoint {
+            format: CHECKPOINT_FORMAT.into(),
+            model: self.model.clone(),
+            params: self.params,
+            state: self.state.clone(),
+        })
+        .expect("checkpoints serialise")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand_distr::{Distribution, StandardNormal};
+
+    /// A one-step linear-Gaussian problem: context x ~ N(0, diag(s²)), action
+    /// u ~ N(θ·x, σ²), return R = −(u − k·x)². Then J(θ) = −(θ − k)ᵀΣ(θ − k) − σ²,
+    /// ∇J = −2Σ(θ − k), F = Σ/σ², so F⁻¹∇J = −2σ²(θ − k) in closed form.
+    #[test]
+    fn the_step_is_the_inverse_fisher_times_the_gradient() {
+        let scales = [1.0, 0.5, 2.0];
+        let theta = [0.3, -0.2, 0.1];
+        let k = [1.0, 0.4, -0.5];
+        let sigma = 0.5;
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut normal = || -> f64 { StandardNormal.sample(&mut rng) };
+        let (mut scores, mut returns) = (Vec::new(), Vec::new());
+        for _ in 0..200_000 {
+            let x: Vec<f64> = scales.iter().map(|s| s * normal()).collect();
+            let mean: f64 = (0..3).map(|i| theta[i] * x[i]).sum();
+            let u = mean + sigma * normal();
+            let target: f64 = (0..3).map(|i| k[i] * x[i]).sum();
+            // ψ = (u − θ·x)·x/σ².
+            scores.push(DVector::from_fn(3, |i, _| {
+                (u - mean) * x[i] / (sigma * sigma)
+            }));
+            returns.push(-(u - target).powi(2));
+        }
+        let (w, j) = episodic_natural_gradient(&scores, &returns).unwrap();
+        for i in 0..3 {
+            let exact = -2.0 * sigma * sigma * (theta[i] - k[i]);
+            assert!(
+                (w[i] - exact).abs() < 0.02 * exact.abs().max(0.1),
+                "w[{i}] = {} against F⁻¹∇J = {exact}",
+                w[i]
+            );
+        }
+        // J = −Σ s_i²(θ_i − k_i)² − σ².
+        let exact_j: f64 = -(0..3)
+            .map(|i| (scales[i] * (theta[i] - k[i])).powi(2))
+            .sum::<f64>()
+            - sigma * sigma;
+        assert!(
+            (j - exact_j).abs() < 0.02 * exact_j.abs(),
+            "J {j} vs {exact_j}"
+        );
+    }
+
+    #[test]
+    fn too_small_a_batch_determines_nothing() {
+        let scores = vec![DVector::from_element(3, 1.0); 3];
+        assert!(episodic_natural_gradient(&scores, &[1.0, 2.0, 3.0]).is_none());
+        assert!(episodic_natural_gradient(&[], &[]).is_none());
+    }
+
+    #[test]
+    fn bad_settings_are_refused_by_name() {
+        for (bad, name) in [
+            (
+                NacParams {
+                    batch: 5,
+                    ..NacParams::default()
+                },
+                "nac.batch",
+            ),
+            (
+                NacParams {
+                    kl_step: 0.0,
+                    ..NacParams::default()
+                },
+                "nac.kl_step",
+            ),
+            (
+                NacParams {
+                    episode_s: 11.0,
+                    ..NacParams::default()
+                },
+                "nac.episode_s",
+            ),
+        ] {
+            let e = bad.validate().unwrap_err().to_string();
+            assert!(e.contains(name), "{e}");
+        }
+    }
+}

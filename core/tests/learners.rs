@@ -1,0 +1,205 @@
+//! The learner interface: every learner is deterministic under its seed whatever the thread
+//! count, and a run saved and resumed equals an uninterrupted one, bit for bit.
+
+use cpg_biped_core::learner::cma_es::{CmaEs, CmaEsParams, Objective, SearchSpace};
+use cpg_biped_core::learner::natural_ac::{NacParams, NaturalActorCritic};
+use cpg_biped_core::learner::{
+    from_checkpoint_json, ActorCritic, CurveRow, Learner, LearnerParams,
+};
+use cpg_biped_core::{ModelParams, ThetaPreset};
+
+/// Short walks, so that each learner's few iterations take well under a second.
+fn cma_es(seed: u64) -> CmaEs {
+    let params = CmaEsParams {
+        population: 6,
+        trials: 2,
+        episode_s: 1.0,
+        check_trials: 3,
+        check_s: 1.0,
+        ..CmaEsParams::default()
+    };
+    CmaEs::new(
+        ModelParams::default(),
+        params,
+        &ThetaPreset::Zero.theta(0.0),
+        seed,
+    )
+    .unwrap()
+}
+
+fn nac(seed: u64) -> NaturalActorCritic {
+    let params = NacParams {
+        batch: 12,
+        episode_s: 1.0,
+        check_trials: 3,
+        ..NacParams::default()
+    };
+    NaturalActorCritic::new(
+        ModelParams::default(),
+        params,
+        &ThetaPreset::Ht.theta(0.0),
+        seed,
+    )
+    .unwrap()
+}
+
+fn actor_critic(seed: u64) -> ActorCritic {
+    let params = LearnerParams {
+        episode_s: 0.5,
+        ..LearnerParams::default()
+    };
+    ActorCritic::new(
+        ModelParams::default(),
+        params,
+        ThetaPreset::Ht.theta(0.02),
+        seed,
+    )
+    .unwrap()
+}
+
+/// A learner made from its seed.
+type MakeLearner = fn(u64) -> Box<dyn Learner>;
+
+fn rows(learner: &mut dyn Learner, n: usize) -> Vec<CurveRow> {
+    (0..n).map(|_| learner.iterate().unwrap()).collect()
+}
+
+fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+#[test]
+fn the_same_seed_gives_the_same_run_with_one_and_two_threads() {
+    let makers: [(&str, MakeLearner); 2] = [
+        ("cma-es", |s| Box::new(cma_es(s))),
+        ("nac", |s| Box::new(nac(s))),
+    ];
+    for (name, make) in makers {
+        let one = in_pool(1, || {
+            let mut l = make(5);
+            (rows(l.as_mut(), 4), l.checkpoint_json())
+        });
+        let two = in_pool(2, || {
+            let mut l = make(5);
+            (rows(l.as_mut(), 4), l.checkpoint_json())
+        });
+        assert_eq!(one, two, "{name}");
+        // A different seed is a different run.
+        let mut other = make(6);
+        assert_ne!(rows(other.as_mut(), 4), one.0, "{name}");
+    }
+}
+
+#[test]
+fn a_resumed_run_equals_an_uninterrupted_one() {
+    let makers: [(&str, MakeLearner); 3] = [
+        ("cma-es", |s| Box::new(cma_es(s))),
+        ("nac", |s| Box::new(nac(s))),
+        ("actor-critic", |s| Box::new(actor_critic(s))),
+    ];
+    for (name, make) in makers {
+        let mut whole = make(9);
+        let all = rows(whole.as_mut(), 6);
+        let mut first = make(9);
+        let mut resumed_rows = rows(first.as_mut(), 3);
+        // "Killed" here: only the checkpoint's JSON survives.
+        let text = first.checkpoint_json();
+        drop(first);
+        let mut resumed = from_checkpoint_json(&text).unwrap();
+        assert_eq!(resumed.name(), whole.name());
+        resumed_rows.extend(rows(resumed.as_mut(), 3));
+        assert_eq!(resumed_rows, all, "{name}");
+        assert_eq!(resumed.checkpoint_json(), whole.checkpoint_json(), "{name}");
+        assert_eq!(resumed.episodes(), whole.episodes());
+        assert!(whole.simulated_s() > 0.0);
+    }
+}
+
+#[test]
+fn every_walk_counts_as_an_episode() {
+    let mut l = cma_es(2);
+    let mut episodes = 0;
+    for _ in 0..5 {
+        let CurveRow::Iteration(r) = l.iterate().unwrap() else {
+            panic!("CMA-ES reports iterations")
+        };
+        let checked = r.check.map_or(0, |[_, n]| n as u64);
+        episodes += 6 * 2 + checked;
+        assert_eq!(r.episode, episodes);
+        assert_eq!(l.episodes(), episodes);
+        assert!(r.simulated_s <= episodes as f64 * 1.0 + 1e-9);
+    }
+}
+
+#[test]
+fn the_cpg_search_changes_the_model_it_recommends() {
+    let params = CmaEsParams {
+        population: 6,
+        trials: 1,
+        episode_s: 0.5,
+        check_trials: 1,
+        check_s: 0.5,
+        search: SearchSpace::FeedbackAndCpg,
+        objective: Objective::Speed,
+        ..CmaEsParams::default()
+    };
+    let model = ModelParams::default();
+    let mut l = CmaEs::new(model.clone(), params, &ThetaPreset::Ht.theta(0.0), 1).unwrap();
+    assert_eq!(l.state().optimizer.mean.len(), 18);
+    l.iterate().unwrap();
+    let r = l.recommended();
+    assert_ne!(r.model.oscillator.u0, model.oscillator.u0);
+    assert_ne!(r.model.torque, model.torque);
+    // The feedback search keeps the model.
+    let mut plain = cma_es(1);
+    plain.iterate().unwrap();
+    assert_eq!(plain.recommended().model, model);
+    assert_eq!(plain.recommended().theta.variance(), 0.01);
+}
+
+/// A check walk of `check_s` counts one episode per `episode_s` it starts, and a run whose
+/// checks keep failing starts again from its first mean.
+#[test]
+fn long_checks_count_their_episodes_and_failed_checks_restart_the_search() {
+    let params = CmaEsParams {
+        population: 4,
+        trials: 1,
+        episode_s: 0.3,
+        check_trials: 2,
+        check_s: 3.0,
+        // So noisy that θ_HT's 3 s check walks fall.
+        check_variance: 4.0,
+        restart_after_failed_checks: 1,
+        ..CmaEsParams::default()
+    };
+    // θ_HT walks its 0.3 s walks at once, so every generation checks it on 3 s walks.
+    let mut l = CmaEs::new(
+        ModelParams::default(),
+        params,
+        &ThetaPreset::Ht.theta(0.0),
+        4,
+    )
+    .unwrap();
+    let mut episodes = 0;
+    for _ in 0..4 {
+        let before = l.state().restarts;
+        let CurveRow::Iteration(r) = l.iterate().unwrap() else {
+            panic!("CMA-ES reports iterations")
+        };
+        let [passed, of] = r.check.expect("θ_HT's candidates walk 0.3 s");
+        assert_eq!(of, 2);
+        // Each check walk counts ⌈t / 0.3 s⌉ episodes: at least 1, at most 10.
+        let counted = r.episode - episodes - 4;
+        assert!((2..=20).contains(&counted), "{counted}");
+        assert!(passed < of, "a check at θ9 = 4 passed");
+        episodes = r.episode;
+        assert_eq!(l.state().restarts, before + 1);
+        assert_eq!(l.state().optimizer.sigma, params.sigma0);
+        assert_eq!(l.state().optimizer.mean.as_slice(), &l.state().start[..]);
+        assert!(!l.finished());
+    }
+}
