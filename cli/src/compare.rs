@@ -414,6 +414,16 @@ fn write_results(dir: &Path, task: Task, results: &[RunResult], trials: u32) -> 
     write_atomic(&dir.join("along.csv"), along.as_bytes())
 }
 
+/// The median of sorted, non-empty `v`.
+fn median(v: &[f64]) -> f64 {
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    }
+}
+
 /// Median and range of `v`, as `median (min–max)`.
 fn median_range(v: &mut [f64], digits: usize) -> String {
     if v.is_empty() {
@@ -421,11 +431,7 @@ fn median_range(v: &mut [f64], digits: usize) -> String {
     }
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    let median = if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        (v[n / 2 - 1] + v[n / 2]) / 2.0
-    };
+    let median = median(v);
     format!(
         "{median:.digits$} ({:.digits$}–{:.digits$})",
         v[0],
@@ -534,13 +540,7 @@ fn plot(path: &Path, args: &CompareArgs, results: &[RunResult]) -> Result<(), St
                     continue; // only milestones that every seed reached
                 }
                 v.sort_by(f64::total_cmp);
-                let n = v.len();
-                let median = if n % 2 == 1 {
-                    v[n / 2]
-                } else {
-                    (v[n / 2 - 1] + v[n / 2]) / 2.0
-                };
-                band.push((e as f64, v[0], median, v[n - 1]));
+                band.push((e as f64, v[0], median(&v), v[v.len() - 1]));
             }
             let color = Palette99::pick(i).to_rgba();
             let mut area: Vec<(f64, f64)> = band.iter().map(|b| (b.0, b.3)).collect();

@@ -1192,7 +1192,7 @@ fn train_runs_the_new_learners_and_best_json_carries_its_test_variance() {
         ),
         (
             "nac",
-            r#"{"nac": {"batch": 10, "episode_s": 2.0, "check_trials": 2}}"#,
+            r#"{"nac": {"batch": 10, "episode_s": 2.0, "check_trials": 2, "check_s": 2.0}}"#,
         ),
     ] {
         let file = dir.join(format!("{name}.json"));

@@ -32,6 +32,7 @@ fn nac(seed: u64) -> NaturalActorCritic {
         batch: 12,
         episode_s: 1.0,
         check_trials: 3,
+        check_s: 1.0,
         ..NacParams::default()
     };
     NaturalActorCritic::new(

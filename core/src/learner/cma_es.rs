@@ -7,7 +7,7 @@
 //! minimises minus the mean walking score. exp and ln come from `libm`, so that native and
 //! wasm runs agree bit for bit.
 
-use super::{CurveRow, IterationRecord, Learner, Recommendation};
+use super::{check_walks, CurveRow, IterationRecord, Learner, Recommendation};
 use crate::actor::Theta;
 use crate::error::{check_positive, invalid, Error, Result};
 use crate::evaluate::{map_trials, walk, Walk, TEST_VARIANCE};
@@ -429,25 +429,6 @@ impl CmaEs {
         Ok((theta, model))
     }
 
-    /// Walks θ of `genome` with θ9 = `variance` for up to `limit_s` on `count` fresh trials
-    /// of `seed` (walk k on stream k).
-    fn walks(
-        &self,
-        genome: &[f64],
-        variance: f64,
-        seed: u64,
-        count: u64,
-        limit_s: f64,
-    ) -> Result<Vec<Walk>> {
-        let (theta, model) = self.decode(genome, variance)?;
-        let cot = self.params.objective == Objective::CostOfTransport;
-        map_trials(count as u32, |k| {
-            walk(&model, &theta, seed, k as u64, limit_s, cot)
-        })
-        .into_iter()
-        .collect()
-    }
-
     /// A new search from the first mean with σ0 and C = I; the generator, the counts and
     /// the generation number go on.
     fn restart(&mut self) {
@@ -460,11 +441,6 @@ impl CmaEs {
         o.path_c = DVector::zeros(n);
         self.state.failed_checks = 0;
         self.state.restarts += 1;
-    }
-
-    /// Episodes of `episode_s` a walk started: ⌈walk time / episode_s⌉, at least 1.
-    fn episodes_of(&self, w: &Walk) -> u64 {
-        ((w.walk_time_s / self.params.episode_s).ceil() as u64).max(1)
     }
 
     /// A walk's score (higher is better): walking time, plus in a walk that did not fall
@@ -570,17 +546,19 @@ impl Learner for CmaEs {
         let mut check = None;
         if walked_all[best] {
             let mean: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
-            let walks = self.walks(
-                &mean,
-                self.params.check_variance,
+            let (theta, model) = self.decode(&mean, self.params.check_variance)?;
+            let p = &self.params;
+            let outcome = check_walks(
+                &model,
+                &theta,
                 check_seed,
-                self.params.check_trials as u64,
-                self.params.check_s,
+                p.check_trials,
+                p.check_s,
+                p.episode_s,
             )?;
-            let successes = walks.iter().filter(|w| w.walked()).count() as u32;
-            self.state.episodes += walks.iter().map(|w| self.episodes_of(w)).sum::<u64>();
-            self.state.simulated_s += walks.iter().map(|w| w.walk_time_s).sum::<f64>();
-            if successes == self.params.check_trials {
+            self.state.episodes += outcome.episodes;
+            self.state.simulated_s += outcome.simulated_s;
+            if outcome.passed() {
                 self.state.passed = Some(mean);
                 self.state.failed_checks = 0;
             } else {
@@ -590,7 +568,7 @@ impl Learner for CmaEs {
                     self.restart();
                 }
             }
-            check = Some([successes, self.params.check_trials]);
+            check = Some([outcome.successes, outcome.trials]);
         }
         Ok(CurveRow::Iteration(IterationRecord {
             iteration: self.state.optimizer.generation,

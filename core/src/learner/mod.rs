@@ -22,6 +22,7 @@ pub use actor_critic::*;
 
 use crate::actor::Theta;
 use crate::error::{Error, Result};
+use crate::evaluate::{map_trials, walk, Walk};
 use crate::params::ModelParams;
 use serde::{Deserialize, Serialize};
 
@@ -93,6 +94,51 @@ pub trait Learner: Send {
             format!("the {} learner has no critic to reset", self.name()),
         ))
     }
+}
+
+/// What a learner's check of its θ found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckOutcome {
+    /// Walks that walked the whole check at the least walking speed.
+    pub successes: u32,
+    pub trials: u32,
+    /// Episodes of `episode_s` the walks started: ⌈walk time / episode_s⌉ each, at least 1
+    /// (a 100 s check walk is ten episodes of 10 s, one continuing the other).
+    pub episodes: u64,
+    /// Seconds walked.
+    pub simulated_s: f64,
+}
+
+impl CheckOutcome {
+    pub fn passed(&self) -> bool {
+        self.successes == self.trials
+    }
+}
+
+/// `trials` fresh walks of θ of up to `limit_s` on `seed`'s streams, counted in episodes of
+/// `episode_s`.
+pub fn check_walks(
+    model: &ModelParams,
+    theta: &Theta,
+    seed: u64,
+    trials: u32,
+    limit_s: f64,
+    episode_s: f64,
+) -> Result<CheckOutcome> {
+    let walks: Vec<Walk> = map_trials(trials, |k| {
+        walk(model, theta, seed, k as u64, limit_s, false)
+    })
+    .into_iter()
+    .collect::<Result<_>>()?;
+    Ok(CheckOutcome {
+        successes: walks.iter().filter(|w| w.walked()).count() as u32,
+        trials,
+        episodes: walks
+            .iter()
+            .map(|w| ((w.walk_time_s / episode_s).ceil() as u64).max(1))
+            .sum(),
+        simulated_s: walks.iter().map(|w| w.walk_time_s).sum(),
+    })
 }
 
 /// The learner a checkpoint of any learner describes; the error says what is wrong.

@@ -12,10 +12,10 @@
 //! θ ← θ + η·w with η = √(2κ / wᵀF̂w), F̂ = mean Ψ_iΨ_iᵀ: a step of about κ in KL divergence
 //! (a choice; Peters & Schaal use a fixed rate).
 
-use super::{CurveRow, IterationRecord, Learner, Recommendation};
+use super::{check_walks, CurveRow, IterationRecord, Learner, Recommendation};
 use crate::actor::{score_function, Theta};
 use crate::error::{check_positive, invalid, Error, Result};
-use crate::evaluate::{map_trials, trial_start, walk, Walk, TEST_VARIANCE};
+use crate::evaluate::{map_trials, trial_start, Walk, TEST_VARIANCE};
 use crate::params::ModelParams;
 use crate::sim::Control;
 use nalgebra::{DMatrix, DVector};
@@ -45,8 +45,11 @@ pub struct NacParams {
     /// θ9 the recommended θ is meant to be tested with.
     pub test_variance: f64,
     /// Walks of the check, on fresh seeds, at `variance`; it passes when all walk
-    /// `episode_s` at the least walking speed. Checked after updates whose whole batch did.
+    /// `check_s` at the least walking speed. Checked after updates whose whole batch walked
+    /// `episode_s` so.
     pub check_trials: u32,
+    /// Length of a check walk, s; each `episode_s` of it counts as an episode (as CMA-ES's).
+    pub check_s: f64,
 }
 
 impl Default for NacParams {
@@ -57,7 +60,8 @@ impl Default for NacParams {
             variance: 0.5,
             kl_step: 20.0,
             test_variance: TEST_VARIANCE,
-            check_trials: 20,
+            check_trials: 4,
+            check_s: 100.0,
         }
     }
 }
@@ -80,6 +84,7 @@ impl NacParams {
         if self.check_trials == 0 {
             return Err(invalid("nac.check_trials", "must be at least 1"));
         }
+        check_positive("nac.check_s", self.check_s)?;
         Ok(())
     }
 }
@@ -284,26 +289,25 @@ impl Learner for NaturalActorCritic {
         self.state.updates += 1;
         let mut check = None;
         if batch.iter().all(|e| e.walked) {
-            let trials = self.params.check_trials;
-            let walks: Vec<_> = map_trials(trials, |k| {
-                walk(
-                    &self.model,
-                    &self.state.theta,
-                    check_seed,
-                    k as u64,
-                    self.params.episode_s,
-                    false,
-                )
-            })
-            .into_iter()
-            .collect::<Result<_>>()?;
-            let successes = walks.iter().filter(|w| w.walked()).count() as u32;
-            self.state.episodes += walks.len() as u64;
-            self.state.simulated_s += walks.iter().map(|w| w.walk_time_s).sum::<f64>();
-            if successes == trials {
+            let p = &self.params;
+            let theta = Theta::new(
+                self.state.theta.0[..8].try_into().expect("eight"),
+                p.variance,
+            );
+            let outcome = check_walks(
+                &self.model,
+                &theta,
+                check_seed,
+                p.check_trials,
+                p.check_s,
+                p.episode_s,
+            )?;
+            self.state.episodes += outcome.episodes;
+            self.state.simulated_s += outcome.simulated_s;
+            if outcome.passed() {
                 self.state.passed = Some(self.state.theta.0[..8].try_into().expect("eight"));
             }
-            check = Some([successes, trials]);
+            check = Some([outcome.successes, outcome.trials]);
         }
         Ok(CurveRow::Iteration(IterationRecord {
             iteration: self.state.updates,
@@ -324,7 +328,7 @@ impl Learner for NaturalActorCritic {
                 w,
                 format!(
                     "θ that walked {} s in {} of {} fresh trials",
-                    self.params.episode_s, self.params.check_trials, self.params.check_trials
+                    self.params.check_s, self.params.check_trials, self.params.check_trials
                 ),
             ),
             None => (
