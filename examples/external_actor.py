@@ -2,7 +2,7 @@
 """Drive cpg_biped.fmu as an external actor with fmpy's FMU2Slave.
 
 Every 0.01 s: read omega_1..8, compute the paper's policy mean mu(theta, omega) of eq. (19)
-(with Taga's sign of theta_5, MODEL.md section 6), write it to u_1..u_6. With
+(with Taga's sign of theta_5, docs/model.md §6), write it to u_1..u_6. With
 actor_enabled = false the FMU is the bare CPG-coupled system and this script is the actor.
 
     python examples/external_actor.py cpg_biped.fmu            # theta_HT, 20 s

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The average cost per step α and the mean steps to failure along the straight line from
-# θ_A to θ_B (docs/results.md §3.6): gradient_check without finite differences at each point.
+# θ_A to θ_B (docs/ablations.md §5.4): gradient_check without finite differences at each point.
 # Usage: bash scripts/cost_line.sh "A1 .. A8" "B1 .. B8" [VARIANCE=0.01] [EPISODES=400] [SLOPE=0] [POINTS=5]
 set -euo pipefail
 cd "$(dirname "$0")/.."

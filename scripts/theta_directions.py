@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Which directions in θ climb the 5.7° up-slope in this model? (docs/results.md §2)
+"""Which directions in θ climb the 5.7° up-slope in this model? (docs/ablations.md §3.5)
 
     python3 scripts/theta_directions.py line THETA_A THETA_B T1,T2,... [EVALUATE_ARGS...]
     python3 scripts/theta_directions.py grid THETA I,J V1,V2,... [EVALUATE_ARGS...]

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Does the rounding of a printed θ explain its Table 1/2 counts? (docs/results.md §2)
+"""Does the rounding of a printed θ explain its Table 1/2 counts? (docs/ablations.md §2.4)
 
     python3 scripts/theta_rounding.py NAME THETA DRAWS [EVALUATE_ARGS...]
 

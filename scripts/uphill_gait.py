@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""How a walker meets the 5.7° up-slope, stride by stride (docs/results.md §2).
+"""How a walker meets the 5.7° up-slope, stride by stride (docs/ablations.md §1.6).
 
     python3 scripts/uphill_gait.py THETA TRIALS [SIMULATE_ARGS...]
 
 TRIALS stochastic test trials of THETA (a preset or θ1..θ8; θ9 = 0.01, ±0.02 rad starts,
 `cpg-biped simulate --perturb --seed 1..TRIALS`, 20 s, to the fall) on level ground, on
-MODEL.md's height-profile slope starting 3 m ahead of the hip, and on the incline (`--incline`,
+docs/model.md's height-profile slope starting 3 m ahead of the hip, and on the incline (`--incline`,
 gravity tilted). For every right-foot stride on the slope (the hip 0.5 m past its start, or
 after 3 s on level ground and the incline), the last two before a fall left out: the speed
 along the ground, the stride's period and length along the ground, and the front (right)

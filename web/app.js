@@ -27,7 +27,7 @@
   let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
   let walker = null;
   // slopeStart (m of x) and fallHeight (m), set from the core's defaults once the wasm is
-  // loaded (restoreSettings); fallThighAngle (rad) is null while off, as in MODEL.md.
+  // loaded (restoreSettings); fallThighAngle (rad) is null while off, as in docs/model.md §8.
   let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], fallHeight: null, fallThighAngle: null, preset: "ht", learner: "default" };
   let playing = false;
   let lastFrame = 0;
@@ -390,8 +390,8 @@
   }
 
   // ---------- the walker ----------
-  /** Leg offsets (right, left; rad) of the chosen initial posture: MODEL.md's, turned as
-   * calibrated in docs/results.md §2 (the values come from the core), or the custom ones. */
+  /** Leg offsets (right, left; rad) of the chosen initial posture: docs/model.md's, turned as
+   * calibrated in docs/results.md §2.2 (the values come from the core), or the custom ones. */
   function legOffsets() {
     if (settings.posture === "turned") return wasm_bindgen.calibratedLegOffsets();
     return settings.posture === "custom" ? Float64Array.from(settings.legOffsets) : new Float64Array(2);
@@ -797,11 +797,11 @@
       // A file with an incline but no angles_from was saved before that choice: slope normal.
       const posture = json.posture ?? settings.posture, incline = json.incline ?? settings.incline;
       const anglesFrom = json.angles_from ?? (json.incline === undefined ? settings.anglesFrom : "slope-normal");
-      // A file with a slope but no slope_start was saved before that choice: MODEL.md's start.
+      // A file with a slope but no slope_start was saved before that choice: docs/model.md's start.
       const slopeStart = json.slope_start ?? (json.slope === undefined ? settings.slopeStart : wasm_bindgen.defaultSlopeStart());
       if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
       if (!Number.isFinite(slopeStart)) throw new Error(`slope_start must be a number of metres, got ${JSON.stringify(slopeStart)}`);
-      // A file with u0 but no fall_height was saved before that choice: MODEL.md's height.
+      // A file with u0 but no fall_height was saved before that choice: docs/model.md's height.
       const fallHeight = json.fall_height ?? (json.u0 === undefined ? settings.fallHeight : wasm_bindgen.defaultFallHeight());
       const fallProblem = fallHeightError(fallHeight, "fall_height");
       if (fallProblem) throw new Error(fallProblem);

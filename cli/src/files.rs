@@ -159,7 +159,7 @@ fn value_test_variance(text: &str) -> Option<Result<f64, String>> {
 const PAGE_THETA_FORMAT: &str = "cpg-biped-theta";
 
 /// θ and the model of a page θ file: θ1..θ9 and the model choices that are not the
-/// terrain's (a test's own). A member an older page did not write is MODEL.md's; the others
+/// terrain's (a test's own). A member an older page did not write is docs/model.md's; the others
 /// (slope, the posture's name, ...) are the page's own. Errors name the member.
 fn read_page_theta(value: serde_json::Value) -> Result<ThetaFile, String> {
     // A member, or `None` if it is missing or null.

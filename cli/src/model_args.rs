@@ -9,27 +9,27 @@ use cpg_biped_core::{KneeStop, ModelParams};
 /// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S --fall-height H [--fall-thigh-angle A]`.
 #[derive(Args, Debug, Clone, Copy)]
 pub struct ModelArgs {
-    /// Tonic drive u0 of the oscillators, the gait's speed parameter (MODEL.md section 4).
+    /// Tonic drive u0 of the oscillators, the gait's speed parameter (docs/model.md §4).
     #[arg(long, default_value_t = OscillatorParams::default().u0, allow_negative_numbers = true)]
     pub u0: f64,
     /// Turn the initial posture's right (front) and left (rear) legs by DR,DL rad, each leg
-    /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2).
+    /// straight, the hip moved to keep the lower ankle's clearance (docs/results.md §2.2).
     #[arg(long, value_name = "DR,DL", value_parser = parse_leg_offsets, allow_hyphen_values = true)]
     pub leg_offsets: Option<[f64; 2]>,
-    /// RK4 step, s; must divide the 0.01 s control interval (MODEL.md section 7).
+    /// RK4 step, s; must divide the 0.01 s control interval (docs/model.md §7).
     #[arg(long, default_value_t = TimingParams::default().dt, allow_negative_numbers = true)]
     pub dt: f64,
-    /// Knee stop variant: smooth or as-printed (MODEL.md section 2; as-printed needs
+    /// Knee stop variant: smooth or as-printed (docs/model.md §2; as-printed needs
     /// `--dt 1e-5`).
     #[arg(long, default_value_t = PassiveParams::default().knee_stop)]
     pub knee_stop: KneeStop,
-    /// A fall: the hip below this height above the terrain, m (MODEL.md section 8).
+    /// A fall: the hip below this height above the terrain, m (docs/model.md §8).
     #[arg(long, value_name = "M", default_value_t = FallParams::default().min_hip_height, allow_negative_numbers = true)]
     pub fall_height: f64,
     /// A fall also: either thigh turned further than this from the vertical, rad (off by
-    /// default, as in MODEL.md section 8). π/2 is a horizontal thigh; walking thighs reach
+    /// default, as in docs/model.md §8). π/2 is a horizontal thigh; walking thighs reach
     /// 1.1–1.33 rad. It stops counting legs that windmill round a held-up hip as walking
-    /// (docs/results.md §3.21).
+    /// (docs/ablations.md §5.13).
     #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
     pub fall_thigh_angle: Option<f64>,
 }
@@ -68,7 +68,7 @@ impl ModelArgs {
     }
 
     /// Adds these options to a JSON result object: `u0`, `leg_offsets_rad` (null for
-    /// MODEL.md's posture), `dt_s`, `knee_stop`, `fall_height_m` and `fall_thigh_angle_rad`
+    /// Taga's posture), `dt_s`, `knee_stop`, `fall_height_m` and `fall_thigh_angle_rad`
     /// (null when off).
     pub fn add_to_json(&self, result: &mut serde_json::Value) {
         if let Some(members) = result.as_object_mut() {

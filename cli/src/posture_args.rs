@@ -7,7 +7,7 @@ use cpg_biped_core::ModelParams;
 const FIELDS: [&str; 2] = ["DR (right leg)", "DL (left leg)"];
 
 /// `--leg-offsets DR,DL`: rad added to the right (front) and left (rear) leg angles of
-/// MODEL.md's initial posture, each leg straight; the hip moves so that the lower ankle
+/// Taga's initial posture, each leg straight; the hip moves so that the lower ankle
 /// keeps its clearance above the ground (`PostureParams::with_leg_offsets`).
 pub fn parse_leg_offsets(text: &str) -> Result<[f64; 2], String> {
     let values: Vec<&str> = text.split(',').collect();

@@ -22,7 +22,7 @@ pub struct TerrainArgs {
     #[arg(long, default_value_t = DEFAULT_SLOPE_START_X, allow_negative_numbers = true)]
     pub slope_start: f64,
     /// Make the slope by tilting gravity instead: the robot starts on it and its joint angles
-    /// are measured from the slope's normal (docs/results.md §2).
+    /// are measured from the slope's normal (docs/ablations.md §1.2).
     #[arg(long, conflicts_with = "slope_start")]
     pub incline: bool,
     /// On an incline, what the angles the model reads (the CPG's feedback, the hip's passive

@@ -457,8 +457,8 @@ fn corrupt_or_truncated_checkpoint_is_refused_and_kept() {
 
 #[test]
 fn leg_offsets_move_the_initial_posture() {
-    // θ_RL^flat walks from a start with the legs turned forward (docs/results.md §2) far more
-    // often than from MODEL.md's posture.
+    // θ_RL^flat walks from a start with the legs turned forward (docs/results.md §2.2) far more
+    // often than from Taga's posture.
     let successes = |extra: &[&str]| {
         let args = [
             &["evaluate", "--theta", "rl-flat", "--trials", "20", "--json"],
@@ -471,7 +471,7 @@ fn leg_offsets_move_the_initial_posture() {
     let (taga, turned) = (successes(&[]), successes(&["--leg-offsets=-0.08,-0.04"]));
     assert!(turned >= taga + 6, "{taga} -> {turned}");
     // The posture itself: the first CSV row has the turned legs and the hip lowered so the
-    // lower ankle (now the left one) keeps the right ankle's clearance of MODEL.md's posture.
+    // lower ankle (now the left one) keeps the right ankle's clearance of Taga's posture.
     let dir = scratch("legs");
     let row = |extra: &[&str], name: &str| {
         let csv = dir.join(name);
@@ -783,7 +783,7 @@ fn evaluate_table_is_the_test_tasks_beside_the_papers_counts() {
 }
 
 /// `--u0` reaches the test task and the learner's model: θ_RL^flat climbs the 2.9° slope far
-/// more often with the faster gait of u0 = 6 (docs/results.md §2).
+/// more often with the faster gait of u0 = 6 (docs/ablations.md §3.1).
 #[test]
 fn u0_sets_the_tonic_drive_of_evaluate_and_train() {
     let climb = |u0: &str| {
@@ -1008,7 +1008,7 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
             .status
             .success()
     );
-    // That re-training is in MODEL.md's model: the options it lacks are named.
+    // That re-training is in docs/model.md's model: the options it lacks are named.
     fails_with(
         evaluate(retrain.join("checkpoint.json").to_str().unwrap(), &own),
         "this command's with --u0 5.5, without --fall-thigh-angle and --leg-offsets; give",

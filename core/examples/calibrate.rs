@@ -1,4 +1,4 @@
-//! Grid over the two open test-task choices (MODEL.md section 8): perturbation range and θ9.
+//! Grid over the two open test-task choices (docs/model.md §8): perturbation range and θ9.
 //! Usage: calibrate PERTURB,... VARIANCE,... [SLOPE] [SHAPE: segments (default) | legs]
 //! [KNEE STOP: smooth (default) | as-printed, which runs at dt = 1e-5 s]
 use cpg_biped_core::evaluate::{run_test_task, TestTask};

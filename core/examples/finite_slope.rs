@@ -1,5 +1,5 @@
 //! Tables 1 and 2 on a finite ramp: level ground, a slope from x_s for `L` m of x, then level
-//! again (a reading the paper leaves open; docs/results.md §2).
+//! again (a reading the paper leaves open; docs/ablations.md §1.8).
 //! Usage: finite_slope LENGTHS_M POSTURE(model|turned) [SEED] [SLOPE_START_M]
 use cpg_biped_core::evaluate::{paper_table, run_test_task, TestTask, TEST_VARIANCE};
 use cpg_biped_core::params::CALIBRATED_LEG_OFFSETS;

@@ -12,8 +12,8 @@
 //!   direction and g_MC agree between the two halves of the episodes;
 //! - with `GC_TD=1`: the episodes replayed in order through eq. 14's TD(λ) critic for several
 //!   step sizes, and the actor direction of its last r and of r averaged over the last
-//!   250, 1,000 and 4,000 episodes, against g_MC (the critic averaging of §3.12);
-//! - with `GC_FALL_HEIGHT=H`: a fall at a hip height of H m instead of MODEL.md's 0.7 m.
+//!   250, 1,000 and 4,000 episodes, against g_MC (the critic averaging of docs/ablations.md §5.8);
+//! - with `GC_FALL_HEIGHT=H`: a fall at a hip height of H m instead of docs/model.md's 0.7 m.
 //!
 //! Usage: gradient_check SLOPE_DEG EPISODES H THETA1..THETA9 [CHECKPOINT...] (with several
 //! checkpoints it prints only each critic's cosine with g_MC)

@@ -1,4 +1,4 @@
-//! Diagnostic: which initial leg angles a θ walks from (MODEL.md section 8's posture).
+//! Diagnostic: which initial leg angles a θ walks from (docs/model.md §8's posture).
 //! For right/left leg offsets (dR, dL) on a grid (each leg straight, φ_thigh = φ_shank), runs
 //! `TRIALS` stochastic trials of `LIMIT` s at θ9 = VARIANCE (0: one deterministic run) and
 //! prints the share that walk to the limit. The hip is raised or lowered so that the lower

@@ -1,17 +1,17 @@
-//! Which of MODEL.md's constants do the 5.7° slope cells depend on? (docs/results.md §2)
+//! Which of docs/model.md's constants do the 5.7° slope cells depend on? (docs/ablations.md §3.4)
 //!
 //! Usage: sensitivity SCALE,... TRIALS [turned] [CONSTANT,...]
 //!
-//! Each constant that MODEL.md reads off Taga's re-implementations (masses, passive elements,
+//! Each constant that docs/model.md reads off Taga's re-implementations (masses, passive elements,
 //! ground, oscillator, torque gains; not the lengths, which the 2004 paper prints) is scaled by
 //! each SCALE on its own, and the paper's θ_HT and θ_RL^slope are tested on level ground and on
-//! MODEL.md's 5.7° up-slope: TRIALS trials of 20 s, θ9 = 0.01, ±0.02 rad starts, seed 1, from
-//! MODEL.md's posture or with `turned` from `--leg-offsets=-0.08,-0.04`'s. One line per
+//! docs/model.md's 5.7° up-slope: TRIALS trials of 20 s, θ9 = 0.01, ±0.02 rad starts, seed 1, from
+//! Taga's posture or with `turned` from `--leg-offsets=-0.08,-0.04`'s. One line per
 //! constant and scale: θ_HT flat / up, θ_RL^slope flat / up (paper: 96 / 13, 96 / 41 of 100).
 //!
 //! Usage: sensitivity down SCALE,... TRIALS [turned] [CONSTANT,...]
 //!
-//! The same on MODEL.md's 5.7° down-slope instead (paper: θ_HT 41, θ_RL^slope 98 of 100).
+//! The same on docs/model.md's 5.7° down-slope instead (paper: θ_HT 41, θ_RL^slope 98 of 100).
 //!
 //! Usage: sensitivity tables SCALE,... TRIALS [turned] CONSTANT,...
 //!
@@ -60,7 +60,7 @@ const CONSTANTS: [(&str, Scaler); 23] = [
     ("ankle_extensor", |m, s| m.torque.ankle_extensor *= s),
 ];
 
-/// Successes of `preset` in `trials` test tasks of 20 s on `slope` degrees (MODEL.md section 8).
+/// Successes of `preset` in `trials` test tasks of 20 s on `slope` degrees (docs/model.md §8).
 fn successes(model: &ModelParams, preset: ThetaPreset, slope: f64, trials: u32) -> u32 {
     let mut m = model.clone();
     m.terrain = Terrain::slope(slope);
@@ -136,7 +136,7 @@ fn main() {
         }
         line
     };
-    println!("{:<22} {:>5} {}", "MODEL.md", 1.0, cells(&base));
+    println!("{:<22} {:>5} {}", "as specified", 1.0, cells(&base));
     for (name, scale_it) in CONSTANTS {
         if only.as_ref().is_some_and(|o| !o.contains(&name)) {
             continue;

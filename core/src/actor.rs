@@ -1,5 +1,5 @@
 //! Sensory feedback ω, the feedback pathway I(θ, ω) of eq. (19) and the Gaussian policy of
-//! eq. (20) (MODEL.md section 6).
+//! eq. (20) (docs/model.md §6).
 //!
 //! Angles a_i = φ_i − π/2 (rad, from the vertical); rates in rad/s.
 
@@ -72,7 +72,7 @@ pub fn sensory_feedback(angles: [f64; 4], contact: [bool; 2], shank_rates: [f64;
     ])
 }
 
-/// G(ω) with μ = G(ω)·(θ1..θ8): eq. (19) with Taga's sign of θ5 (MODEL.md section 6).
+/// G(ω) with μ = G(ω)·(θ1..θ8): eq. (19) with Taga's sign of θ5 (docs/model.md §6).
 /// Row k is the flexor input I_(2k−1); the extensor gets the negative.
 #[inline]
 pub fn feedback_matrix(w: &Feedback) -> FeedbackMatrix {
@@ -117,8 +117,8 @@ pub fn policy_mean(theta: &Theta, w: &Feedback) -> [f64; JOINTS] {
     ]
 }
 
-/// Score function ψ = ∂ ln π_θ(u|s)/∂θ of the Gaussian policy N(μ, θ9·I) (MODEL.md
-/// section 10). Requires θ9 > 0.
+/// Score function ψ = ∂ ln π_θ(u|s)/∂θ of the Gaussian policy N(μ, θ9·I) (docs/model.md §10).
+/// Requires θ9 > 0.
 pub fn score_function(
     theta: &Theta,
     w: &Feedback,
@@ -151,7 +151,7 @@ pub fn log_policy(theta: &Theta, w: &Feedback, action: &[f64; JOINTS]) -> f64 {
         .sum()
 }
 
-/// The θ sets of the paper (MODEL.md section 11).
+/// The θ sets of the paper (docs/model.md §11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ThetaPreset {

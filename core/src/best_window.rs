@@ -1,6 +1,6 @@
 //! The best stretch of a learning run: the window of consecutive episodes with the lowest
 //! pooled cost per step (eq. 21 averaged over all their control steps, the average cost the
-//! learner minimises). The last θ of a run is often not its best (docs/results.md §3.8);
+//! learner minimises). The last θ of a run is often not its best (docs/ablations.md §6.1);
 //! this picks one from the training curve alone, without test tasks.
 
 use crate::actor::Theta;

@@ -1,4 +1,4 @@
-//! The planar five-link biped in reduced coordinates (MODEL.md sections 1, 2).
+//! The planar five-link biped in reduced coordinates (docs/model.md §1, §2).
 //!
 //! Generalized coordinates q = (x1, h1, φ2, φ3, φ4, φ5): the hip position in m and the
 //! absolute segment angles in rad, Taga's convention (a segment points along

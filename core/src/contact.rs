@@ -1,4 +1,4 @@
-//! Touch-down-anchored spring-damper ground contact (MODEL.md section 3).
+//! Touch-down-anchored spring-damper ground contact (docs/model.md §3).
 //!
 //! Forces in N, positions in m, velocities in m/s. There is no Coulomb friction and no slip:
 //! while in contact the ankle is tied to its touch-down anchor (x_a0, y_a0).

@@ -1,4 +1,4 @@
-//! The immediate cost of eq. (21) (MODEL.md section 9). Lower is better.
+//! The immediate cost of eq. (21) (docs/model.md §9). Lower is better.
 
 /// c = 0.1·c_h + c'_h + 0.0002·c_s for the hip height `hip_height` and the ankle heights
 /// `ankle_heights` (m, all above the terrain) and the hip's forward velocity `hip_vx` (m/s).

@@ -8,7 +8,7 @@ pub enum Error {
     /// A parameter is out of its domain. `field` is its dotted path, e.g. `body.thigh_mass`.
     #[error("invalid parameter `{field}`: {reason}")]
     InvalidParameter { field: String, reason: String },
-    /// The state became non-finite at model time `time_s` (MODEL.md section 7).
+    /// The state became non-finite at model time `time_s` (docs/model.md §7).
     #[error("the simulation state became non-finite at t = {time_s} s")]
     NonFinite { time_s: f64 },
     /// A snapshot, checkpoint or serialized buffer could not be used.

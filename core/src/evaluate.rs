@@ -1,4 +1,4 @@
-//! The paper's test task (MODEL.md sections 8, 11): from the randomised motionless posture,
+//! The paper's test task (docs/model.md §8, §11): from the randomised motionless posture,
 //! control with the stochastic policy until a fall or a time limit; count successes.
 //!
 //! Trial k draws everything from ChaCha8 seeded with the run's seed on stream k, so the
@@ -272,7 +272,7 @@ pub(crate) fn map_trials<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync + Send) ->
 }
 
 /// Policy variance θ9 of test tasks, calibrated on the paper's level-ground cells
-/// (MODEL.md section 8; docs/results.md).
+/// (docs/model.md §8; docs/results.md).
 pub const TEST_VARIANCE: f64 = 0.01;
 
 /// One of the paper's Tables 1 and 2: θ_HT against a learned θ on three terrains.

@@ -6,7 +6,7 @@
 
 use crate::{Control, ModelParams, Simulation, ThetaPreset};
 
-/// Rows of 12 physical values (MODEL.md section 1) after every 10 control steps.
+/// Rows of 12 physical values (docs/model.md §1) after every 10 control steps.
 pub fn ht_5s_trajectory() -> Vec<[f64; 12]> {
     let mut sim = Simulation::new(ModelParams::default(), 0).expect("default parameters are valid");
     let control = Control::Deterministic(ThetaPreset::Ht.theta(0.0));

@@ -1,7 +1,7 @@
 //! # cpg-biped core
 //!
 //! The CPG-coupled Taga (1991) biped and the CPG-actor-critic of Mori, Nakamura, Sato &
-//! Ishii (AAAI 2004). Equations and constants follow `MODEL.md` (shared with the project);
+//! Ishii (AAAI 2004). Equations and constants follow docs/model.md;
 //! comments cite its sections and the paper's equation numbers.
 //!
 //! Modules are named after what they hold: [`body`] (linkage dynamics), [`contact`]

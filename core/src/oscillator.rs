@@ -1,7 +1,7 @@
-//! The basic CPG: 12 Matsuoka neurons in flexor/extensor pairs (MODEL.md section 4) and
-//! the joint torques of eq. (18) (MODEL.md section 5).
+//! The basic CPG: 12 Matsuoka neurons in flexor/extensor pairs (docs/model.md §4) and
+//! the joint torques of eq. (18) (docs/model.md §5).
 //!
-//! Neuron order (0-based here, 1-based in MODEL.md): pairs (0,1) right hip, (2,3) left hip,
+//! Neuron order (0-based here, 1-based in docs/model.md): pairs (0,1) right hip, (2,3) left hip,
 //! (4,5) right knee, (6,7) left knee, (8,9) right ankle, (10,11) left ankle; even indices
 //! are flexors, odd ones extensors. Time constants in s; outputs are dimensionless.
 
@@ -15,7 +15,7 @@ pub const JOINTS: usize = 6;
 
 pub type NeuronVector = SVector<f64, NEURONS>;
 
-/// Which of the three weights of MODEL.md section 4 a synapse carries.
+/// Which of the three weights of docs/model.md §4 a synapse carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Synapse {
     /// Between the flexor and extensor of one pair.
@@ -26,7 +26,7 @@ pub enum Synapse {
     HipToExtensor,
 }
 
-/// The non-zero entries of W as (to, from, kind), 0-based (MODEL.md section 4).
+/// The non-zero entries of W as (to, from, kind), 0-based (docs/model.md §4).
 pub const TOPOLOGY: [(usize, usize, Synapse); 24] = {
     use Synapse::*;
     [
@@ -71,7 +71,7 @@ pub struct Oscillator {
 }
 
 impl Oscillator {
-    /// Builds W and the time constants of MODEL.md section 4.
+    /// Builds W and the time constants of docs/model.md §4.
     pub fn new(p: &OscillatorParams) -> Self {
         let mut inv_tau = NeuronVector::zeros();
         let mut inv_tau_adapt = NeuronVector::zeros();

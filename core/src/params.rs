@@ -1,4 +1,5 @@
-//! Every constant of MODEL.md as a serde-serialisable field with the spec's default.
+//! Every constant of the model as a serde-serialisable field with its default; docs/model.md §13
+//! lists them all.
 //!
 //! Units are SI throughout: kg, m, s, rad, N, N·m. `validate` rejects non-finite values,
 //! non-positive masses, lengths and time constants, and a `dt` that does not divide the
@@ -9,7 +10,7 @@ use crate::terrain::Terrain;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Masses, lengths and gravity of the five-link biped (MODEL.md section 1).
+/// Masses, lengths and gravity of the five-link biped (docs/model.md §1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BodyParams {
@@ -40,7 +41,7 @@ impl Default for BodyParams {
     }
 }
 
-/// Variant of the knee stop S(Δ) (MODEL.md section 2, a choice).
+/// Variant of the knee stop S(Δ) (docs/model.md §2, a choice).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum KneeStop {
@@ -74,7 +75,7 @@ impl std::str::FromStr for KneeStop {
     }
 }
 
-/// Passive joint elements (MODEL.md section 2).
+/// Passive joint elements (docs/model.md §2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PassiveParams {
@@ -102,7 +103,7 @@ impl Default for PassiveParams {
     }
 }
 
-/// Spring-damper ground contact (MODEL.md section 3).
+/// Spring-damper ground contact (docs/model.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct GroundParams {
@@ -121,7 +122,7 @@ impl Default for GroundParams {
     }
 }
 
-/// The basic CPG: 12 Matsuoka neurons (MODEL.md section 4).
+/// The basic CPG: 12 Matsuoka neurons (docs/model.md §4).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OscillatorParams {
@@ -161,7 +162,7 @@ impl Default for OscillatorParams {
     }
 }
 
-/// Torque gains of eq. (18), N·m per unit neuron output (MODEL.md section 5).
+/// Torque gains of eq. (18), N·m per unit neuron output (docs/model.md §5).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TorqueGains {
@@ -186,7 +187,7 @@ impl Default for TorqueGains {
     }
 }
 
-/// Integration and control timing (MODEL.md sections 6, 7).
+/// Integration and control timing (docs/model.md §6, §7).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TimingParams {
@@ -212,7 +213,7 @@ impl TimingParams {
     }
 }
 
-/// How the initial leg angles are perturbed (MODEL.md section 8, a choice: the paper says
+/// How the initial leg angles are perturbed (docs/model.md §8, a choice: the paper says
 /// only that "the angles of the legs were selected randomly within a small range").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -225,7 +226,7 @@ pub enum PerturbationShape {
     Legs,
 }
 
-/// Initial posture and its random perturbation (MODEL.md section 8).
+/// Initial posture and its random perturbation (docs/model.md §8).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct PostureParams {
@@ -258,10 +259,10 @@ impl Default for PostureParams {
 }
 
 /// The leg offsets (right, left), rad, calibrated on the paper's level-ground cells
-/// (docs/results.md §2): the front leg 0.08 rad and the rear leg 0.04 rad further forward.
+/// (docs/results.md §2.2): the front leg 0.08 rad and the rear leg 0.04 rad further forward.
 pub const CALIBRATED_LEG_OFFSETS: [f64; 2] = [-0.08, -0.04];
 
-/// Largest turn of a leg from MODEL.md's posture that [`PostureParams::with_leg_offsets`]
+/// Largest turn of a leg from Taga's posture that [`PostureParams::with_leg_offsets`]
 /// accepts, rad (either sign).
 pub const MAX_LEG_OFFSET: f64 = 0.5;
 
@@ -279,7 +280,7 @@ pub fn check_leg_offset(field: &str, offset: f64) -> Result<()> {
 
 impl PostureParams {
     /// This posture with the right (front) and left (rear) legs turned by `offsets` rad
-    /// (negative = forward) through [`Self::with_leg_angles`] (docs/results.md §2).
+    /// (negative = forward) through [`Self::with_leg_angles`] (docs/results.md §2.2).
     /// `fields` name the two offsets in errors. Zero offsets return this posture exactly.
     pub fn with_leg_offsets(
         self,
@@ -299,9 +300,9 @@ impl PostureParams {
         ))
     }
 
-    /// The offsets that [`Self::with_leg_offsets`] turns MODEL.md's posture (with this one's
+    /// The offsets that [`Self::with_leg_offsets`] turns Taga's posture (with this one's
     /// perturbation) by to give this posture exactly, as short decimals as still do: [-0.08,
-    /// -0.04], not their differences' -0.07999999999999996; `[0, 0]` for MODEL.md's own.
+    /// -0.04], not their differences' -0.07999999999999996; `[0, 0]` for docs/model.md's own.
     /// `None` if no offsets give it (the hip moved, the legs bent, another body).
     pub fn leg_offsets(&self, body: &BodyParams) -> Option<[f64; 2]> {
         let taga = Self {
@@ -341,15 +342,15 @@ impl PostureParams {
     }
 }
 
-/// Fall detection (MODEL.md section 8).
+/// Fall detection (docs/model.md §8).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct FallParams {
     /// A fall is the hip's height above the terrain dropping below this, m (a choice).
     pub min_hip_height: f64,
     /// If set, a fall is also either thigh turning further than this from the model frame's
-    /// vertical (the slope's normal on an incline), rad. `None`, MODEL.md's fall, counts legs
-    /// that windmill with the hip held up as walking (docs/results.md §3.21).
+    /// vertical (the slope's normal on an incline), rad. `None`, docs/model.md's fall, counts legs
+    /// that windmill with the hip held up as walking (docs/ablations.md §5.13).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_thigh_angle: Option<f64>,
 }

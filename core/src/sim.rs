@@ -1,6 +1,6 @@
 //! The CPG-coupled system (eq. 6): body, ground, passive elements and the basic CPG,
-//! integrated by RK4 at `dt` (MODEL.md section 7) and driven by an actor every control
-//! interval with a zero-order hold (MODEL.md section 6).
+//! integrated by RK4 at `dt` (docs/model.md §7) and driven by an actor every control
+//! interval with a zero-order hold (docs/model.md §6).
 //!
 //! Contract (Gymnasium-like): [`Simulation::reset`] lays the initial posture,
 //! [`Simulation::step`] advances one control interval (0.01 s by default) under a
@@ -37,7 +37,7 @@ const V: usize = 24;
 /// for gait metrics, s (filters the grazes at lift-off; a choice).
 pub const MIN_SWING_TIME_S: f64 = 0.1;
 
-/// How the action u of one control interval is chosen (MODEL.md section 6).
+/// How the action u of one control interval is chosen (docs/model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Control {
     /// u = μ(θ, ω); θ9 is ignored. Taga's controller sampled every interval.
@@ -174,7 +174,7 @@ impl Model {
         })
     }
 
-    /// The initial posture of MODEL.md section 8, perturbed uniformly within
+    /// The initial posture of docs/model.md §8, perturbed uniformly within
     /// ±`posture.perturbation` per segment or per leg (`posture.perturbation_shape`) when
     /// `perturb` is set; neurons zero, at rest.
     pub fn initial_state(&self, perturb: bool, rng: &mut ChaCha8Rng) -> StateVector {
@@ -299,9 +299,9 @@ impl Model {
         (dx, forces, torques)
     }
 
-    /// One classical RK4 step of `dt` with the inputs held (MODEL.md section 7).
+    /// One classical RK4 step of `dt` with the inputs held (docs/model.md §7).
     ///
-    /// The anchors are discrete state, updated between steps only (MODEL.md section 3): a
+    /// The anchors are discrete state, updated between steps only (docs/model.md §3): a
     /// foot in the air at the step's start state gets its anchor moved to its ankle, then
     /// all four stages use the same anchors. Returns which feet touched the ground at the
     /// start state.
@@ -491,7 +491,7 @@ impl Simulation {
         self.state.fall
     }
 
-    /// The feedback ω the actor would observe now (MODEL.md section 6).
+    /// The feedback ω the actor would observe now (docs/model.md §6).
     pub fn feedback(&self) -> Feedback {
         let x = &self.state.x;
         let a = |i: usize| x[i] - self.model.vertical_angle;

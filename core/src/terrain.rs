@@ -1,4 +1,4 @@
-//! Terrain as a height profile y_g(x) (MODEL.md section 3). Heights in m, x in m.
+//! Terrain as a height profile y_g(x) (docs/model.md §3). Heights in m, x in m.
 //!
 //! All heights are in the model frame. On an [`Terrain::Incline`] that frame is turned with
 //! the ground, so the ground is level in it and gravity is tilted instead.
@@ -18,7 +18,7 @@ pub enum Terrain {
     /// Piecewise-linear through `points` (x, y), sorted by x; constant beyond both ends.
     Profile { points: Vec<(f64, f64)> },
     /// The whole world turned by `degrees`, the robot starting on the slope (a reading the
-    /// paper leaves open; docs/results.md §2): y_g = 0 in the model frame, whose x runs up
+    /// paper leaves open; docs/ablations.md §1.2): y_g = 0 in the model frame, whose x runs up
     /// the slope and y along its normal, and gravity is tilted by `degrees` in that frame
     /// ([`Terrain::gravity_direction`]). Segment angles, and so the CPG's feedback and the
     /// hip's passive damping, are measured from the slope's normal, or from gravity's
@@ -30,10 +30,10 @@ pub enum Terrain {
     },
 }
 
-/// On an [`Terrain::Incline`], the "vertical axis" that MODEL.md's angles a_i = φ_i − π/2 are
+/// On an [`Terrain::Incline`], the "vertical axis" that docs/model.md's angles a_i = φ_i − π/2 are
 /// measured from, for the angles the model reads: the CPG's sensory feedback (section 6) and
 /// the hip's passive damping (section 2). Both choices are readings the paper leaves open
-/// (docs/results.md §2).
+/// (docs/ablations.md §1.3).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum InclineVertical {
@@ -45,7 +45,7 @@ pub enum InclineVertical {
     Gravity,
 }
 
-/// Where a slope begins by default, m (MODEL.md section 3, a choice).
+/// Where a slope begins by default, m (docs/model.md §3, a choice).
 pub const DEFAULT_SLOPE_START_X: f64 = 0.5;
 
 impl Terrain {

@@ -15,7 +15,7 @@ fn native_trajectory_matches_the_golden_file() {
         now, golden,
         "the θ_HT trajectory changed; if intended, regenerate with UPDATE_GOLDEN=1"
     );
-    // Sanity: it is a walk (hip x at 5 s from MODEL.md section 11, to 2 cm).
+    // Sanity: it is a walk (hip x at 5 s from docs/model.md §11, to 2 cm).
     let last = ht_5s_trajectory().pop().unwrap();
     assert!((last[0] - 5.974).abs() < 0.02, "x(5 s) = {}", last[0]);
 }

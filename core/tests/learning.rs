@@ -1,4 +1,4 @@
-//! The CPG-actor-critic against its definitions (MODEL.md section 10).
+//! The CPG-actor-critic against its definitions (docs/model.md §10).
 
 use cpg_biped_core::actor::{log_policy, score_function, Feedback, Theta};
 use cpg_biped_core::evaluate::{run_test_task, run_trial, TestTally, TestTask, Trial};
@@ -495,14 +495,14 @@ fn learner_presets_parse_by_name_and_validate() {
         assert_eq!((r.phase, r.theta), (Phase::Critic, start));
     }
     assert!(l.state().critic.norm() > 0.0);
-    // "slow-td" is MODEL.md section 10's learner with other rates: eq. 14's critic read
-    // directly, no averaged or least-squares critic, no extra terms (docs/results.md §3.21).
+    // "slow-td" is docs/model.md §10's learner with other rates: eq. 14's critic read
+    // directly, no averaged or least-squares critic, no extra terms (docs/ablations.md §5.12).
     let slow = LearnerPreset::SlowTd.params();
     let file = r#"{"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":1000,"actor_rate":3e-5}"#;
     assert_eq!(slow, serde_json::from_str::<LearnerParams>(file).unwrap());
     assert!(!slow.lstd_critic && slow.critic_averaging_episodes == 0);
     assert!(!slow.natural_gradient && !slow.value_baseline && slow.fall_penalty == 0.0);
-    // "slow-td-retrain" is the file §3.21's re-trainings read: slow-td with a 4,000-episode
+    // "slow-td-retrain" is the file docs/ablations.md §5.12's re-trainings read: slow-td with a 4,000-episode
     // warm-up, and nothing else changed.
     let retrain = LearnerPreset::SlowTdRetrain.params();
     let file = r#"{"trace_decay":0.99,"critic_rate":0.002,"variance_floor":0.1,"variance_ceiling":0.1,"critic_warmup_episodes":4000,"actor_rate":3e-5}"#;

@@ -1,4 +1,4 @@
-//! Physics of the CPG-coupled biped against MODEL.md (sections 1–9, 11).
+//! Physics of the CPG-coupled biped against docs/model.md (§1–§9, §11).
 
 use cpg_biped_core::params::PostureParams;
 use cpg_biped_core::run::{simulate, RunConfig};
@@ -232,7 +232,7 @@ fn theta_ht_walks_with_the_reference_gait() {
     assert!((period / 1.13 - 1.0).abs() < 0.05, "stride period {period}");
     assert!((speed / 1.31 - 1.0).abs() < 0.05, "speed {speed}");
     assert!(s.strides >= 20);
-    // Average hip height of a walking gait, MODEL.md section 11.
+    // Average hip height of a walking gait, docs/model.md §11.
     assert!(
         (s.mean_hip_height_m - 1.025).abs() < 0.01,
         "{}",
@@ -267,9 +267,9 @@ fn paper_thetas_walk_on_level_ground() {
 }
 
 /// θ1 ≈ −θ2 ≈ −30 feeds each hip about the sum of both thigh angles: the legs windmill round the
-/// hip, which stays up, and MODEL.md's fall (the hip height) never comes. With
+/// hip, which stays up, and docs/model.md's fall (the hip height) never comes. With
 /// `fall.max_thigh_angle` it is a fall within the first swing, and the paper's θ walk on
-/// bit for bit (docs/results.md §3.21).
+/// bit for bit (docs/ablations.md §5.13).
 #[test]
 fn windmilling_legs_fall_only_with_the_thigh_limit() {
     let windmill = Theta::new([-30.0, 29.0, 0.24, 2.15, 0.03, 0.25, 0.08, 4.14], 0.0);
@@ -459,7 +459,7 @@ fn leg_offsets_turn_straight_legs_and_are_bounded_by_name() {
         .unwrap();
     assert_eq!(turned.right_leg_angle, p.posture.right_leg_angle - 0.08);
     assert_eq!(turned.left_leg_angle, p.posture.left_leg_angle - 0.04);
-    // Zero offsets are MODEL.md's posture exactly (the hip height is not recomputed).
+    // Zero offsets are Taga's posture exactly (the hip height is not recomputed).
     let same = p
         .posture
         .with_leg_offsets([0.0; 2], ["right", "left"], &p.body);

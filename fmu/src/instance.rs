@@ -52,7 +52,7 @@ pub struct Settings {
     pub fall_thigh_angle: f64,
 }
 
-/// MODEL.md section 8's fall height, for snapshots saved before `fall_height` existed.
+/// docs/model.md §8's fall height, for snapshots saved before `fall_height` existed.
 fn default_fall_height() -> f64 {
     FallParams::default().min_hip_height
 }
@@ -150,7 +150,7 @@ impl Settings {
         };
         m.timing.dt = self.step_size;
         m.fall.min_hip_height = self.fall_height;
-        // 0 is off (MODEL.md's fall); fmi2SetReal refuses a negative one (its min), `validate` too.
+        // 0 is off (docs/model.md's fall); fmi2SetReal refuses a negative one (its min), `validate` too.
         m.fall.max_thigh_angle = (self.fall_thigh_angle != 0.0).then_some(self.fall_thigh_angle);
         m.passive.knee_stop = match self.knee_stop {
             0 => KneeStop::Smooth,

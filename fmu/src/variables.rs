@@ -57,7 +57,7 @@ pub enum Binding {
     FallThighAngle,
     /// u_1..u_6.
     Input(usize),
-    /// x1, h1, a2..a5 and their rates (MODEL.md section 1).
+    /// x1, h1, a2..a5 and their rates (docs/model.md §1).
     Physical(usize),
     Omega(usize),
     NeuronOutput(usize),
@@ -423,7 +423,7 @@ pub fn variables() -> Vec<Variable> {
             Some(0.0),
             Some("rad"),
             format!(
-                "turn of the initial posture's {which} leg from MODEL.md's, negative = forward; the leg stays straight and the hip keeps the lower ankle's clearance (docs/results.md §2 calibrates {} right, {} left)",
+                "turn of the initial posture's {which} leg from Taga's posture (docs/model.md §8), negative = forward; the leg stays straight and the hip keeps the lower ankle's clearance (docs/results.md §2.2 calibrates {} right, {} left)",
                 CALIBRATED_LEG_OFFSETS[0], CALIBRATED_LEG_OFFSETS[1]
             ),
         );
@@ -469,7 +469,7 @@ pub fn variables() -> Vec<Variable> {
         B::FallThighAngle,
         Some(0.0),
         Some("rad"),
-        "if above 0, the robot has also fallen once a thigh is turned further than this from the vertical, so that legs windmilling round a held-up hip do not count as walking (the CLI's --fall-thigh-angle; 0 = off, MODEL.md's fall; docs/results.md §3.21)",
+        "if above 0, the robot has also fallen once a thigh is turned further than this from the vertical, so that legs windmilling round a held-up hip do not count as walking (the CLI's --fall-thigh-angle; 0 = off, the specified fall; docs/ablations.md §5.13)",
     )
     .min = Some(0.0);
     b.0

@@ -92,7 +92,7 @@ def test_slope_start_moves_the_slope():
 
 
 def test_slope_incline_tilts_gravity_as_the_cli_does():
-    """slope_incline makes the slope by tilted gravity (docs/results.md §2), as `--incline`."""
+    """slope_incline makes the slope by tilted gravity (docs/ablations.md §1.2), as `--incline`."""
     level = simulate_fmu(str(FMU), stop_time=5.0, output=["x1", "h1"])
     flat = simulate_fmu(str(FMU), stop_time=5.0, start_values={"slope_incline": True}, output=["x1", "h1"])
     assert np.array_equal(flat["x1"], level["x1"]) and np.array_equal(flat["h1"], level["h1"])
@@ -149,7 +149,7 @@ def test_fall_height_sets_when_the_robot_has_fallen(capfd):
 
 def test_fall_thigh_angle_counts_windmilling_legs_as_fallen(capfd):
     """fall_thigh_angle is the CLI's --fall-thigh-angle: with θ1 = -θ2 = -30 the legs windmill
-    round the held-up hip, which MODEL.md's fall (0, off) never counts; with π/2 the robot has
+    round the held-up hip, which docs/model.md's fall (0, off) never counts; with π/2 the robot has
     fallen at the CLI's time; a negative angle is refused by fmi2SetReal, naming the variable."""
     windmill = [-30, 29, 0.24, 2.15, 0.03, 0.25, 0.08, 4.14]
     theta = {f"theta_{i + 1}": v for i, v in enumerate(windmill)}

@@ -35,7 +35,7 @@ async function setRange(page, id, value) {
   await page.$eval("#" + id, (el, v) => { el.value = String(v); el.dispatchEvent(new Event("input")); }, value);
 }
 
-/** θ of `preset` with θ9 = 0.01 (the test tasks'), MODEL.md's posture, the height-profile
+/** θ of `preset` with θ9 = 0.01 (the test tasks'), Taga's posture, the height-profile
  * slope of `slope` degrees from 0.5 m: earlier tests on this origin leave their settings in
  * localStorage. */
 async function setUpTest(page, preset, slope = 0) {
@@ -257,11 +257,11 @@ for (const [engine, launched] of Object.entries(engines)) for (const [scheme, ur
     await page.setInputFiles("#load-theta", { name: "older.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, incline: true })) });
     await page.waitForFunction(() => window.cpgBiped.settings().anglesFrom === "slope-normal");
     assert.equal(await page.inputValue("#slope-form"), "incline");
-    // One saved before the slope-start choice, with a slope, had MODEL.md's start.
+    // One saved before the slope-start choice, with a slope, had docs/model.md's start.
     await page.setInputFiles("#load-theta", { name: "oldest.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, slope: 2.9, incline: false })) });
     await page.waitForFunction(() => window.cpgBiped.settings().slopeStart === 0.5);
     assert.equal(await page.inputValue("#slope-start"), "0.5");
-    // One with u0 but saved before the fall-height choice had MODEL.md's 0.7 m.
+    // One with u0 but saved before the fall-height choice had docs/model.md's 0.7 m.
     await page.setInputFiles("#load-theta", { name: "unfallen.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, u0: 5.5, fall_height: 0.8 })) });
     await page.waitForFunction(() => window.cpgBiped.settings().fallHeight === 0.8);
     await page.setInputFiles("#load-theta", { name: "older-fall.json", mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, u0: 5.5 })) });
@@ -317,7 +317,7 @@ test("http: the start posture turns the legs; the test task matches the CLI's", 
   assert.ok(Math.abs(turned[2] - (taga[2] - 0.08)) < 1e-12 && Math.abs(turned[3] - (taga[3] - 0.04)) < 1e-12);
   assert.ok(turned[1] < taga[1] - 0.003, `hip ${taga[1]} -> ${turned[1]}`);
   const turnedCount = await testTask();
-  assert.equal(tagaCount, cli([]), "MODEL.md's posture: page and CLI differ");
+  assert.equal(tagaCount, cli([]), "Taga's posture: page and CLI differ");
   assert.equal(turnedCount, cli(["--leg-offsets=-0.08,-0.04"]), "turned posture: page and CLI differ");
   assert.ok(turnedCount >= tagaCount + 6, `${tagaCount} -> ${turnedCount}`);
   // Offsets of one's own: the CLI's --leg-offsets; a value beyond ±0.5 rad is refused.
@@ -412,7 +412,7 @@ test("http: the slope start moves the slope; the test task matches the CLI's --s
     refused: "", message: /^slope start: enter a position in metres, got ""; it stays 2 m/, linked: /slope_start=2&/,
   });
   assert.ok(near >= far + 10, `θ_HT down 5.7° from 0.5 m ${near}, from 2 m ${far}`);
-  // Later tests on this origin start from level ground and MODEL.md's slope start.
+  // Later tests on this origin start from level ground and docs/model.md's slope start.
   await setNumber(page, "slope-start", 0.5);
   await setRange(page, "slope", 0);
   assert.deepEqual(errors, []);
@@ -429,14 +429,14 @@ test("http: the fall height ends trials where the CLI's --fall-height does", asy
     refused: 0, message: /^fall height: enter a height above 0 m, got "0"; it stays 0.9 m/, linked: /fall_height=0.9$/,
   });
   assert.ok(low >= high + 5, `θ_HT on level ground: ${low} of 20 with a fall below 0.7 m, ${high} below 0.9 m`);
-  // Later tests on this origin keep MODEL.md's fall height.
+  // Later tests on this origin keep docs/model.md's fall height.
   await setNumber(page, "fall-height", 0.7);
   assert.deepEqual(errors, []);
   await page.close();
 });
 
 // The thigh limit (none on opening) reaches the test task, which counts what the CLI's
-// --fall-thigh-angle counts: the windmill θ of docs/results.md §3.21 walks without it and
+// --fall-thigh-angle counts: the windmill θ of docs/ablations.md §5.13 walks without it and
 // falls with it. The link carries it; 0 is refused; an empty field is none again.
 test("http: the thigh limit ends the windmill's trials where the CLI's --fall-thigh-angle does", async () => {
   const { page, errors } = await open(browser.context, server.url);
@@ -590,7 +590,7 @@ test("http: a θ file from the CLI brings its model, or says the page cannot", a
   await load("broken.json", JSON.stringify(steep));
   await page.waitForFunction(() => /broken\.json: model:.*fall\.min_hip_height.*nothing was changed/.test(document.getElementById("error").textContent));
   assert.equal(await page.evaluate(() => window.cpgBiped.settings().theta[0]), 1.25);
-  // Later tests on this origin start from level ground, MODEL.md's posture, u0 and fall.
+  // Later tests on this origin start from level ground, Taga's posture, u0 and fall.
   await setRange(page, "slope", 0);
   await setRange(page, "u0", 5.5);
   await page.selectOption("#posture", "taga");
@@ -688,7 +688,7 @@ test("http: a loaded checkpoint shows its slope and posture, or says the page ca
   assert.equal(await page.inputValue("#slope-form"), "profile");
 
   assert.equal(await page.inputValue("#posture"), "custom");
-  // Later tests on this origin start from level ground and MODEL.md's posture and slope start.
+  // Later tests on this origin start from level ground and Taga's posture and slope start.
   await setRange(page, "slope", 0);
   await setNumber(page, "slope-start", 0.5);
   await page.selectOption("#posture", "taga");

@@ -37,7 +37,7 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 /// angles are read from `angles_from`: `"slope-normal"` or `"gravity"` (`InclineVertical`,
 /// the CLI's `--angles-from`; `"gravity"` needs `incline`);
 /// `leg_offsets` (right, left; rad) turn the legs of the initial posture (`[0, 0]` is
-/// MODEL.md's); a fall is the hip below `fall_height` m above the terrain (the CLI's
+/// docs/model.md's); a fall is the hip below `fall_height` m above the terrain (the CLI's
 /// `--fall-height`), or, unless `fall_thigh_angle` is `null`, a thigh turned further than it
 /// from the vertical, rad (the CLI's `--fall-thigh-angle`).
 #[derive(Serialize, Deserialize)]
@@ -115,8 +115,8 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
 
 /// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain
 /// (level ground as a slope of 0° from the default x = 0.5 m; no general profile) with |slope|
-/// within the slider's 6°; its u0, fall height and thigh limit; a posture with MODEL.md's
-/// legs turned (as `--leg-offsets` does: MODEL.md's own, the calibrated one, or any other);
+/// within the slider's 6°; its u0, fall height and thigh limit; a posture with docs/model.md's
+/// legs turned (as `--leg-offsets` does: docs/model.md's own, the calibrated one, or any other);
 /// every other parameter at its default. `None` for any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
     let (slope_deg, slope_start, incline, angles_from) = match &m.terrain {
@@ -138,7 +138,7 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
     if slope_deg.abs() > 6.0 {
         return None;
     }
-    // The offsets of m's legs from MODEL.md's, as short as still exact: the calibrated
+    // The offsets of m's legs from docs/model.md's, as short as still exact: the calibrated
     // [-0.08, -0.04], not their differences, which differ in the last bit.
     let leg_offsets = m.posture.leg_offsets(&m.body)?;
     let page = PageModel {
@@ -190,13 +190,13 @@ pub fn learner_presets() -> String {
     serde_json::Value::Object(map).to_string()
 }
 
-/// Where MODEL.md's slope begins, m of x (the page's slope start on opening).
+/// Where docs/model.md's slope begins, m of x (the page's slope start on opening).
 #[wasm_bindgen(js_name = defaultSlopeStart)]
 pub fn default_slope_start() -> f64 {
     DEFAULT_SLOPE_START_X
 }
 
-/// MODEL.md's fall height, m (the page's on opening).
+/// docs/model.md's fall height, m (the page's on opening).
 #[wasm_bindgen(js_name = defaultFallHeight)]
 pub fn default_fall_height() -> f64 {
     FallParams::default().min_hip_height

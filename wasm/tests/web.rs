@@ -10,7 +10,7 @@ use wasm_bindgen_test::*;
 
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
 const HT: [f64; 9] = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0];
-/// The page's default model: u0 5.5, level ground, MODEL.md's posture, a fall below 0.7 m.
+/// The page's default model: u0 5.5, level ground, Taga's posture, a fall below 0.7 m.
 const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}"#;
 
 /// The model JSON of a height profile from x = 0.5 m (`incline` false) or an incline read from
@@ -239,7 +239,7 @@ fn a_test_run_in_pieces_counts_as_one_in_a_piece() {
         assert!(calls > 1);
     }
     assert_eq!(whole["trials"], 7);
-    // From MODEL.md's posture θ_RL^flat falls on its first steps in some trials, not all.
+    // From Taga's posture θ_RL^flat falls on its first steps in some trials, not all.
     let successes = whole["successes"].as_u64().unwrap();
     assert!((1..7).contains(&successes), "{whole}");
     let mean = whole["mean_walk_time_s"].as_f64().unwrap();
@@ -297,7 +297,7 @@ fn the_fall_height_sets_when_the_walker_has_fallen() {
     assert_eq!(Some(early.fall_time()), core_fall_time(params, HT, 300));
 }
 
-/// The windmill θ of docs/results.md §3.21 (the legs turning round a held-up hip) stays up
+/// The windmill θ of docs/ablations.md §5.13 (the legs turning round a held-up hip) stays up
 /// for 2 s; with the thigh limit at π/2 it falls within 0.5 s, at the time the core's own
 /// simulation gives.
 #[wasm_bindgen_test]

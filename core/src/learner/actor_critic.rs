@@ -1,4 +1,4 @@
-//! The paper's CPG-actor-critic (MODEL.md section 10; the paper's eqs. 10–17).
+//! The paper's CPG-actor-critic (docs/model.md §10; the paper's eqs. 10–17).
 //!
 //! Policy π_θ(u|s) = N(μ(θ, ω), θ9·I) (eq. 20). Critic Q^r(s, u) = r·ψ(s, u) (eq. 13)
 //! trained by TD(λ) with the average-cost estimate α (eqs. 14, 15); actor
@@ -77,7 +77,7 @@ pub struct LearnerParams {
     /// fall (learnt by the critic and α like any cost; the recorded eq. 21 cost per step
     /// leaves it out). 0 = eq. 21 as printed. With restarts from the standing posture the
     /// printed cost is cheapest at the start, so without K falling at once can cost less
-    /// per step than stumbling longer (docs/results.md §3.6).
+    /// per step than stumbling longer (docs/ablations.md §5.4).
     pub fall_penalty: f64,
     /// Ablation, not the paper's update: the same linear critic Q^r = r·ψ, but r is the
     /// least-squares TD(λ) fixed point (LSTD; Bradtke & Barto 1996, Boyan 2002) of the
@@ -92,7 +92,7 @@ pub struct LearnerParams {
     /// step by step, but after each critic episode r̄ ← r̄ + (r − r̄)/min(k, M), k the critic
     /// episodes since the critic started, M this value, and the actor uses Q = r̄·ψ in eq. 17.
     /// 0 = the actor uses r itself (the paper). TD's last r scatters around its fixed point;
-    /// r̄ is close to it (docs/results.md §3.12).
+    /// r̄ is close to it (docs/ablations.md §5.8).
     pub critic_averaging_episodes: u64,
 }
 
@@ -170,18 +170,18 @@ impl LearnerParams {
 /// Named hyper-parameter sets, as `train --learner` and the page spell them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LearnerPreset {
-    /// [`LearnerParams::default()`]: MODEL.md section 10 with this project's defaults.
+    /// [`LearnerParams::default()`]: docs/model.md §10 with this project's defaults.
     Default,
-    /// docs/results.md §3.13's "W", the learner that re-trained our walkers from θ ≈ 0 to
-    /// 1000 s (§3.13–3.14): eq. 14's critic with λ = 0.99 and γ = 0.01, the actor reading
-    /// its r averaged over 4,000 critic episodes (§3.12), β = 3e-5, θ9 held at 0.1, and
+    /// docs/ablations.md §5.9's "W", the learner that re-trained our walkers from θ ≈ 0 to
+    /// 1000 s (docs/ablations.md §5.9–5.10): eq. 14's critic with λ = 0.99 and γ = 0.01, the actor reading
+    /// its r averaged over 4,000 critic episodes (docs/ablations.md §5.8), β = 3e-5, θ9 held at 0.1, and
     /// 4,000 critic-only episodes first.
     AveragedTd,
-    /// docs/results.md §3.21: MODEL.md section 10's learner as it is (eq. 14's TD critic read
+    /// docs/ablations.md §5.12: docs/model.md §10's learner as it is (eq. 14's TD critic read
     /// directly by the actor), with λ = 0.99, a slow critic rate γ = 0.002, β = 3e-5, θ9 held
     /// at 0.1 (its floor raised to the default ceiling) and 1,000 critic-only episodes first.
     SlowTd,
-    /// docs/results.md §3.21's Fig. 8 re-training of slow-td's runs: [`LearnerPreset::SlowTd`]
+    /// docs/ablations.md §5.12's Fig. 8 re-training of slow-td's runs: [`LearnerPreset::SlowTd`]
     /// with 4,000 critic-only episodes first, so the fresh critic learns the start's θ before
     /// the actor moves it.
     SlowTdRetrain,

@@ -248,7 +248,8 @@ pub struct CmaEsParams {
     pub trials: u32,
     /// Length limit of a walk, s (at most 10).
     pub episode_s: f64,
-    /// θ9 of the walks that score candidates.
+    /// θ9 of the walks that score candidates: five times the test's, so that the search
+    /// prefers gaits that survive being pushed (docs/learners.md).
     pub variance: f64,
     /// θ9 of the check's walks: noisier than the test's, so that a θ that passes walks on
     /// for long at the test variance.
@@ -280,8 +281,8 @@ impl Default for CmaEsParams {
             sigma0: 1.0,
             trials: 2,
             episode_s: 10.0,
-            variance: 0.02,
-            check_variance: 0.02,
+            variance: 0.05,
+            check_variance: 0.05,
             test_variance: TEST_VARIANCE,
             check_trials: 4,
             check_s: 100.0,
