@@ -56,7 +56,7 @@ fn params_constants() -> BTreeSet<String> {
         .collect()
 }
 
-/// The first-column names of §13's table in docs/model.md.
+/// The first-column names of the table in docs/model.md §13.
 fn documented() -> BTreeSet<String> {
     let doc = include_str!("../../docs/model.md");
     let section = doc

@@ -10,6 +10,7 @@ import subprocess
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
+THIS_FILE = "tests/docs/test_references.py"
 DOCS = {name: ROOT / "docs" / f"{name}.md" for name in ("model", "results", "ablations", "learners")}
 SECTION = r"(\d+(?:\.\d+)?)"
 CITATION = re.compile(rf"(?:docs/)?(model|results|ablations|learners)\.md §{SECTION}(?:–{SECTION})?")
@@ -69,6 +70,8 @@ def listed_after(text, at):
 
 def unresolved():
     for name, text in tracked_text_files():
+        if name == THIS_FILE:
+            continue
         own = OWN.get(name) or next((doc for doc, p in DOCS.items() if p == ROOT / name), None)
         for m in CITATION.finditer(text):
             for number in filter(None, m.groups()[1:]):
@@ -98,7 +101,7 @@ def test_no_file_narrates_the_order_of_the_work():
     lines = [
         f"{name}:{i + 1}: {line.strip()}"
         for name, text in tracked_text_files()
-        if name != "tests/docs/test_references.py"
+        if name != THIS_FILE
         for i, line in enumerate(text.splitlines())
         if HISTORY.search(line)
     ]

@@ -248,9 +248,10 @@ pub struct CmaEsParams {
     pub trials: u32,
     /// Length limit of a walk, s (at most 10).
     pub episode_s: f64,
-    /// θ9 of the walks that score candidates: five times the test's, so that the search
-    /// prefers gaits that survive being pushed (docs/learners.md).
-    pub variance: f64,
+    /// θ9 of the walks that score candidates. `None`: [`CmaEsParams::score_variance`]'s
+    /// default for the objective.
+    #[serde(default)]
+    pub variance: Option<f64>,
     /// θ9 of the check's walks: noisier than the test's, so that a θ that passes walks on
     /// for long at the test variance.
     pub check_variance: f64,
@@ -281,7 +282,7 @@ impl Default for CmaEsParams {
             sigma0: 1.0,
             trials: 2,
             episode_s: 10.0,
-            variance: 0.05,
+            variance: None,
             check_variance: 0.05,
             test_variance: TEST_VARIANCE,
             check_trials: 4,
@@ -294,6 +295,17 @@ impl Default for CmaEsParams {
 }
 
 impl CmaEsParams {
+    /// θ9 of the scoring walks: `variance` if set, else five times the test's (0.05) for
+    /// [`Objective::Walk`], so that the search prefers gaits that survive being pushed, and
+    /// 0.02 for speed and cost of transport, whose bonuses the extra noise would blur
+    /// (docs/learners.md).
+    pub fn score_variance(&self) -> f64 {
+        self.variance.unwrap_or(match self.objective {
+            Objective::Walk => 0.05,
+            Objective::Speed | Objective::CostOfTransport => 0.02,
+        })
+    }
+
     pub fn validate(&self) -> Result<()> {
         if self.population < 2 {
             return Err(invalid("cma_es.population", "must be at least 2"));
@@ -306,7 +318,9 @@ impl CmaEsParams {
         if self.episode_s > 10.0 {
             return Err(invalid("cma_es.episode_s", "must be at most 10 s"));
         }
-        check_positive("cma_es.variance", self.variance)?;
+        if let Some(v) = self.variance {
+            check_positive("cma_es.variance", v)?;
+        }
         check_positive("cma_es.check_variance", self.check_variance)?;
         crate::error::check_non_negative("cma_es.test_variance", self.test_variance)?;
         if self.check_trials == 0 {
@@ -516,7 +530,7 @@ impl Learner for CmaEs {
         let all = {
             let flat: Vec<Result<(Walk, f64)>> = map_trials((lambda * trials) as u32, |i| {
                 let c = &candidates[i as usize / trials as usize];
-                let (theta, model) = self.decode(c.as_slice(), self.params.variance)?;
+                let (theta, model) = self.decode(c.as_slice(), self.params.score_variance())?;
                 let cot = self.params.objective == Objective::CostOfTransport;
                 let w = walk(&model, &theta, seed, i as u64, self.params.episode_s, cot)?;
                 Ok((w, self.score(&w, &model)))
@@ -676,6 +690,31 @@ mod tests {
         };
         let (best, evaluations) = minimise(rosenbrock, DVector::zeros(8), 0.5, 1e-8, 10_000);
         assert!(best <= 1e-8, "best {best} after {evaluations}");
+    }
+
+    #[test]
+    fn the_scoring_noise_follows_the_objective_unless_set() {
+        let walk = CmaEsParams::default();
+        assert_eq!(walk.score_variance(), 0.05);
+        let speed = CmaEsParams {
+            objective: Objective::CostOfTransport,
+            ..CmaEsParams::default()
+        };
+        assert_eq!(speed.score_variance(), 0.02);
+        let set = CmaEsParams {
+            variance: Some(0.3),
+            ..speed
+        };
+        assert_eq!(set.score_variance(), 0.3);
+        let bad = CmaEsParams {
+            variance: Some(-1.0),
+            ..CmaEsParams::default()
+        };
+        assert!(bad
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("cma_es.variance"));
     }
 
     #[test]
