@@ -104,7 +104,9 @@ pub fn read_theta(spec: &str) -> Result<ThetaFile, String> {
             });
         }
         let l = learner::from_checkpoint_json(&text).map_err(|e| format!("--theta {spec}: {e}"))?;
-        let r = l.recommended();
+        let r = l
+            .recommended()
+            .map_err(|e| format!("--theta {spec}: {e}"))?;
         return Ok(ThetaFile {
             weights: r.theta.0[..8].try_into().unwrap(),
             variance: None,

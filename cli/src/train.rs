@@ -229,10 +229,11 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
         learner.episodes(),
         learner.simulated_s()
     );
+    let recommended = learner.recommended().map_err(|e| e.to_string())?;
     if learner.finished() {
-        outln!("stopped: {}", learner.recommended().selected_by);
+        outln!("stopped: {}", recommended.selected_by);
     }
-    outln!("θ = {:?}", learner.recommended().theta.0);
+    outln!("θ = {:?}", recommended.theta.0);
     outln!(
         "wrote {}/{{curve.csv,checkpoint.json,curve.svg{}}}",
         out.display(),
@@ -396,7 +397,7 @@ fn save(
             })
         }),
         Curve::Iterations(_) => {
-            let r = learner.recommended();
+            let r = learner.recommended().map_err(|e| e.to_string())?;
             Some(serde_json::json!({
                 "theta": r.theta.0,
                 "test_variance": r.theta.variance(),

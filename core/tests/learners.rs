@@ -152,14 +152,36 @@ fn the_cpg_search_changes_the_model_it_recommends() {
     let mut l = CmaEs::new(model.clone(), params, &ThetaPreset::Ht.theta(0.0), 1).unwrap();
     assert_eq!(l.state().optimizer.mean.len(), 18);
     l.iterate().unwrap();
-    let r = l.recommended();
+    let r = l.recommended().unwrap();
     assert_ne!(r.model.oscillator.u0, model.oscillator.u0);
     assert_ne!(r.model.torque, model.torque);
     // The feedback search keeps the model.
     let mut plain = cma_es(1);
     plain.iterate().unwrap();
-    assert_eq!(plain.recommended().model, model);
-    assert_eq!(plain.recommended().theta.variance(), 0.01);
+    assert_eq!(plain.recommended().unwrap().model, model);
+    assert_eq!(plain.recommended().unwrap().theta.variance(), 0.01);
+}
+
+/// A mean whose CPG genes scale a constant out of range is an error naming the constant,
+/// not a silent fallback: a checkpoint holding one is refused.
+#[test]
+fn a_cpg_gene_out_of_range_is_an_error_naming_its_constant() {
+    let params = CmaEsParams {
+        search: SearchSpace::FeedbackAndCpg,
+        ..CmaEsParams::default()
+    };
+    let l = CmaEs::new(
+        ModelParams::default(),
+        params,
+        &ThetaPreset::Ht.theta(0.0),
+        1,
+    )
+    .unwrap();
+    let mut checkpoint: serde_json::Value = serde_json::from_str(&l.checkpoint_json()).unwrap();
+    // nalgebra writes a vector as [entries, rows, columns]; gene 8 scales u0.
+    checkpoint["state"]["optimizer"]["mean"][0][8] = serde_json::json!(1e6);
+    let err = CmaEs::from_checkpoint_json(&checkpoint.to_string()).unwrap_err();
+    assert!(err.to_string().contains("oscillator.u0"), "{err}");
 }
 
 /// A check walk of `check_s` counts one episode per `episode_s` it starts, and a run whose

@@ -413,16 +413,22 @@ impl CmaEs {
         if o.mean.len() != c.params.dimension()
             || o.covariance.shape() != (o.mean.len(), o.mean.len())
             || o.population != c.params.population
+            || c.state
+                .passed
+                .as_ref()
+                .is_some_and(|g| g.len() != o.mean.len())
         {
             return Err(Error::InvalidState(
                 "checkpoint state does not match its parameters".into(),
             ));
         }
-        Ok(Self {
+        let learner = Self {
             model: c.model,
             params: c.params,
             state: c.state,
-        })
+        };
+        learner.recommended()?;
+        Ok(learner)
     }
 
     pub fn params(&self) -> &CmaEsParams {
@@ -593,12 +599,13 @@ impl Learner for CmaEs {
             best_walk_s,
             step_size: self.state.optimizer.sigma,
             check,
-            theta: self.recommended().theta,
+            theta: self.recommended()?.theta,
         }))
     }
 
-    /// The mean that passed the check, else the current mean.
-    fn recommended(&self) -> Recommendation {
+    /// The mean that passed the check, else the current mean; an error if its CPG genes
+    /// scale a constant out of range.
+    fn recommended(&self) -> Result<Recommendation> {
         let current: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
         let (genome, selected_by) = match &self.state.passed {
             Some(g) => (
@@ -610,19 +617,12 @@ impl Learner for CmaEs {
             ),
             None => (current, "CMA-ES mean (no check passed yet)".to_string()),
         };
-        let (theta, model) = self
-            .decode(&genome, self.params.test_variance)
-            .unwrap_or_else(|_| {
-                (
-                    Theta::new([0.0; 8], self.params.test_variance),
-                    self.model.clone(),
-                )
-            });
-        Recommendation {
+        let (theta, model) = self.decode(&genome, self.params.test_variance)?;
+        Ok(Recommendation {
             theta,
             model,
             selected_by,
-        }
+        })
     }
 
     /// With [`Objective::Walk`], once a check has passed; the other objectives optimise on

@@ -81,8 +81,9 @@ pub trait Learner: Send {
     fn simulated_s(&self) -> f64;
     /// Runs the next iteration (one episode, or one batch of episodes).
     fn iterate(&mut self) -> Result<CurveRow>;
-    /// The θ it recommends now.
-    fn recommended(&self) -> Recommendation;
+    /// The θ it recommends now; an error if that θ's model is invalid (CMA-ES's CPG search
+    /// can scale a constant out of range).
+    fn recommended(&self) -> Result<Recommendation>;
     /// True once the recommended θ has passed the learner's own check: the run is done.
     fn finished(&self) -> bool;
     /// The whole state as JSON; [`from_checkpoint_json`] continues it bit-identically.
@@ -182,15 +183,15 @@ impl Learner for ActorCritic {
         self.run_episode().map(CurveRow::Episode)
     }
     /// The last θ, with the calibrated test variance (the CLI's best.json picks a window).
-    fn recommended(&self) -> Recommendation {
-        Recommendation {
+    fn recommended(&self) -> Result<Recommendation> {
+        Ok(Recommendation {
             theta: Theta::new(
                 self.theta().0[..8].try_into().expect("eight weights"),
                 crate::evaluate::TEST_VARIANCE,
             ),
             model: ActorCritic::model(self).clone(),
             selected_by: "the actor's last θ".into(),
-        }
+        })
     }
     fn finished(&self) -> bool {
         false

@@ -317,12 +317,12 @@ impl Learner for NaturalActorCritic {
             best_walk_s: batch.iter().map(|e| e.walk_time_s).fold(0.0, f64::max),
             step_size,
             check,
-            theta: self.recommended().theta,
+            theta: self.recommended()?.theta,
         }))
     }
 
     /// θ at its passed check, else the current θ.
-    fn recommended(&self) -> Recommendation {
+    fn recommended(&self) -> Result<Recommendation> {
         let (weights, selected_by) = match self.state.passed {
             Some(w) => (
                 w,
@@ -336,11 +336,11 @@ impl Learner for NaturalActorCritic {
                 "the actor's θ (no check passed yet)".to_string(),
             ),
         };
-        Recommendation {
+        Ok(Recommendation {
             theta: Theta::new(weights, self.params.test_variance),
             model: self.model.clone(),
             selected_by,
-        }
+        })
     }
 
     fn finished(&self) -> bool {
