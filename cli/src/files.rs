@@ -157,7 +157,7 @@ fn value_test_variance(text: &str) -> Option<Result<f64, String>> {
     })
 }
 
-/// The `format` of the θ files the page saves ("Save θ", web/app.js).
+/// The `format` of the θ files the page saves ("Save θ", web/js/controls.js).
 const PAGE_THETA_FORMAT: &str = "cpg-biped-theta";
 
 /// θ and the model of a page θ file: θ1..θ9 and the model choices that are not the

@@ -521,7 +521,8 @@ impl Curve {
 /// θ1..θ8 after each row of a run's curve.csv, with the episodes so far (either layout).
 pub(crate) fn thetas_along(path: &Path) -> Result<Vec<(u64, [f64; 8])>, String> {
     let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let iterations = text.starts_with(ITERATION_HEADER);
+    // Both layouts of a batch learner's curve begin so (see ITERATION_HEADER).
+    let iterations = text.starts_with("episode,simulated_s,iteration,");
     text.lines()
         .enumerate()
         .skip(1)
@@ -537,7 +538,11 @@ pub(crate) fn thetas_along(path: &Path) -> Result<Vec<(u64, [f64; 8])>, String> 
         .collect()
 }
 
-const ITERATION_HEADER: &str = "episode,simulated_s,iteration,mean_walk_s,best_walk_s,step_size,check_successes,check_trials,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9";
+/// The columns of a batch learner's curve.csv; a curve written before the last ten
+/// (`check_mean_walk_s`, `best_theta_*`) were recorded still reads.
+const ITERATION_HEADER: &str = "episode,simulated_s,iteration,mean_walk_s,best_walk_s,step_size,check_successes,check_trials,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9,check_mean_walk_s,best_theta_1,best_theta_2,best_theta_3,best_theta_4,best_theta_5,best_theta_6,best_theta_7,best_theta_8,best_theta_9";
+/// Columns of curve.csv before `check_mean_walk_s` and `best_theta_*`.
+const OLD_ITERATION_COLUMNS: usize = 17;
 
 fn iteration_row(r: &IterationRecord) -> String {
     let (s, n) = match r.check {
@@ -551,15 +556,42 @@ fn iteration_row(r: &IterationRecord) -> String {
     for t in r.theta.0 {
         row.push_str(&format!(",{t:.9}"));
     }
+    match r.check_mean_walk_s {
+        Some(s) => row.push_str(&format!(",{s:.6}")),
+        None => row.push(','),
+    }
+    match r.best_theta {
+        Some(theta) => theta
+            .0
+            .iter()
+            .for_each(|t| row.push_str(&format!(",{t:.9}"))),
+        None => row.push_str(&",".repeat(9)),
+    }
     row
 }
 
 fn parse_iteration_row(line: &str) -> Option<IterationRecord> {
     let f: Vec<&str> = line.split(',').collect();
-    if f.len() != 17 {
+    let columns = ITERATION_HEADER.split(',').count();
+    if f.len() != columns && f.len() != OLD_ITERATION_COLUMNS {
         return None;
     }
     let num = |i: usize| f[i].parse::<f64>().ok();
+    // An empty cell, or a curve without the column: none.
+    let optional = |i: usize| match f.get(i) {
+        None | Some(&"") => Some(None),
+        Some(text) => text.parse::<f64>().ok().map(Some),
+    };
+    let best_theta = match optional(18)? {
+        None => None,
+        Some(first) => {
+            let mut t = [first; 9];
+            for (k, v) in t.iter_mut().enumerate().skip(1) {
+                *v = num(18 + k)?;
+            }
+            Some(Theta(t))
+        }
+    };
     let check = match (f[6], f[7]) {
         ("", "") => None,
         (s, n) => Some([s.parse().ok()?, n.parse().ok()?]),
@@ -576,6 +608,8 @@ fn parse_iteration_row(line: &str) -> Option<IterationRecord> {
         best_walk_s: num(4)?,
         step_size: num(5)?,
         check,
+        check_mean_walk_s: optional(17)?,
+        best_theta,
         theta: Theta(theta),
     })
 }

@@ -1,10 +1,12 @@
 //! The learner interface: every learner is deterministic under its seed whatever the thread
 //! count, and a run saved and resumed equals an uninterrupted one, bit for bit.
 
+use cpg_biped_core::learner::batch::run_walks;
 use cpg_biped_core::learner::cma_es::{CmaEs, CmaEsParams, Objective, SearchSpace};
 use cpg_biped_core::learner::natural_ac::{NacParams, NaturalActorCritic};
 use cpg_biped_core::learner::{
-    from_checkpoint_json, ActorCritic, CurveRow, Learner, LearnerParams,
+    from_checkpoint_json, ActorCritic, BatchLearner, CurveRow, Learner, LearnerParams, WalkJob,
+    WalkOutcome,
 };
 use cpg_biped_core::{ModelParams, ThetaPreset};
 
@@ -60,6 +62,8 @@ fn actor_critic(seed: u64) -> ActorCritic {
 
 /// A learner made from its seed.
 type MakeLearner = fn(u64) -> Box<dyn Learner>;
+/// A batch learner made from its seed.
+type MakeBatchLearner = fn(u64) -> Box<dyn BatchLearner>;
 
 fn rows(learner: &mut dyn Learner, n: usize) -> Vec<CurveRow> {
     (0..n).map(|_| learner.iterate().unwrap()).collect()
@@ -224,5 +228,100 @@ fn long_checks_count_their_episodes_and_failed_checks_restart_the_search() {
         assert_eq!(l.state().optimizer.sigma, params.sigma0);
         assert_eq!(l.state().optimizer.mean.as_slice(), &l.state().start[..]);
         assert!(!l.finished());
+    }
+}
+
+/// The page runs a batch learner's walks one job at a time in Web Workers, from the jobs'
+/// JSON: in any order, given back in job order, the run is the same as `iterate`'s on rayon.
+#[test]
+fn walks_run_one_by_one_from_json_give_the_same_run() {
+    let makers: [(&str, MakeBatchLearner); 2] = [
+        ("cma-es", |s| Box::new(cma_es(s))),
+        ("nac", |s| Box::new(nac(s))),
+    ];
+    for (name, make) in makers {
+        let mut whole = make(3);
+        let expected: Vec<CurveRow> = (0..4).map(|_| whole.iterate().unwrap()).collect();
+        let mut piecewise = make(3);
+        let mut got = Vec::new();
+        let mut checks = 0;
+        while got.len() < expected.len() {
+            let jobs = piecewise.ask_walks().unwrap();
+            // Asking again before telling gives the same walks.
+            assert_eq!(piecewise.ask_walks().unwrap(), jobs, "{name}");
+            let mut outcomes: Vec<Option<WalkOutcome>> = vec![None; jobs.len()];
+            for i in (0..jobs.len()).rev() {
+                let job: WalkJob =
+                    serde_json::from_str(&serde_json::to_string(&jobs[i]).unwrap()).unwrap();
+                let text = serde_json::to_string(&job.run().unwrap()).unwrap();
+                outcomes[i] = Some(serde_json::from_str(&text).unwrap());
+            }
+            let outcomes: Vec<WalkOutcome> = outcomes.into_iter().map(Option::unwrap).collect();
+            match piecewise.tell_walks(&outcomes).unwrap() {
+                Some(row) => got.push(row),
+                None => checks += 1,
+            }
+        }
+        assert_eq!(got, expected, "{name}");
+        assert_eq!(
+            piecewise.checkpoint_json(),
+            whole.checkpoint_json(),
+            "{name}"
+        );
+        let checked = expected
+            .iter()
+            .filter(|r| matches!(r, CurveRow::Iteration(r) if r.check.is_some()))
+            .count();
+        assert_eq!(checks, checked, "{name}: one more ask per check");
+    }
+}
+
+/// A checkpoint taken while a generation's walks are out is the state before it: resumed, it
+/// runs that generation again, as an uninterrupted run does. Outcomes of the wrong number
+/// are refused by name and leave the learner as it was.
+#[test]
+fn a_checkpoint_between_ask_and_tell_resumes_the_generation() {
+    let makers: [(&str, MakeBatchLearner); 2] = [
+        ("cma-es", |s| Box::new(cma_es(s))),
+        ("nac", |s| Box::new(nac(s))),
+    ];
+    for (name, make) in makers {
+        let mut whole = make(4);
+        let expected: Vec<CurveRow> = (0..3).map(|_| whole.iterate().unwrap()).collect();
+        let mut first = make(4);
+        let mut got = vec![first.iterate().unwrap()];
+        let jobs = first.ask_walks().unwrap();
+        let text = first.checkpoint_json();
+        let outcomes = run_walks(&jobs[..1]).unwrap();
+        let err = first.tell_walks(&outcomes).unwrap_err().to_string();
+        assert!(err.contains("outcomes"), "{name}: {err}");
+        assert_eq!(first.checkpoint_json(), text, "{name}");
+        let mut resumed = from_checkpoint_json(&text).unwrap();
+        got.extend((0..2).map(|_| resumed.iterate().unwrap()));
+        assert_eq!(got, expected, "{name}");
+        // The refused learner goes on as the uninterrupted one.
+        let again: Vec<CurveRow> = (0..2).map(|_| first.iterate().unwrap()).collect();
+        assert_eq!(again, expected[1..], "{name}");
+        assert!(first
+            .tell_walks(&[])
+            .unwrap_err()
+            .to_string()
+            .contains("no walks"));
+    }
+}
+
+/// Every row names the θ of its best walker; CMA-ES's is its best candidate, which walked
+/// the row's best walking time.
+#[test]
+fn each_row_names_its_best_walker() {
+    let mut l = cma_es(2);
+    for _ in 0..3 {
+        let CurveRow::Iteration(r) = l.iterate().unwrap() else {
+            panic!("CMA-ES reports iterations")
+        };
+        let best = r.best_theta.expect("recorded");
+        assert_eq!(best.variance(), 0.01);
+        assert_eq!(r.check.is_some(), r.check_mean_walk_s.is_some());
+        assert!(r.best_walk_s > 0.0 && r.best_walk_s <= 1.0);
     }
 }

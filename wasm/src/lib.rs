@@ -4,7 +4,12 @@
 
 use cpg_biped_core::best_window::{BestWindowTracker, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::evaluate::{TestTally, TestTask, Trial};
-use cpg_biped_core::learner::{ActorCritic, Checkpoint, LearnerParams, LearnerPreset};
+use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams};
+use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
+use cpg_biped_core::learner::{
+    ActorCritic, BatchLearner, Checkpoint, CurveRow, LearnerParams, LearnerPreset, WalkJob,
+    WalkOutcome, RECOMMENDED_LEARNER,
+};
 use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
 use cpg_biped_core::terrain::{InclineVertical, DEFAULT_SLOPE_START_X};
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
@@ -447,6 +452,178 @@ impl Trainer {
     pub fn checkpoint(&self) -> String {
         Checkpoint::of(&self.learner).to_json()
     }
+}
+
+/// The learners whose walks the page spreads over its Web Workers, as `train --learner`
+/// names them, the recommended one first.
+#[wasm_bindgen(js_name = batchLearners)]
+pub fn batch_learners() -> Vec<String> {
+    let mut names = vec![cma_es::NAME.to_string(), natural_ac::NAME.to_string()];
+    names.sort_by_key(|n| *n != RECOMMENDED_LEARNER);
+    names
+}
+
+/// Runs one walk a [`Learning`] asked for (`Learning.walkJob`'s JSON), in whichever worker;
+/// returns its outcome as JSON, for `Learning.tellWalks`.
+#[wasm_bindgen(js_name = runWalkJob)]
+pub fn run_walk_job(job: &str) -> Result<String, JsError> {
+    let job: WalkJob = serde_json::from_str(job).map_err(|e| js(format!("walk job: {e}")))?;
+    let outcome = job.run().map_err(js)?;
+    serde_json::to_string(&outcome).map_err(js)
+}
+
+/// A batch learner (CMA-ES or the natural actor-critic) driven by the page: it asks for
+/// walks, the page runs them in its workers (`runWalkJob`) and tells their outcomes in job
+/// order, so a seed gives `cpg-biped train`'s run whatever the number of workers.
+#[wasm_bindgen]
+pub struct Learning {
+    learner: Box<dyn BatchLearner>,
+    /// The JSON of the walks asked for and not yet told.
+    jobs: Vec<String>,
+}
+
+#[wasm_bindgen]
+impl Learning {
+    /// `learner` (a name of `batchLearners`, with `train`'s default settings) from θ1..θ8 of
+    /// `theta` (9 numbers) on the model of `model_json` (as for `Walker`), seeded by `seed`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        learner: &str,
+        theta: &[f64],
+        model_json: &str,
+        seed: u32,
+    ) -> Result<Learning, JsError> {
+        let model = model(model_json).map_err(js)?;
+        let theta = theta_from(theta)?;
+        let seed = seed as u64;
+        let learner: Box<dyn BatchLearner> = match learner {
+            cma_es::NAME => {
+                Box::new(CmaEs::new(model, CmaEsParams::default(), &theta, seed).map_err(js)?)
+            }
+            natural_ac::NAME => Box::new(
+                NaturalActorCritic::new(model, NacParams::default(), &theta, seed).map_err(js)?,
+            ),
+            other => {
+                return Err(JsError::new(&format!(
+                    "learner: expected one of {}, got {other:?}",
+                    batch_learners().join(", ")
+                )))
+            }
+        };
+        Ok(Learning {
+            learner,
+            jobs: Vec::new(),
+        })
+    }
+
+    /// Continues a CMA-ES or natural actor-critic checkpoint (as `checkpoint()` or the CLI
+    /// writes it).
+    #[wasm_bindgen(js_name = fromCheckpoint)]
+    pub fn from_checkpoint(json: &str) -> Result<Learning, JsError> {
+        let learner: Box<dyn BatchLearner> = match checkpoint_format(json).as_deref() {
+            Some(cma_es::CHECKPOINT_FORMAT) => {
+                Box::new(CmaEs::from_checkpoint_json(json).map_err(js)?)
+            }
+            Some(natural_ac::CHECKPOINT_FORMAT) => {
+                Box::new(NaturalActorCritic::from_checkpoint_json(json).map_err(js)?)
+            }
+            _ => {
+                return Err(JsError::new(&format!(
+                    "not a checkpoint of {}",
+                    batch_learners().join(" or ")
+                )))
+            }
+        };
+        Ok(Learning {
+            learner,
+            jobs: Vec::new(),
+        })
+    }
+
+    /// The learner's name, as `train --learner` spells it.
+    pub fn name(&self) -> String {
+        self.learner.name().to_string()
+    }
+
+    /// Asks for the next walks (those still out, if any); returns how many, each read by
+    /// `walkJob`.
+    #[wasm_bindgen(js_name = askWalks)]
+    pub fn ask_walks(&mut self) -> Result<u32, JsError> {
+        let jobs = self.learner.ask_walks().map_err(js)?;
+        self.jobs = jobs
+            .iter()
+            .map(|j| serde_json::to_string(j).map_err(js))
+            .collect::<Result<_, _>>()?;
+        Ok(self.jobs.len() as u32)
+    }
+
+    /// The JSON of walk `index` of the last `askWalks`, for `runWalkJob`.
+    #[wasm_bindgen(js_name = walkJob)]
+    pub fn walk_job(&self, index: u32) -> Result<String, JsError> {
+        self.jobs.get(index as usize).cloned().ok_or_else(|| {
+            JsError::new(&format!(
+                "walk job: index {index} of {} walks asked for",
+                self.jobs.len()
+            ))
+        })
+    }
+
+    /// The outcomes of the walks asked for, as a JSON array of `runWalkJob`'s results in job
+    /// order. The iteration's record as JSON (IterationRecord: `iteration`, `episode`,
+    /// `best_walk_s`, `check`, `check_mean_walk_s`, `best_theta`, `theta`, ...) once it is
+    /// complete; `undefined` if it needs more walks (the check of its θ).
+    #[wasm_bindgen(js_name = tellWalks)]
+    pub fn tell_walks(&mut self, outcomes: &str) -> Result<Option<String>, JsError> {
+        let outcomes: Vec<WalkOutcome> =
+            serde_json::from_str(outcomes).map_err(|e| js(format!("outcomes: {e}")))?;
+        let row = self.learner.tell_walks(&outcomes);
+        self.jobs.clear(); // told, or refused and dropped by the learner: ask again
+        match row.map_err(js)? {
+            Some(CurveRow::Iteration(r)) => Ok(Some(serde_json::to_string(&r).map_err(js)?)),
+            Some(CurveRow::Episode(_)) => Err(JsError::new("a batch learner returned an episode")),
+            None => Ok(None),
+        }
+    }
+
+    /// True once the recommended θ has passed the learner's check: the run is done.
+    pub fn finished(&self) -> bool {
+        self.learner.finished()
+    }
+    /// Episodes run so far (walks; a check walk counts one per 10 s it starts).
+    pub fn episodes(&self) -> f64 {
+        self.learner.episodes() as f64
+    }
+    /// Simulated seconds walked so far.
+    #[wasm_bindgen(js_name = simulatedS)]
+    pub fn simulated_s(&self) -> f64 {
+        self.learner.simulated_s()
+    }
+    /// The θ the learner recommends (9 numbers, θ9 the test variance).
+    pub fn recommended(&self) -> Result<Vec<f64>, JsError> {
+        Ok(self.learner.recommended().map_err(js)?.theta.0.to_vec())
+    }
+    /// How the recommended θ was chosen, for people.
+    #[wasm_bindgen(js_name = selectedBy)]
+    pub fn selected_by(&self) -> Result<String, JsError> {
+        Ok(self.learner.recommended().map_err(js)?.selected_by)
+    }
+    /// The page's `model` JSON of the model it trains on, if the page can show it (see
+    /// `page_model_of`); else `undefined`.
+    #[wasm_bindgen(js_name = pageModel)]
+    pub fn page_model(&self) -> Option<String> {
+        page_model_of(self.learner.model())
+    }
+    /// The learner's checkpoint as JSON (`train --resume` takes it); with walks out, the
+    /// state before their iteration.
+    pub fn checkpoint(&self) -> String {
+        self.learner.checkpoint_json()
+    }
+}
+
+/// The `format` member of a checkpoint's JSON, if it has one.
+fn checkpoint_format(json: &str) -> Option<String> {
+    let value: serde_json::Value = serde_json::from_str(json).ok()?;
+    Some(value.get("format")?.as_str()?.to_string())
 }
 
 /// The test task (`evaluate`'s): `trials` runs of at most `limit_s` from randomised starts

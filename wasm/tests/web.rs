@@ -3,9 +3,14 @@
 
 use cpg_biped_core::best_window::lowest_cost_window;
 use cpg_biped_core::golden::{ht_5s_trajectory, to_hex_json};
+use cpg_biped_core::learner::cma_es::{CmaEs, CmaEsParams};
 use cpg_biped_core::learner::{EpisodeRecord, LearnerPreset};
+use cpg_biped_core::learner::{IterationRecord, Learner};
 use cpg_biped_core::{Control, ModelParams, Simulation, Theta};
-use cpg_biped_wasm::{calibrated_leg_offsets, learner_presets, presets, TestRun, Trainer, Walker};
+use cpg_biped_wasm::{
+    batch_learners, calibrated_leg_offsets, learner_presets, presets, run_walk_job, Learning,
+    TestRun, Trainer, Walker,
+};
 use wasm_bindgen_test::*;
 
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
@@ -353,4 +358,50 @@ fn bad_input_is_an_error_not_a_panic() {
     assert!(TestRun::new(&HT, LEVEL, 10, f64::NAN, 1).is_err());
     assert!(TestRun::new(&HT, "{}", 10, 20.0, 1).is_err());
     assert!(TestRun::new(&[1.0; 9][..8], LEVEL, 10, 20.0, 1).is_err());
+}
+
+/// The page's CMA-ES, its walks run one by one through `runWalkJob` (as its workers do), is
+/// `cpg-biped train --learner cma-es --from zero`'s: the same records and checkpoint.
+#[wasm_bindgen_test]
+fn learning_through_walk_jobs_is_the_cores_cma_es() {
+    assert_eq!(batch_learners(), ["cma-es", "nac"]);
+    let zero = [0.0; 9];
+    let mut page = Learning::new("cma-es", &zero, LEVEL, 1).unwrap();
+    let mut core = CmaEs::new(
+        ModelParams::default(),
+        CmaEsParams::default(),
+        &Theta(zero),
+        1,
+    )
+    .unwrap();
+    for _ in 0..3 {
+        let row = loop {
+            let n = page.ask_walks().unwrap();
+            let outcomes: Vec<String> = (0..n)
+                .map(|i| run_walk_job(&page.walk_job(i).unwrap()).unwrap())
+                .collect();
+            if let Some(row) = page
+                .tell_walks(&format!("[{}]", outcomes.join(",")))
+                .unwrap()
+            {
+                break row;
+            }
+        };
+        let row: IterationRecord = serde_json::from_str(&row).unwrap();
+        let cpg_biped_core::learner::CurveRow::Iteration(expected) = core.iterate().unwrap() else {
+            panic!("CMA-ES reports iterations")
+        };
+        assert_eq!(row, expected);
+    }
+    assert_eq!(page.checkpoint(), core.checkpoint_json());
+    assert_eq!(page.episodes(), core.episodes() as f64);
+    let resumed = Learning::from_checkpoint(&page.checkpoint()).unwrap();
+    assert_eq!(resumed.recommended().unwrap(), page.recommended().unwrap());
+    assert!(Learning::new("cma", &zero, LEVEL, 1).is_err());
+    assert!(
+        page.walk_job(0).is_err(),
+        "no walks out after a told iteration"
+    );
+    assert!(page.tell_walks("[1]").is_err());
+    assert!(run_walk_job("{}").is_err());
 }

@@ -7,10 +7,11 @@
 //! minimises minus the mean walking score. exp and ln come from `libm`, so that native and
 //! wasm runs agree bit for bit.
 
-use super::{check_walks, CurveRow, IterationRecord, Learner, Recommendation};
+use super::batch::{check_jobs, iterate_batch, walks_of, BatchLearner, WalkJob, WalkKind};
+use super::{CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome};
 use crate::actor::Theta;
 use crate::error::{check_positive, invalid, Error, Result};
-use crate::evaluate::{map_trials, walk, Walk, TEST_VARIANCE};
+use crate::evaluate::{Walk, TEST_VARIANCE};
 use crate::params::ModelParams;
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use rand::{Rng, SeedableRng};
@@ -365,12 +366,33 @@ struct CmaEsCheckpoint {
     state: CmaEsState,
 }
 
+/// A generation between [`BatchLearner::ask_walks`] and its row.
+#[derive(Debug, Clone)]
+enum Generation {
+    /// Its candidates' walks are out.
+    Scoring {
+        /// The state before the generation: what a checkpoint saves meanwhile.
+        before: Box<CmaEsState>,
+        candidates: Vec<DVector<f64>>,
+        check_seed: u64,
+        jobs: Vec<WalkJob>,
+    },
+    /// The check of its new mean is out.
+    Checking {
+        before: Box<CmaEsState>,
+        mean: Vec<f64>,
+        jobs: Vec<WalkJob>,
+        row: Box<IterationRecord>,
+    },
+}
+
 /// CMA-ES as a learner of θ.
 #[derive(Debug, Clone)]
 pub struct CmaEs {
     model: ModelParams,
     params: CmaEsParams,
     state: CmaEsState,
+    generation: Option<Generation>,
 }
 
 impl CmaEs {
@@ -395,6 +417,7 @@ impl CmaEs {
             },
             model,
             params,
+            generation: None,
         })
     }
 
@@ -426,6 +449,7 @@ impl CmaEs {
             model: c.model,
             params: c.params,
             state: c.state,
+            generation: None,
         };
         learner.recommended()?;
         Ok(learner)
@@ -527,80 +551,7 @@ impl Learner for CmaEs {
     /// One generation: λ candidates × `trials` walks, then, if the best candidate walked all
     /// of them, `check_trials` fresh walks of the new mean.
     fn iterate(&mut self) -> Result<CurveRow> {
-        let trials = self.params.trials as u64;
-        let candidates = self.state.optimizer.ask();
-        let seed: u64 = self.state.optimizer.rng.next_u64();
-        let check_seed: u64 = self.state.optimizer.rng.next_u64();
-        // Candidate c walks streams c·trials .. (c + 1)·trials of this generation's seed.
-        let lambda = candidates.len() as u64;
-        let all = {
-            let flat: Vec<Result<(Walk, f64)>> = map_trials((lambda * trials) as u32, |i| {
-                let c = &candidates[i as usize / trials as usize];
-                let (theta, model) = self.decode(c.as_slice(), self.params.score_variance())?;
-                let cot = self.params.objective == Objective::CostOfTransport;
-                let w = walk(&model, &theta, seed, i as u64, self.params.episode_s, cot)?;
-                Ok((w, self.score(&w, &model)))
-            });
-            flat.into_iter().collect::<Result<Vec<_>>>()?
-        };
-        let mut fitness = vec![0.0; lambda as usize];
-        let mut walked_all = vec![true; lambda as usize];
-        let mut walk_sum = 0.0;
-        for (i, (w, score)) in all.iter().enumerate() {
-            let c = i / trials as usize;
-            fitness[c] -= score / trials as f64;
-            walked_all[c] &= w.walked();
-            walk_sum += w.walk_time_s;
-        }
-        let best = (0..lambda as usize)
-            .min_by(|&a, &b| fitness[a].total_cmp(&fitness[b]))
-            .expect("λ ≥ 2");
-        let best_walk_s = all[best * trials as usize..(best + 1) * trials as usize]
-            .iter()
-            .map(|(w, _)| w.walk_time_s)
-            .sum::<f64>()
-            / trials as f64;
-        self.state.episodes += lambda * trials;
-        self.state.simulated_s += walk_sum;
-        self.state.optimizer.tell(&candidates, &fitness)?;
-
-        let mut check = None;
-        if walked_all[best] {
-            let mean: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
-            let (theta, model) = self.decode(&mean, self.params.check_variance)?;
-            let p = &self.params;
-            let outcome = check_walks(
-                &model,
-                &theta,
-                check_seed,
-                p.check_trials,
-                p.check_s,
-                p.episode_s,
-            )?;
-            self.state.episodes += outcome.episodes;
-            self.state.simulated_s += outcome.simulated_s;
-            if outcome.passed() {
-                self.state.passed = Some(mean);
-                self.state.failed_checks = 0;
-            } else {
-                self.state.failed_checks += 1;
-                let limit = self.params.restart_after_failed_checks;
-                if limit > 0 && self.state.failed_checks >= limit {
-                    self.restart();
-                }
-            }
-            check = Some([outcome.successes, outcome.trials]);
-        }
-        Ok(CurveRow::Iteration(IterationRecord {
-            iteration: self.state.optimizer.generation,
-            episode: self.state.episodes,
-            simulated_s: self.state.simulated_s,
-            mean_walk_s: walk_sum / (lambda * trials) as f64,
-            best_walk_s,
-            step_size: self.state.optimizer.sigma,
-            check,
-            theta: self.recommended()?.theta,
-        }))
+        iterate_batch(self)
     }
 
     /// The mean that passed the check, else the current mean; an error if its CPG genes
@@ -631,14 +582,195 @@ impl Learner for CmaEs {
         self.params.objective == Objective::Walk && self.state.passed.is_some()
     }
 
+    /// The state between generations: with a generation in progress, the state before it,
+    /// which resumes by running that generation again.
     fn checkpoint_json(&self) -> String {
+        let state = match &self.generation {
+            Some(Generation::Scoring { before, .. } | Generation::Checking { before, .. }) => {
+                before.as_ref()
+            }
+            None => &self.state,
+        };
         serde_json::to_string_pretty(&CmaEsCheckpoint {
             format: CHECKPOINT_FORMAT.into(),
             model: self.model.clone(),
             params: self.params,
-            state: self.state.clone(),
+            state: state.clone(),
         })
         .expect("checkpoints serialise")
+    }
+}
+
+impl BatchLearner for CmaEs {
+    /// The candidates' walks of a new generation (candidate c walks streams c·trials ..
+    /// (c + 1)·trials of the generation's seed), or the walks of the generation in progress.
+    fn ask_walks(&mut self) -> Result<Vec<WalkJob>> {
+        if let Some(Generation::Scoring { jobs, .. } | Generation::Checking { jobs, .. }) =
+            &self.generation
+        {
+            return Ok(jobs.clone());
+        }
+        let before = Box::new(self.state.clone());
+        let candidates = self.state.optimizer.ask();
+        let seed: u64 = self.state.optimizer.rng.next_u64();
+        let check_seed: u64 = self.state.optimizer.rng.next_u64();
+        let trials = self.params.trials as usize;
+        let kind = match self.params.objective {
+            Objective::CostOfTransport => WalkKind::WalkWithWork,
+            Objective::Walk | Objective::Speed => WalkKind::Walk,
+        };
+        let mut jobs = Vec::with_capacity(candidates.len() * trials);
+        for (c, candidate) in candidates.iter().enumerate() {
+            let (theta, model) =
+                match self.decode(candidate.as_slice(), self.params.score_variance()) {
+                    Ok(decoded) => decoded,
+                    Err(e) => {
+                        self.state = *before;
+                        return Err(e);
+                    }
+                };
+            for k in 0..trials {
+                jobs.push(WalkJob {
+                    model: model.clone(),
+                    theta,
+                    seed,
+                    stream: (c * trials + k) as u64,
+                    limit_s: self.params.episode_s,
+                    kind,
+                });
+            }
+        }
+        self.generation = Some(Generation::Scoring {
+            before,
+            candidates,
+            check_seed,
+            jobs: jobs.clone(),
+        });
+        Ok(jobs)
+    }
+
+    fn tell_walks(&mut self, outcomes: &[WalkOutcome]) -> Result<Option<CurveRow>> {
+        let generation = self
+            .generation
+            .take()
+            .ok_or_else(|| invalid("outcomes", "no walks were asked for"))?;
+        let before = match &generation {
+            Generation::Scoring { before, .. } | Generation::Checking { before, .. } => {
+                before.clone()
+            }
+        };
+        let told = match generation {
+            Generation::Scoring {
+                before,
+                candidates,
+                check_seed,
+                jobs,
+            } => self.tell_scores(before, &candidates, check_seed, &jobs, outcomes),
+            Generation::Checking {
+                mean, jobs, row, ..
+            } => self.tell_check(mean, jobs.len(), *row, outcomes).map(Some),
+        };
+        if told.is_err() {
+            // Walks of the wrong number: the learner is as before the generation.
+            self.state = *before;
+            self.generation = None;
+        }
+        told
+    }
+}
+
+impl CmaEs {
+    /// The candidates' scores: C, σ and the mean are updated; then the check of the new
+    /// mean is asked for, or the generation's row returned.
+    fn tell_scores(
+        &mut self,
+        before: Box<CmaEsState>,
+        candidates: &[DVector<f64>],
+        check_seed: u64,
+        jobs: &[WalkJob],
+        outcomes: &[WalkOutcome],
+    ) -> Result<Option<CurveRow>> {
+        let walks = walks_of(outcomes, jobs.len())?;
+        let trials = self.params.trials as usize;
+        let lambda = candidates.len();
+        let mut fitness = vec![0.0; lambda];
+        let mut walked_all = vec![true; lambda];
+        let mut walk_sum = 0.0;
+        for (i, (w, job)) in walks.iter().zip(jobs).enumerate() {
+            let c = i / trials;
+            fitness[c] -= self.score(w, &job.model) / trials as f64;
+            walked_all[c] &= w.walked();
+            walk_sum += w.walk_time_s;
+        }
+        let best = (0..lambda)
+            .min_by(|&a, &b| fitness[a].total_cmp(&fitness[b]))
+            .expect("λ ≥ 2");
+        let best_walk_s = walks[best * trials..(best + 1) * trials]
+            .iter()
+            .map(|w| w.walk_time_s)
+            .sum::<f64>()
+            / trials as f64;
+        let (best_theta, _) =
+            self.decode(candidates[best].as_slice(), self.params.test_variance)?;
+        self.state.episodes += walks.len() as u64;
+        self.state.simulated_s += walk_sum;
+        self.state.optimizer.tell(candidates, &fitness)?;
+        let row = IterationRecord {
+            iteration: self.state.optimizer.generation,
+            episode: self.state.episodes,
+            simulated_s: self.state.simulated_s,
+            mean_walk_s: walk_sum / walks.len() as f64,
+            best_walk_s,
+            step_size: self.state.optimizer.sigma,
+            check: None,
+            check_mean_walk_s: None,
+            best_theta: Some(best_theta),
+            theta: self.recommended()?.theta,
+        };
+        if !walked_all[best] {
+            return Ok(Some(CurveRow::Iteration(row)));
+        }
+        let mean: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
+        let (theta, model) = self.decode(&mean, self.params.check_variance)?;
+        let p = &self.params;
+        let jobs = check_jobs(&model, &theta, check_seed, p.check_trials, p.check_s);
+        self.generation = Some(Generation::Checking {
+            before,
+            mean,
+            jobs,
+            row: Box::new(row),
+        });
+        Ok(None)
+    }
+
+    /// The check's walks: the generation's row.
+    fn tell_check(
+        &mut self,
+        mean: Vec<f64>,
+        expected: usize,
+        mut row: IterationRecord,
+        outcomes: &[WalkOutcome],
+    ) -> Result<CurveRow> {
+        let outcome = CheckOutcome::of(&walks_of(outcomes, expected)?, self.params.episode_s);
+        self.state.episodes += outcome.episodes;
+        self.state.simulated_s += outcome.simulated_s;
+        if outcome.passed() {
+            self.state.passed = Some(mean);
+            self.state.failed_checks = 0;
+        } else {
+            self.state.failed_checks += 1;
+            let limit = self.params.restart_after_failed_checks;
+            if limit > 0 && self.state.failed_checks >= limit {
+                self.restart();
+            }
+        }
+        row.episode = self.state.episodes;
+        row.simulated_s = self.state.simulated_s;
+        row.step_size = self.state.optimizer.sigma; // σ0 after a restart
+        row.check = Some([outcome.successes, outcome.trials]);
+        row.check_mean_walk_s = Some(outcome.mean_walk_s());
+        row.theta = self.recommended()?.theta;
+        Ok(CurveRow::Iteration(row))
     }
 }
 

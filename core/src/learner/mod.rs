@@ -15,14 +15,16 @@
 //! not depend on the thread count.
 
 pub mod actor_critic;
+pub mod batch;
 pub mod cma_es;
 pub mod natural_ac;
 
 pub use actor_critic::*;
+pub use batch::{iterate_batch, BatchLearner, WalkJob, WalkOutcome};
 
 use crate::actor::Theta;
 use crate::error::{Error, Result};
-use crate::evaluate::{map_trials, walk, Walk};
+use crate::evaluate::Walk;
 use crate::params::ModelParams;
 use serde::{Deserialize, Serialize};
 
@@ -56,6 +58,12 @@ pub struct IterationRecord {
     pub step_size: f64,
     /// The learner's own check of its recommended θ in this iteration: successes of trials.
     pub check: Option<[u32; 2]>,
+    /// Mean walking time of that check's walks, s (up to the check's length).
+    pub check_mean_walk_s: Option<f64>,
+    /// θ of the iteration's best walker (CMA-ES: its best candidate; natural actor-critic:
+    /// the batch's θ), with the test variance as θ9; `None` in a curve written before it was
+    /// recorded.
+    pub best_theta: Option<Theta>,
     /// The recommended θ after this iteration (θ9: the test variance).
     pub theta: Theta,
 }
@@ -114,32 +122,24 @@ impl CheckOutcome {
     pub fn passed(&self) -> bool {
         self.successes == self.trials
     }
-}
 
-/// `trials` fresh walks of θ of up to `limit_s` on `seed`'s streams, counted in episodes of
-/// `episode_s`.
-pub fn check_walks(
-    model: &ModelParams,
-    theta: &Theta,
-    seed: u64,
-    trials: u32,
-    limit_s: f64,
-    episode_s: f64,
-) -> Result<CheckOutcome> {
-    let walks: Vec<Walk> = map_trials(trials, |k| {
-        walk(model, theta, seed, k as u64, limit_s, false)
-    })
-    .into_iter()
-    .collect::<Result<_>>()?;
-    Ok(CheckOutcome {
-        successes: walks.iter().filter(|w| w.walked()).count() as u32,
-        trials,
-        episodes: walks
-            .iter()
-            .map(|w| ((w.walk_time_s / episode_s).ceil() as u64).max(1))
-            .sum(),
-        simulated_s: walks.iter().map(|w| w.walk_time_s).sum(),
-    })
+    /// The outcome of a check's walks, counted in episodes of `episode_s`.
+    pub fn of(walks: &[Walk], episode_s: f64) -> Self {
+        CheckOutcome {
+            successes: walks.iter().filter(|w| w.walked()).count() as u32,
+            trials: walks.len() as u32,
+            episodes: walks
+                .iter()
+                .map(|w| ((w.walk_time_s / episode_s).ceil() as u64).max(1))
+                .sum(),
+            simulated_s: walks.iter().map(|w| w.walk_time_s).sum(),
+        }
+    }
+
+    /// Mean walking time of the check's walks, s.
+    pub fn mean_walk_s(&self) -> f64 {
+        self.simulated_s / self.trials as f64
+    }
 }
 
 /// The learner a checkpoint of any learner describes; the error says what is wrong.
@@ -154,6 +154,9 @@ pub fn from_checkpoint_json(text: &str) -> Result<Box<dyn Learner>> {
         _ => Ok(Box::new(Checkpoint::from_json(text)?.into_learner()?)),
     }
 }
+
+/// The learner users get by default where they choose none (the page's "Learn to walk").
+pub const RECOMMENDED_LEARNER: &str = cma_es::NAME;
 
 /// Every learner name `train --learner` takes: the new learners, then the actor-critic's
 /// presets.

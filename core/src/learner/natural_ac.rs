@@ -12,12 +12,12 @@
 //! θ ← θ + η·w with η = √(2κ / wᵀF̂w), F̂ = mean Ψ_iΨ_iᵀ: a step of about κ in KL divergence
 //! (a choice; Peters & Schaal use a fixed rate).
 
-use super::{check_walks, CurveRow, IterationRecord, Learner, Recommendation};
-use crate::actor::{score_function, Theta};
+use super::batch::{check_jobs, iterate_batch, walks_of, BatchLearner, WalkJob, WalkKind};
+use super::{CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome};
+use crate::actor::Theta;
 use crate::error::{check_positive, invalid, Error, Result};
-use crate::evaluate::{map_trials, trial_start, Walk, TEST_VARIANCE};
+use crate::evaluate::TEST_VARIANCE;
 use crate::params::ModelParams;
-use crate::sim::Control;
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -145,13 +145,22 @@ struct NacCheckpoint {
     state: NacState,
 }
 
-/// One learning episode: Ψ = Σψ, the return and the walking time.
-struct Episode {
-    score_sum: DVector<f64>,
-    reward: f64,
-    walk_time_s: f64,
-    /// Walked the whole episode at the least walking speed.
-    walked: bool,
+/// An update between [`BatchLearner::ask_walks`] and its row.
+#[derive(Debug, Clone)]
+enum Update {
+    /// Its batch of episodes is out.
+    Batch {
+        /// The state before the update: what a checkpoint saves meanwhile.
+        before: Box<NacState>,
+        check_seed: u64,
+        jobs: Vec<WalkJob>,
+    },
+    /// The check of its new θ is out.
+    Checking {
+        before: Box<NacState>,
+        jobs: Vec<WalkJob>,
+        row: Box<IterationRecord>,
+    },
 }
 
 /// The episodic natural actor-critic as a learner of θ.
@@ -160,6 +169,7 @@ pub struct NaturalActorCritic {
     model: ModelParams,
     params: NacParams,
     state: NacState,
+    update: Option<Update>,
 }
 
 impl NaturalActorCritic {
@@ -178,6 +188,7 @@ impl NaturalActorCritic {
             },
             model,
             params,
+            update: None,
         })
     }
 
@@ -198,6 +209,7 @@ impl NaturalActorCritic {
             model: c.model,
             params: c.params,
             state: c.state,
+            update: None,
         })
     }
 
@@ -205,44 +217,161 @@ impl NaturalActorCritic {
         &self.state
     }
 
-    /// Episode `index` of `seed`'s streams under the current θ.
-    fn episode(&self, seed: u64, index: u64) -> Result<Episode> {
-        let mut sim = trial_start(&self.model, seed, index, true)?;
-        let theta = self.state.theta;
-        let control = Control::Stochastic(theta);
-        let steps = (self.params.episode_s / self.model.timing.control_interval).round() as u64;
-        let start_x = sim.state().x[crate::body::HIP_X];
-        let mut score_sum = DVector::zeros(8);
-        let mut reward = 0.0;
-        for _ in 0..steps {
-            let o = match sim.step(&control) {
-                Ok(o) => o,
-                Err(Error::NonFinite { .. }) => break,
-                Err(e) => return Err(e),
-            };
-            let psi = score_function(&theta, &o.feedback, &o.action);
-            for i in 0..8 {
-                score_sum[i] += psi[i];
-            }
-            reward += 1.0 - o.cost;
-            if o.fallen {
-                break;
+    fn before(&self) -> &NacState {
+        match &self.update {
+            Some(Update::Batch { before, .. } | Update::Checking { before, .. }) => before,
+            None => &self.state,
+        }
+    }
+
+    /// The batch's episodes: Ψ_i and R_i, the critic's fit, the actor's natural step; then
+    /// the check is asked for if the whole batch walked, or the update's row returned.
+    fn tell_batch(
+        &mut self,
+        before: Box<NacState>,
+        check_seed: u64,
+        outcomes: &[WalkOutcome],
+    ) -> Result<Option<CurveRow>> {
+        let batch: Vec<_> = outcomes
+            .iter()
+            .filter_map(|o| match o {
+                WalkOutcome::ScoredEpisode(e) => Some(e),
+                WalkOutcome::Walk(_) => None,
+            })
+            .collect();
+        if batch.len() != self.params.batch as usize || outcomes.len() != batch.len() {
+            return Err(invalid(
+                "outcomes",
+                format!("expected {} scored episodes", self.params.batch),
+            ));
+        }
+        let walked: f64 = batch.iter().map(|e| e.walk.walk_time_s).sum();
+        self.state.episodes += batch.len() as u64;
+        self.state.simulated_s += walked;
+        let scores: Vec<DVector<f64>> = batch
+            .iter()
+            .map(|e| DVector::from_column_slice(&e.score_sum))
+            .collect();
+        let returns: Vec<f64> = batch.iter().map(|e| e.reward * e.walk.progress()).collect();
+        let batch_theta = self.state.theta;
+        let mut step_size = 0.0;
+        if let Some((w, _)) = episodic_natural_gradient(&scores, &returns) {
+            // wᵀF̂w with F̂ = mean Ψ_iΨ_iᵀ.
+            let fisher_norm =
+                scores.iter().map(|s| s.dot(&w).powi(2)).sum::<f64>() / scores.len() as f64;
+            if fisher_norm > 0.0 && fisher_norm.is_finite() {
+                let eta = (2.0 * self.params.kl_step / fisher_norm).sqrt();
+                for i in 0..8 {
+                    self.state.theta.0[i] += eta * w[i];
+                }
+                step_size = eta * w.norm();
             }
         }
-        let fall = sim.fall();
-        let walked = Walk {
-            walk_time_s: fall.map_or(sim.time(), |f| f.time_s),
-            fell: fall.is_some(),
-            distance_m: sim.state().x[crate::body::HIP_X] - start_x,
-            joint_work_j: 0.0,
-            min_hip_height_m: 0.0,
+        self.state.updates += 1;
+        let row = IterationRecord {
+            iteration: self.state.updates,
+            episode: self.state.episodes,
+            simulated_s: self.state.simulated_s,
+            mean_walk_s: walked / batch.len() as f64,
+            best_walk_s: batch.iter().map(|e| e.walk.walk_time_s).fold(0.0, f64::max),
+            step_size,
+            check: None,
+            check_mean_walk_s: None,
+            best_theta: Some(Theta::new(
+                batch_theta.0[..8].try_into().expect("eight"),
+                self.params.test_variance,
+            )),
+            theta: self.recommended()?.theta,
         };
-        Ok(Episode {
-            score_sum,
-            reward: reward * walked.progress(),
-            walk_time_s: walked.walk_time_s,
-            walked: walked.walked(),
-        })
+        if !batch.iter().all(|e| e.walk.walked()) {
+            return Ok(Some(CurveRow::Iteration(row)));
+        }
+        let p = &self.params;
+        let theta = Theta::new(
+            self.state.theta.0[..8].try_into().expect("eight"),
+            p.variance,
+        );
+        let jobs = check_jobs(&self.model, &theta, check_seed, p.check_trials, p.check_s);
+        self.update = Some(Update::Checking {
+            before,
+            jobs,
+            row: Box::new(row),
+        });
+        Ok(None)
+    }
+
+    /// The check's walks: the update's row.
+    fn tell_check(
+        &mut self,
+        expected: usize,
+        mut row: IterationRecord,
+        outcomes: &[WalkOutcome],
+    ) -> Result<CurveRow> {
+        let outcome = CheckOutcome::of(&walks_of(outcomes, expected)?, self.params.episode_s);
+        self.state.episodes += outcome.episodes;
+        self.state.simulated_s += outcome.simulated_s;
+        if outcome.passed() {
+            self.state.passed = Some(self.state.theta.0[..8].try_into().expect("eight"));
+        }
+        row.episode = self.state.episodes;
+        row.simulated_s = self.state.simulated_s;
+        row.check = Some([outcome.successes, outcome.trials]);
+        row.check_mean_walk_s = Some(outcome.mean_walk_s());
+        row.theta = self.recommended()?.theta;
+        Ok(CurveRow::Iteration(row))
+    }
+}
+
+impl BatchLearner for NaturalActorCritic {
+    /// A new update's batch (episode i on stream i of the update's seed, all under the
+    /// current θ), or the walks of the update in progress.
+    fn ask_walks(&mut self) -> Result<Vec<WalkJob>> {
+        if let Some(Update::Batch { jobs, .. } | Update::Checking { jobs, .. }) = &self.update {
+            return Ok(jobs.clone());
+        }
+        let before = Box::new(self.state.clone());
+        let seed: u64 = self.state.rng.next_u64();
+        let check_seed: u64 = self.state.rng.next_u64();
+        let jobs: Vec<WalkJob> = (0..self.params.batch as u64)
+            .map(|stream| WalkJob {
+                model: self.model.clone(),
+                theta: self.state.theta,
+                seed,
+                stream,
+                limit_s: self.params.episode_s,
+                kind: WalkKind::ScoredEpisode,
+            })
+            .collect();
+        self.update = Some(Update::Batch {
+            before,
+            check_seed,
+            jobs: jobs.clone(),
+        });
+        Ok(jobs)
+    }
+
+    fn tell_walks(&mut self, outcomes: &[WalkOutcome]) -> Result<Option<CurveRow>> {
+        let update = self
+            .update
+            .take()
+            .ok_or_else(|| invalid("outcomes", "no walks were asked for"))?;
+        let before = match &update {
+            Update::Batch { before, .. } | Update::Checking { before, .. } => before.clone(),
+        };
+        let told = match update {
+            Update::Batch {
+                before, check_seed, ..
+            } => self.tell_batch(before, check_seed, outcomes),
+            Update::Checking { jobs, row, .. } => {
+                self.tell_check(jobs.len(), *row, outcomes).map(Some)
+            }
+        };
+        if told.is_err() {
+            // Walks of the wrong number or kind: the learner is as before the update.
+            self.state = *before;
+            self.update = None;
+        }
+        told
     }
 }
 
@@ -263,62 +392,7 @@ impl Learner for NaturalActorCritic {
     /// One update: a batch of episodes, the critic's fit, the actor's natural step; then,
     /// if the whole batch walked `episode_s`, the check.
     fn iterate(&mut self) -> Result<CurveRow> {
-        let seed: u64 = self.state.rng.next_u64();
-        let check_seed: u64 = self.state.rng.next_u64();
-        let batch: Vec<Episode> = map_trials(self.params.batch, |i| self.episode(seed, i as u64))
-            .into_iter()
-            .collect::<Result<_>>()?;
-        let walked: f64 = batch.iter().map(|e| e.walk_time_s).sum();
-        self.state.episodes += batch.len() as u64;
-        self.state.simulated_s += walked;
-        let scores: Vec<DVector<f64>> = batch.iter().map(|e| e.score_sum.clone()).collect();
-        let returns: Vec<f64> = batch.iter().map(|e| e.reward).collect();
-        let mut step_size = 0.0;
-        if let Some((w, _)) = episodic_natural_gradient(&scores, &returns) {
-            // wᵀF̂w with F̂ = mean Ψ_iΨ_iᵀ.
-            let fisher_norm =
-                scores.iter().map(|s| s.dot(&w).powi(2)).sum::<f64>() / scores.len() as f64;
-            if fisher_norm > 0.0 && fisher_norm.is_finite() {
-                let eta = (2.0 * self.params.kl_step / fisher_norm).sqrt();
-                for i in 0..8 {
-                    self.state.theta.0[i] += eta * w[i];
-                }
-                step_size = eta * w.norm();
-            }
-        }
-        self.state.updates += 1;
-        let mut check = None;
-        if batch.iter().all(|e| e.walked) {
-            let p = &self.params;
-            let theta = Theta::new(
-                self.state.theta.0[..8].try_into().expect("eight"),
-                p.variance,
-            );
-            let outcome = check_walks(
-                &self.model,
-                &theta,
-                check_seed,
-                p.check_trials,
-                p.check_s,
-                p.episode_s,
-            )?;
-            self.state.episodes += outcome.episodes;
-            self.state.simulated_s += outcome.simulated_s;
-            if outcome.passed() {
-                self.state.passed = Some(self.state.theta.0[..8].try_into().expect("eight"));
-            }
-            check = Some([outcome.successes, outcome.trials]);
-        }
-        Ok(CurveRow::Iteration(IterationRecord {
-            iteration: self.state.updates,
-            episode: self.state.episodes,
-            simulated_s: self.state.simulated_s,
-            mean_walk_s: walked / batch.len() as f64,
-            best_walk_s: batch.iter().map(|e| e.walk_time_s).fold(0.0, f64::max),
-            step_size,
-            check,
-            theta: self.recommended()?.theta,
-        }))
+        iterate_batch(self)
     }
 
     /// θ at its passed check, else the current θ.
@@ -352,7 +426,7 @@ impl Learner for NaturalActorCritic {
             format: CHECKPOINT_FORMAT.into(),
             model: self.model.clone(),
             params: self.params,
-            state: self.state.clone(),
+            state: self.before().clone(),
         })
         .expect("checkpoints serialise")
     }

@@ -1,0 +1,189 @@
+//! Learners that work in batches of independent walks (CMA-ES, the natural actor-critic),
+//! split into ask and tell so that the walks can run anywhere: on rayon's threads
+//! ([`iterate_batch`]), or in the page's Web Workers, one [`WalkJob`] each.
+//!
+//! A walk's outcome depends on its job alone (its model, θ, seed and stream), so a learner
+//! given the outcomes in job order continues the same whatever ran them.
+
+use super::{CurveRow, Learner};
+use crate::actor::{score_function, Theta};
+use crate::error::{invalid, Error, Result};
+use crate::evaluate::{map_trials, trial_start, walk, Walk};
+use crate::params::ModelParams;
+use crate::sim::Control;
+use serde::{Deserialize, Serialize};
+
+/// What a walk measures besides its [`Walk`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WalkKind {
+    /// The walk alone.
+    Walk,
+    /// The walk and its joints' work ([`Walk::joint_work_j`]).
+    WalkWithWork,
+    /// A natural actor-critic episode: the walk, Ψ = Σψ and the return.
+    ScoredEpisode,
+}
+
+/// One walk a batch learner asks for: trial `stream` of `seed`'s streams
+/// ([`crate::evaluate::trial_start`]) under the stochastic policy θ, until a fall or
+/// `limit_s` s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WalkJob {
+    pub model: ModelParams,
+    pub theta: Theta,
+    pub seed: u64,
+    pub stream: u64,
+    pub limit_s: f64,
+    pub kind: WalkKind,
+}
+
+/// A natural actor-critic episode: Ψ = Σ_t ψ_t over θ1..θ8 and its return, Σ_t (1 − c_t)
+/// (eq. 21's cost with a survival bonus of 1 per control step), not yet scaled by progress.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScoredEpisode {
+    pub walk: Walk,
+    pub score_sum: [f64; 8],
+    pub reward: f64,
+}
+
+/// What a [`WalkJob`] found.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WalkOutcome {
+    Walk(Walk),
+    ScoredEpisode(ScoredEpisode),
+}
+
+impl WalkOutcome {
+    /// The walk, whichever kind.
+    pub fn walk(&self) -> &Walk {
+        match self {
+            WalkOutcome::Walk(w) => w,
+            WalkOutcome::ScoredEpisode(e) => &e.walk,
+        }
+    }
+}
+
+impl WalkJob {
+    /// Runs the walk.
+    pub fn run(&self) -> Result<WalkOutcome> {
+        self.theta.validate("job.theta")?;
+        if !(self.limit_s > 0.0 && self.limit_s.is_finite()) {
+            return Err(invalid("job.limit_s", "must be a time above 0 s"));
+        }
+        match self.kind {
+            WalkKind::Walk | WalkKind::WalkWithWork => {
+                let work = self.kind == WalkKind::WalkWithWork;
+                let w = walk(
+                    &self.model,
+                    &self.theta,
+                    self.seed,
+                    self.stream,
+                    self.limit_s,
+                    work,
+                )?;
+                Ok(WalkOutcome::Walk(w))
+            }
+            WalkKind::ScoredEpisode => self.scored_episode().map(WalkOutcome::ScoredEpisode),
+        }
+    }
+
+    /// The natural actor-critic's episode: ψ of every control step summed.
+    fn scored_episode(&self) -> Result<ScoredEpisode> {
+        let mut sim = trial_start(&self.model, self.seed, self.stream, true)?;
+        let control = Control::Stochastic(self.theta);
+        let steps = (self.limit_s / self.model.timing.control_interval).round() as u64;
+        let start_x = sim.state().x[crate::body::HIP_X];
+        let mut score_sum = [0.0; 8];
+        let mut reward = 0.0;
+        for _ in 0..steps {
+            let o = match sim.step(&control) {
+                Ok(o) => o,
+                Err(Error::NonFinite { .. }) => break,
+                Err(e) => return Err(e),
+            };
+            let psi = score_function(&self.theta, &o.feedback, &o.action);
+            for (sum, p) in score_sum.iter_mut().zip(psi.iter()) {
+                *sum += p;
+            }
+            reward += 1.0 - o.cost;
+            if o.fallen {
+                break;
+            }
+        }
+        let fall = sim.fall();
+        Ok(ScoredEpisode {
+            walk: Walk {
+                walk_time_s: fall.map_or(sim.time(), |f| f.time_s),
+                fell: fall.is_some(),
+                distance_m: sim.state().x[crate::body::HIP_X] - start_x,
+                joint_work_j: 0.0,
+                min_hip_height_m: 0.0,
+            },
+            score_sum,
+            reward,
+        })
+    }
+}
+
+/// A learner whose iterations are batches of [`WalkJob`]s: ask for the walks, run them
+/// anywhere, tell the outcomes, until the iteration's row comes back.
+pub trait BatchLearner: Learner {
+    /// The walks the iteration in progress needs next (a new iteration starts if none is in
+    /// progress). Asking again before [`Self::tell_walks`] returns the same walks.
+    fn ask_walks(&mut self) -> Result<Vec<WalkJob>>;
+    /// The outcomes of the walks [`Self::ask_walks`] returned, in its order. The iteration's
+    /// row once it is complete; `None` if it needs more walks (a check of its θ).
+    fn tell_walks(&mut self, outcomes: &[WalkOutcome]) -> Result<Option<CurveRow>>;
+}
+
+/// Runs `jobs` (in parallel with the `parallel` feature), in job order.
+pub fn run_walks(jobs: &[WalkJob]) -> Result<Vec<WalkOutcome>> {
+    map_trials(jobs.len() as u32, |i| jobs[i as usize].run())
+        .into_iter()
+        .collect()
+}
+
+/// One whole iteration of a batch learner, its walks on this process's threads.
+pub fn iterate_batch<L: BatchLearner + ?Sized>(learner: &mut L) -> Result<CurveRow> {
+    loop {
+        let jobs = learner.ask_walks()?;
+        let outcomes = run_walks(&jobs)?;
+        if let Some(row) = learner.tell_walks(&outcomes)? {
+            return Ok(row);
+        }
+    }
+}
+
+/// The walks of a check: `trials` fresh walks of θ on `seed`'s streams, each up to `limit_s`.
+pub fn check_jobs(
+    model: &ModelParams,
+    theta: &Theta,
+    seed: u64,
+    trials: u32,
+    limit_s: f64,
+) -> Vec<WalkJob> {
+    (0..trials as u64)
+        .map(|stream| WalkJob {
+            model: model.clone(),
+            theta: *theta,
+            seed,
+            stream,
+            limit_s,
+            kind: WalkKind::Walk,
+        })
+        .collect()
+}
+
+/// The walks of `outcomes`, checked to be `expected` in number.
+pub(crate) fn walks_of(outcomes: &[WalkOutcome], expected: usize) -> Result<Vec<Walk>> {
+    if outcomes.len() != expected {
+        return Err(invalid(
+            "outcomes",
+            format!("expected {expected} walk outcomes, got {}", outcomes.len()),
+        ));
+    }
+    Ok(outcomes.iter().map(|o| *o.walk()).collect())
+}

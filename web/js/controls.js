@@ -1,0 +1,276 @@
+// The controls: θ's sliders, the learner choice, files, the share link, and the wiring of
+// every button and field to the rest.
+"use strict";
+
+// ---------- settings, sliders, persistence ----------
+/** Shows a loaded checkpoint's hyper-parameters in the learner choice: its preset, or "checkpoint". */
+function showLearner(params) {
+  const same = (a) => Object.keys(a).length === Object.keys(params).length && Object.keys(a).every((k) => a[k] === params[k]);
+  let name = Object.keys(LEARNERS).find((n) => same(LEARNERS[n]));
+  if (!name) {
+    name = "checkpoint";
+    let option = $("learner").querySelector('option[value="checkpoint"]');
+    if (!option) $("learner").append(option = Object.assign(document.createElement("option"), { value: name, textContent: "the checkpoint's" }));
+    option.title = JSON.stringify(params);
+    LEARNERS[name] = params;
+  }
+  settings.learner = name;
+  $("learner").value = name;
+  persist();
+}
+
+function buildLearnerChoice() {
+  for (const [name, params] of Object.entries(LEARNERS)) {
+    const option = document.createElement("option");
+    Object.assign(option, { value: name, textContent: name, title: JSON.stringify(params) });
+    $("learner").append(option);
+  }
+}
+
+function buildSliders() {
+  const box = $("sliders");
+  const rows = THETA_LABELS.map((label, i) => ({ id: "theta-" + (i + 1), label, min: i === 8 ? 0 : THETA_RANGE.min, max: i === 8 ? 0.2 : THETA_RANGE.max, step: i === 8 ? 0.001 : THETA_RANGE.step }));
+  rows.push({ id: "u0", label: "u0 (drive)", min: 0, max: 10, step: 0.05 });
+  rows.push({ id: "slope", label: "slope (°)", min: -6, max: 6, step: 0.1 });
+  for (const r of rows) {
+    const lab = document.createElement("label");
+    lab.htmlFor = r.id;
+    lab.textContent = r.label;
+    const input = document.createElement("input");
+    Object.assign(input, { type: "range", id: r.id, min: r.min, max: r.max, step: r.step });
+    const out = document.createElement("output");
+    out.id = r.id + "-value";
+    input.addEventListener("input", () => onSliderInput(r.id, Number(input.value)));
+    box.append(lab, input, out);
+  }
+}
+
+function syncSliders() {
+  settings.theta.forEach((v, i) => setSlider("theta-" + (i + 1), v));
+  setSlider("u0", settings.u0);
+  setSlider("slope", settings.slope);
+  $("preset").value = settings.preset;
+  $("posture").value = settings.posture;
+  $("custom-offsets").hidden = settings.posture !== "custom";
+  $("offset-right").value = String(settings.legOffsets[0]); // a checkpoint's: the shortest exact decimals
+  $("offset-left").value = String(settings.legOffsets[1]);
+  $("slope-form").value = slopeFormOf(settings.incline, settings.anglesFrom);
+  $("slope-start").value = String(settings.slopeStart);
+  $("fall-height").value = String(settings.fallHeight);
+  $("fall-thigh-angle").value = settings.fallThighAngle === null ? "" : String(settings.fallThighAngle);
+  lockLearnerControls();
+  $("learner").value = settings.learner;
+}
+
+function setSlider(id, v) {
+  $(id).value = String(v);
+  $(id + "-value").textContent = Number(v).toFixed(id === "theta-9" ? 3 : 2);
+}
+
+function onSliderInput(id, v) {
+  if (id === "u0") settings.u0 = v;
+  else if (id === "slope") settings.slope = v;
+  else settings.theta[Number(id.split("-")[1]) - 1] = v;
+  if (id !== "slope" && id !== "u0") settings.preset = "custom";
+  setSlider(id, v);
+  $("preset").value = settings.preset;
+  trainerFresh = true;
+  if (id === "u0" || id === "slope") resetWalker(); else walker.setTheta(new Float64Array(settings.theta));
+  persist();
+}
+
+function applyTheta(theta, { fromTrainer = false } = {}) {
+  settings.theta = theta.slice(0, 9);
+  settings.preset = "custom";
+  syncSliders();
+  if (walker) walker.setTheta(new Float64Array(settings.theta));
+  if (!fromTrainer) trainerFresh = true;
+  persist();
+}
+
+// ---------- files, PNG, link ----------
+function download(name, text, type = "application/json") {
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(new Blob([text], { type }));
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  setTimeout(() => { URL.revokeObjectURL(a.href); a.remove(); }, 1000);
+}
+
+function readJsonFile(input, onJson) {
+  const file = input.files && input.files[0];
+  if (!file) return;
+  const reader = new FileReader();
+  reader.onload = () => {
+    input.value = "";
+    let json;
+    try { json = JSON.parse(reader.result); } catch (e) { showError(`${file.name}: not valid JSON (${e.message}); nothing was changed`); return; }
+    try { onJson(json, reader.result, file.name); } catch (e) { showError(`${file.name}: ${e.message}; nothing was changed`); }
+  };
+  reader.onerror = () => showError(`${file.name}: could not be read`);
+  reader.readAsText(file);
+}
+
+function thetaFromJson(json) {
+  let t = json && (json.theta ?? (json.state && json.state.theta));
+  if (!Array.isArray(t) && Array.isArray(json)) t = json;
+  if (!Array.isArray(t) || (t.length !== 8 && t.length !== 9) || !t.every(Number.isFinite)) {
+    throw new Error("expected {\"theta\": [8 or 9 numbers]} or a learner checkpoint");
+  }
+  t = t.slice();
+  if (t.length === 8) t.push(settings.theta[8]);
+  if (t[8] < 0) throw new Error("θ9 (the variance) must be >= 0");
+  return t;
+}
+
+function shareLink() {
+  const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&slope_start=${settings.slopeStart}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`
+    + (settings.posture === "custom" ? `&leg_offsets=${settings.legOffsets.join(",")}` : "") + `&fall_height=${settings.fallHeight}`
+    + (settings.fallThighAngle === null ? "" : `&fall_thigh_angle=${settings.fallThighAngle}`);
+  history.replaceState(null, "", "#" + hash);
+  const field = $("share-url");
+  field.hidden = false;
+  field.value = location.href;
+  field.select();
+  if (navigator.clipboard) navigator.clipboard.writeText(location.href).catch(() => {});
+}
+
+// ---------- wiring ----------
+/** A number field of the model, in `unit`: on a change, `problem(value, text)` says what is
+ * wrong with it (or null); then the field keeps `current()` and a message says why, else
+ * `apply(value)` and the walker starts again on the new model. An empty field is `empty`
+ * (NaN: refused; null: none, shown as "none"). */
+function modelField(id, unit, current, problem, apply, empty = NaN) {
+  $(id).onchange = () => {
+    const field = $(id), v = field.value === "" ? empty : Number(field.value);
+    const why = problem(v, field.value);
+    if (why) {
+      const kept = current();
+      showError(`${why}; it stays ${kept === null ? "none" : kept + unit}`);
+      field.value = kept === null ? "" : String(kept);
+      return;
+    }
+    clearError();
+    apply(v);
+    trainerFresh = true;
+    resetWalker();
+    persist();
+  };
+}
+
+function wire() {
+  $("play").onclick = () => { if (walker.fallen()) resetWalker(); setPlaying(!playing); };
+  $("step").onclick = () => { setPlaying(false); stepWalker(1); updateReadouts(); draw(); };
+  $("reset").onclick = () => { resetWalker(); updateReadouts(); };
+  $("push").onclick = () => { try { walker.push(0.5); } catch (e) { showError(e.message); } };
+  $("perturb").onchange = resetWalker;
+  $("posture").onchange = () => {
+    settings.posture = $("posture").value;
+    $("custom-offsets").hidden = settings.posture !== "custom";
+    trainerFresh = true;
+    resetWalker();
+    persist();
+  };
+  $("slope-form").onchange = () => {
+    Object.assign(settings, SLOPE_FORMS[$("slope-form").value]);
+    lockLearnerControls();
+    trainerFresh = true;
+    resetWalker();
+    persist();
+  };
+  const withOffset = (i, v) => settings.legOffsets.map((old, k) => (k === i ? v : old));
+  for (const [id, i] of [["offset-right", 0], ["offset-left", 1]]) {
+    modelField(id, "", () => settings.legOffsets[i], (v) => legOffsetsError(withOffset(i, v)),
+      (v) => { settings.legOffsets = withOffset(i, v); });
+  }
+  modelField("slope-start", " m", () => settings.slopeStart,
+    (v, text) => (Number.isFinite(v) ? null : `slope start: enter a position in metres, got ${JSON.stringify(text)}`),
+    (v) => { settings.slopeStart = v; });
+  modelField("fall-height", " m", () => settings.fallHeight,
+    (v, text) => (fallHeightError(v) === null ? null : `fall height: enter a height above 0 m, got ${JSON.stringify(text)}`),
+    (v) => { settings.fallHeight = v; });
+  modelField("fall-thigh-angle", " rad", () => settings.fallThighAngle,
+    (v, text) => (fallThighAngleError(v) === null ? null : `thigh limit: enter an angle above 0 rad, or nothing for none, got ${JSON.stringify(text)}`),
+    (v) => { settings.fallThighAngle = v; }, null);
+  $("learner").onchange = () => {
+    settings.learner = $("learner").value;
+    trainerFresh = true;
+    persist();
+  };
+  $("preset").onchange = () => {
+    const p = $("preset").value;
+    settings.theta = PRESETS[p].concat([settings.theta[8]]);
+    settings.preset = p;
+    syncSliders();
+    trainerFresh = true;
+    resetWalker();
+    persist();
+  };
+  $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle }, null, 2));
+  $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
+    const theta = thetaFromJson(json);
+    // The CLI's θ files (best.json, tested.json, a checkpoint) carry the model they came from:
+    // the controls take it after the page's own members below (null: the page cannot show it).
+    const cliModel = json.model === undefined ? undefined : wasm_bindgen.pageModelOfParams(JSON.stringify(json.model)) ?? null;
+    const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
+    // Files saved before the posture or slope-form choice carry none: keep the current one.
+    // A file with an incline but no angles_from was saved before that choice: slope normal.
+    const posture = json.posture ?? settings.posture, incline = json.incline ?? settings.incline;
+    const anglesFrom = json.angles_from ?? (json.incline === undefined ? settings.anglesFrom : "slope-normal");
+    // A file with a slope but no slope_start was saved before that choice: docs/model.md's start.
+    const slopeStart = json.slope_start ?? (json.slope === undefined ? settings.slopeStart : wasm_bindgen.defaultSlopeStart());
+    if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
+    if (!Number.isFinite(slopeStart)) throw new Error(`slope_start must be a number of metres, got ${JSON.stringify(slopeStart)}`);
+    // A file with u0 but no fall_height was saved before that choice: docs/model.md's height.
+    const fallHeight = json.fall_height ?? (json.u0 === undefined ? settings.fallHeight : wasm_bindgen.defaultFallHeight());
+    const fallProblem = fallHeightError(fallHeight, "fall_height");
+    if (fallProblem) throw new Error(fallProblem);
+    // null is none; a file with u0 but no fall_thigh_angle was saved before the limit: none.
+    const fallThighAngle = "fall_thigh_angle" in json ? json.fall_thigh_angle : (json.u0 === undefined ? settings.fallThighAngle : null);
+    const thighProblem = fallThighAngleError(fallThighAngle, "fall_thigh_angle");
+    if (thighProblem) throw new Error(thighProblem);
+    if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
+    const anglesProblem = anglesFromError(incline, anglesFrom);
+    if (anglesProblem) throw new Error(anglesProblem);
+    if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
+    // A file's custom posture needs its offsets; the other two have theirs, and a file with
+    // no posture keeps the page's, offsets and all.
+    const offsets = json.posture === "custom" ? json.leg_offsets : settings.legOffsets;
+    const offsetsProblem = legOffsetsError(offsets);
+    if (offsetsProblem) throw new Error(offsetsProblem);
+    clearError();
+    settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice(); settings.fallHeight = fallHeight; settings.fallThighAngle = fallThighAngle;
+    if (cliModel !== undefined) showModel(cliModel, "the θ file comes from a model the page has no controls for (its own terrain, posture or parameters): its θ is loaded, and the walker and the test task use the page's settings");
+    applyTheta(theta); // syncs the controls, posture and slope form included
+    resetWalker();
+  });
+  $("save-checkpoint").onclick = () => worker.postMessage({ type: "checkpoint" });
+  $("load-checkpoint").onchange = (ev) => readJsonFile(ev.target, (json, text) => {
+    if (!json || json.format !== "cpg-biped-learner-checkpoint") throw new Error("not a cpg-biped learner checkpoint");
+    const best = bestWindow();
+    if (best === null) return;
+    if (training) toggleTraining();
+    clearError();
+    worker.postMessage({ type: "load", json: text, bestWindow: best });
+  });
+  $("train-toggle").onclick = toggleTraining;
+  $("reset-critic").onclick = () => worker.postMessage({ type: "resetCritic" });
+  $("use-best").onclick = () => { if (bestStretch) applyTheta(bestStretch.theta); resetWalker(); };
+  $("test").onclick = toggleTest;
+  $("png").onclick = () => $("scene").toBlob((b) => {
+    const a = document.createElement("a");
+    a.href = URL.createObjectURL(b);
+    a.download = `cpg-biped-t${walker.time().toFixed(2)}.png`;
+    a.click();
+  });
+  $("share").onclick = shareLink;
+  document.addEventListener("keydown", (e) => {
+    if (e.target.tagName === "INPUT" && e.target.type !== "range") return;
+    if (e.key === " ") { e.preventDefault(); $("play").click(); }
+    else if (e.key === ".") $("step").click();
+    else if (e.key === "r") $("reset").click();
+    else if (e.key === "p") $("push").click();
+    else if (e.key === "t") $("train-toggle").click();
+  });
+}

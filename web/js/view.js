@@ -1,0 +1,149 @@
+// The walker on the canvas: a core Simulation stepped in real time or faster, drawn as a
+// stick figure with a trail, the readouts under it.
+"use strict";
+
+function resetWalker() {
+  const seed = ($("perturb").checked ? (Date.now() % 100000) : 0) >>> 0;
+  try {
+    walker = new wasm_bindgen.Walker(new Float64Array(settings.theta), modelJson(), seed, $("perturb").checked);
+  } catch (e) { showError(String(e.message || e)); return; }
+  trail = [];
+  owed = 0;
+  updateReadouts();
+  draw();
+}
+
+function stepWalker(n) {
+  if (walker.fallen()) return;
+  try { walker.step(n); } catch (e) { showError(String(e.message || e)); setPlaying(false); return; }
+  const t = walker.time();
+  if (trail.length === 0 || t - trail[trail.length - 1].t >= 0.1 - 1e-9) {
+    trail.push({ t, joints: Array.from(walker.joints()) });
+    if (trail.length > 40) trail.shift();
+  }
+}
+
+function updateReadouts() {
+  $("time").textContent = walker.time().toFixed(2);
+  $("distance").textContent = walker.joints()[0].toFixed(2);
+  const fallen = walker.fallen();
+  $("status").textContent = fallen ? `fell at t = ${walker.fallTime().toFixed(2)} s, ${walker.fallCause()}` : (playing ? "walking" : "paused");
+  $("status").dataset.fallen = fallen ? "1" : "0";
+}
+
+function setPlaying(on) {
+  playing = on;
+  $("play").textContent = on ? "Pause" : "Play";
+  $("play").classList.toggle("playing", on);
+  lastFrame = performance.now();
+  owed = 0;
+  updateReadouts();
+}
+
+function frame(now) {
+  if (playing && walker) {
+    const speed = $("speed").value;
+    if (speed === "max") {
+      const until = performance.now() + 12;
+      while (performance.now() < until && !walker.fallen()) stepWalker(5);
+    } else {
+      owed += Math.min(0.25, (now - lastFrame) / 1000) * Number(speed) / CONTROL_DT;
+      const n = Math.floor(owed);
+      owed -= n;
+      for (let i = 0; i < n && !walker.fallen(); i++) stepWalker(1);
+    }
+    if (walker.fallen()) setPlaying(false);
+    updateReadouts();
+    draw();
+  }
+  lastFrame = now;
+  requestAnimationFrame(frame);
+}
+
+// ---------- drawing ----------
+// The camera follows the ground under the hip. On an incline (gravity tilted in the model
+// frame) the whole scene is turned by the slope angle, so that gravity points down.
+function draw() {
+  const c = $("scene");
+  const ctx = c.getContext("2d");
+  const W = c.width, H = c.height;
+  const scale = 170; // px per m
+  const j = walker.joints();
+  const [sin, cos] = walker.gravityDirection();
+  const turn = (x, y) => [x * cos - y * sin, x * sin + y * cos];
+  const [camX, camY] = turn(j[0], walker.terrainHeight(j[0]));
+  const groundY = H - 50;
+  const P = (x, y) => { const [X, Y] = turn(x, y); return [W * 0.45 + (X - camX) * scale, groundY - (Y - camY) * scale]; };
+  ctx.clearRect(0, 0, W, H);
+  ctx.fillStyle = "#eef3fb"; // sky
+  ctx.fillRect(0, 0, W, H);
+  // ground
+  const x0 = Math.floor(j[0] - W / scale), x1 = Math.ceil(j[0] + W / scale);
+  const ground = [];
+  for (let x = x0; x <= x1 + 1e-9; x += 0.1) ground.push(P(x, walker.terrainHeight(x)));
+  ctx.beginPath();
+  ctx.moveTo(ground[0][0], H + W);
+  for (const [px, py] of ground) ctx.lineTo(px, py);
+  ctx.lineTo(ground[ground.length - 1][0], H + W);
+  ctx.closePath();
+  ctx.fillStyle = "#d9cdb4";
+  ctx.fill();
+  ctx.strokeStyle = "#8a7a5a";
+  ctx.lineWidth = 2;
+  ctx.beginPath();
+  ground.forEach(([px, py], i) => (i ? ctx.lineTo(px, py) : ctx.moveTo(px, py)));
+  ctx.stroke();
+  // metre ticks along the ground
+  ctx.strokeStyle = "#6b768c";
+  ctx.fillStyle = "#6b768c";
+  ctx.lineWidth = 1;
+  ctx.font = "12px sans-serif";
+  for (let x = x0; x <= x1; x++) {
+    const [px, py] = P(x, walker.terrainHeight(x));
+    ctx.beginPath(); ctx.moveTo(px, py); ctx.lineTo(px, py + 8); ctx.stroke();
+    ctx.fillText(x + " m", px + 3, py + 20);
+  }
+  // stick-figure trail (paper Fig. 7, 9)
+  trail.forEach((s, k) => {
+    ctx.globalAlpha = 0.08 + 0.25 * (k / trail.length);
+    drawFigure(ctx, s.joints, P, "#50607a", 1.5, false);
+  });
+  ctx.globalAlpha = 1;
+  drawFigure(ctx, j, P, null, 5, true);
+  // contact marks
+  const contacts = walker.contacts();
+  [[j[6], j[7]], [j[8], j[9]]].forEach(([x, y], k) => {
+    if (contacts[k]) {
+      const [px, py] = P(x, y);
+      ctx.fillStyle = k === 0 ? "#d6452f" : "#2767d6";
+      ctx.beginPath(); ctx.arc(px, py, 6, 0, 2 * Math.PI); ctx.fill();
+    }
+  });
+  ctx.fillStyle = "#1d2330";
+  ctx.font = "14px sans-serif";
+  const form = sin !== 0 ? (settings.anglesFrom === "gravity" ? " (tilted gravity, angles from gravity)" : " (tilted gravity)")
+    : settings.slope !== 0 ? ` from x = ${settings.slopeStart} m` : "";
+  ctx.fillText(`t = ${walker.time().toFixed(2)} s   x = ${j[0].toFixed(2)} m   slope ${settings.slope}°${form}`, 12, 20);
+  if (walker.fallen()) {
+    ctx.fillStyle = "#8a1c1c";
+    ctx.font = "bold 22px sans-serif";
+    ctx.fillText("fell", W / 2 - 20, 60);
+  }
+}
+
+/** A stick figure from the 10 joint coordinates (model frame); P maps them to the canvas. */
+function drawFigure(ctx, j, P, color, width, detailed) {
+  const seg = (a, b, col) => {
+    ctx.strokeStyle = color || col;
+    ctx.lineWidth = width;
+    ctx.lineCap = "round";
+    ctx.beginPath(); ctx.moveTo(...P(j[2 * a], j[2 * a + 1])); ctx.lineTo(...P(j[2 * b], j[2 * b + 1])); ctx.stroke();
+  };
+  // left leg behind, right leg in front
+  seg(0, 2, "#7aa0e0"); seg(2, 4, "#7aa0e0");
+  seg(0, 1, "#d6452f"); seg(1, 3, "#d6452f");
+  if (detailed) {
+    ctx.fillStyle = "#1d2330";
+    ctx.beginPath(); ctx.arc(...P(j[0], j[1]), 11, 0, 2 * Math.PI); ctx.fill();
+  }
+}
