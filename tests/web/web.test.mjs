@@ -79,6 +79,51 @@ async function runModelTime(page, seconds) {
   if (!(await page.evaluate(() => window.cpgBiped.fallen()))) await page.click("#play");
 }
 
+/** `cpg-biped train --learner cma-es` with `args` (run once per args, then remembered): its
+ * best.json, the path of that file, and curve.csv's rows as {episode, iteration, theta}. */
+const cliRuns = new Map();
+function cliLearnt(args) {
+  const key = args.join(" ");
+  if (!cliRuns.has(key)) {
+    const dir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-page-learn-"));
+    execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
+      ["train", "--learner", "cma-es", ...args, "--episodes", "5000", "--out", dir, "--quiet"]);
+    const bestPath = path.join(dir, "best.json");
+    const lines = fs.readFileSync(path.join(dir, "curve.csv"), "utf8").trim().split("\n");
+    const header = lines[0].split(",");
+    const at = (name) => header.indexOf(name);
+    const rows = lines.slice(1).map((l) => l.split(",")).map((f) => ({
+      episode: Number(f[at("episode")]), iteration: Number(f[at("iteration")]),
+      theta: Array.from({ length: 9 }, (_, k) => Number(f[at(`theta_${k + 1}`)])),
+    }));
+    cliRuns.set(key, { best: JSON.parse(fs.readFileSync(bestPath, "utf8")), bestPath, rows });
+  }
+  return cliRuns.get(key);
+}
+
+/** The page's batch-learner records are the CLI's curve.csv rows (θ to its 9 decimals). */
+function assertRowsMatch(pageRows, cliRows, what) {
+  assert.ok(pageRows.length > 0 && pageRows.length <= cliRows.length, `${what}: ${pageRows.length} rows, the CLI ${cliRows.length}`);
+  pageRows.forEach((r, i) => {
+    assert.equal(r.episode, cliRows[i].episode, `${what}: row ${i + 1}'s episodes`);
+    assert.equal(r.iteration, cliRows[i].iteration, `${what}: row ${i + 1}'s iteration`);
+    r.theta.forEach((v, k) => assert.ok(Math.abs(v - cliRows[i].theta[k]) <= 6e-10, `${what}: row ${i + 1} θ${k + 1}: page ${v}, curve.csv ${cliRows[i].theta[k]}`));
+  });
+}
+
+/** Waits until the batch learner's run is done (its status line says so); returns the line. */
+async function learnt(page, timeoutS = 300) {
+  await page.waitForFunction(() => /^done in /.test(document.getElementById("learn-status").textContent)
+    || !document.getElementById("error").hidden, null, { timeout: timeoutS * 1000 });
+  assert.equal(await page.isHidden("#error"), true, await page.textContent("#error"));
+  return page.textContent("#learn-status");
+}
+
+/** Pauses the walker if it plays (the learner plays its best walker). */
+async function pause(page) {
+  if ((await page.textContent("#play")) === "Pause") await page.click("#play");
+}
+
 // The page's own tests: each in Chromium and in Firefox, from file:// and over http.
 for (const [engine, launched] of Object.entries(engines)) for (const [scheme, url] of Object.entries(targets)) {
   const name = titled(engine, scheme);
@@ -161,6 +206,50 @@ for (const [engine, launched] of Object.entries(engines)) for (const [scheme, ur
     // θ follows the learner.
     const theta = await page.evaluate(() => window.cpgBiped.settings().theta);
     assert.notDeepEqual(theta.slice(0, 8), [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5]);
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+
+  // "Learn to walk" is `cpg-biped train --learner cma-es --from zero --seed 1`: the same
+  // records, the same θ, and that θ walks 20 s from the initial posture. A whole run takes
+  // 40–90 s, so it runs in Chromium from file:// and in Firefox over http (Chromium over http
+  // learns in the tests of 1 and 2 workers and of the slope, below).
+  if ((engine === "Chromium") === (scheme === "file://")) test(`${name}: "Learn to walk" learns train's θ from zero, which walks 20 s`, async (t) => {
+    const { page, errors } = await open(context(), url());
+    await setUpTest(page, "ht");
+    await setNumber(page, "seed", 1);
+    const t0 = Date.now();
+    await page.click("#learn");
+    assert.equal(await page.inputValue("#learner"), "cma-es", "the recommended learner");
+    assert.equal(await page.textContent("#train-toggle"), "Stop training");
+    await page.waitForFunction(() => /^generation \d+ · best walk \d+\.\d s · \d+ episodes/.test(document.getElementById("learn-status").textContent), null, { timeout: 30000 });
+    // While it learns, the canvas plays the best walker so far.
+    await page.waitForFunction(() => window.cpgBiped.walkerTime() > 0.5, null, { timeout: 30000 });
+    const status = await learnt(page);
+    t.diagnostic(`${status} (${((Date.now() - t0) / 1000).toFixed(1)} s in the test)`);
+    const cli = cliLearnt(["--from", "zero", "--seed", "1"]);
+    assert.match(status, new RegExp(`^done in [\\d.]+ s: ${cli.best.selected_by} · generation \\d+ · best walk 100\\.0 s · ${cli.best.episode} episodes$`));
+    assertRowsMatch(await page.evaluate(() => window.cpgBiped.learningRows()), cli.rows, name);
+    assert.equal(await num(page, "episodes"), cli.best.episode);
+    assert.equal(await num(page, "best-walk"), 100, "the passed check's walks");
+    assert.equal(await page.textContent("#train-toggle"), "Start training", "it stopped by itself");
+    await page.evaluate(() => { document.getElementById("theta-1").value = "0"; document.getElementById("theta-1").dispatchEvent(new Event("input")); });
+    await page.click("#use-best");
+    assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings().theta), cli.best.theta);
+    await pause(page);
+    await page.click("#reset");
+    await runModelTime(page, 20);
+    assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), false, "the learnt θ fell");
+    assert.ok((await num(page, "time")) >= 20);
+    if (engine === "Chromium") {
+      // Test task, Save θ and Share link work on the learnt θ.
+      assert.equal(await pageTestTask(page), cliTestTask(cli.bestPath, ["--limit", "20"]));
+      const saved = JSON.parse(fs.readFileSync(await downloadBy(page, "#save-theta", null), "utf8"));
+      assert.deepEqual(saved.theta, cli.best.theta);
+      await page.click("#share");
+      const hash = new URLSearchParams(new URL(await page.inputValue("#share-url")).hash.slice(1));
+      assert.deepEqual(hash.get("theta").split(",").map(Number), cli.best.theta.map((v) => +v.toFixed(4)));
+    }
     assert.deepEqual(errors, []);
     await page.close();
   });
@@ -465,7 +554,7 @@ test("http: the thigh limit ends the windmill's trials where the CLI's --fall-th
 });
 
 // The page's learner is the CLI's: after the same episodes from θ_HT (seed 1), its best
-// stretch is train's best.json, and "Use its θ" takes that θ.
+// stretch is train's best.json, and "Use the learnt θ" takes that θ.
 test("http: the best stretch of the page's training is train's best.json", async () => {
   const { page, errors } = await open(browser.context, server.url);
   await setUpTest(page, "ht");
@@ -532,7 +621,7 @@ test("http: the learner choice reaches the learner and its checkpoint", async ()
   await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 5, null, { timeout: 60000 });
   await page.click("#train-toggle");
   assert.deepEqual((await page.evaluate(() => window.cpgBiped.settings().theta)).slice(0, 8), [0.72, 0.73, 4.5, 1.3, 0.58, 3.7, 5.3, 2.3]);
-  await page.selectOption("#learner", "default"); // later runs on this origin start from the default
+  await page.selectOption("#learner", "cma-es"); // later runs on this origin start from the default
   // A preset chosen right after stopping stays: episodes the worker finished after the stop
   // reach the curves but do not overwrite the user's θ.
   await page.click("#train-toggle");
@@ -615,6 +704,16 @@ test("http: the shipped walkers load and walk", async () => {
     await runModelTime(page, 20);
     assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), false, `${name} fell`);
     assert.ok((await num(page, "distance")) > 6, `${name} did not walk forward`);
+    // The preset list holds it too, model and all.
+    const stem = name.replace(/\.json$/, "");
+    await setUpTest(page, "zero", file.model.terrain.kind === "slope" ? -2.9 : 2.9);
+    await page.selectOption("#preset", stem);
+    assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings().theta), file.theta, `preset ${stem}`);
+    assert.equal(await page.evaluate(() => window.cpgBiped.settings().slope), file.model.terrain.degrees ?? 0, `preset ${stem}'s slope`);
+    assert.equal(await page.inputValue("#preset"), stem);
+    await page.click("#reset");
+    await runModelTime(page, 20);
+    assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), false, `preset ${stem} fell`);
   }
   // Later tests on this origin start from level ground.
   await setRange(page, "slope", 0);
@@ -770,6 +869,53 @@ test("http: tilted gravity turns the drawing and matches the CLI's --incline; th
   near(further, 310 + 368 * slope, "down-slope, column 800");
 
   await setRange(page, "slope", 0);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// A seed gives the same run with 1 and with 2 walk workers: the same records, generation by
+// generation, as the CLI's.
+test("http: a seed gives the same run with 1 and with 2 workers", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setUpTest(page, "ht");
+  await setNumber(page, "seed", 1);
+  const runs = {};
+  for (const workers of [1, 2]) {
+    await setNumber(page, "workers", workers);
+    await page.click("#learn");
+    await page.waitForFunction(() => window.cpgBiped.learningRows().length >= 12, null, { timeout: 120000 });
+    await page.click("#train-toggle");
+    assert.equal(await page.evaluate(() => window.cpgBiped.workers()), workers);
+    runs[workers] = (await page.evaluate(() => window.cpgBiped.learningRows())).slice(0, 12);
+  }
+  assert.deepEqual(runs[1], runs[2]);
+  assertRowsMatch(runs[1], cliLearnt(["--from", "zero", "--seed", "1"]).rows, "1 worker");
+  await setNumber(page, "workers", 0);
+  await page.click("#learn");
+  assert.match(await page.textContent("#error"), /^workers: enter a whole number from 1 to 64, got "0"/);
+  assert.equal(await page.textContent("#train-toggle"), "Start training");
+  await setNumber(page, "workers", 2);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// On a slope as on level ground: CMA-ES from θ_HT learns to climb 5.7°, as train does.
+test("http: CMA-ES from θ_HT learns train's θ for the 5.7° up-slope, which climbs it", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setUpTest(page, "ht", 5.7);
+  await page.selectOption("#learner", "cma-es");
+  await setNumber(page, "seed", 1);
+  await page.click("#train-toggle");
+  await learnt(page);
+  const cli = cliLearnt(["--from", "ht", "--slope", "5.7", "--seed", "1"]);
+  assertRowsMatch(await page.evaluate(() => window.cpgBiped.learningRows()), cli.rows, "slope");
+  assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings().theta), cli.best.theta);
+  await pause(page);
+  await page.click("#reset");
+  await runModelTime(page, 20);
+  assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), false, "the learnt θ fell on the slope");
+  assert.ok((await num(page, "distance")) > 10);
+  await setRange(page, "slope", 0); // later tests on this origin start from level ground
   assert.deepEqual(errors, []);
   await page.close();
 });

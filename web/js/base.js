@@ -25,11 +25,15 @@ const slopeFormOf = (incline, anglesFrom) =>
   Object.keys(SLOPE_FORMS).find((k) => SLOPE_FORMS[k].incline === incline && SLOPE_FORMS[k].anglesFrom === anglesFrom);
 
 let PRESETS = null;
-let LEARNERS = null; // learner choice -> hyper-parameters: the presets, and "checkpoint" once one is loaded
+let LEARNERS = null; // the actor-critic's choices -> hyper-parameters: its presets, and "checkpoint" once one is loaded
+let BATCH_LEARNERS = []; // the learners whose walks run in the pool (wasm batchLearners()), the recommended one first
+// The shipped walkers (thetas/*.json, inlined by scripts/build-web.sh): file stem -> θ file.
+const SHIPPED_WALKERS = typeof CPG_SHIPPED_WALKERS === "object" ? CPG_SHIPPED_WALKERS : {};
+let wasmModule = null; // the compiled wasm, which every worker instantiates
 let walker = null;
 // slopeStart (m of x) and fallHeight (m), set from the core's defaults once the wasm is
 // loaded (restoreSettings); fallThighAngle (rad) is null while off, as in docs/model.md §8.
-let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], fallHeight: null, fallThighAngle: null, preset: "ht", learner: "default" };
+let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], fallHeight: null, fallThighAngle: null, preset: "ht", learner: "cma-es" };
 let playing = false;
 let lastFrame = 0;
 let owed = 0;
@@ -40,7 +44,11 @@ let trainerFresh = true; // the next start creates a learner from the current θ
 let testing = null; // the test task running: {id, limit}
 let testCount = 0;
 let bestStretch = null; // the learner's cheapest stretch of episodes (showBest)
-let curve = []; // {episode, cost, steps, theta}
+let curve = []; // the actor-critic's episodes: {episode, cost, steps, theta}
+let batch = null; // the batch learner's run (learning.js newBatch)
+let bestWalk = { walkS: 0, theta: null, episode: 0 }; // the longest walk of the run so far, s, and its θ
+let bestCurve = []; // [episode, best walk so far (s)]
+let replayWhileLearning = false; // while learning, the walker starts again after a fall
 let epsWindow = [];
 
 function showError(message) {
@@ -67,6 +75,8 @@ async function load() {
   await wasm_bindgen({ module_or_path: module });
   PRESETS = JSON.parse(wasm_bindgen.presets());
   LEARNERS = JSON.parse(wasm_bindgen.learnerPresets());
+  BATCH_LEARNERS = wasm_bindgen.batchLearners();
+  wasmModule = module;
   startWorker(module);
   return module;
 }

@@ -19,11 +19,28 @@ function showLearner(params) {
   persist();
 }
 
+// The learner choice's words for the batch learners (the paper's learner's presets go by
+// their names).
+const BATCH_LEARNER_LABELS = { "cma-es": "CMA-ES", nac: "natural actor-critic" };
+
 function buildLearnerChoice() {
+  for (const name of BATCH_LEARNERS) {
+    const label = (BATCH_LEARNER_LABELS[name] ?? name) + (name === BATCH_LEARNERS[0] ? " (recommended)" : "");
+    $("learner").append(Object.assign(document.createElement("option"), { value: name, textContent: label, title: `train --learner ${name}, its default settings` }));
+  }
   for (const [name, params] of Object.entries(LEARNERS)) {
     const option = document.createElement("option");
-    Object.assign(option, { value: name, textContent: name, title: JSON.stringify(params) });
+    Object.assign(option, { value: name, textContent: `paper's actor-critic: ${name}`, title: JSON.stringify(params) });
     $("learner").append(option);
+  }
+}
+
+/** The shipped walkers (thetas/) join the preset list, before "custom". */
+function buildPresetChoice() {
+  const custom = $("preset").querySelector('option[value="custom"]');
+  for (const [stem, file] of Object.entries(SHIPPED_WALKERS)) {
+    const option = Object.assign(document.createElement("option"), { value: stem, textContent: `${stem} (shipped walker)`, title: `thetas/${stem}.json: ${file.run ? file.run.command : ""}` });
+    $("preset").insertBefore(option, custom);
   }
 }
 
@@ -200,6 +217,14 @@ function wire() {
   };
   $("preset").onchange = () => {
     const p = $("preset").value;
+    if (p in SHIPPED_WALKERS) {
+      // A shipped walker is a θ file: its θ9 and model come with it.
+      try { applyThetaFile(SHIPPED_WALKERS[p]); } catch (e) { showError(`thetas/${p}.json: ${e.message}`); return; }
+      settings.preset = p;
+      syncSliders();
+      persist();
+      return;
+    }
     settings.theta = PRESETS[p].concat([settings.theta[8]]);
     settings.preset = p;
     syncSliders();
@@ -208,46 +233,14 @@ function wire() {
     persist();
   };
   $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle }, null, 2));
-  $("load-theta").onchange = (ev) => readJsonFile(ev.target, (json) => {
-    const theta = thetaFromJson(json);
-    // The CLI's θ files (best.json, tested.json, a checkpoint) carry the model they came from:
-    // the controls take it after the page's own members below (null: the page cannot show it).
-    const cliModel = json.model === undefined ? undefined : wasm_bindgen.pageModelOfParams(JSON.stringify(json.model)) ?? null;
-    const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
-    // Files saved before the posture or slope-form choice carry none: keep the current one.
-    // A file with an incline but no angles_from was saved before that choice: slope normal.
-    const posture = json.posture ?? settings.posture, incline = json.incline ?? settings.incline;
-    const anglesFrom = json.angles_from ?? (json.incline === undefined ? settings.anglesFrom : "slope-normal");
-    // A file with a slope but no slope_start was saved before that choice: docs/model.md's start.
-    const slopeStart = json.slope_start ?? (json.slope === undefined ? settings.slopeStart : wasm_bindgen.defaultSlopeStart());
-    if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
-    if (!Number.isFinite(slopeStart)) throw new Error(`slope_start must be a number of metres, got ${JSON.stringify(slopeStart)}`);
-    // A file with u0 but no fall_height was saved before that choice: docs/model.md's height.
-    const fallHeight = json.fall_height ?? (json.u0 === undefined ? settings.fallHeight : wasm_bindgen.defaultFallHeight());
-    const fallProblem = fallHeightError(fallHeight, "fall_height");
-    if (fallProblem) throw new Error(fallProblem);
-    // null is none; a file with u0 but no fall_thigh_angle was saved before the limit: none.
-    const fallThighAngle = "fall_thigh_angle" in json ? json.fall_thigh_angle : (json.u0 === undefined ? settings.fallThighAngle : null);
-    const thighProblem = fallThighAngleError(fallThighAngle, "fall_thigh_angle");
-    if (thighProblem) throw new Error(thighProblem);
-    if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
-    const anglesProblem = anglesFromError(incline, anglesFrom);
-    if (anglesProblem) throw new Error(anglesProblem);
-    if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
-    // A file's custom posture needs its offsets; the other two have theirs, and a file with
-    // no posture keeps the page's, offsets and all.
-    const offsets = json.posture === "custom" ? json.leg_offsets : settings.legOffsets;
-    const offsetsProblem = legOffsetsError(offsets);
-    if (offsetsProblem) throw new Error(offsetsProblem);
-    clearError();
-    settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice(); settings.fallHeight = fallHeight; settings.fallThighAngle = fallThighAngle;
-    if (cliModel !== undefined) showModel(cliModel, "the θ file comes from a model the page has no controls for (its own terrain, posture or parameters): its θ is loaded, and the walker and the test task use the page's settings");
-    applyTheta(theta); // syncs the controls, posture and slope form included
-    resetWalker();
-  });
-  $("save-checkpoint").onclick = () => worker.postMessage({ type: "checkpoint" });
+  $("load-theta").onchange = (ev) => readJsonFile(ev.target, applyThetaFile);
+  $("save-checkpoint").onclick = () => {
+    if (isBatch(settings.learner) && batch) download("cpg-biped-checkpoint.json", batch.learning.checkpoint());
+    else worker.postMessage({ type: "checkpoint" });
+  };
   $("load-checkpoint").onchange = (ev) => readJsonFile(ev.target, (json, text) => {
-    if (!json || json.format !== "cpg-biped-learner-checkpoint") throw new Error("not a cpg-biped learner checkpoint");
+    if (!json || typeof json.format !== "string" || !json.format.startsWith("cpg-biped-")) throw new Error("not a cpg-biped learner checkpoint");
+    if (json.format !== "cpg-biped-learner-checkpoint") { loadBatchCheckpoint(text); return; }
     const best = bestWindow();
     if (best === null) return;
     if (training) toggleTraining();
@@ -255,8 +248,13 @@ function wire() {
     worker.postMessage({ type: "load", json: text, bestWindow: best });
   });
   $("train-toggle").onclick = toggleTraining;
+  $("learn").onclick = learnToWalk;
   $("reset-critic").onclick = () => worker.postMessage({ type: "resetCritic" });
-  $("use-best").onclick = () => { if (bestStretch) applyTheta(bestStretch.theta); resetWalker(); };
+  $("use-best").onclick = () => {
+    if (isBatch(settings.learner) && batch) { useRecommended(); return; }
+    if (bestStretch) applyTheta(bestStretch.theta);
+    resetWalker();
+  };
   $("test").onclick = toggleTest;
   $("png").onclick = () => $("scene").toBlob((b) => {
     const a = document.createElement("a");
@@ -273,4 +271,64 @@ function wire() {
     else if (e.key === "p") $("push").click();
     else if (e.key === "t") $("train-toggle").click();
   });
+}
+
+/** A batch learner's checkpoint (CMA-ES or the natural actor-critic, the CLI's or the page's):
+ * the learner continues from it on its own model, as `train --resume` does. */
+function loadBatchCheckpoint(text) {
+  const learning = wasm_bindgen.Learning.fromCheckpoint(text); // throws: shown by readJsonFile
+  if (training) toggleTraining();
+  clearError();
+  worker.postMessage({ type: "stop" });
+  clearCurves();
+  showBest(null);
+  newBatch(learning);
+  trainerFresh = false;
+  settings.learner = learning.name();
+  $("learner").value = settings.learner;
+  showModel(learning.pageModel() ?? null, "the checkpoint trains on a model the page has no controls for (its own terrain, posture or parameters): the learner keeps it, while the walker and the test task use the page's settings");
+  applyTheta(Array.from(learning.recommended()), { fromTrainer: true });
+  $("episodes").textContent = String(learning.episodes());
+  resetWalker();
+  showBatchStatus("stopped");
+}
+
+/** Takes a θ file (the page's "Save θ", the CLI's best.json or tested.json, a checkpoint, or
+ * a shipped walker): its θ, and the model members it carries. */
+function applyThetaFile(json) {
+  const theta = thetaFromJson(json);
+  // The CLI's θ files (best.json, tested.json, a checkpoint) carry the model they came from:
+  // the controls take it after the page's own members below (null: the page cannot show it).
+  const cliModel = json.model === undefined ? undefined : wasm_bindgen.pageModelOfParams(JSON.stringify(json.model)) ?? null;
+  const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
+  // Files saved before the posture or slope-form choice carry none: keep the current one.
+  // A file with an incline but no angles_from was saved before that choice: slope normal.
+  const posture = json.posture ?? settings.posture, incline = json.incline ?? settings.incline;
+  const anglesFrom = json.angles_from ?? (json.incline === undefined ? settings.anglesFrom : "slope-normal");
+  // A file with a slope but no slope_start was saved before that choice: docs/model.md's start.
+  const slopeStart = json.slope_start ?? (json.slope === undefined ? settings.slopeStart : wasm_bindgen.defaultSlopeStart());
+  if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
+  if (!Number.isFinite(slopeStart)) throw new Error(`slope_start must be a number of metres, got ${JSON.stringify(slopeStart)}`);
+  // A file with u0 but no fall_height was saved before that choice: docs/model.md's height.
+  const fallHeight = json.fall_height ?? (json.u0 === undefined ? settings.fallHeight : wasm_bindgen.defaultFallHeight());
+  const fallProblem = fallHeightError(fallHeight, "fall_height");
+  if (fallProblem) throw new Error(fallProblem);
+  // null is none; a file with u0 but no fall_thigh_angle was saved before the limit: none.
+  const fallThighAngle = "fall_thigh_angle" in json ? json.fall_thigh_angle : (json.u0 === undefined ? settings.fallThighAngle : null);
+  const thighProblem = fallThighAngleError(fallThighAngle, "fall_thigh_angle");
+  if (thighProblem) throw new Error(thighProblem);
+  if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
+  const anglesProblem = anglesFromError(incline, anglesFrom);
+  if (anglesProblem) throw new Error(anglesProblem);
+  if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
+  // A file's custom posture needs its offsets; the other two have theirs, and a file with
+  // no posture keeps the page's, offsets and all.
+  const offsets = json.posture === "custom" ? json.leg_offsets : settings.legOffsets;
+  const offsetsProblem = legOffsetsError(offsets);
+  if (offsetsProblem) throw new Error(offsetsProblem);
+  clearError();
+  settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice(); settings.fallHeight = fallHeight; settings.fallThighAngle = fallThighAngle;
+  if (cliModel !== undefined) showModel(cliModel, "the θ file comes from a model the page has no controls for (its own terrain, posture or parameters): its θ is loaded, and the walker and the test task use the page's settings");
+  applyTheta(theta); // syncs the controls, posture and slope form included
+  resetWalker();
 }

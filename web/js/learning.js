@@ -2,13 +2,24 @@
 // batch learner's walks, and the messages they send back.
 "use strict";
 
+let workerUrl = null; // the Blob URL of the workers' source (the glue and workerMain)
+
+/** A new worker running workerMain with the wasm `module`. */
+function newWorker(module) {
+  if (!workerUrl) {
+    const src = CPG_GLUE_SRC + "\n;(" + workerMain.toString() + ")();\n";
+    workerUrl = URL.createObjectURL(new Blob([src], { type: "text/javascript" }));
+  }
+  const w = new Worker(workerUrl);
+  w.postMessage({ type: "init", module });
+  return w;
+}
+
+/** The worker of the paper's actor-critic and of the test task. */
 function startWorker(module) {
-  const src = CPG_GLUE_SRC + "\n;(" + workerMain.toString() + ")();\n";
-  const url = URL.createObjectURL(new Blob([src], { type: "text/javascript" }));
-  worker = new Worker(url);
+  worker = newWorker(module);
   worker.onmessage = onWorkerMessage;
   worker.onerror = (e) => showError("training worker: " + e.message);
-  worker.postMessage({ type: "init", module });
 }
 
 function onWorkerMessage(ev) {
@@ -16,7 +27,14 @@ function onWorkerMessage(ev) {
   if (m.type === "episodes") {
     for (const r of m.records) {
       curve.push({ episode: r.episode, cost: r.mean_cost, steps: r.steps, theta: r.theta });
+      const walkS = r.steps * CONTROL_DT;
+      if (walkS > bestWalk.walkS) {
+        bestWalk = { walkS, theta: r.theta, episode: r.episode };
+        bestCurve.push([r.episode, walkS]); // a step curve: a point where it rises
+      }
     }
+    $("best-walk").textContent = bestWalk.walkS.toFixed(2);
+    if (training) $("learn-status").textContent = `episode ${m.episodes} · best walk ${bestWalk.walkS.toFixed(1)} s`;
     if (curve.length > 20000) curve = curve.filter((_, i) => i % 2 === 0);
     $("episodes").textContent = String(m.episodes);
     const now = performance.now();
@@ -37,7 +55,8 @@ function onWorkerMessage(ev) {
     download("cpg-biped-checkpoint.json", m.json);
   } else if (m.type === "loaded") {
     trainerFresh = false;
-    curve = [];
+    dropBatch();
+    clearCurves();
     drawCurves();
     showBest(null);
     showLearner(m.learner);
@@ -73,15 +92,12 @@ function onTestMessage(m) {
   setTesting(null);
 }
 
-/** A loaded checkpoint trains on its own model, and a θ file from the CLI comes with one:
- * the controls show it (wasm's `model` JSON), or, if the page has no controls for it
- * (`json` null), the message `unshown` says so. */
 
 // ---------- training, test task ----------
 /** The learner's cheapest stretch of episodes so far (core CostWindow), or null. */
 function showBest(best) {
   bestStretch = best;
-  $("use-best").disabled = !best || training;
+  $("use-best").disabled = !(best || batch) || training;
   $("best-info").textContent = best
     ? `episodes ${best.last_episode - best.window + 1}–${best.last_episode}: ${best.cost_per_step.toFixed(4)} per step, ${best.mean_steps.toFixed(0)} steps to failure`
     : "";
@@ -97,6 +113,7 @@ function bestWindow() {
 
 function setTraining(on) {
   training = on;
+  replayWhileLearning = on;
   $("train-toggle").textContent = on ? "Stop training" : "Start training";
   $("train-toggle").classList.toggle("running", on);
   lockLearnerControls();
@@ -109,24 +126,207 @@ function lockLearnerControls() {
   for (const id of ids) $(id).disabled = training;
   for (const input of $("sliders").querySelectorAll("input")) input.disabled = training;
   $("slope-start").disabled = training || settings.incline;
-  $("use-best").disabled = training || !bestStretch;
+  $("use-best").disabled = training || !(bestStretch || batch);
+  for (const id of ["seed", "workers"]) $(id).disabled = training;
   $("sliders").title = training ? "The learner sets θ while it trains: stop training to change θ or the model" : "";
 }
 
+/** Whether `name` is a batch learner's (its walks run in the pool). */
+const isBatch = (name) => BATCH_LEARNERS.includes(name);
+
+/** Starts the chosen learner (a new one if trainerFresh, else the one so far), or stops it. */
 function toggleTraining() {
+  if (isBatch(settings.learner)) { toggleBatch(); return; }
   if (!training) {
     const theta = settings.theta.slice();
     theta[8] = Math.max(theta[8], 0.02); // the learner explores: θ9 above its floor
-    const best = bestWindow();
-    if (best === null) return;
-    if (trainerFresh) { curve = []; $("episodes").textContent = "0"; showBest(null); }
-    worker.postMessage({ type: "start", theta, model: modelJson(), seed: 1, learner: JSON.stringify(LEARNERS[settings.learner]), fresh: trainerFresh, bestWindow: best });
+    const best = bestWindow(), seed = seedValue();
+    if (best === null || seed === null) return;
+    if (trainerFresh) { clearCurves(); dropBatch(); showBest(null); }
+    worker.postMessage({ type: "start", theta, model: modelJson(), seed, learner: JSON.stringify(LEARNERS[settings.learner]), fresh: trainerFresh, bestWindow: best });
     trainerFresh = false;
     setTraining(true);
+    $("learn-status").textContent = "the paper's actor-critic is learning…";
   } else {
     worker.postMessage({ type: "stop" });
     setTraining(false);
+    $("learn-status").textContent = `stopped after ${$("episodes").textContent} episodes · best walk ${bestWalk.walkS.toFixed(1)} s`;
   }
+}
+
+/** The #seed field: a whole number from 0 to 2^32 − 1, or null after showing why not. */
+function seedValue() {
+  const v = Number($("seed").value);
+  if (Number.isInteger(v) && v >= 0 && v <= 0xffffffff) return v;
+  showError(`seed: enter a whole number from 0 to 4294967295, got ${JSON.stringify($("seed").value)}`);
+  return null;
+}
+
+/** The #workers field: a whole number of walk workers from 1 to 64, or null after showing why not. */
+function workersValue() {
+  const v = Number($("workers").value);
+  if (Number.isInteger(v) && v >= 1 && v <= 64) return v;
+  showError(`workers: enter a whole number from 1 to 64, got ${JSON.stringify($("workers").value)}`);
+  return null;
+}
+
+/** Forgets the curves and the best walk of the run so far. */
+function clearCurves() {
+  curve = [];
+  bestCurve = [];
+  bestWalk = { walkS: 0, theta: null, episode: 0 };
+  $("episodes").textContent = "0";
+  $("best-walk").textContent = "0";
+  drawCurves();
+}
+
+// ---------- batch learners (CMA-ES, the natural actor-critic) ----------
+// The learner (a wasm Learning) lives here on the main thread. Each iteration it asks for
+// walks, the pool runs them in its workers, and their outcomes go back in job order, so a
+// seed gives `cpg-biped train --learner NAME --seed N`'s run whatever the pool's size.
+
+/** Drops the batch learner's run, if any. */
+function dropBatch() {
+  if (!batch) return;
+  batch.running = false;
+  cancelWalks();
+  batch.learning.free();
+  batch = null;
+}
+
+/** A run of `learning` (fresh or from a checkpoint), not started. */
+function newBatch(learning) {
+  dropBatch();
+  batch = { learning, running: false, generation: 0, checking: false, wallMs: 0, startedAt: 0, rows: [] };
+}
+
+function toggleBatch() {
+  if (training) {
+    batch.running = false;
+    batch.wallMs += performance.now() - batch.startedAt;
+    cancelWalks(); // the walks out are asked for again on the next start
+    setTraining(false);
+    showBatchStatus("stopped");
+    return;
+  }
+  const seed = seedValue(), workers = workersValue();
+  if (seed === null || workers === null) return;
+  if (trainerFresh || !batch || batch.learning.name() !== settings.learner) {
+    let learning;
+    try {
+      learning = new wasm_bindgen.Learning(settings.learner, new Float64Array(settings.theta), modelJson(), seed);
+    } catch (e) { showError("learner: " + (e.message || e)); return; }
+    clearCurves();
+    showBest(null);
+    newBatch(learning);
+  }
+  clearError();
+  ensurePool(workers);
+  trainerFresh = false;
+  batch.running = true;
+  batch.startedAt = performance.now();
+  setTraining(true);
+  batchLoop(batch);
+}
+
+/** Runs `b`'s iterations until it is stopped, fails or has passed its check. */
+async function batchLoop(b) {
+  try {
+    while (b.running && !b.learning.finished()) {
+      const n = b.learning.askWalks();
+      const jobs = Array.from({ length: n }, (_, i) => b.learning.walkJob(i));
+      showBatchStatus();
+      const outcomes = await runWalks(jobs);
+      if (batch !== b) return;
+      const row = b.learning.tellWalks("[" + outcomes.join(",") + "]");
+      b.checking = row === undefined;
+      if (row !== undefined) onBatchRow(b, JSON.parse(row));
+    }
+  } catch (e) {
+    if (e === CANCELLED || batch !== b) return;
+    showError("learning: " + (e.message || e));
+    b.running = false;
+    setTraining(false);
+    return;
+  }
+  if (b.running && b.learning.finished()) onBatchFinished(b);
+}
+
+/** An iteration's record: the curves, the counters, and the walker when it found a better θ. */
+function onBatchRow(b, r) {
+  b.generation = r.iteration;
+  // The best walker: the iteration's best candidate, or the mean whose check it passed.
+  let walkS = r.best_walk_s, theta = r.best_theta;
+  if (r.check && r.check[0] === r.check[1] && r.check_mean_walk_s > walkS) { walkS = r.check_mean_walk_s; theta = r.theta; }
+  const better = theta && walkS > bestWalk.walkS;
+  if (better) bestWalk = { walkS, theta, episode: r.episode };
+  b.rows.push({ iteration: r.iteration, episode: r.episode, best: r.best_walk_s, mean: r.mean_walk_s, stepSize: r.step_size, theta: r.theta });
+  bestCurve.push([r.episode, bestWalk.walkS]);
+  if (b.rows.length > 20000) b.rows = b.rows.filter((_, i) => i % 2 === 0);
+  $("episodes").textContent = String(r.episode);
+  $("best-walk").textContent = bestWalk.walkS.toFixed(2);
+  updateRate(r.episode);
+  drawCurves();
+  showBatchStatus();
+  if (better) showBestWalker();
+}
+
+/** Episodes per second over the last 3 s of a batch run. */
+function updateRate(episodes) {
+  const now = performance.now();
+  epsWindow.push({ t: now, episodes });
+  epsWindow = epsWindow.filter((e) => now - e.t < 3000);
+  const first = epsWindow[0], span = now - first.t;
+  $("eps-rate").textContent = span > 0 ? (1000 * (episodes - first.episodes) / span).toFixed(0) : "0";
+}
+
+/** The canvas starts again from the initial posture with the best θ so far. */
+function showBestWalker() {
+  applyTheta(bestWalk.theta, { fromTrainer: true });
+  resetWalker();
+  setPlaying(true);
+}
+
+function onBatchFinished(b) {
+  b.running = false;
+  b.wallMs += performance.now() - b.startedAt;
+  setTraining(false);
+  useRecommended();
+  showBatchStatus("done");
+}
+
+/** The batch learner's recommended θ into the sliders, and the walker starts again with it. */
+function useRecommended() {
+  applyTheta(Array.from(batch.learning.recommended()), { fromTrainer: true });
+  resetWalker();
+  $("use-best").disabled = training;
+}
+
+/** The status line: "generation 12 · best walk 8.4 s · 640 episodes", what the learner does
+ * now, and once done how it chose its θ. */
+function showBatchStatus(state) {
+  if (!batch) return;
+  const b = batch, l = b.learning;
+  const counts = `generation ${b.generation} · best walk ${bestWalk.walkS.toFixed(1)} s · ${l.episodes()} episodes`;
+  let text;
+  if (state === "done") text = `done in ${(b.wallMs / 1000).toFixed(1)} s: ${l.selectedBy()} · ${counts}`;
+  else if (state === "stopped" || !b.running) text = `stopped · ${counts}`;
+  else if (b.checking) text = `${counts} · checking the mean θ on fresh walks`;
+  else text = counts;
+  $("learn-status").textContent = text;
+}
+
+/** "Learn to walk": the recommended learner from zero feedback on the page's terrain. */
+function learnToWalk() {
+  if (training) toggleTraining();
+  settings.theta = PRESETS.zero.concat([settings.theta[8]]);
+  settings.preset = "zero";
+  settings.learner = BATCH_LEARNERS[0];
+  syncSliders();
+  persist();
+  trainerFresh = true;
+  resetWalker();
+  toggleTraining();
 }
 
 function setTesting(run) {

@@ -11,6 +11,8 @@ async function main() {
   }
   buildSliders();
   buildLearnerChoice();
+  buildPresetChoice();
+  $("workers").value = String(defaultWorkers());
   $("best-window").value = String(wasm_bindgen.defaultBestWindow());
   restoreSettings();
   syncSliders();
@@ -19,7 +21,10 @@ async function main() {
   $("status").textContent = "paused";
   drawCurves();
   requestAnimationFrame(frame);
-  window.cpgBiped = { ready: true, settings: () => JSON.parse(JSON.stringify(settings)), walkerTime: () => walker.time(), fallen: () => walker.fallen(), physical: () => Array.from(walker.physical()) };
+  window.cpgBiped = { ready: true, settings: () => JSON.parse(JSON.stringify(settings)), walkerTime: () => walker.time(), fallen: () => walker.fallen(), physical: () => Array.from(walker.physical()),
+    // The batch learner's records so far ({iteration, episode, best, mean, stepSize, theta}), and
+    // the walk workers' number.
+    learningRows: () => (batch ? JSON.parse(JSON.stringify(batch.rows)) : []), workers: () => pool.workers.length };
 }
 
 main();

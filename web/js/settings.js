@@ -2,6 +2,9 @@
 // loaded model shows, and persistence (localStorage, the share link).
 "use strict";
 
+/** A loaded checkpoint trains on its own model, and a θ file from the CLI comes with one:
+ * the controls show it (wasm's `model` JSON), or, if the page has no controls for it
+ * (`json` null), the message `unshown` says so. */
 function showModel(json, unshown) {
   if (json === null) {
     showError(unshown);
@@ -66,7 +69,7 @@ function restoreSettings() {
     const legOffsets = hash.has("leg_offsets") ? hash.get("leg_offsets").split(",").map(Number) : [0, 0];
     const fallHeight = hash.has("fall_height") ? Number(hash.get("fall_height")) : defaultFallHeight;
     const fallThighAngle = hash.has("fall_thigh_angle") ? Number(hash.get("fall_thigh_angle")) : null;
-    const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, fallHeight, fallThighAngle, preset: "custom", learner: "default" };
+    const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, fallHeight, fallThighAngle, preset: "custom", learner: BATCH_LEARNERS[0] };
     if (s.theta.length === 8) s.theta.push(0);
     if (validSettings(s)) { settings = s; return; }
     showError("the link's θ, u0, slope, slope_start, incline, angles_from, posture, leg_offsets, fall_height or fall_thigh_angle is not valid; using the defaults");
@@ -81,7 +84,7 @@ function restoreSettings() {
     if (s && s.fallHeight === undefined) s.fallHeight = defaultFallHeight; // saved before the fall-height choice
     if (s && s.fallThighAngle === undefined) s.fallThighAngle = null; // saved before the thigh limit
     if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
-    if (!(settings.learner in LEARNERS)) settings.learner = "default"; // saved before the learner choice
+    if (!(settings.learner in LEARNERS) && !BATCH_LEARNERS.includes(settings.learner)) settings.learner = BATCH_LEARNERS[0]; // saved before the learner choice
   } catch (e) { /* ignore a corrupt entry */ }
 }
 

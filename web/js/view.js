@@ -52,7 +52,11 @@ function frame(now) {
       owed -= n;
       for (let i = 0; i < n && !walker.fallen(); i++) stepWalker(1);
     }
-    if (walker.fallen()) setPlaying(false);
+    if (walker.fallen()) {
+      setPlaying(false);
+      // While a learner runs, its best walker walks again from the start after a fall.
+      if (replayWhileLearning) setTimeout(() => { if (replayWhileLearning && walker.fallen()) { resetWalker(); setPlaying(true); } }, 800);
+    }
     updateReadouts();
     draw();
   }

@@ -2,7 +2,7 @@
 // paper's actor-critic, the test task, and the walks of the batch learners.
 "use strict";
 
-// ---------- the training worker ----------
+// ---------- the workers ----------
 function workerMain() {
   const TEST_STEPS = 50; // control steps between checks of the clock
   let trainer = null;
@@ -39,6 +39,12 @@ function workerMain() {
         ready = wasm_bindgen({ module_or_path: m.module });
         await ready;
         post({ type: "ready" });
+      } else if (m.type === "walk") {
+        // One walk of a batch learner (runWalkJob): its outcome, or why it could not run.
+        await ready;
+        let outcome;
+        try { outcome = wasm_bindgen.runWalkJob(m.job); } catch (e) { post({ type: "walkError", run: m.run, message: String(e && e.message || e) }); return; }
+        post({ type: "walked", run: m.run, index: m.index, outcome });
       } else if (m.type === "start") {
         await ready;
         if (m.fresh || !trainer) {
