@@ -4,6 +4,7 @@
 use cpg_biped_core::best_window::lowest_cost_window;
 use cpg_biped_core::golden::{ht_5s_trajectory, to_hex_json};
 use cpg_biped_core::learner::cma_es::{CmaEs, CmaEsParams};
+use cpg_biped_core::learner::natural_ac::{NacParams, NaturalActorCritic};
 use cpg_biped_core::learner::{EpisodeRecord, LearnerPreset};
 use cpg_biped_core::learner::{IterationRecord, Learner};
 use cpg_biped_core::{Control, ModelParams, Simulation, Theta};
@@ -398,6 +399,34 @@ fn learning_through_walk_jobs_is_the_cores_cma_es() {
     let resumed = Learning::from_checkpoint(&page.checkpoint()).unwrap();
     assert_eq!(resumed.recommended().unwrap(), page.recommended().unwrap());
     assert!(Learning::new("cma", &zero, LEVEL, 1).is_err());
+    // The natural actor-critic's update through walk jobs is the core's too.
+    let mut page = Learning::new("nac", &HT, LEVEL, 2).unwrap();
+    let mut core =
+        NaturalActorCritic::new(ModelParams::default(), NacParams::default(), &Theta(HT), 2)
+            .unwrap();
+    let n = page.ask_walks().unwrap();
+    let outcomes: Vec<String> = (0..n)
+        .map(|i| run_walk_job(&page.walk_job(i).unwrap()).unwrap())
+        .collect();
+    core.iterate().unwrap();
+    if page
+        .tell_walks(&format!("[{}]", outcomes.join(",")))
+        .unwrap()
+        .is_none()
+    {
+        // θ_HT's batch walked: its check.
+        let n = page.ask_walks().unwrap();
+        let outcomes: Vec<String> = (0..n)
+            .map(|i| run_walk_job(&page.walk_job(i).unwrap()).unwrap())
+            .collect();
+        assert!(page
+            .tell_walks(&format!("[{}]", outcomes.join(",")))
+            .unwrap()
+            .is_some());
+    }
+    assert_eq!(page.checkpoint(), core.checkpoint_json());
+    let page = Learning::from_checkpoint(&core.checkpoint_json()).unwrap();
+    assert_eq!(page.name(), "nac");
     assert!(
         page.walk_job(0).is_err(),
         "no walks out after a told iteration"
