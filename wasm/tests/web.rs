@@ -425,7 +425,7 @@ fn learning_through_walk_jobs_is_the_cores_cma_es() {
             .is_some());
     }
     assert_eq!(page.checkpoint(), core.checkpoint_json());
-    let page = Learning::from_checkpoint(&core.checkpoint_json()).unwrap();
+    let mut page = Learning::from_checkpoint(&core.checkpoint_json()).unwrap();
     assert_eq!(page.name(), "nac");
     assert!(
         page.walk_job(0).is_err(),
