@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Builds every artefact: the CLI, cpg_biped.fmu (repo root) and, when the wasm crate is
-# present, the web bundle.
+# Builds every artefact: the CLI, cpg_biped.fmu (repo root), the web bundle, and the Python
+# package cpg_biped (python/, built by maturin through pip), installed in the project's venv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
@@ -11,3 +11,5 @@ if [ -d wasm ]; then
     setup_wasm
     bash scripts/build-web.sh
 fi
+setup_python
+"$VENV/bin/pip" install -q ./python

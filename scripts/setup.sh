@@ -39,8 +39,8 @@ setup_python() {
     if [ ! -x "$VENV/bin/python" ]; then
         python3 -m venv "$VENV"
     fi
-    if ! "$VENV/bin/python" -c "import fmpy, fmugym, pytest, fmu_manipulation_toolbox" 2>/dev/null; then
-        echo "setup: pip install fmpy fmu-manipulation-toolbox fmugym pytest"
+    if ! "$VENV/bin/python" -c "import fmpy, fmugym, pytest, fmu_manipulation_toolbox, gymnasium, ray" 2>/dev/null; then
+        echo "setup: pip install fmpy fmu-manipulation-toolbox fmugym pytest gymnasium ray"
         "$VENV/bin/pip" install -q -r "$ROOT_DIR/tests/requirements.txt"
     fi
 }

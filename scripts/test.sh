@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test: format and lint, crate tests (physics, learner, CLI, FMU, wasm
-# bindings), and the end-to-end tests in tests/ (fmpy on the FMU, the docs' citations, Chromium
-# and Firefox on the page).
+# bindings), the Python package's pytest (python/tests), and the end-to-end tests in tests/
+# (fmpy on the FMU, the docs' citations, Chromium and Firefox on the page).
 # Installs what a fresh machine lacks first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +15,7 @@ cargo test --release --workspace
 cargo test --release -p cpg-biped-wasm --target wasm32-unknown-unknown
 
 setup_python
-CPG_BIPED_FMU="$PWD/cpg_biped.fmu" "$VENV/bin/python" -m pytest -q tests/fmu tests/docs
+CPG_BIPED_FMU="$PWD/cpg_biped.fmu" "$VENV/bin/python" -m pytest -q tests/fmu tests/docs python/tests
 
 if [ -d tests/web ]; then
     setup_browser

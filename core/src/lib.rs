@@ -8,7 +8,8 @@
 //! (ground), [`terrain`], [`oscillator`] (basic CPG and torques), [`actor`] (feedback,
 //! policy), [`cost`], [`sim`] (the coupled system, RK4, control), [`gait`] (metrics),
 //! [`run`] (whole runs), [`learner`] (the CPG-actor-critic), [`evaluate`] (test tasks),
-//! [`best_window`] (the best stretch of a learning curve). No I/O happens here; everything
+//! [`best_window`] (the best stretch of a learning curve), [`options`] (the model choices
+//! of the page and the Python package). No I/O happens here; everything
 //! builds for wasm32.
 
 pub mod actor;
@@ -21,6 +22,7 @@ pub mod evaluate;
 pub mod gait;
 pub mod golden;
 pub mod learner;
+pub mod options;
 pub mod oscillator;
 pub mod params;
 pub mod run;

@@ -10,9 +10,10 @@ use cpg_biped_core::learner::{
     ActorCritic, BatchLearner, Checkpoint, CurveRow, LearnerParams, LearnerPreset, WalkJob,
     WalkOutcome, RECOMMENDED_LEARNER,
 };
+use cpg_biped_core::options::ModelOptions;
 use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
 use cpg_biped_core::terrain::{InclineVertical, DEFAULT_SLOPE_START_X};
-use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
+use cpg_biped_core::{Control, ModelParams, Simulation, Theta, ThetaPreset};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
@@ -70,95 +71,46 @@ fn model(json: &str) -> Result<ModelParams, String> {
     model_of_page(&page)
 }
 
-/// Model parameters of the page's choices: defaults with `page`'s, checked.
+/// Model parameters of the page's choices ([`ModelOptions::model`]), errors naming the
+/// members of the page's JSON.
 fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
-    let mut m = ModelParams::default();
-    m.oscillator.u0 = page.u0;
-    m.fall.min_hip_height = page.fall_height;
-    m.fall.max_thigh_angle = page.fall_thigh_angle;
     let [right, left] = page.leg_offsets[..] else {
         return Err(format!(
             "model.leg_offsets: expected 2 numbers (right, left), got {}",
             page.leg_offsets.len()
         ));
     };
-    m.posture = m
-        .posture
-        .with_leg_offsets(
-            [right, left],
-            [
-                "model.leg_offsets[0] (right leg)",
-                "model.leg_offsets[1] (left leg)",
-            ],
-            &m.body,
-        )
-        .map_err(|e| e.to_string())?;
-    m.terrain = match (page.incline, page.slope_start) {
-        (true, None) => Terrain::incline_from(page.slope_deg, page.angles_from),
-        (true, Some(_)) => return Err(
-            "model.slope_start: must be null with model.incline (the robot starts on the incline)"
-                .into(),
-        ),
-        (false, _) if page.angles_from != InclineVertical::SlopeNormal => {
-            return Err("model.angles_from: \"gravity\" needs model.incline".into())
-        }
-        (false, None) => {
-            return Err("model.slope_start: a height-profile slope needs its start, m of x".into())
-        }
-        (false, Some(start_x)) => Terrain::slope_from(page.slope_deg, start_x),
+    let options = ModelOptions {
+        u0: page.u0,
+        slope_deg: page.slope_deg,
+        slope_start: page.slope_start,
+        incline: page.incline,
+        angles_from: page.angles_from,
+        leg_offsets: [right, left],
+        fall_height: page.fall_height,
+        fall_thigh_angle: page.fall_thigh_angle,
     };
-    m.validate().map_err(|e| {
-        e.to_string()
-            .replace("oscillator.u0", "model.u0")
-            .replace("terrain.degrees", "model.slope_deg")
-            .replace("terrain.start_x", "model.slope_start")
-            .replace("fall.min_hip_height", "model.fall_height")
-            .replace("fall.max_thigh_angle", "model.fall_thigh_angle")
-    })?;
-    Ok(m)
+    options.model(|name| format!("model.{name}"))
 }
 
-/// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: its terrain
-/// (level ground as a slope of 0° from the default x = 0.5 m; no general profile) with |slope|
-/// within the slider's 6°; its u0, fall height and thigh limit; a posture with docs/model.md's
-/// legs turned (as `--leg-offsets` does: docs/model.md's own, the calibrated one, or any other);
-/// every other parameter at its default. `None` for any other model.
+/// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: a model
+/// [`ModelOptions::of`] gives choices for, with |slope| within the slider's 6°. `None` for
+/// any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
-    let (slope_deg, slope_start, incline, angles_from) = match &m.terrain {
-        Terrain::Level => (
-            0.0,
-            Some(DEFAULT_SLOPE_START_X),
-            false,
-            InclineVertical::SlopeNormal,
-        ),
-        Terrain::Slope { degrees, start_x } => (
-            *degrees,
-            Some(*start_x),
-            false,
-            InclineVertical::SlopeNormal,
-        ),
-        Terrain::Incline { degrees, vertical } => (*degrees, None, true, *vertical),
-        Terrain::Profile { .. } => return None,
-    };
-    if slope_deg.abs() > 6.0 {
+    let o = ModelOptions::of(m)?;
+    if o.slope_deg.abs() > 6.0 {
         return None;
     }
-    // The offsets of m's legs from docs/model.md's, as short as still exact: the calibrated
-    // [-0.08, -0.04], not their differences, which differ in the last bit.
-    let leg_offsets = m.posture.leg_offsets(&m.body)?;
     let page = PageModel {
-        u0: m.oscillator.u0,
-        slope_deg,
-        slope_start,
-        incline,
-        angles_from,
-        leg_offsets: leg_offsets.to_vec(),
-        fall_height: m.fall.min_hip_height,
-        fall_thigh_angle: m.fall.max_thigh_angle,
+        u0: o.u0,
+        slope_deg: o.slope_deg,
+        slope_start: o.slope_start,
+        incline: o.incline,
+        angles_from: o.angles_from,
+        leg_offsets: o.leg_offsets.to_vec(),
+        fall_height: o.fall_height,
+        fall_thigh_angle: o.fall_thigh_angle,
     };
-    if !model_of_page(&page).is_ok_and(|made| made == *m) {
-        return None;
-    }
     serde_json::to_string(&page).ok()
 }
 
@@ -704,6 +656,7 @@ impl TestRun {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cpg_biped_core::Terrain;
 
     fn error_of(json: &str) -> String {
         model(json).expect_err(json)
@@ -795,7 +748,7 @@ mod tests {
         );
         assert_eq!(
             error_of(&ok.replace("false", "true")),
-            "model.slope_start: must be null with model.incline (the robot starts on the incline)"
+            "model.slope_start: must be none (null) with model.incline (the robot starts on the incline)"
         );
         assert!(error_of(&ok.replace("0.5", "\"2\"")).starts_with("model: invalid type"));
         assert!(

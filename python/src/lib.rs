@@ -1,0 +1,360 @@
+//! PyO3 bindings of `cpg_biped_core` for the Python package `cpg_biped` (python/cpg_biped).
+//! No model logic here: Python values in, core calls, plain values out. Every fallible call
+//! raises `ValueError` with a message naming the argument; a panic is caught and raised as
+//! `RuntimeError`, never unwound into Python.
+
+use cpg_biped_core::evaluate::{run_test_task, TestTask};
+use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams};
+use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
+use cpg_biped_core::learner::{ActorCritic, CurveRow, Learner, LearnerPreset, RECOMMENDED_LEARNER};
+use cpg_biped_core::options::ModelOptions;
+use cpg_biped_core::terrain::InclineVertical;
+use cpg_biped_core::{actor, Control, ModelParams, Theta};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// Runs `f`, turning a panic into `RuntimeError`.
+fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|_| {
+        Err(PyRuntimeError::new_err(
+            "cpg_biped: internal error (a Rust panic); please report it",
+        ))
+    })
+}
+
+/// The options `Simulation`, `evaluate` and `train` take, with the CLI's names.
+const OPTIONS: [&str; 8] = [
+    "u0",
+    "slope",
+    "slope_start",
+    "incline",
+    "angles_from",
+    "leg_offsets",
+    "fall_height",
+    "fall_thigh_angle",
+];
+
+/// The model of keyword `options` ([`ModelOptions`], the CLI's `--u0`, `--slope` (degrees),
+/// `--slope-start` (m; None on an incline), `--incline`, `--angles-from` ("slope-normal" or
+/// "gravity"), `--leg-offsets` (right, left; rad), `--fall-height` (m), `--fall-thigh-angle`
+/// (rad, or None)); an unknown or ill-typed option is a `ValueError` naming it.
+fn model_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<ModelParams> {
+    let mut o = ModelOptions::default();
+    let mut slope_start_given = false;
+    if let Some(options) = options {
+        for (key, value) in options.iter() {
+            let key: String = key.extract()?;
+            let bad = |e: PyErr| value_error(format!("{key}: {e}"));
+            match key.as_str() {
+                "u0" => o.u0 = value.extract().map_err(bad)?,
+                "slope" => o.slope_deg = value.extract().map_err(bad)?,
+                "slope_start" => {
+                    o.slope_start = value.extract().map_err(bad)?;
+                    slope_start_given = true;
+                }
+                "incline" => o.incline = value.extract().map_err(bad)?,
+                "angles_from" => {
+                    let name: String = value.extract().map_err(bad)?;
+                    o.angles_from = match name.as_str() {
+                        "slope-normal" => InclineVertical::SlopeNormal,
+                        "gravity" => InclineVertical::Gravity,
+                        other => return Err(value_error(format!(
+                            "angles_from: expected \"slope-normal\" or \"gravity\", got {other:?}"
+                        ))),
+                    }
+                }
+                "leg_offsets" => {
+                    let v: Vec<f64> = value.extract().map_err(bad)?;
+                    o.leg_offsets = v.try_into().map_err(|v: Vec<f64>| {
+                        value_error(format!(
+                            "leg_offsets: expected 2 numbers (right, left; rad), got {}",
+                            v.len()
+                        ))
+                    })?;
+                }
+                "fall_height" => o.fall_height = value.extract().map_err(bad)?,
+                "fall_thigh_angle" => o.fall_thigh_angle = value.extract().map_err(bad)?,
+                other => {
+                    return Err(value_error(format!(
+                        "unknown option {other:?}: expected one of {}",
+                        OPTIONS.join(", ")
+                    )))
+                }
+            }
+        }
+    }
+    // An incline has no slope start unless one is given (then it is an error).
+    if o.incline && !slope_start_given {
+        o.slope_start = None;
+    }
+    o.model(|name| match name {
+        "slope_deg" => "slope".to_string(),
+        other => other.to_string(),
+    })
+    .map_err(value_error)
+}
+
+/// θ from 8 or 9 numbers (θ9 `variance` if 8).
+fn theta_of(values: Vec<f64>, variance: f64, name: &str) -> PyResult<Theta> {
+    let theta = match values.len() {
+        8 => Theta::new(values.try_into().expect("length 8"), variance),
+        9 => Theta(values.try_into().expect("length 9")),
+        n => {
+            return Err(value_error(format!(
+                "{name}: expected 8 or 9 numbers (θ1..θ8, θ9), got {n}"
+            )))
+        }
+    };
+    theta.validate(name).map_err(value_error)?;
+    Ok(theta)
+}
+
+/// One simulation of the CPG-driven biped, stepped one control interval (0.01 s) at a time
+/// with the caller's u (MODEL §6: added to the flexors, subtracted from the extensors).
+#[pyclass(module = "cpg_biped._core")]
+struct Simulation {
+    sim: cpg_biped_core::Simulation,
+}
+
+#[pymethods]
+impl Simulation {
+    #[new]
+    #[pyo3(signature = (seed=0, **options))]
+    fn new(seed: u64, options: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        guarded(|| {
+            let model = model_of(options)?;
+            let sim = cpg_biped_core::Simulation::new(model, seed).map_err(value_error)?;
+            Ok(Self { sim })
+        })
+    }
+
+    /// Back to the initial posture (randomised if `perturb`, from `seed`'s draws); the seed
+    /// also restarts the random draws of the stochastic policy.
+    #[pyo3(signature = (seed=None, perturb=false))]
+    fn reset(&mut self, seed: Option<u64>, perturb: bool) {
+        self.sim.reset(seed, perturb);
+    }
+
+    /// One control interval with u (6 numbers, one per joint: hip R, hip L, knee R, knee L,
+    /// ankle R, ankle L); returns (cost of eq. 21, fallen).
+    fn step(&mut self, u: Vec<f64>) -> PyResult<(f64, bool)> {
+        guarded(|| {
+            let u: [f64; 6] = u.try_into().map_err(|u: Vec<f64>| {
+                value_error(format!(
+                    "u: expected 6 numbers (one per joint), got {}",
+                    u.len()
+                ))
+            })?;
+            if let Some(i) = u.iter().position(|v| !v.is_finite()) {
+                return Err(value_error(format!("u[{i}]: must be finite, got {}", u[i])));
+            }
+            let o = self.sim.step(&Control::External(u)).map_err(value_error)?;
+            Ok((o.cost, o.fallen))
+        })
+    }
+
+    /// ω, the sensory feedback the actor sees now (8 numbers, MODEL §6's order).
+    fn feedback(&self) -> Vec<f64> {
+        self.sim.feedback().iter().copied().collect()
+    }
+    /// x1, h1 (hip, m), a2..a5 (rad) and their rates.
+    fn physical(&self) -> Vec<f64> {
+        self.sim.outputs().physical.to_vec()
+    }
+    /// The 12 neurons' outputs y1..y12.
+    fn neurons(&self) -> Vec<f64> {
+        self.sim.outputs().neuron_outputs.to_vec()
+    }
+    /// Hip, knee R, knee L, ankle R, ankle L as x, y pairs (10 numbers), m.
+    fn joints(&self) -> Vec<f64> {
+        self.sim
+            .outputs()
+            .joints
+            .iter()
+            .flatten()
+            .copied()
+            .collect()
+    }
+    /// Terrain height at x, m.
+    fn terrain_height(&self, x: f64) -> f64 {
+        self.sim.params().terrain.height(x)
+    }
+    /// Model time, s.
+    fn time(&self) -> f64 {
+        self.sim.time()
+    }
+    fn fallen(&self) -> bool {
+        self.sim.fallen()
+    }
+    /// Why it fell ("the hip too low", "a thigh past the limit", ...), or None.
+    fn fall_cause(&self) -> Option<String> {
+        self.sim.fall().map(|f| f.cause.describe().to_string())
+    }
+    /// The control interval, s.
+    fn control_interval(&self) -> f64 {
+        self.sim.params().timing.control_interval
+    }
+    /// The whole dynamic state as JSON.
+    fn snapshot(&self) -> String {
+        serde_json::to_string(&self.sim.snapshot()).expect("states serialise")
+    }
+    /// Restores a `snapshot`.
+    fn restore(&mut self, snapshot: &str) -> PyResult<()> {
+        guarded(|| {
+            let s = serde_json::from_str(snapshot)
+                .map_err(|e| value_error(format!("snapshot: {e}")))?;
+            self.sim.restore(s).map_err(value_error)
+        })
+    }
+}
+
+/// μ(θ, ω) of eq. (20): the policy mean for θ (8 or 9 numbers) and ω (8 numbers).
+#[pyfunction]
+fn policy_mean(theta: Vec<f64>, omega: Vec<f64>) -> PyResult<Vec<f64>> {
+    let theta = theta_of(theta, 0.0, "theta")?;
+    let omega: [f64; 8] = omega.try_into().map_err(|w: Vec<f64>| {
+        value_error(format!("omega: expected 8 numbers, got {}", w.len()))
+    })?;
+    let w = actor::Feedback::from(omega);
+    Ok(actor::policy_mean(&theta, &w).to_vec())
+}
+
+/// The paper's test task (`cpg-biped evaluate`): `trials` walks of θ from randomised starts
+/// until a fall or `limit` s; returns {"successes", "trials", "mean_walk_time_s"}.
+#[pyfunction]
+#[pyo3(signature = (theta, trials=100, limit=20.0, seed=1, variance=0.01, **options))]
+fn evaluate(
+    py: Python<'_>,
+    theta: Vec<f64>,
+    trials: u32,
+    limit: f64,
+    seed: u64,
+    variance: f64,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Py<PyDict>> {
+    let model = model_of(options)?;
+    let task = TestTask {
+        theta: theta_of(theta, variance, "theta")?,
+        trials,
+        limit_s: limit,
+        seed,
+        perturb: true,
+    };
+    task.validate().map_err(value_error)?;
+    let summary = py.detach(|| guarded(|| run_test_task(&model, &task).map_err(value_error)))?;
+    let d = PyDict::new(py);
+    d.set_item("successes", summary.successes)?;
+    d.set_item("trials", summary.trials)?;
+    d.set_item("mean_walk_time_s", summary.mean_walk_time_s)?;
+    Ok(d.unbind())
+}
+
+/// A learner run (`cpg-biped train`): `learner` from θ `start` (8 or 9 numbers) for at most
+/// `episodes` episodes or until it has passed its check. Returns {"theta" (recommended, θ9
+/// the test variance), "selected_by", "episodes", "simulated_s", "finished", "curve" (one
+/// dict per iteration of a batch learner, or per episode of the paper's), "checkpoint"}.
+#[pyfunction]
+#[pyo3(signature = (learner=RECOMMENDED_LEARNER, start=None, episodes=5000, seed=1, variance=0.1, **options))]
+fn train(
+    py: Python<'_>,
+    learner: &str,
+    start: Option<Vec<f64>>,
+    episodes: u64,
+    seed: u64,
+    variance: f64,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Py<PyDict>> {
+    let model = model_of(options)?;
+    let start = theta_of(start.unwrap_or_else(|| vec![0.0; 8]), variance, "start")?;
+    let mut l: Box<dyn Learner> = match learner {
+        cma_es::NAME => {
+            Box::new(CmaEs::new(model, CmaEsParams::default(), &start, seed).map_err(value_error)?)
+        }
+        natural_ac::NAME => Box::new(
+            NaturalActorCritic::new(model, NacParams::default(), &start, seed)
+                .map_err(value_error)?,
+        ),
+        name => match name.parse::<LearnerPreset>() {
+            Ok(preset) => Box::new(
+                ActorCritic::new(model, preset.params(), start, seed).map_err(value_error)?,
+            ),
+            Err(_) => {
+                return Err(value_error(format!(
+                    "learner: expected one of {}, got {name:?}",
+                    cpg_biped_core::learner::learner_names()
+                )))
+            }
+        },
+    };
+    let rows = py.detach(|| {
+        guarded(|| {
+            let mut rows = Vec::new();
+            while l.episodes() < episodes && !l.finished() {
+                rows.push(l.iterate().map_err(value_error)?);
+            }
+            Ok(rows)
+        })
+    })?;
+    let recommended = l.recommended().map_err(value_error)?;
+    let curve: Vec<String> = rows
+        .iter()
+        .map(|r| match r {
+            CurveRow::Episode(e) => serde_json::to_string(e),
+            CurveRow::Iteration(i) => serde_json::to_string(i),
+        })
+        .collect::<Result<_, _>>()
+        .map_err(value_error)?;
+    let json = py.import("json")?;
+    let d = PyDict::new(py);
+    d.set_item("theta", recommended.theta.0.to_vec())?;
+    d.set_item("selected_by", recommended.selected_by)?;
+    d.set_item("episodes", l.episodes())?;
+    d.set_item("simulated_s", l.simulated_s())?;
+    d.set_item("finished", l.finished())?;
+    let parsed: PyResult<Vec<Bound<'_, PyAny>>> = curve
+        .iter()
+        .map(|c| json.call_method1("loads", (c,)))
+        .collect();
+    d.set_item("curve", parsed?)?;
+    d.set_item("checkpoint", l.checkpoint_json())?;
+    Ok(d.unbind())
+}
+
+/// The shipped walkers (thetas/*.json) as {name: θ file JSON text}.
+#[pyfunction]
+fn shipped_walkers() -> Vec<(&'static str, &'static str)> {
+    vec![
+        ("cma-es-zero", include_str!("../../thetas/cma-es-zero.json")),
+        (
+            "cma-es-slope",
+            include_str!("../../thetas/cma-es-slope.json"),
+        ),
+    ]
+}
+
+/// θ1..θ8 of the paper's presets: [(name, weights)].
+#[pyfunction]
+fn presets() -> Vec<(&'static str, Vec<f64>)> {
+    cpg_biped_core::ThetaPreset::ALL
+        .iter()
+        .map(|p| (p.name(), p.weights().to_vec()))
+        .collect()
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Simulation>()?;
+    m.add_function(wrap_pyfunction!(policy_mean, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(train, m)?)?;
+    m.add_function(wrap_pyfunction!(shipped_walkers, m)?)?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add("OPTIONS", OPTIONS.to_vec())?;
+    Ok(())
+}

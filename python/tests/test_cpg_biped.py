@@ -1,0 +1,190 @@
+"""The Python package: its Gymnasium environment keeps Gymnasium's contract, drives the Rust
+core bit for bit as the CLI does, and refuses bad arguments by name."""
+
+import json
+import os
+import subprocess
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import cpg_biped
+from cpg_biped.env import CpgBipedEnv
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+CLI = os.environ.get("CPG_BIPED_CLI", os.path.join(ROOT, "target", "release", "cpg-biped"))
+THETA_HT = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5]
+
+
+def mu(theta, w):
+    """The policy mean of eq. (19)-(20), term by term in the core's order (docs/model.md §6)."""
+    t = theta
+    return [
+        t[0] * w[0] - t[1] * w[1] + t[2] * w[2] + t[3] * w[5],
+        t[0] * w[1] - t[1] * w[0] + t[2] * w[3] + t[3] * w[4],
+        -(t[4] * w[3]),
+        -(t[4] * w[2]),
+        -(t[5] * w[2]) - t[6] * w[3] - t[7] * w[6],
+        -(t[5] * w[3]) - t[6] * w[2] - t[7] * w[7],
+    ]
+
+
+def cli(*args):
+    return json.loads(subprocess.run([CLI, *args], check=True, capture_output=True, text=True).stdout)
+
+
+def test_the_environment_passes_gymnasiums_checker():
+    env = gym.make("CpgBiped-v0")
+    check_env(env.unwrapped)
+    env.close()
+
+
+def test_theta_hts_policy_in_python_walks_20_s_to_the_clis_distance():
+    env = CpgBipedEnv()
+    obs, info = env.reset(seed=0)
+    assert obs.shape == (32,) and info["time_s"] == 0.0
+    truncated = terminated = False
+    steps = 0
+    while not (terminated or truncated):
+        obs, reward, terminated, truncated, info = env.step(np.array(mu(THETA_HT, obs[:8])))
+        assert reward <= 0.0 or np.isfinite(reward)
+        steps += 1
+    assert truncated and not terminated, info
+    assert steps == 2000 and abs(info["time_s"] - 20.0) < 1e-9
+    walked = cli("simulate", "--theta", "ht", "--duration", "20", "--json")
+    assert abs(info["hip_x"] - walked["distance_m"]) <= 1e-9, (info["hip_x"], walked["distance_m"])
+
+
+def test_a_restored_snapshot_continues_bit_identically():
+    env = CpgBipedEnv(perturb=True)
+    obs, _ = env.reset(seed=3)
+    for _ in range(50):
+        obs, *_ = env.step(np.array(mu(THETA_HT, obs[:8])))
+    snap = env.snapshot()
+
+    def walk_on(obs, n=30):
+        seen = []
+        for _ in range(n):
+            obs, *_ = env.step(np.array(mu(THETA_HT, obs[:8])))
+            seen.append(obs)
+        return seen
+
+    first = walk_on(obs)
+    env.restore(snap)
+    second = walk_on(obs)
+    assert all(np.array_equal(a, b) for a, b in zip(first, second))
+    assert not np.array_equal(first[0], first[-1])
+
+
+def test_resets_are_seeded_and_the_residual_action_adds_to_the_policy():
+    a, b = CpgBipedEnv(perturb=True), CpgBipedEnv(perturb=True)
+    assert np.array_equal(a.reset(seed=5)[0], b.reset(seed=5)[0])
+    assert not np.array_equal(a.reset(seed=5)[0], a.reset(seed=6)[0])
+    # The unperturbed posture is the same whatever the seed.
+    c = CpgBipedEnv()
+    assert np.array_equal(c.reset(seed=1)[0], c.reset(seed=2)[0])
+    # A zero residual on θ_HT is θ_HT's own walk.
+    residual, plain = CpgBipedEnv(residual=THETA_HT), CpgBipedEnv()
+    obs_r, _ = residual.reset(seed=0)
+    obs_p, _ = plain.reset(seed=0)
+    for _ in range(100):
+        obs_r, *_ = residual.step(np.zeros(6))
+        obs_p, *_ = plain.step(np.array(mu(THETA_HT, obs_p[:8])))
+    assert np.array_equal(obs_r, obs_p)
+
+
+def test_a_fall_terminates_with_its_cause_and_rendering_draws():
+    env = CpgBipedEnv(render_mode="rgb_array")
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (240, 480, 3) and frame.dtype == np.uint8 and len(np.unique(frame.reshape(-1, 3), axis=0)) >= 3
+    terminated = False
+    for _ in range(2000):
+        _, _, terminated, truncated, info = env.step(np.zeros(6))  # no feedback: it falls
+        if terminated or truncated:
+            break
+    assert terminated and info["fall_cause"] == "the hip too low", info
+
+
+def test_it_works_in_gymnasium_vector():
+    envs = gym.vector.SyncVectorEnv([lambda: gym.make("CpgBiped-v0")] * 2)
+    obs, _ = envs.reset(seed=[0, 1])
+    assert obs.shape == (2, 32)
+    obs, rewards, terminated, truncated, _ = envs.step(np.zeros((2, 6)))
+    assert rewards.shape == (2,) and not terminated.any()
+    envs.close()
+
+
+@pytest.mark.parametrize("action, message", [(np.zeros(5), r"action: expected shape \(6,\)"), (np.full(6, np.nan), "action: must be finite")])
+def test_a_bad_action_is_a_value_error_naming_it(action, message):
+    env = CpgBipedEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=message):
+        env.step(action)
+
+
+def test_bad_options_are_value_errors_naming_them():
+    with pytest.raises(ValueError, match=r"unknown option \"slop\": expected one of u0, slope,"):
+        CpgBipedEnv(slop=5.7)
+    with pytest.raises(ValueError, match="invalid parameter `slope`: must lie strictly between -45 and 45"):
+        CpgBipedEnv(slope=95.0)
+    with pytest.raises(ValueError, match="slope: TypeError"):
+        cpg_biped.Simulation(slope="steep")
+    with pytest.raises(ValueError, match="slope_start: must be none"):
+        cpg_biped.Simulation(incline=True, slope_start=1.0)
+    with pytest.raises(ValueError, match="fall_height"):
+        cpg_biped.Simulation(fall_height=-1.0)
+    with pytest.raises(ValueError, match="leg_offsets: expected 2 numbers"):
+        cpg_biped.Simulation(leg_offsets=[0.1])
+    with pytest.raises(ValueError, match="u: expected 6 numbers"):
+        cpg_biped.Simulation().step([0.0] * 7)
+    with pytest.raises(ValueError, match="theta: expected 8 or 9 numbers"):
+        cpg_biped.evaluate([1.0, 2.0])
+    with pytest.raises(ValueError, match="learner: expected one of"):
+        cpg_biped.train(learner="sgd", episodes=1)
+
+
+def test_evaluate_is_the_clis_test_task_and_a_slope_option_reaches_it():
+    for slope in (0.0, 2.9):
+        ours = cpg_biped.evaluate(THETA_HT, trials=10, limit=5.0, slope=slope)
+        theirs = cli("evaluate", "--theta", "ht", "--trials", "10", "--limit", "5", "--variance", "0.01", "--seed", "1", "--slope", str(slope), "--json")
+        assert ours["successes"] == theirs["successes"] and ours["trials"] == 10
+        assert abs(ours["mean_walk_time_s"] - theirs["mean_walk_time_s"]) < 1e-12
+
+
+def test_train_is_the_clis_learner(tmp_path):
+    ours = cpg_biped.train("cma-es", episodes=100, seed=2)
+    subprocess.run([CLI, "train", "--learner", "cma-es", "--from", "zero", "--episodes", "100", "--seed", "2", "--out", str(tmp_path), "--quiet"], check=True)
+    best = json.loads((tmp_path / "best.json").read_text())
+    assert ours["episodes"] == best["episode"]
+    assert ours["theta"].tolist() == best["theta"]
+    assert ours["curve"][0]["iteration"] == 1 and len(ours["curve"]) >= 4
+
+
+def test_the_shipped_walkers_load_and_walk():
+    assert set(cpg_biped.SHIPPED_WALKERS) == {f[:-5] for f in os.listdir(os.path.join(ROOT, "thetas")) if f.endswith(".json")}
+    zero = cpg_biped.load_theta("cma-es-zero")
+    assert zero["theta"].shape == (9,) and zero["theta"][8] == 0.01
+    assert cpg_biped.evaluate(zero["theta"], trials=5, limit=20.0)["successes"] == 5
+    with pytest.raises(ValueError, match="neither a shipped walker"):
+        cpg_biped.load_theta("no-such-walker")
+
+
+def test_a_sweep_on_ray_writes_one_row_per_run(tmp_path):
+    from cpg_biped import sweep  # ray: tests/requirements.txt
+
+    sweep.main(["--learners", "cma-es", "--seeds", "2,3", "--episodes", "60", "--slopes", "0,2.9",
+                "--trials", "3", "--limit", "5", "--out", str(tmp_path)])
+    import csv
+
+    rows = list(csv.DictReader(open(tmp_path / "results.csv", encoding="utf-8")))
+    assert [(r["seed"], r["slope_deg"]) for r in rows] == [("2", "0.0"), ("2", "2.9"), ("3", "0.0"), ("3", "2.9")]
+    # Each row is the run that train and evaluate give on their own.
+    alone = cpg_biped.train("cma-es", episodes=60, seed=3, slope=2.9)
+    assert float(rows[3]["theta_1"]) == alone["theta"][0] and int(rows[3]["episodes"]) == alone["episodes"]
+    test = cpg_biped.evaluate(alone["theta"], trials=3, limit=5.0, slope=2.9)
+    assert int(rows[3]["successes"]) == test["successes"]
+    with pytest.raises(SystemExit):
+        sweep.parse(["--learners", "", "--seeds", "1", "--episodes", "1", "--out", str(tmp_path)])
