@@ -64,9 +64,11 @@ fn model_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<ModelParams> {
                     o.angles_from = match name.as_str() {
                         "slope-normal" => InclineVertical::SlopeNormal,
                         "gravity" => InclineVertical::Gravity,
-                        other => return Err(value_error(format!(
+                        other => {
+                            return Err(value_error(format!(
                             "angles_from: expected \"slope-normal\" or \"gravity\", got {other:?}"
-                        ))),
+                        )))
+                        }
                     }
                 }
                 "leg_offsets" => {
@@ -116,7 +118,7 @@ fn theta_of(values: Vec<f64>, variance: f64, name: &str) -> PyResult<Theta> {
 }
 
 /// One simulation of the CPG-driven biped, stepped one control interval (0.01 s) at a time
-/// with the caller's u (MODEL §6: added to the flexors, subtracted from the extensors).
+/// with the caller's u (docs/model.md §6: added to the flexors, subtracted from the extensors).
 #[pyclass(module = "cpg_biped._core")]
 struct Simulation {
     sim: cpg_biped_core::Simulation,
@@ -159,7 +161,7 @@ impl Simulation {
         })
     }
 
-    /// ω, the sensory feedback the actor sees now (8 numbers, MODEL §6's order).
+    /// ω, the sensory feedback the actor sees now (8 numbers, docs/model.md §6's order).
     fn feedback(&self) -> Vec<f64> {
         self.sim.feedback().iter().copied().collect()
     }
