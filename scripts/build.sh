@@ -11,5 +11,5 @@ if [ -d wasm ]; then
     setup_wasm
     bash scripts/build-web.sh
 fi
-setup_python
+setup_venv
 "$VENV/bin/pip" install -q ./python

@@ -35,10 +35,16 @@ setup_wasm() {
     fi
 }
 
-setup_python() {
+# The project's venv, where scripts/build.sh installs the Python package.
+setup_venv() {
     if [ ! -x "$VENV/bin/python" ]; then
         python3 -m venv "$VENV"
     fi
+}
+
+# The venv's test tools (tests/requirements.txt).
+setup_python() {
+    setup_venv
     if ! "$VENV/bin/python" -c "import fmpy, fmugym, pytest, fmu_manipulation_toolbox, gymnasium, ray" 2>/dev/null; then
         echo "setup: pip install fmpy fmu-manipulation-toolbox fmugym pytest gymnasium ray"
         "$VENV/bin/pip" install -q -r "$ROOT_DIR/tests/requirements.txt"

@@ -873,23 +873,29 @@ test("http: tilted gravity turns the drawing and matches the CLI's --incline; th
   await page.close();
 });
 
-// A seed gives the same run with 1 and with 2 walk workers: the same records, generation by
-// generation, as the CLI's.
-test("http: a seed gives the same run with 1 and with 2 workers", async () => {
+// A seed gives the same run with 1 and with 2 walk workers: with 1, the whole run is the
+// CLI's, to the same θ (2 workers learn it in the "Learn to walk" tests); with 2 its first
+// generations are the same records.
+test("http: a seed gives the same θ with 1 and with 2 workers", async () => {
   const { page, errors } = await open(browser.context, server.url);
   await setUpTest(page, "ht");
   await setNumber(page, "seed", 1);
-  const runs = {};
-  for (const workers of [1, 2]) {
-    await setNumber(page, "workers", workers);
-    await page.click("#learn");
-    await page.waitForFunction(() => window.cpgBiped.learningRows().length >= 12, null, { timeout: 120000 });
-    await page.click("#train-toggle");
-    assert.equal(await page.evaluate(() => window.cpgBiped.workers()), workers);
-    runs[workers] = (await page.evaluate(() => window.cpgBiped.learningRows())).slice(0, 12);
-  }
-  assert.deepEqual(runs[1], runs[2]);
-  assertRowsMatch(runs[1], cliLearnt(["--from", "zero", "--seed", "1"]).rows, "1 worker");
+  const cli = cliLearnt(["--from", "zero", "--seed", "1"]);
+  await setNumber(page, "workers", 1);
+  await page.click("#learn");
+  await learnt(page);
+  assert.equal(await page.evaluate(() => window.cpgBiped.workers()), 1);
+  const one = await page.evaluate(() => window.cpgBiped.learningRows());
+  assertRowsMatch(one, cli.rows, "1 worker");
+  assert.equal(one.length, cli.rows.length);
+  assert.deepEqual(await page.evaluate(() => window.cpgBiped.settings().theta), cli.best.theta);
+  await setNumber(page, "workers", 2);
+  await page.click("#learn");
+  await page.waitForFunction(() => window.cpgBiped.learningRows().length >= 12, null, { timeout: 120000 });
+  await page.click("#train-toggle");
+  assert.equal(await page.evaluate(() => window.cpgBiped.workers()), 2);
+  const two = (await page.evaluate(() => window.cpgBiped.learningRows())).slice(0, 12);
+  assert.deepEqual(two, one.slice(0, 12));
   await setNumber(page, "workers", 0);
   await page.click("#learn");
   assert.match(await page.textContent("#error"), /^workers: enter a whole number from 1 to 64, got "0"/);
