@@ -89,16 +89,20 @@ function cliLearnt(args) {
     execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
       ["train", "--learner", "cma-es", ...args, "--episodes", "5000", "--out", dir, "--quiet"]);
     const bestPath = path.join(dir, "best.json");
-    const lines = fs.readFileSync(path.join(dir, "curve.csv"), "utf8").trim().split("\n");
-    const header = lines[0].split(",");
-    const at = (name) => header.indexOf(name);
-    const rows = lines.slice(1).map((l) => l.split(",")).map((f) => ({
-      episode: Number(f[at("episode")]), iteration: Number(f[at("iteration")]),
-      theta: Array.from({ length: 9 }, (_, k) => Number(f[at(`theta_${k + 1}`)])),
-    }));
-    cliRuns.set(key, { best: JSON.parse(fs.readFileSync(bestPath, "utf8")), bestPath, rows });
+    cliRuns.set(key, { best: JSON.parse(fs.readFileSync(bestPath, "utf8")), bestPath, rows: curveRows(dir) });
   }
   return cliRuns.get(key);
+}
+
+/** A batch learner's curve.csv in `dir` as {episode, iteration, theta} rows. */
+function curveRows(dir) {
+  const lines = fs.readFileSync(path.join(dir, "curve.csv"), "utf8").trim().split("\n");
+  const header = lines[0].split(",");
+  const at = (name) => header.indexOf(name);
+  return lines.slice(1).map((l) => l.split(",")).map((f) => ({
+    episode: Number(f[at("episode")]), iteration: Number(f[at("iteration")]),
+    theta: Array.from({ length: 9 }, (_, k) => Number(f[at(`theta_${k + 1}`)])),
+  }));
 }
 
 /** The page's batch-learner records are the CLI's curve.csv rows (θ to its 9 decimals). */
@@ -901,6 +905,37 @@ test("http: a seed gives the same θ with 1 and with 2 workers", async () => {
   assert.match(await page.textContent("#error"), /^workers: enter a whole number from 1 to 64, got "0"/);
   assert.equal(await page.textContent("#train-toggle"), "Start training");
   await setNumber(page, "workers", 2);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// A CMA-ES checkpoint goes both ways: the page continues the CLI's run, and `train --resume`
+// continues the page's, each as the uninterrupted run goes on.
+test("http: a CMA-ES checkpoint goes from the CLI to the page and back", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setUpTest(page, "ht");
+  const cpg = path.join(ROOT, "target", "release", "cpg-biped");
+  const whole = cliLearnt(["--from", "zero", "--seed", "1"]).rows;
+  const after = (episodes) => whole.slice(whole.findIndex((r) => r.episode > episodes));
+  const cliDir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-page-cma-"));
+  execFileSync(cpg, ["train", "--learner", "cma-es", "--from", "zero", "--seed", "1", "--episodes", "100", "--out", cliDir, "--quiet"]);
+  const text = fs.readFileSync(path.join(cliDir, "checkpoint.json"), "utf8");
+  const episodes = JSON.parse(text).state.episodes;
+  await page.setInputFiles("#load-checkpoint", { name: "cli.json", mimeType: "application/json", buffer: Buffer.from(text) });
+  await page.waitForFunction((n) => Number(document.getElementById("episodes").textContent) === n, episodes);
+  assert.equal(await page.inputValue("#learner"), "cma-es");
+  await page.click("#train-toggle");
+  await page.waitForFunction(() => window.cpgBiped.learningRows().length >= 4, null, { timeout: 60000 });
+  await page.click("#train-toggle");
+  assertRowsMatch(await page.evaluate(() => window.cpgBiped.learningRows()), after(episodes), "the page from the CLI's checkpoint");
+  // The file as the page saved it (JSON.parse would round its 64-bit generator state).
+  const savedText = fs.readFileSync(await downloadBy(page, "#save-checkpoint", null), "utf8");
+  const saved = JSON.parse(savedText);
+  const pageDir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-page-cma-"));
+  fs.writeFileSync(path.join(pageDir, "checkpoint.json"), savedText);
+  execFileSync(cpg, ["train", "--resume", pageDir, "--episodes", String(saved.state.episodes + 100), "--quiet"]);
+  assertRowsMatch(curveRows(pageDir), after(saved.state.episodes), "train --resume of the page's checkpoint");
+  for (const dir of [cliDir, pageDir]) fs.rmSync(dir, { recursive: true });
   assert.deepEqual(errors, []);
   await page.close();
 });
