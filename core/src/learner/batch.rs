@@ -139,6 +139,56 @@ pub trait BatchLearner: Learner {
     fn tell_walks(&mut self, outcomes: &[WalkOutcome]) -> Result<Option<CurveRow>>;
 }
 
+/// A batch learner's iteration between [`BatchLearner::ask_walks`] and its row: the state
+/// before it, the walks out, and the learner's own `phase` data that takes their outcomes.
+#[derive(Debug, Clone)]
+pub(crate) struct InProgress<S, P> {
+    /// The learner's state before the iteration: what a checkpoint saves meanwhile, and what
+    /// a refused tell restores.
+    pub before: Box<S>,
+    pub jobs: Vec<WalkJob>,
+    pub phase: P,
+}
+
+/// What the outcomes of an iteration's walks gave: its row, or more walks (a check) with the
+/// phase that takes theirs.
+pub(crate) enum Told<P> {
+    Row(Box<CurveRow>),
+    More(Vec<WalkJob>, P),
+}
+
+impl<S, P> InProgress<S, P> {
+    /// The state a checkpoint saves: `before` while an iteration is in progress, else `state`.
+    pub fn checkpoint_state<'a>(slot: &'a Option<Self>, state: &'a S) -> &'a S {
+        slot.as_ref().map_or(state, |i| &i.before)
+    }
+
+    /// Settles a tell of `before`'s iteration: the row; or more walks, kept in `slot` with the
+    /// same `before`; or, if the outcomes were refused, `state` back to `before`.
+    pub fn settle(
+        before: Box<S>,
+        told: Result<Told<P>>,
+        state: &mut S,
+        slot: &mut Option<Self>,
+    ) -> Result<Option<CurveRow>> {
+        match told {
+            Ok(Told::Row(row)) => Ok(Some(*row)),
+            Ok(Told::More(jobs, phase)) => {
+                *slot = Some(InProgress {
+                    before,
+                    jobs,
+                    phase,
+                });
+                Ok(None)
+            }
+            Err(e) => {
+                *state = *before;
+                Err(e)
+            }
+        }
+    }
+}
+
 /// Runs `jobs` (in parallel with the `parallel` feature), in job order.
 pub fn run_walks(jobs: &[WalkJob]) -> Result<Vec<WalkOutcome>> {
     map_trials(jobs.len() as u32, |i| jobs[i as usize].run())

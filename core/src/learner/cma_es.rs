@@ -7,7 +7,9 @@
 //! minimises minus the mean walking score. exp and ln come from `libm`, so that native and
 //! wasm runs agree bit for bit.
 
-use super::batch::{check_jobs, iterate_batch, walks_of, BatchLearner, WalkJob, WalkKind};
+use super::batch::{
+    check_jobs, iterate_batch, walks_of, BatchLearner, InProgress, Told, WalkJob, WalkKind,
+};
 use super::{CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome};
 use crate::actor::Theta;
 use crate::error::{check_positive, invalid, Error, Result};
@@ -366,22 +368,17 @@ struct CmaEsCheckpoint {
     state: CmaEsState,
 }
 
-/// A generation between [`BatchLearner::ask_walks`] and its row.
+/// What a generation in progress needs to take its walks' outcomes.
 #[derive(Debug, Clone)]
-enum Generation {
+enum Phase {
     /// Its candidates' walks are out.
     Scoring {
-        /// The state before the generation: what a checkpoint saves meanwhile.
-        before: Box<CmaEsState>,
         candidates: Vec<DVector<f64>>,
         check_seed: u64,
-        jobs: Vec<WalkJob>,
     },
     /// The check of its new mean is out.
     Checking {
-        before: Box<CmaEsState>,
         mean: Vec<f64>,
-        jobs: Vec<WalkJob>,
         row: Box<IterationRecord>,
     },
 }
@@ -392,7 +389,7 @@ pub struct CmaEs {
     model: ModelParams,
     params: CmaEsParams,
     state: CmaEsState,
-    generation: Option<Generation>,
+    generation: Option<InProgress<CmaEsState, Phase>>,
 }
 
 impl CmaEs {
@@ -585,12 +582,7 @@ impl Learner for CmaEs {
     /// The state between generations: with a generation in progress, the state before it,
     /// which resumes by running that generation again.
     fn checkpoint_json(&self) -> String {
-        let state = match &self.generation {
-            Some(Generation::Scoring { before, .. } | Generation::Checking { before, .. }) => {
-                before.as_ref()
-            }
-            None => &self.state,
-        };
+        let state = InProgress::checkpoint_state(&self.generation, &self.state);
         serde_json::to_string_pretty(&CmaEsCheckpoint {
             format: CHECKPOINT_FORMAT.into(),
             model: self.model.clone(),
@@ -605,10 +597,8 @@ impl BatchLearner for CmaEs {
     /// The candidates' walks of a new generation (candidate c walks streams c·trials ..
     /// (c + 1)·trials of the generation's seed), or the walks of the generation in progress.
     fn ask_walks(&mut self) -> Result<Vec<WalkJob>> {
-        if let Some(Generation::Scoring { jobs, .. } | Generation::Checking { jobs, .. }) =
-            &self.generation
-        {
-            return Ok(jobs.clone());
+        if let Some(generation) = &self.generation {
+            return Ok(generation.jobs.clone());
         }
         let before = Box::new(self.state.clone());
         let candidates = self.state.optimizer.ask();
@@ -640,42 +630,37 @@ impl BatchLearner for CmaEs {
                 });
             }
         }
-        self.generation = Some(Generation::Scoring {
+        self.generation = Some(InProgress {
             before,
-            candidates,
-            check_seed,
             jobs: jobs.clone(),
+            phase: Phase::Scoring {
+                candidates,
+                check_seed,
+            },
         });
         Ok(jobs)
     }
 
     fn tell_walks(&mut self, outcomes: &[WalkOutcome]) -> Result<Option<CurveRow>> {
-        let generation = self
+        let InProgress {
+            before,
+            jobs,
+            phase,
+        } = self
             .generation
             .take()
             .ok_or_else(|| invalid("outcomes", "no walks were asked for"))?;
-        let before = match &generation {
-            Generation::Scoring { before, .. } | Generation::Checking { before, .. } => {
-                before.clone()
-            }
-        };
-        let told = match generation {
-            Generation::Scoring {
-                before,
+        let told = match phase {
+            Phase::Scoring {
                 candidates,
                 check_seed,
-                jobs,
-            } => self.tell_scores(before, &candidates, check_seed, &jobs, outcomes),
-            Generation::Checking {
-                mean, jobs, row, ..
-            } => self.tell_check(mean, jobs.len(), *row, outcomes).map(Some),
+            } => self.tell_scores(&candidates, check_seed, &jobs, outcomes),
+            Phase::Checking { mean, row } => self
+                .tell_check(mean, jobs.len(), *row, outcomes)
+                .map(|row| Told::Row(Box::new(row))),
         };
-        if told.is_err() {
-            // Walks of the wrong number: the learner is as before the generation.
-            self.state = *before;
-            self.generation = None;
-        }
-        told
+        // Walks of the wrong number: the learner is as before the generation.
+        InProgress::settle(before, told, &mut self.state, &mut self.generation)
     }
 }
 
@@ -684,12 +669,11 @@ impl CmaEs {
     /// mean is asked for, or the generation's row returned.
     fn tell_scores(
         &mut self,
-        before: Box<CmaEsState>,
         candidates: &[DVector<f64>],
         check_seed: u64,
         jobs: &[WalkJob],
         outcomes: &[WalkOutcome],
-    ) -> Result<Option<CurveRow>> {
+    ) -> Result<Told<Phase>> {
         let walks = walks_of(outcomes, jobs.len())?;
         let trials = self.params.trials as usize;
         let lambda = candidates.len();
@@ -728,19 +712,14 @@ impl CmaEs {
             theta: self.recommended()?.theta,
         };
         if !walked_all[best] {
-            return Ok(Some(CurveRow::Iteration(row)));
+            return Ok(Told::Row(Box::new(CurveRow::Iteration(row))));
         }
         let mean: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
         let (theta, model) = self.decode(&mean, self.params.check_variance)?;
         let p = &self.params;
         let jobs = check_jobs(&model, &theta, check_seed, p.check_trials, p.check_s);
-        self.generation = Some(Generation::Checking {
-            before,
-            mean,
-            jobs,
-            row: Box::new(row),
-        });
-        Ok(None)
+        let row = Box::new(row);
+        Ok(Told::More(jobs, Phase::Checking { mean, row }))
     }
 
     /// The check's walks: the generation's row.

@@ -12,7 +12,9 @@
 //! θ ← θ + η·w with η = √(2κ / wᵀF̂w), F̂ = mean Ψ_iΨ_iᵀ: a step of about κ in KL divergence
 //! (a choice; Peters & Schaal use a fixed rate).
 
-use super::batch::{check_jobs, iterate_batch, walks_of, BatchLearner, WalkJob, WalkKind};
+use super::batch::{
+    check_jobs, iterate_batch, walks_of, BatchLearner, InProgress, Told, WalkJob, WalkKind,
+};
 use super::{CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome};
 use crate::actor::Theta;
 use crate::error::{check_positive, invalid, Error, Result};
@@ -145,22 +147,13 @@ struct NacCheckpoint {
     state: NacState,
 }
 
-/// An update between [`BatchLearner::ask_walks`] and its row.
+/// What an update in progress needs to take its walks' outcomes.
 #[derive(Debug, Clone)]
-enum Update {
+enum Phase {
     /// Its batch of episodes is out.
-    Batch {
-        /// The state before the update: what a checkpoint saves meanwhile.
-        before: Box<NacState>,
-        check_seed: u64,
-        jobs: Vec<WalkJob>,
-    },
+    Batch { check_seed: u64 },
     /// The check of its new θ is out.
-    Checking {
-        before: Box<NacState>,
-        jobs: Vec<WalkJob>,
-        row: Box<IterationRecord>,
-    },
+    Checking { row: Box<IterationRecord> },
 }
 
 /// The episodic natural actor-critic as a learner of θ.
@@ -169,7 +162,7 @@ pub struct NaturalActorCritic {
     model: ModelParams,
     params: NacParams,
     state: NacState,
-    update: Option<Update>,
+    update: Option<InProgress<NacState, Phase>>,
 }
 
 impl NaturalActorCritic {
@@ -217,21 +210,9 @@ impl NaturalActorCritic {
         &self.state
     }
 
-    fn before(&self) -> &NacState {
-        match &self.update {
-            Some(Update::Batch { before, .. } | Update::Checking { before, .. }) => before,
-            None => &self.state,
-        }
-    }
-
     /// The batch's episodes: Ψ_i and R_i, the critic's fit, the actor's natural step; then
     /// the check is asked for if the whole batch walked, or the update's row returned.
-    fn tell_batch(
-        &mut self,
-        before: Box<NacState>,
-        check_seed: u64,
-        outcomes: &[WalkOutcome],
-    ) -> Result<Option<CurveRow>> {
+    fn tell_batch(&mut self, check_seed: u64, outcomes: &[WalkOutcome]) -> Result<Told<Phase>> {
         let batch: Vec<_> = outcomes
             .iter()
             .filter_map(|o| match o {
@@ -284,7 +265,7 @@ impl NaturalActorCritic {
             theta: self.recommended()?.theta,
         };
         if !batch.iter().all(|e| e.walk.walked()) {
-            return Ok(Some(CurveRow::Iteration(row)));
+            return Ok(Told::Row(Box::new(CurveRow::Iteration(row))));
         }
         let p = &self.params;
         let theta = Theta::new(
@@ -292,12 +273,8 @@ impl NaturalActorCritic {
             p.variance,
         );
         let jobs = check_jobs(&self.model, &theta, check_seed, p.check_trials, p.check_s);
-        self.update = Some(Update::Checking {
-            before,
-            jobs,
-            row: Box::new(row),
-        });
-        Ok(None)
+        let row = Box::new(row);
+        Ok(Told::More(jobs, Phase::Checking { row }))
     }
 
     /// The check's walks: the update's row.
@@ -326,8 +303,8 @@ impl BatchLearner for NaturalActorCritic {
     /// A new update's batch (episode i on stream i of the update's seed, all under the
     /// current θ), or the walks of the update in progress.
     fn ask_walks(&mut self) -> Result<Vec<WalkJob>> {
-        if let Some(Update::Batch { jobs, .. } | Update::Checking { jobs, .. }) = &self.update {
-            return Ok(jobs.clone());
+        if let Some(update) = &self.update {
+            return Ok(update.jobs.clone());
         }
         let before = Box::new(self.state.clone());
         let seed: u64 = self.state.rng.next_u64();
@@ -342,36 +319,31 @@ impl BatchLearner for NaturalActorCritic {
                 kind: WalkKind::ScoredEpisode,
             })
             .collect();
-        self.update = Some(Update::Batch {
+        self.update = Some(InProgress {
             before,
-            check_seed,
             jobs: jobs.clone(),
+            phase: Phase::Batch { check_seed },
         });
         Ok(jobs)
     }
 
     fn tell_walks(&mut self, outcomes: &[WalkOutcome]) -> Result<Option<CurveRow>> {
-        let update = self
+        let InProgress {
+            before,
+            jobs,
+            phase,
+        } = self
             .update
             .take()
             .ok_or_else(|| invalid("outcomes", "no walks were asked for"))?;
-        let before = match &update {
-            Update::Batch { before, .. } | Update::Checking { before, .. } => before.clone(),
+        let told = match phase {
+            Phase::Batch { check_seed } => self.tell_batch(check_seed, outcomes),
+            Phase::Checking { row } => self
+                .tell_check(jobs.len(), *row, outcomes)
+                .map(|row| Told::Row(Box::new(row))),
         };
-        let told = match update {
-            Update::Batch {
-                before, check_seed, ..
-            } => self.tell_batch(before, check_seed, outcomes),
-            Update::Checking { jobs, row, .. } => {
-                self.tell_check(jobs.len(), *row, outcomes).map(Some)
-            }
-        };
-        if told.is_err() {
-            // Walks of the wrong number or kind: the learner is as before the update.
-            self.state = *before;
-            self.update = None;
-        }
-        told
+        // Walks of the wrong number or kind: the learner is as before the update.
+        InProgress::settle(before, told, &mut self.state, &mut self.update)
     }
 }
 
@@ -426,7 +398,7 @@ impl Learner for NaturalActorCritic {
             format: CHECKPOINT_FORMAT.into(),
             model: self.model.clone(),
             params: self.params,
-            state: self.before().clone(),
+            state: InProgress::checkpoint_state(&self.update, &self.state).clone(),
         })
         .expect("checkpoints serialise")
     }
