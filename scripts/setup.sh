@@ -35,6 +35,22 @@ setup_wasm() {
     fi
 }
 
+# The FMU's win64 binary: Rust's x86_64-pc-windows-gnu target, linked by Debian's MinGW-w64
+# (.cargo/config.toml). fmi-sys's bindgen parses the FMI headers for that target with
+# libclang, which then needs clang's own headers (mm_malloc.h) on its include path.
+setup_win64() {
+    rustup target list --installed | grep -q '^x86_64-pc-windows-gnu$' || rustup target add x86_64-pc-windows-gnu
+    apt_install gcc-mingw-w64-x86-64
+    local clang_include
+    clang_include=$(ls -d /usr/lib/llvm-*/lib/clang/*/include | sort -V | tail -1)
+    export BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu="-isystem $clang_include"
+}
+
+# Wine runs the win64 binary's test (tests/fmu/test_win64.py).
+setup_wine() {
+    apt_install wine wine64
+}
+
 # The project's venv, where scripts/build.sh installs the Python package.
 setup_venv() {
     if [ ! -x "$VENV/bin/python" ]; then

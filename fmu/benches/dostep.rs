@@ -2,7 +2,7 @@
 //! same `Instance` linked as an rlib (no dlopen, one 20 s step), and in the core's own control
 //! step loop. The first against the second isolates what the shared-library build costs.
 
-use cpg_biped::package::write_fmu;
+use cpg_biped::package::{write_fmu, Platform};
 use cpg_biped_core::{Control, ModelParams, Simulation, ThetaPreset};
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmi::fmi2::import::Fmi2Import;
@@ -19,7 +19,7 @@ fn bench(c: &mut Criterion) {
     )
     .expect("build the cdylib first: cargo build --release -p cpg-biped-fmu");
     let path = std::env::temp_dir().join(format!("cpg-biped-bench-{}.fmu", std::process::id()));
-    write_fmu(&so, &path).unwrap();
+    write_fmu(&[(Platform::Linux64, so)], &path).unwrap();
     let imp: Fmi2Import = fmi::import::from_path(&path).unwrap();
     let mut group = c.benchmark_group("walk_20s");
     group.sample_size(10);

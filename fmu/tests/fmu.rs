@@ -1,7 +1,7 @@
 //! The packaged cpg_biped.fmu loaded with rust-fmi's importer (and, for calls the importer
 //! cannot make, with fmi-sys's raw binding).
 
-use cpg_biped::package::write_fmu;
+use cpg_biped::package::{write_fmu, Platform};
 use cpg_biped::xml::MODEL_IDENTIFIER;
 use cpg_biped_core::{Control, ModelParams, Simulation, ThetaPreset};
 use fmi::fmi2::import::Fmi2Import;
@@ -42,7 +42,7 @@ fn fmu_path() -> &'static PathBuf {
         let dir = std::env::temp_dir().join(format!("cpg-biped-fmu-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("cpg_biped.fmu");
-        write_fmu(&so, &path).unwrap();
+        write_fmu(&[(Platform::Linux64, so)], &path).unwrap();
         path
     })
 }

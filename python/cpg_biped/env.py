@@ -44,15 +44,10 @@ class CpgBipedEnv(gym.Env):
         self.action_space = spaces.Box(-ACTION_BOUND, ACTION_BOUND, shape=(6,), dtype=np.float64)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float64)
 
-    def _observation(self):
-        s = self._sim
-        return np.array(s.feedback() + s.physical() + s.neurons(), dtype=np.float64)
-
-    def _info(self):
-        info = {"hip_x": self._sim.joints()[0], "time_s": self._sim.time()}
-        cause = self._sim.fall_cause()
-        if cause is not None:
-            info["fall_cause"] = cause
+    def _info(self, hip_x, time_s, fallen):
+        info = {"hip_x": hip_x, "time_s": time_s}
+        if fallen:
+            info["fall_cause"] = self._sim.fall_cause()
         return info
 
     def reset(self, *, seed=None, options=None):
@@ -60,20 +55,18 @@ class CpgBipedEnv(gym.Env):
         # Without a seed, the draws continue from the environment's generator.
         sim_seed = seed if seed is not None else int(self.np_random.integers(0, 2**63))
         self._sim.reset(sim_seed, self.perturb)
-        return self._observation(), self._info()
+        obs = np.frombuffer(self._sim.observation(), dtype=np.float64)
+        return obs, self._info(self._sim.joints()[0], self._sim.time(), False)
 
     def step(self, action):
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (6,):
             raise ValueError(f"action: expected shape (6,), got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError("action: must be finite (no NaN or infinity)")
-        u = a
-        if self.residual is not None:
-            u = a + np.array(_core.policy_mean(self.residual, self._sim.feedback()))
-        cost, fallen = self._sim.step(u.tolist())
-        truncated = (not fallen) and self._sim.time() >= self.time_limit - 1e-9
-        return self._observation(), -cost, bool(fallen), bool(truncated), self._info()
+        # One call into Rust: the step (which checks that the action is finite), the
+        # observation and what info needs; the observation's bytes become its array uncopied.
+        buf, cost, fallen, time_s, hip_x = self._sim.step_env(a.tolist(), self.residual)
+        truncated = (not fallen) and time_s >= self.time_limit - 1e-9
+        return np.frombuffer(buf, dtype=np.float64), -cost, fallen, truncated, self._info(hip_x, time_s, fallen)
 
     def snapshot(self):
         """The simulation's whole state (JSON text)."""

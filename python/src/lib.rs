@@ -12,7 +12,7 @@ use cpg_biped_core::terrain::InclineVertical;
 use cpg_biped_core::{actor, Control, ModelParams, Theta};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyByteArray, PyDict};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
@@ -117,6 +117,23 @@ fn theta_of(values: Vec<f64>, variance: f64, name: &str) -> PyResult<Theta> {
     Ok(theta)
 }
 
+/// Entries of the environment's observation: ω (8), the physical state (12), the neurons (12).
+const OBSERVATION_SIZE: usize = 8 + 12 + 12;
+
+/// The environment's observation as native-endian f64 bytes, and the hip x (m).
+fn observation_bytes(sim: &cpg_biped_core::Simulation) -> ([u8; OBSERVATION_SIZE * 8], f64) {
+    let (feedback, out) = (sim.feedback(), sim.outputs());
+    let mut bytes = [0u8; OBSERVATION_SIZE * 8];
+    let values = feedback
+        .iter()
+        .chain(&out.physical)
+        .chain(&out.neuron_outputs);
+    for (chunk, v) in bytes.chunks_exact_mut(8).zip(values) {
+        chunk.copy_from_slice(&v.to_ne_bytes());
+    }
+    (bytes, out.joints[0][0])
+}
+
 /// One simulation of the CPG-driven biped, stepped one control interval (0.01 s) at a time
 /// with the caller's u (docs/model.md §6: added to the flexors, subtracted from the extensors).
 #[pyclass(module = "cpg_biped._core")]
@@ -159,6 +176,49 @@ impl Simulation {
             let o = self.sim.step(&Control::External(u)).map_err(value_error)?;
             Ok((o.cost, o.fallen))
         })
+    }
+
+    /// The environment's step, in one call: one control interval with u = `action` (6
+    /// numbers), plus μ(`residual`, ω) of eq. (20) when θ `residual` (8 numbers) is given.
+    /// Returns (observation as 32 native-endian f64 in a bytearray: ω, `physical()`,
+    /// `neurons()`; cost of eq. 21; fallen; time, s; hip x, m). Errors name `action`.
+    #[pyo3(signature = (action, residual=None))]
+    fn step_env<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: Vec<f64>,
+        residual: Option<[f64; 8]>,
+    ) -> PyResult<(Bound<'py, PyByteArray>, f64, bool, f64, f64)> {
+        guarded(|| {
+            let u: [f64; 6] = action.try_into().map_err(|a: Vec<f64>| {
+                value_error(format!("action: expected 6 numbers, got {}", a.len()))
+            })?;
+            if let Some(i) = u.iter().position(|v| !v.is_finite()) {
+                return Err(value_error(format!(
+                    "action: must be finite (no NaN or infinity); action[{i}] is {}",
+                    u[i]
+                )));
+            }
+            let control = match residual {
+                // θ9 = 0: no noise, u = μ(θ, ω) + action.
+                Some(weights) => Control::StochasticWithOffset(Theta::new(weights, 0.0), u),
+                None => Control::External(u),
+            };
+            let o = self.sim.step(&control).map_err(value_error)?;
+            let (bytes, hip_x) = observation_bytes(&self.sim);
+            Ok((
+                PyByteArray::new(py, &bytes),
+                o.cost,
+                o.fallen,
+                self.sim.time(),
+                hip_x,
+            ))
+        })
+    }
+
+    /// The environment's observation now, as `step_env` returns it.
+    fn observation<'py>(&self, py: Python<'py>) -> Bound<'py, PyByteArray> {
+        PyByteArray::new(py, &observation_bytes(&self.sim).0)
     }
 
     /// ω, the sensory feedback the actor sees now (8 numbers, docs/model.md §6's order).

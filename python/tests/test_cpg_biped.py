@@ -188,3 +188,19 @@ def test_a_sweep_on_ray_writes_one_row_per_run(tmp_path):
     assert int(rows[3]["successes"]) == test["successes"]
     with pytest.raises(SystemExit):
         sweep.parse(["--learners", "", "--seeds", "1", "--episodes", "1", "--out", str(tmp_path)])
+
+
+def test_shell_commands_run_as_ray_tasks_in_the_current_directory(tmp_path, monkeypatch):
+    from cpg_biped import shell  # ray: tests/requirements.txt
+
+    monkeypatch.chdir(tmp_path)
+    status = shell.main(["echo walked > a.txt", "exit 3", "--cpus-per-task", "0.5", "--log", "log.csv"])
+    assert status == 1  # one command failed
+    assert (tmp_path / "a.txt").read_text() == "walked\n"
+    import csv
+
+    rows = list(csv.DictReader(open(tmp_path / "log.csv", encoding="utf-8")))
+    assert [(r["command"], r["exit_status"]) for r in rows] == [("echo walked > a.txt", "0"), ("exit 3", "3")]
+    assert shell.main(["true", "--log", "ok.csv"]) == 0
+    with pytest.raises(SystemExit):
+        shell.parse(["true", "--cpus-per-task", "0"])

@@ -1,28 +1,43 @@
-//! Writes cpg_biped.fmu: modelDescription.xml, binaries/linux64/cpg_biped.so and
-//! documentation/index.html. Usage: package-fmu `[SHARED_LIBRARY] [OUTPUT.fmu]`
-//! (defaults: target/release/libcpg_biped.so, cpg_biped.fmu).
+//! Writes cpg_biped.fmu: modelDescription.xml, a shared library per platform and
+//! documentation/index.html.
+//!
+//! Usage: `package-fmu OUTPUT.fmu PLATFORM=LIBRARY...`, e.g.
+//! `package-fmu cpg_biped.fmu linux64=target/release/libcpg_biped.so
+//! win64=target/x86_64-pc-windows-gnu/release/cpg_biped.dll`.
 
-use cpg_biped::package::write_fmu;
+use cpg_biped::package::{write_fmu, Platform};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-fn main() -> ExitCode {
+const USAGE: &str = "usage: package-fmu OUTPUT.fmu PLATFORM=LIBRARY... (PLATFORM: linux64, win64)";
+
+fn run() -> Result<PathBuf, String> {
     let mut args = std::env::args().skip(1);
-    let lib = PathBuf::from(
-        args.next()
-            .unwrap_or_else(|| "target/release/libcpg_biped.so".into()),
-    );
-    let out = PathBuf::from(args.next().unwrap_or_else(|| "cpg_biped.fmu".into()));
-    let result = std::fs::read(&lib)
-        .map_err(|e| {
+    let out = PathBuf::from(args.next().ok_or(USAGE)?);
+    let mut binaries = Vec::new();
+    for arg in args {
+        let (platform, lib) = arg
+            .split_once('=')
+            .ok_or_else(|| format!("`{arg}`: expected PLATFORM=LIBRARY; {USAGE}"))?;
+        let platform: Platform = platform.parse().map_err(|e| format!("`{arg}`: {e}"))?;
+        let bytes = std::fs::read(lib).map_err(|e| {
             format!(
-                "shared library {}: {e} (build it with `cargo build --release -p cpg-biped-fmu`)",
-                lib.display()
+                "{} library {lib}: {e} (scripts/build.sh builds it)",
+                platform.folder()
             )
-        })
-        .and_then(|so| write_fmu(&so, &out));
-    match result {
-        Ok(()) => {
+        })?;
+        binaries.push((platform, bytes));
+    }
+    if binaries.is_empty() {
+        return Err(format!("no library given; {USAGE}"));
+    }
+    write_fmu(&binaries, &out)?;
+    Ok(out)
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(out) => {
             println!("wrote {}", out.display());
             ExitCode::SUCCESS
         }
