@@ -40,7 +40,7 @@ fn bench(c: &mut Criterion) {
             inst.setup_experiment(0.0, None).unwrap();
             inst.enter_initialization().unwrap();
             inst.exit_initialization().unwrap();
-            inst.do_step(0.0, 20.0).unwrap();
+            inst.do_step(0.0, 20.0, true).unwrap();
         })
     });
     group.bench_function("core_step", |b| {

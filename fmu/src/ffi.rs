@@ -13,11 +13,11 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 /// Log categories declared in modelDescription.xml.
 pub const LOG_CATEGORIES: [(&str, &str); 4] = [
     ("logEvents", "falls, resets, state save and restore"),
-    ("logStatusWarning", "calls that returned fmi2Warning"),
-    ("logStatusDiscard", "steps that returned fmi2Discard"),
+    ("logStatusWarning", "calls that returned Warning"),
+    ("logStatusDiscard", "steps that returned Discard"),
     (
         "logStatusError",
-        "calls that returned fmi2Error (always logged)",
+        "calls that returned Error (always logged)",
     ),
 ];
 
@@ -57,7 +57,7 @@ impl Component {
     }
 }
 
-fn cstring(s: &str) -> CString {
+pub(crate) fn cstring(s: &str) -> CString {
     CString::new(s.replace('\0', " ")).unwrap_or_default()
 }
 
@@ -118,7 +118,7 @@ fn with_component(
     }
 }
 
-unsafe fn str_arg<'a>(p: fmi2String, name: &str) -> Result<&'a str, String> {
+pub(crate) unsafe fn str_arg<'a>(p: fmi2String, name: &str) -> Result<&'a str, String> {
     if p.is_null() {
         return Err(format!("{name} is NULL"));
     }
@@ -128,22 +128,30 @@ unsafe fn str_arg<'a>(p: fmi2String, name: &str) -> Result<&'a str, String> {
 }
 
 /// A slice from a C array, checking that a non-empty array is not NULL.
-unsafe fn slice_arg<'a, T>(p: *const T, n: usize, name: &str) -> Result<&'a [T], String> {
+pub(crate) unsafe fn slice_arg<'a, T>(
+    p: *const T,
+    n: usize,
+    name: &str,
+) -> Result<&'a [T], String> {
     if n == 0 {
         return Ok(&[]);
     }
     if p.is_null() {
-        return Err(format!("{name} is NULL but nvr = {n}"));
+        return Err(format!("{name} is NULL but holds {n} values"));
     }
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
-unsafe fn slice_mut_arg<'a, T>(p: *mut T, n: usize, name: &str) -> Result<&'a mut [T], String> {
+pub(crate) unsafe fn slice_mut_arg<'a, T>(
+    p: *mut T,
+    n: usize,
+    name: &str,
+) -> Result<&'a mut [T], String> {
     if n == 0 {
         return Ok(&mut []);
     }
     if p.is_null() {
-        return Err(format!("{name} is NULL but nvr = {n}"));
+        return Err(format!("{name} is NULL but holds {n} values"));
     }
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
@@ -540,7 +548,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     _no_set_prior_state: fmi2Boolean,
 ) -> fmi2Status {
     with_component(c, "fmi2DoStep", |comp| {
-        match comp.instance.do_step(current, h)? {
+        match comp.instance.do_step(current, h, true)? {
             StepResult::Ok => Ok(OK),
             StepResult::Fell => {
                 let t = comp.instance.last_successful_time;

@@ -1,5 +1,7 @@
-//! One FMU instance: parameters, inputs, the FMI 2.0 Co-Simulation state machine, and the
-//! core `Simulation`. No FFI here: `ffi.rs` checks pointers and translates.
+//! One FMU instance: parameters, inputs, the Co-Simulation state machine, and the core
+//! `Simulation`. No FFI here: `ffi.rs` (FMI 2.0) and `fmi3_ffi.rs` (FMI 3.0) check pointers
+//! and translate; the state machine is FMI 2.0's, whose states FMI 3.0's Co-Simulation
+//! without event mode has too (step mode is `StepComplete`).
 
 use crate::variables::{Binding, Causality, Dispatch, VarType, Variability, Variable};
 use cpg_biped_core::actor::Feedback;
@@ -243,6 +245,8 @@ pub struct Instance {
     pub terminated: bool,
     pub last_successful_time: f64,
     pub logging_on: bool,
+    /// The API's prefix in messages: "fmi2" or "fmi3".
+    pub api: &'static str,
     /// Cache of the outputs; cleared whenever the simulation changes.
     readings: Option<Readings>,
 }
@@ -266,8 +270,22 @@ impl Instance {
             terminated: false,
             last_successful_time: 0.0,
             logging_on,
+            api: "fmi2",
             readings: None,
         }
+    }
+
+    /// An instance for the FMI 3.0 API (its messages name fmi3 calls).
+    pub fn new_fmi3(name: &str, logging_on: bool) -> Self {
+        Self {
+            api: "fmi3",
+            ..Self::new(name, logging_on)
+        }
+    }
+
+    /// The name of the API call `call` ("DoStep" → "fmi2DoStep").
+    fn call(&self, call: &str) -> String {
+        format!("{}{call}", self.api)
     }
 
     /// Model time, s.
@@ -284,8 +302,11 @@ impl Instance {
     /// Back to the instantiated state with start values (fmi2Reset).
     pub fn reset(&mut self) {
         let name = std::mem::take(&mut self.name);
-        let logging = self.logging_on;
-        *self = Instance::new(&name, logging);
+        let (logging, api) = (self.logging_on, self.api);
+        *self = Instance {
+            api,
+            ..Instance::new(&name, logging)
+        };
     }
 
     fn variable(&self, t: VarType, vr: u32) -> Result<&Variable, String> {
@@ -307,7 +328,7 @@ impl Instance {
     }
 
     pub fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Result<(), String> {
-        self.require(&[Phase::Instantiated], "fmi2SetupExperiment")?;
+        self.require(&[Phase::Instantiated], "SetupExperiment")?;
         if !start.is_finite() {
             return Err(format!("startTime must be finite, got {start}"));
         }
@@ -324,14 +345,14 @@ impl Instance {
     }
 
     pub fn enter_initialization(&mut self) -> Result<(), String> {
-        self.require(&[Phase::Instantiated], "fmi2EnterInitializationMode")?;
+        self.require(&[Phase::Instantiated], "EnterInitializationMode")?;
         self.phase = Phase::InitializationMode;
         self.set_sim(None);
         Ok(())
     }
 
     pub fn exit_initialization(&mut self) -> Result<(), String> {
-        self.require(&[Phase::InitializationMode], "fmi2ExitInitializationMode")?;
+        self.require(&[Phase::InitializationMode], "ExitInitializationMode")?;
         self.build()?;
         self.last_successful_time = self.time();
         self.phase = Phase::StepComplete;
@@ -339,18 +360,21 @@ impl Instance {
     }
 
     pub fn terminate(&mut self) -> Result<(), String> {
-        self.require(&[Phase::StepComplete, Phase::StepFailed], "fmi2Terminate")?;
+        self.require(&[Phase::StepComplete, Phase::StepFailed], "Terminate")?;
         self.phase = Phase::Terminated;
         Ok(())
     }
 
+    /// Checks that the API call `call` ("DoStep", without the prefix) may be made now.
     pub fn require(&self, allowed: &[Phase], call: &str) -> Result<(), String> {
         if allowed.contains(&self.phase) {
             Ok(())
         } else {
             Err(format!(
-                "{call} is not allowed in state {:?} (allowed in {:?})",
-                self.phase, allowed
+                "{} is not allowed in state {:?} (allowed in {:?})",
+                self.call(call),
+                self.phase,
+                allowed
             ))
         }
     }
@@ -365,7 +389,7 @@ impl Instance {
                 Phase::Terminated,
                 Phase::Error,
             ],
-            "fmi2Get*",
+            "Get*",
         )?;
         let var = self.variable(t, vr)?;
         let (binding, causality) = (var.binding, var.causality);
@@ -447,10 +471,17 @@ impl Instance {
         Ok(())
     }
 
-    /// fmi2DoStep: `h` must be a positive multiple of `step_size`, starting at the
-    /// current time.
-    pub fn do_step(&mut self, current: f64, h: f64) -> Result<StepResult, String> {
-        self.require(&[Phase::StepComplete], "fmi2DoStep")?;
+    /// A communication step: `h` must be a positive multiple of `step_size`, starting at
+    /// the current time. With `stop_on_fall`, a fall ends the simulation: at the control
+    /// interval it is found in if `return_at_fall` (FMI 2.0's discarded step, FMI 3.0's early
+    /// return), else at the step's end (FMI 3.0 without early return).
+    pub fn do_step(
+        &mut self,
+        current: f64,
+        h: f64,
+        return_at_fall: bool,
+    ) -> Result<StepResult, String> {
+        self.require(&[Phase::StepComplete], "DoStep")?;
         let now = self.time();
         if !current.is_finite() || (current - now).abs() > TIME_TOLERANCE * now.abs().max(1.0) {
             return Err(format!(
@@ -478,7 +509,8 @@ impl Instance {
         };
         let stop_on_fall = self.settings.stop_on_fall;
         self.readings = None;
-        let sim = self.sim.as_mut().ok_or("fmi2DoStep: no simulation")?;
+        let no_simulation = format!("{}: no simulation", self.call("DoStep"));
+        let sim = self.sim.as_mut().ok_or(no_simulation)?;
         let spi = sim.model().steps_per_interval as u64;
         let mut left = n as u64;
         while left > 0 {
@@ -489,7 +521,7 @@ impl Instance {
                 return Err(format!("at t = {}: {e}", self.start_time + sim.time()));
             }
             left -= k;
-            if stop_on_fall && sim.fallen() {
+            if stop_on_fall && sim.fallen() && (return_at_fall || left == 0) {
                 self.last_successful_time = self.start_time + sim.time();
                 self.terminated = true;
                 self.phase = Phase::StepFailed;

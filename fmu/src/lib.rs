@@ -1,10 +1,15 @@
-//! FMI 2.0 Co-Simulation export of the CPG-coupled biped (`cpg_biped.fmu`).
+//! FMI Co-Simulation export of the CPG-coupled biped: `cpg_biped.fmu` (FMI 2.0) and
+//! `cpg_biped_fmi3.fmu` (FMI 3.0), one shared library for both.
 //!
-//! The model logic lives in `cpg_biped_core`. Here: the variable table
-//! ([`variables`]), the instance and its state machine ([`instance`]), the C API
-//! ([`ffi`]), and the generated `modelDescription.xml` ([`xml`]).
+//! The model logic lives in `cpg_biped_core`. Here: the variable table ([`variables`]) and
+//! its FMI 3.0 view ([`fmi3_variables`]), the instance and its state machine ([`instance`]),
+//! the C APIs ([`ffi`], [`fmi3_ffi`]), the generated `modelDescription.xml` files ([`xml`],
+//! [`fmi3_xml`]) and the archives ([`package`]).
 
 pub mod ffi;
+pub mod fmi3_ffi;
+pub mod fmi3_variables;
+pub mod fmi3_xml;
 pub mod instance;
 pub mod package;
 pub mod variables;

@@ -1,12 +1,30 @@
-//! Writes the .fmu archive: modelDescription.xml, one shared library per platform and the
-//! documentation.
+//! Writes the .fmu archives, FMI 2.0 and 3.0: modelDescription.xml, one shared library per
+//! platform (the same library serves both APIs) and the documentation.
 
+use crate::fmi3_xml::{documentation3, model_description3};
 use crate::xml::{documentation, model_description, MODEL_IDENTIFIER};
 use std::io::Write;
 use std::path::Path;
 
-/// The platforms an FMU can carry a binary for (`binaries/<platform>/`, as the FMI 2.0
-/// standard names them).
+/// The FMI version of an archive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    V2,
+    V3,
+}
+
+impl std::str::FromStr for FmiVersion {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "2" => Ok(FmiVersion::V2),
+            "3" => Ok(FmiVersion::V3),
+            _ => Err(format!("expected an FMI version, 2 or 3, got `{s}`")),
+        }
+    }
+}
+
+/// The platforms an FMU can carry a binary for (`binaries/<platform>/`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Platform {
     Linux64,
@@ -16,11 +34,21 @@ pub enum Platform {
 impl Platform {
     pub const ALL: [Platform; 2] = [Platform::Linux64, Platform::Win64];
 
-    /// The folder under `binaries/`.
+    /// The platform's name in FMI 2.0, and on package-fmu's command line.
     pub fn folder(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
+        }
+    }
+
+    /// The folder under `binaries/`, as each standard names the platform (FMI 2.0:
+    /// `linux64`; FMI 3.0: `x86_64-linux`).
+    pub fn folder_in(self, version: FmiVersion) -> &'static str {
+        match (version, self) {
+            (FmiVersion::V2, p) => p.folder(),
+            (FmiVersion::V3, Platform::Linux64) => "x86_64-linux",
+            (FmiVersion::V3, Platform::Win64) => "x86_64-windows",
         }
     }
 
@@ -44,9 +72,18 @@ impl std::str::FromStr for Platform {
     }
 }
 
-/// Zips the shared libraries (each platform's bytes, at most one each) into `out`
-/// atomically.
+/// Zips the FMI 2.0 FMU: the shared libraries (each platform's bytes, at most one each) into
+/// `out`, atomically.
 pub fn write_fmu(binaries: &[(Platform, Vec<u8>)], out: &Path) -> Result<(), String> {
+    write_archive(FmiVersion::V2, binaries, out)
+}
+
+/// Zips the FMU of FMI `version` into `out`, atomically.
+pub fn write_archive(
+    version: FmiVersion,
+    binaries: &[(Platform, Vec<u8>)],
+    out: &Path,
+) -> Result<(), String> {
     if binaries.is_empty() {
         return Err("an FMU needs at least one platform's binary".into());
     }
@@ -61,10 +98,14 @@ pub fn write_fmu(binaries: &[(Platform, Vec<u8>)], out: &Path) -> Result<(), Str
     let opts = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated);
     let mut entries: Vec<(String, &[u8])> = Vec::new();
-    let (xml, docs) = (model_description(), documentation());
+    let (xml, docs) = match version {
+        FmiVersion::V2 => (model_description(), documentation()),
+        FmiVersion::V3 => (model_description3(), documentation3()),
+    };
     entries.push(("modelDescription.xml".into(), xml.as_bytes()));
     for (platform, bytes) in binaries {
-        let name = format!("binaries/{}/{}", platform.folder(), platform.library_name());
+        let folder = platform.folder_in(version);
+        let name = format!("binaries/{folder}/{}", platform.library_name());
         entries.push((name, bytes));
     }
     entries.push(("documentation/index.html".into(), docs.as_bytes()));

@@ -314,7 +314,7 @@ pub fn variables() -> Vec<Variable> {
         B::StopOnFall,
         Some(1.0),
         None,
-        "end the simulation (fmi2Discard, terminated) when the robot falls",
+        "end the simulation when the robot falls (FMI 2.0: fmi2DoStep returns fmi2Discard and fmi2Terminated is true; FMI 3.0: fmi3DoStep sets terminateSimulation, and returns early at the fall when early return is allowed)",
     );
     for (k, joint) in TORQUES.iter().enumerate() {
         b.add(
@@ -536,35 +536,49 @@ impl Default for Dispatch {
     }
 }
 
+/// FNV-1a, for the GUID and the instantiation token.
+pub(crate) struct Fnv(u64);
+
+impl Fnv {
+    pub(crate) fn new() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+    pub(crate) fn feed(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 ^= *b as u64;
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    /// The hash as a GUID string, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
+    pub(crate) fn guid(&self) -> String {
+        let h = self.0;
+        let h2 = h.rotate_left(29) ^ 0x9e37_79b9_7f4a_7c15;
+        format!(
+            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+            (h >> 32) as u32,
+            (h >> 16) as u16,
+            h as u16,
+            (h2 >> 48) as u16,
+            h2 & 0xffff_ffff_ffff
+        )
+    }
+}
+
 /// The GUID: a hash of the table, so any interface change changes it.
 pub fn guid() -> String {
-    // FNV-1a over every row's name, type, causality and value reference.
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut feed = |bytes: &[u8]| {
-        for b in bytes {
-            h ^= *b as u64;
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    };
-    feed(env!("CARGO_PKG_VERSION").as_bytes());
+    // Every row's name, type, causality and value reference.
+    let mut h = Fnv::new();
+    h.feed(env!("CARGO_PKG_VERSION").as_bytes());
     for iv in indexed() {
-        feed(iv.var.name.as_bytes());
-        feed(&[
+        h.feed(iv.var.name.as_bytes());
+        h.feed(&[
             iv.var.var_type as u8,
             iv.var.causality as u8,
             iv.var.variability as u8,
         ]);
-        feed(&iv.vr.to_le_bytes());
+        h.feed(&iv.vr.to_le_bytes());
     }
-    let h2 = h.rotate_left(29) ^ 0x9e37_79b9_7f4a_7c15;
-    format!(
-        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-        (h >> 32) as u32,
-        (h >> 16) as u16,
-        h as u16,
-        (h2 >> 48) as u16,
-        h2 & 0xffff_ffff_ffff
-    )
+    h.guid()
 }
 
 #[cfg(test)]

@@ -398,7 +398,7 @@ fn bad_calls_return_error_and_log_never_crash() {
             b.fmi2SetReal(c, [0u32].as_ptr(), 1, std::ptr::null()),
             error
         );
-        assert!(logged("value is NULL but nvr = 1"));
+        assert!(logged("value is NULL but holds 1 values"));
         // NULL component.
         assert_eq!(b.fmi2DoStep(std::ptr::null_mut(), 0.0, 0.01, 1), error);
         // A step that is not a multiple of step_size, and one from the wrong time.

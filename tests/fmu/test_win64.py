@@ -54,14 +54,16 @@ def test_the_dll_needs_only_what_windows_ships(binaries):
     assert foreign == [], f"the DLL needs {foreign} (libgcc, winpthread or the like)"
 
 
-def test_the_dll_exports_the_fmi2_symbols_of_the_linux_build(binaries):
+def test_the_dll_exports_the_fmi_symbols_of_the_linux_build(binaries):
     so, dll = binaries
     linux = subprocess.run(["nm", "-D", "--defined-only", str(so)], check=True, capture_output=True,
                            text=True).stdout
-    linux_fmi2 = set(re.findall(r"\b(fmi2\w+)$", linux, re.MULTILINE))
-    windows_fmi2 = set(re.findall(r"\]\s+(fmi2\w+)$", objdump(dll), re.MULTILINE))
-    assert len(linux_fmi2) == 44  # every function of fmi2Functions.h
-    assert windows_fmi2 == linux_fmi2
+    windows = objdump(dll)
+    for prefix, count in [("fmi2", 44), ("fmi3", 75)]:  # every function of fmi2/fmi3Functions.h
+        linux_names = set(re.findall(rf"\b({prefix}\w+)$", linux, re.MULTILINE))
+        windows_names = set(re.findall(rf"\]\s+({prefix}\w+)$", windows, re.MULTILINE))
+        assert len(linux_names) == count, prefix
+        assert windows_names == linux_names, prefix
 
 
 def test_under_wine_the_win64_binary_walks_and_round_trips_as_the_linux64_one(tmp_path):

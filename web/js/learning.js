@@ -225,6 +225,7 @@ function toggleBatch() {
   trainerFresh = false;
   batch.running = true;
   batch.startedAt = performance.now();
+  epsWindow = [{ t: batch.startedAt, episodes: batch.learning.episodes() }];
   setTraining(true);
   batchLoop(batch);
 }
@@ -271,11 +272,13 @@ function onBatchRow(b, r) {
   if (better) showBestWalker();
 }
 
-/** Episodes per second over the last 3 s of a batch run. */
+/** Episodes per second over the last 3 s or so of a batch run (since its start at first). */
 function updateRate(episodes) {
   const now = performance.now();
   epsWindow.push({ t: now, episodes });
-  epsWindow = epsWindow.filter((e) => now - e.t < 3000);
+  // The oldest point kept is the last one at least 3 s back, so that a generation slower
+  // than 3 s still has a rate.
+  while (epsWindow.length > 2 && now - epsWindow[1].t >= 3000) epsWindow.shift();
   const first = epsWindow[0], span = now - first.t;
   $("eps-rate").textContent = span > 0 ? (1000 * (episodes - first.episodes) / span).toFixed(0) : "0";
 }

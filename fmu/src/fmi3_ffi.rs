@@ -1,0 +1,985 @@
+//! The FMI 3.0 Co-Simulation C API, beside the FMI 2.0 one (`ffi.rs`) in the same library
+//! and on the same [`Instance`]. Every entry point checks its pointers, arguments and the
+//! call sequence, runs inside `catch_unwind` (a panic becomes fmi3Error), and logs each error
+//! through the importer's callback.
+//!
+//! Variables are those of the FMI 3.0 view (`fmi3_variables.rs`): θ, u and ω are arrays, and
+//! a Get or Set of an array moves all its elements. A fall with `stop_on_fall` sets
+//! `terminateSimulation`; with `earlyReturnAllowed` the step also returns early, at the fall.
+//! No event mode, Model Exchange, Scheduled Execution, clocks or derivatives: those entry
+//! points log and return fmi3Error (the instantiate functions return NULL).
+
+use crate::ffi::{cstring, slice_arg, slice_mut_arg, str_arg, LOG_CATEGORIES};
+use crate::fmi3_variables::{instantiation_token, variables3, Variable3, TIME_VR};
+use crate::instance::{
+    deserialize_snapshot, serialize_snapshot, Instance, Phase, Snapshot, StepResult,
+};
+use crate::variables::VarType;
+use fmi_sys::fmi3::*;
+use std::ffi::c_char;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+const OK: fmi3Status = fmi3Status_fmi3OK;
+const ERROR: fmi3Status = fmi3Status_fmi3Error;
+
+/// What an `fmi3Instance` points to.
+struct Component {
+    instance: Instance,
+    logger: fmi3LogMessageCallback,
+    environment: fmi3InstanceEnvironment,
+    categories: Vec<String>,
+    token: String,
+    early_return_allowed: bool,
+    variables: Vec<Variable3>,
+}
+
+impl Component {
+    fn log(&self, status: fmi3Status, category: &str, message: &str) {
+        let always = status >= ERROR;
+        let enabled = self.instance.logging_on
+            && (self.categories.is_empty()
+                || self
+                    .categories
+                    .iter()
+                    .any(|c| c == category || c == "logAll"));
+        if always || enabled {
+            log_to(self.logger, self.environment, status, category, message);
+        }
+    }
+
+    /// The variable of value reference `vr` (not `time`).
+    fn variable(&self, vr: fmi3ValueReference) -> Result<&Variable3, String> {
+        vr.checked_sub(1)
+            .and_then(|i| self.variables.get(i as usize))
+            .ok_or_else(|| format!("value reference {vr} does not exist"))
+    }
+}
+
+fn log_to(
+    logger: fmi3LogMessageCallback,
+    environment: fmi3InstanceEnvironment,
+    status: fmi3Status,
+    category: &str,
+    message: &str,
+) {
+    if let Some(logger) = logger {
+        // FMI 3.0's logger takes the message as it is (no printf formatting).
+        let (c, m) = (cstring(category), cstring(message));
+        unsafe { logger(environment, status, c.as_ptr(), m.as_ptr()) };
+    }
+}
+
+/// Runs `f` on the component behind `instance`, turning `Err` and panics into a logged
+/// fmi3Error.
+fn with_component(
+    instance: fmi3Instance,
+    call: &str,
+    f: impl FnOnce(&mut Component) -> Result<fmi3Status, String>,
+) -> fmi3Status {
+    if instance.is_null() {
+        return ERROR;
+    }
+    let comp = unsafe { &mut *(instance as *mut Component) };
+    match catch_unwind(AssertUnwindSafe(|| f(comp))) {
+        Ok(Ok(status)) => status,
+        Ok(Err(message)) => {
+            comp.log(ERROR, "logStatusError", &format!("{call}: {message}"));
+            ERROR
+        }
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_else(|| "unknown panic".into());
+            comp.instance.phase = Phase::Error;
+            comp.log(
+                ERROR,
+                "logStatusError",
+                &format!("{call}: internal error: {what}"),
+            );
+            ERROR
+        }
+    }
+}
+
+#[unsafe(no_mangle)]
+pub extern "C" fn fmi3GetVersion() -> *const c_char {
+    fmi3Version.as_ptr() as *const c_char
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetDebugLogging(
+    instance: fmi3Instance,
+    logging_on: fmi3Boolean,
+    n: usize,
+    categories: *const fmi3String,
+) -> fmi3Status {
+    with_component(instance, "fmi3SetDebugLogging", |comp| {
+        let cats = unsafe { slice_arg(categories, n, "categories") }?;
+        let mut names = Vec::new();
+        for (i, &p) in cats.iter().enumerate() {
+            let s = unsafe { str_arg(p, &format!("categories[{i}]")) }?;
+            if s != "logAll" && !LOG_CATEGORIES.iter().any(|(c, _)| *c == s) {
+                return Err(format!("unknown log category `{s}`"));
+            }
+            names.push(s.to_string());
+        }
+        comp.instance.logging_on = logging_on;
+        comp.categories = names;
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// Called by an FMI 3.0 importer with FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+    instance_name: fmi3String,
+    instantiation_token_arg: fmi3String,
+    _resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    logging_on: fmi3Boolean,
+    event_mode_used: fmi3Boolean,
+    early_return_allowed: fmi3Boolean,
+    _required_intermediate_variables: *const fmi3ValueReference,
+    n_required_intermediate_variables: usize,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    _intermediate_update: fmi3IntermediateUpdateCallback,
+) -> fmi3Instance {
+    let result = catch_unwind(|| {
+        let fail = |m: &str| {
+            log_to(
+                log_message,
+                instance_environment,
+                ERROR,
+                "logStatusError",
+                &format!("fmi3InstantiateCoSimulation: {m}"),
+            );
+            std::ptr::null_mut()
+        };
+        let name = match unsafe { str_arg(instance_name, "instanceName") } {
+            Ok(n) if !n.trim().is_empty() => n,
+            Ok(_) => return fail("instanceName must be a non-empty string"),
+            Err(e) => return fail(&e),
+        };
+        let expected = instantiation_token();
+        match unsafe { str_arg(instantiation_token_arg, "instantiationToken") } {
+            Ok(t) if t == expected => {}
+            Ok(t) => {
+                return fail(&format!(
+                    "instantiationToken {t} does not match this FMU's {expected}"
+                ))
+            }
+            Err(e) => return fail(&e),
+        }
+        if event_mode_used {
+            return fail("eventModeUsed: this FMU has no event mode (hasEventMode is false)");
+        }
+        if n_required_intermediate_variables > 0 {
+            return fail(
+                "requiredIntermediateVariables: this FMU provides no intermediate updates",
+            );
+        }
+        let comp = Box::new(Component {
+            instance: Instance::new_fmi3(name, logging_on),
+            logger: log_message,
+            environment: instance_environment,
+            categories: Vec::new(),
+            token: expected,
+            early_return_allowed,
+            variables: variables3(),
+        });
+        Box::into_raw(comp) as fmi3Instance
+    });
+    result.unwrap_or(std::ptr::null_mut())
+}
+
+/// Not offered: this FMU is Co-Simulation only. Logs and returns NULL.
+///
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+    _instance_name: fmi3String,
+    _instantiation_token: fmi3String,
+    _resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    _logging_on: fmi3Boolean,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+) -> fmi3Instance {
+    log_to(
+        log_message,
+        instance_environment,
+        ERROR,
+        "logStatusError",
+        "fmi3InstantiateModelExchange: not supported: this FMU is Co-Simulation only",
+    );
+    std::ptr::null_mut()
+}
+
+/// Not offered: this FMU is Co-Simulation only. Logs and returns NULL.
+///
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
+    _instance_name: fmi3String,
+    _instantiation_token: fmi3String,
+    _resource_path: fmi3String,
+    _visible: fmi3Boolean,
+    _logging_on: fmi3Boolean,
+    instance_environment: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    _clock_update: fmi3ClockUpdateCallback,
+    _lock_preemption: fmi3LockPreemptionCallback,
+    _unlock_preemption: fmi3UnlockPreemptionCallback,
+) -> fmi3Instance {
+    log_to(
+        log_message,
+        instance_environment,
+        ERROR,
+        "logStatusError",
+        "fmi3InstantiateScheduledExecution: not supported: this FMU is Co-Simulation only",
+    );
+    std::ptr::null_mut()
+}
+
+/// # Safety
+/// `instance` is NULL or an instance from `fmi3InstantiateCoSimulation`, not used afterwards.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
+    if !instance.is_null() {
+        let _ = catch_unwind(|| drop(unsafe { Box::from_raw(instance as *mut Component) }));
+    }
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3EnterInitializationMode(
+    instance: fmi3Instance,
+    _tolerance_defined: fmi3Boolean,
+    _tolerance: fmi3Float64,
+    start_time: fmi3Float64,
+    stop_time_defined: fmi3Boolean,
+    stop_time: fmi3Float64,
+) -> fmi3Status {
+    with_component(instance, "fmi3EnterInitializationMode", |comp| {
+        let i = &mut comp.instance;
+        i.require(&[Phase::Instantiated], "EnterInitializationMode")?;
+        i.setup_experiment(start_time, stop_time_defined.then_some(stop_time))?;
+        i.enter_initialization()?;
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
+    with_component(instance, "fmi3ExitInitializationMode", |comp| {
+        comp.instance.exit_initialization()?;
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
+    with_component(instance, "fmi3Terminate", |comp| {
+        comp.instance.terminate()?;
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
+    with_component(instance, "fmi3Reset", |comp| {
+        comp.instance.reset();
+        comp.log(OK, "logEvents", "fmi3Reset: back to the instantiated state");
+        Ok(OK)
+    })
+}
+
+/// The FMI 2.0 rows behind `vrs`, each with its type, checking that every variable is of
+/// type `t` and that `n_values` is the number of their elements. `time` is (None, Real).
+fn rows_of(
+    comp: &Component,
+    vrs: &[fmi3ValueReference],
+    t: VarType,
+    n_values: usize,
+) -> Result<Vec<Option<u32>>, String> {
+    let mut rows = Vec::new();
+    for &vr in vrs {
+        if vr == TIME_VR && t == VarType::Real {
+            rows.push(None);
+            continue;
+        }
+        let v = comp.variable(vr)?;
+        if v.var_type != t {
+            return Err(format!(
+                "{} (value reference {vr}) is a {:?} variable, not {t:?}",
+                v.name, v.var_type
+            ));
+        }
+        rows.extend(v.rows.iter().map(|(row, _)| Some(*row)));
+    }
+    if rows.len() != n_values {
+        return Err(format!(
+            "nValues is {n_values} but the value references hold {} values",
+            rows.len()
+        ));
+    }
+    Ok(rows)
+}
+
+/// Get for the FMI 3.0 types this FMU has: Float64 (the table's Real), Int32 (Integer) and
+/// Boolean.
+macro_rules! getter {
+    ($name:ident, $ctype:ty, $vtype:expr, $conv:expr) => {
+        /// # Safety
+        /// FMI 3.0 arguments.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(
+            instance: fmi3Instance,
+            vrs: *const fmi3ValueReference,
+            n_vrs: usize,
+            values: *mut $ctype,
+            n_values: usize,
+        ) -> fmi3Status {
+            with_component(instance, stringify!($name), |comp| {
+                let vrs = unsafe { slice_arg(vrs, n_vrs, "valueReferences") }?;
+                let out = unsafe { slice_mut_arg(values, n_values, "values") }?;
+                let rows = rows_of(comp, vrs, $vtype, n_values)?;
+                for (row, o) in rows.iter().zip(out.iter_mut()) {
+                    let x = match row {
+                        Some(r) => comp.instance.get($vtype, *r)?,
+                        None => {
+                            comp.instance.require(
+                                &[
+                                    Phase::InitializationMode,
+                                    Phase::StepComplete,
+                                    Phase::StepFailed,
+                                    Phase::Terminated,
+                                    Phase::Error,
+                                ],
+                                "GetFloat64",
+                            )?;
+                            comp.instance.time()
+                        }
+                    };
+                    *o = $conv(x);
+                }
+                Ok(OK)
+            })
+        }
+    };
+}
+
+macro_rules! setter {
+    ($name:ident, $ctype:ty, $vtype:expr, $conv:expr) => {
+        /// # Safety
+        /// FMI 3.0 arguments.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(
+            instance: fmi3Instance,
+            vrs: *const fmi3ValueReference,
+            n_vrs: usize,
+            values: *const $ctype,
+            n_values: usize,
+        ) -> fmi3Status {
+            with_component(instance, stringify!($name), |comp| {
+                let vrs = unsafe { slice_arg(vrs, n_vrs, "valueReferences") }?;
+                let vals = unsafe { slice_arg(values, n_values, "values") }?;
+                let rows = rows_of(comp, vrs, $vtype, n_values)?;
+                for (row, x) in rows.iter().zip(vals) {
+                    let r = row.ok_or("time is the independent variable and cannot be set")?;
+                    comp.instance.set($vtype, r, $conv(*x))?;
+                }
+                Ok(OK)
+            })
+        }
+    };
+}
+
+getter!(fmi3GetFloat64, fmi3Float64, VarType::Real, |x: f64| x);
+getter!(fmi3GetInt32, fmi3Int32, VarType::Integer, |x: f64| x as i32);
+getter!(fmi3GetBoolean, fmi3Boolean, VarType::Boolean, |x: f64| x
+    != 0.0);
+setter!(fmi3SetFloat64, fmi3Float64, VarType::Real, |x: f64| x);
+setter!(fmi3SetInt32, fmi3Int32, VarType::Integer, |x: i32| x as f64);
+setter!(
+    fmi3SetBoolean,
+    fmi3Boolean,
+    VarType::Boolean,
+    |x: bool| if x { 1.0 } else { 0.0 }
+);
+
+/// Get and Set of a type this FMU has no variables of: an empty request succeeds, any value
+/// reference is an error.
+fn no_variables_of(
+    instance: fmi3Instance,
+    call: &str,
+    type_name: &str,
+    vrs: *const fmi3ValueReference,
+    n_vrs: usize,
+) -> fmi3Status {
+    with_component(instance, call, |_| {
+        let vrs = unsafe { slice_arg(vrs, n_vrs, "valueReferences") }?;
+        match vrs.first() {
+            None => Ok(OK),
+            Some(v) => Err(format!(
+                "value reference {v} is not a {type_name} variable (this FMU has none)"
+            )),
+        }
+    })
+}
+
+macro_rules! absent_type {
+    ($get:ident, $set:ident, $ctype:ty, $type_name:expr) => {
+        /// # Safety
+        /// FMI 3.0 arguments.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $get(
+            instance: fmi3Instance,
+            vrs: *const fmi3ValueReference,
+            n_vrs: usize,
+            _values: *mut $ctype,
+            _n_values: usize,
+        ) -> fmi3Status {
+            no_variables_of(instance, stringify!($get), $type_name, vrs, n_vrs)
+        }
+
+        /// # Safety
+        /// FMI 3.0 arguments.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $set(
+            instance: fmi3Instance,
+            vrs: *const fmi3ValueReference,
+            n_vrs: usize,
+            _values: *const $ctype,
+            _n_values: usize,
+        ) -> fmi3Status {
+            no_variables_of(instance, stringify!($set), $type_name, vrs, n_vrs)
+        }
+    };
+}
+
+absent_type!(fmi3GetFloat32, fmi3SetFloat32, fmi3Float32, "Float32");
+absent_type!(fmi3GetInt8, fmi3SetInt8, fmi3Int8, "Int8");
+absent_type!(fmi3GetUInt8, fmi3SetUInt8, fmi3UInt8, "UInt8");
+absent_type!(fmi3GetInt16, fmi3SetInt16, fmi3Int16, "Int16");
+absent_type!(fmi3GetUInt16, fmi3SetUInt16, fmi3UInt16, "UInt16");
+absent_type!(fmi3GetUInt32, fmi3SetUInt32, fmi3UInt32, "UInt32");
+absent_type!(fmi3GetInt64, fmi3SetInt64, fmi3Int64, "Int64");
+absent_type!(fmi3GetUInt64, fmi3SetUInt64, fmi3UInt64, "UInt64");
+absent_type!(fmi3GetString, fmi3SetString, fmi3String, "String");
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetBinary(
+    instance: fmi3Instance,
+    vrs: *const fmi3ValueReference,
+    n_vrs: usize,
+    _value_sizes: *mut usize,
+    _values: *mut fmi3Binary,
+    _n_values: usize,
+) -> fmi3Status {
+    no_variables_of(instance, "fmi3GetBinary", "Binary", vrs, n_vrs)
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetBinary(
+    instance: fmi3Instance,
+    vrs: *const fmi3ValueReference,
+    n_vrs: usize,
+    _value_sizes: *const usize,
+    _values: *const fmi3Binary,
+    _n_values: usize,
+) -> fmi3Status {
+    no_variables_of(instance, "fmi3SetBinary", "Binary", vrs, n_vrs)
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetClock(
+    instance: fmi3Instance,
+    vrs: *const fmi3ValueReference,
+    n_vrs: usize,
+    _values: *mut fmi3Clock,
+) -> fmi3Status {
+    no_variables_of(instance, "fmi3GetClock", "Clock", vrs, n_vrs)
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetClock(
+    instance: fmi3Instance,
+    vrs: *const fmi3ValueReference,
+    n_vrs: usize,
+    _values: *const fmi3Clock,
+) -> fmi3Status {
+    no_variables_of(instance, "fmi3SetClock", "Clock", vrs, n_vrs)
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetFMUState(
+    instance: fmi3Instance,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
+    with_component(instance, "fmi3GetFMUState", |comp| {
+        if state.is_null() {
+            return Err("FMUState is NULL".into());
+        }
+        let snap = comp.instance.snapshot();
+        let existing = unsafe { *state };
+        if existing.is_null() {
+            unsafe { *state = Box::into_raw(Box::new(snap)) as fmi3FMUState };
+        } else {
+            unsafe { *(existing as *mut Snapshot) = snap };
+        }
+        comp.log(OK, "logEvents", "fmi3GetFMUState: state saved");
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SetFMUState(
+    instance: fmi3Instance,
+    state: fmi3FMUState,
+) -> fmi3Status {
+    with_component(instance, "fmi3SetFMUState", |comp| {
+        if state.is_null() {
+            return Err("FMUState is NULL".into());
+        }
+        let snap = unsafe { &*(state as *const Snapshot) };
+        comp.instance.restore(snap)?;
+        comp.log(OK, "logEvents", "fmi3SetFMUState: state restored");
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3FreeFMUState(
+    instance: fmi3Instance,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
+    with_component(instance, "fmi3FreeFMUState", |_| {
+        if state.is_null() {
+            return Err("FMUState pointer is NULL".into());
+        }
+        let s = unsafe { *state };
+        if !s.is_null() {
+            drop(unsafe { Box::from_raw(s as *mut Snapshot) });
+            unsafe { *state = std::ptr::null_mut() };
+        }
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+    instance: fmi3Instance,
+    state: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    with_component(instance, "fmi3SerializedFMUStateSize", |comp| {
+        if state.is_null() || size.is_null() {
+            return Err("FMUState or size is NULL".into());
+        }
+        let snap = unsafe { &*(state as *const Snapshot) };
+        unsafe { *size = serialize_snapshot(snap, &comp.token).len() };
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3SerializeFMUState(
+    instance: fmi3Instance,
+    state: fmi3FMUState,
+    bytes: *mut fmi3Byte,
+    size: usize,
+) -> fmi3Status {
+    with_component(instance, "fmi3SerializeFMUState", |comp| {
+        if state.is_null() || bytes.is_null() {
+            return Err("FMUState or serializedState is NULL".into());
+        }
+        let snap = unsafe { &*(state as *const Snapshot) };
+        let data = serialize_snapshot(snap, &comp.token);
+        if data.len() != size {
+            return Err(format!(
+                "size is {size} but the state needs {} bytes",
+                data.len()
+            ));
+        }
+        unsafe { std::ptr::copy_nonoverlapping(data.as_ptr(), bytes, size) };
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3DeserializeFMUState(
+    instance: fmi3Instance,
+    bytes: *const fmi3Byte,
+    size: usize,
+    state: *mut fmi3FMUState,
+) -> fmi3Status {
+    with_component(instance, "fmi3DeserializeFMUState", |comp| {
+        if state.is_null() {
+            return Err("FMUState pointer is NULL".into());
+        }
+        let data = unsafe { slice_arg(bytes, size, "serializedState") }?;
+        let snap = deserialize_snapshot(data, &comp.token)?;
+        let existing = unsafe { *state };
+        if existing.is_null() {
+            unsafe { *state = Box::into_raw(Box::new(snap)) as fmi3FMUState };
+        } else {
+            unsafe { *(existing as *mut Snapshot) = snap };
+        }
+        Ok(OK)
+    })
+}
+
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3DoStep(
+    instance: fmi3Instance,
+    current: fmi3Float64,
+    h: fmi3Float64,
+    _no_set_fmu_state_prior: fmi3Boolean,
+    event_handling_needed: *mut fmi3Boolean,
+    terminate_simulation: *mut fmi3Boolean,
+    early_return: *mut fmi3Boolean,
+    last_successful_time: *mut fmi3Float64,
+) -> fmi3Status {
+    with_component(instance, "fmi3DoStep", |comp| {
+        let outputs = [
+            (event_handling_needed.is_null(), "eventHandlingNeeded"),
+            (terminate_simulation.is_null(), "terminateSimulation"),
+            (early_return.is_null(), "earlyReturn"),
+            (last_successful_time.is_null(), "lastSuccessfulTime"),
+        ];
+        if let Some((_, name)) = outputs.iter().find(|(null, _)| *null) {
+            return Err(format!("{name} is NULL"));
+        }
+        let result = comp
+            .instance
+            .do_step(current, h, comp.early_return_allowed)?;
+        let t = comp.instance.last_successful_time;
+        let fell = result == StepResult::Fell;
+        unsafe {
+            *event_handling_needed = false;
+            *terminate_simulation = fell;
+            *early_return = fell && t < current + h - 1e-9 * (current + h).abs().max(1.0);
+            *last_successful_time = t;
+        }
+        if fell {
+            comp.log(
+                OK,
+                "logEvents",
+                &format!("fmi3DoStep: the robot fell; simulation terminated at t = {t} s"),
+            );
+        }
+        Ok(OK)
+    })
+}
+
+/// fmi3GetNumberOfVariableDependencies: the table declares no dependencies, so none is
+/// known (FMI 3.0: the importer then assumes every output depends on every input).
+///
+/// # Safety
+/// FMI 3.0 arguments.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
+    instance: fmi3Instance,
+    _vr: fmi3ValueReference,
+    _n: *mut usize,
+) -> fmi3Status {
+    with_component(instance, "fmi3GetNumberOfVariableDependencies", |_| {
+        Err("not supported: modelDescription.xml declares no dependencies".into())
+    })
+}
+
+macro_rules! unsupported {
+    ($name:ident, $why:expr, $($t:ty),*) => {
+        /// Not offered by this FMU: logs and returns fmi3Error.
+        ///
+        /// # Safety
+        /// FMI 3.0 arguments.
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(instance: fmi3Instance, $(_: $t),*) -> fmi3Status {
+            with_component(instance, stringify!($name), |_| Err(format!("not supported: {}", $why)))
+        }
+    };
+}
+
+const NO_EVENTS: &str = "this FMU has no event mode (hasEventMode is false)";
+const NO_ME: &str = "this FMU is Co-Simulation only (no Model Exchange)";
+const NO_CLOCKS: &str = "this FMU has no clocks";
+unsupported!(
+    fmi3GetVariableDependencies,
+    "modelDescription.xml declares no dependencies",
+    fmi3ValueReference,
+    *mut usize,
+    *mut fmi3ValueReference,
+    *mut usize,
+    *mut fmi3DependencyKind,
+    usize
+);
+unsupported!(
+    fmi3GetDirectionalDerivative,
+    "providesDirectionalDerivatives is false",
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3Float64,
+    usize,
+    *mut fmi3Float64,
+    usize
+);
+unsupported!(
+    fmi3GetAdjointDerivative,
+    "providesAdjointDerivatives is false",
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3Float64,
+    usize,
+    *mut fmi3Float64,
+    usize
+);
+unsupported!(
+    fmi3EnterConfigurationMode,
+    "this FMU has no structural parameters",
+);
+unsupported!(
+    fmi3ExitConfigurationMode,
+    "this FMU has no structural parameters",
+);
+unsupported!(
+    fmi3GetIntervalDecimal,
+    NO_CLOCKS,
+    *const fmi3ValueReference,
+    usize,
+    *mut fmi3Float64,
+    *mut fmi3IntervalQualifier
+);
+unsupported!(
+    fmi3GetIntervalFraction,
+    NO_CLOCKS,
+    *const fmi3ValueReference,
+    usize,
+    *mut fmi3UInt64,
+    *mut fmi3UInt64,
+    *mut fmi3IntervalQualifier
+);
+unsupported!(
+    fmi3GetShiftDecimal,
+    NO_CLOCKS,
+    *const fmi3ValueReference,
+    usize,
+    *mut fmi3Float64
+);
+unsupported!(
+    fmi3GetShiftFraction,
+    NO_CLOCKS,
+    *const fmi3ValueReference,
+    usize,
+    *mut fmi3UInt64,
+    *mut fmi3UInt64
+);
+unsupported!(
+    fmi3SetIntervalDecimal,
+    NO_CLOCKS,
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3Float64
+);
+unsupported!(
+    fmi3SetIntervalFraction,
+    NO_CLOCKS,
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3UInt64,
+    *const fmi3UInt64
+);
+unsupported!(
+    fmi3SetShiftDecimal,
+    NO_CLOCKS,
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3Float64
+);
+unsupported!(
+    fmi3SetShiftFraction,
+    NO_CLOCKS,
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3UInt64,
+    *const fmi3UInt64
+);
+unsupported!(fmi3EvaluateDiscreteStates, NO_EVENTS,);
+unsupported!(
+    fmi3UpdateDiscreteStates,
+    NO_EVENTS,
+    *mut fmi3Boolean,
+    *mut fmi3Boolean,
+    *mut fmi3Boolean,
+    *mut fmi3Boolean,
+    *mut fmi3Boolean,
+    *mut fmi3Float64
+);
+unsupported!(fmi3EnterEventMode, NO_EVENTS,);
+unsupported!(
+    fmi3EnterStepMode,
+    "without event mode, fmi3ExitInitializationMode enters step mode",
+);
+unsupported!(fmi3EnterContinuousTimeMode, NO_ME,);
+unsupported!(
+    fmi3CompletedIntegratorStep,
+    NO_ME,
+    fmi3Boolean,
+    *mut fmi3Boolean,
+    *mut fmi3Boolean
+);
+unsupported!(fmi3SetTime, NO_ME, fmi3Float64);
+unsupported!(fmi3SetContinuousStates, NO_ME, *const fmi3Float64, usize);
+unsupported!(
+    fmi3GetContinuousStateDerivatives,
+    NO_ME,
+    *mut fmi3Float64,
+    usize
+);
+unsupported!(fmi3GetEventIndicators, NO_ME, *mut fmi3Float64, usize);
+unsupported!(fmi3GetContinuousStates, NO_ME, *mut fmi3Float64, usize);
+unsupported!(
+    fmi3GetNominalsOfContinuousStates,
+    NO_ME,
+    *mut fmi3Float64,
+    usize
+);
+unsupported!(fmi3GetNumberOfEventIndicators, NO_ME, *mut usize);
+unsupported!(fmi3GetNumberOfContinuousStates, NO_ME, *mut usize);
+unsupported!(
+    fmi3GetOutputDerivatives,
+    "maxOutputDerivativeOrder is 0",
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3Int32,
+    *mut fmi3Float64,
+    usize
+);
+unsupported!(
+    fmi3ActivateModelPartition,
+    "this FMU is Co-Simulation only (no Scheduled Execution)",
+    fmi3ValueReference,
+    fmi3Float64
+);
+
+/// Every entry point has the signature of fmi3FunctionTypes.h (a compile-time check).
+#[allow(dead_code)]
+const SIGNATURES: () = {
+    let _: fmi3GetVersionTYPE = Some(fmi3GetVersion);
+    let _: fmi3SetDebugLoggingTYPE = Some(fmi3SetDebugLogging);
+    let _: fmi3InstantiateModelExchangeTYPE = Some(fmi3InstantiateModelExchange);
+    let _: fmi3InstantiateCoSimulationTYPE = Some(fmi3InstantiateCoSimulation);
+    let _: fmi3InstantiateScheduledExecutionTYPE = Some(fmi3InstantiateScheduledExecution);
+    let _: fmi3FreeInstanceTYPE = Some(fmi3FreeInstance);
+    let _: fmi3EnterInitializationModeTYPE = Some(fmi3EnterInitializationMode);
+    let _: fmi3ExitInitializationModeTYPE = Some(fmi3ExitInitializationMode);
+    let _: fmi3EnterEventModeTYPE = Some(fmi3EnterEventMode);
+    let _: fmi3TerminateTYPE = Some(fmi3Terminate);
+    let _: fmi3ResetTYPE = Some(fmi3Reset);
+    let _: fmi3GetFloat32TYPE = Some(fmi3GetFloat32);
+    let _: fmi3GetFloat64TYPE = Some(fmi3GetFloat64);
+    let _: fmi3GetInt8TYPE = Some(fmi3GetInt8);
+    let _: fmi3GetUInt8TYPE = Some(fmi3GetUInt8);
+    let _: fmi3GetInt16TYPE = Some(fmi3GetInt16);
+    let _: fmi3GetUInt16TYPE = Some(fmi3GetUInt16);
+    let _: fmi3GetInt32TYPE = Some(fmi3GetInt32);
+    let _: fmi3GetUInt32TYPE = Some(fmi3GetUInt32);
+    let _: fmi3GetInt64TYPE = Some(fmi3GetInt64);
+    let _: fmi3GetUInt64TYPE = Some(fmi3GetUInt64);
+    let _: fmi3GetBooleanTYPE = Some(fmi3GetBoolean);
+    let _: fmi3GetStringTYPE = Some(fmi3GetString);
+    let _: fmi3GetBinaryTYPE = Some(fmi3GetBinary);
+    let _: fmi3GetClockTYPE = Some(fmi3GetClock);
+    let _: fmi3SetFloat32TYPE = Some(fmi3SetFloat32);
+    let _: fmi3SetFloat64TYPE = Some(fmi3SetFloat64);
+    let _: fmi3SetInt8TYPE = Some(fmi3SetInt8);
+    let _: fmi3SetUInt8TYPE = Some(fmi3SetUInt8);
+    let _: fmi3SetInt16TYPE = Some(fmi3SetInt16);
+    let _: fmi3SetUInt16TYPE = Some(fmi3SetUInt16);
+    let _: fmi3SetInt32TYPE = Some(fmi3SetInt32);
+    let _: fmi3SetUInt32TYPE = Some(fmi3SetUInt32);
+    let _: fmi3SetInt64TYPE = Some(fmi3SetInt64);
+    let _: fmi3SetUInt64TYPE = Some(fmi3SetUInt64);
+    let _: fmi3SetBooleanTYPE = Some(fmi3SetBoolean);
+    let _: fmi3SetStringTYPE = Some(fmi3SetString);
+    let _: fmi3SetBinaryTYPE = Some(fmi3SetBinary);
+    let _: fmi3SetClockTYPE = Some(fmi3SetClock);
+    let _: fmi3GetNumberOfVariableDependenciesTYPE = Some(fmi3GetNumberOfVariableDependencies);
+    let _: fmi3GetVariableDependenciesTYPE = Some(fmi3GetVariableDependencies);
+    let _: fmi3GetFMUStateTYPE = Some(fmi3GetFMUState);
+    let _: fmi3SetFMUStateTYPE = Some(fmi3SetFMUState);
+    let _: fmi3FreeFMUStateTYPE = Some(fmi3FreeFMUState);
+    let _: fmi3SerializedFMUStateSizeTYPE = Some(fmi3SerializedFMUStateSize);
+    let _: fmi3SerializeFMUStateTYPE = Some(fmi3SerializeFMUState);
+    let _: fmi3DeserializeFMUStateTYPE = Some(fmi3DeserializeFMUState);
+    let _: fmi3GetDirectionalDerivativeTYPE = Some(fmi3GetDirectionalDerivative);
+    let _: fmi3GetAdjointDerivativeTYPE = Some(fmi3GetAdjointDerivative);
+    let _: fmi3EnterConfigurationModeTYPE = Some(fmi3EnterConfigurationMode);
+    let _: fmi3ExitConfigurationModeTYPE = Some(fmi3ExitConfigurationMode);
+    let _: fmi3GetIntervalDecimalTYPE = Some(fmi3GetIntervalDecimal);
+    let _: fmi3GetIntervalFractionTYPE = Some(fmi3GetIntervalFraction);
+    let _: fmi3GetShiftDecimalTYPE = Some(fmi3GetShiftDecimal);
+    let _: fmi3GetShiftFractionTYPE = Some(fmi3GetShiftFraction);
+    let _: fmi3SetIntervalDecimalTYPE = Some(fmi3SetIntervalDecimal);
+    let _: fmi3SetIntervalFractionTYPE = Some(fmi3SetIntervalFraction);
+    let _: fmi3SetShiftDecimalTYPE = Some(fmi3SetShiftDecimal);
+    let _: fmi3SetShiftFractionTYPE = Some(fmi3SetShiftFraction);
+    let _: fmi3EvaluateDiscreteStatesTYPE = Some(fmi3EvaluateDiscreteStates);
+    let _: fmi3UpdateDiscreteStatesTYPE = Some(fmi3UpdateDiscreteStates);
+    let _: fmi3EnterContinuousTimeModeTYPE = Some(fmi3EnterContinuousTimeMode);
+    let _: fmi3CompletedIntegratorStepTYPE = Some(fmi3CompletedIntegratorStep);
+    let _: fmi3SetTimeTYPE = Some(fmi3SetTime);
+    let _: fmi3SetContinuousStatesTYPE = Some(fmi3SetContinuousStates);
+    let _: fmi3GetContinuousStateDerivativesTYPE = Some(fmi3GetContinuousStateDerivatives);
+    let _: fmi3GetEventIndicatorsTYPE = Some(fmi3GetEventIndicators);
+    let _: fmi3GetContinuousStatesTYPE = Some(fmi3GetContinuousStates);
+    let _: fmi3GetNominalsOfContinuousStatesTYPE = Some(fmi3GetNominalsOfContinuousStates);
+    let _: fmi3GetNumberOfEventIndicatorsTYPE = Some(fmi3GetNumberOfEventIndicators);
+    let _: fmi3GetNumberOfContinuousStatesTYPE = Some(fmi3GetNumberOfContinuousStates);
+    let _: fmi3EnterStepModeTYPE = Some(fmi3EnterStepMode);
+    let _: fmi3GetOutputDerivativesTYPE = Some(fmi3GetOutputDerivatives);
+    let _: fmi3DoStepTYPE = Some(fmi3DoStep);
+    let _: fmi3ActivateModelPartitionTYPE = Some(fmi3ActivateModelPartition);
+};
