@@ -181,6 +181,10 @@ def test_a_sweep_on_ray_writes_one_row_per_run(tmp_path):
 
     rows = list(csv.DictReader(open(tmp_path / "results.csv", encoding="utf-8")))
     assert [(r["seed"], r["slope_deg"]) for r in rows] == [("2", "0.0"), ("2", "2.9"), ("3", "0.0"), ("3", "2.9")]
+    # The table is that of the same 4 runs done serially, bit for bit (but the wall times).
+    serial = [sweep.run_one("cma-es", seed, slope, "zero", 60, 3, 5.0) for seed in (2, 3) for slope in (0.0, 2.9)]
+    for got, want in zip(rows, serial):
+        assert {k: v for k, v in got.items() if k != "wall_s"} == {k: str(v) for k, v in want.items() if k != "wall_s"}
     # Each row is the run that train and evaluate give on their own.
     alone = cpg_biped.train("cma-es", episodes=60, seed=3, slope=2.9)
     assert float(rows[3]["theta_1"]) == alone["theta"][0] and int(rows[3]["episodes"]) == alone["episodes"]

@@ -1,5 +1,6 @@
-"""The FMU's win64 binary: what it links against, what it exports, and, under Wine, the same
-θ_HT walk and FMU-state round trip as the linux64 binary, bit for bit.
+"""The FMUs' win64 binary: what it links against, what it exports, and, under Wine, the same
+θ_HT walk and FMU-state round trip as the linux64 binary, bit for bit, through FMI 2.0 and
+FMI 3.0.
 
 scripts/test.sh builds what these tests run: the FMU driver (fmu/driver) natively and for
 Windows, and tests/fmu/wine/bcryptprimitives.c, a stand-in for the one DLL that Rust's
@@ -15,6 +16,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 FMU = Path(os.environ.get("CPG_BIPED_FMU", ROOT / "cpg_biped.fmu"))
+FMU3 = Path(os.environ.get("CPG_BIPED_FMU3", ROOT / "cpg_biped_fmi3.fmu"))
 WIN = ROOT / "target" / "x86_64-pc-windows-gnu" / "release"
 DRIVER_LINUX = ROOT / "target" / "release" / "fmu-driver"
 DRIVER_WIN = WIN / "fmu-driver.exe"
@@ -66,19 +68,37 @@ def test_the_dll_exports_the_fmi_symbols_of_the_linux_build(binaries):
         assert windows_names == linux_names, prefix
 
 
-def test_under_wine_the_win64_binary_walks_and_round_trips_as_the_linux64_one(tmp_path):
-    linux = subprocess.run([str(built(DRIVER_LINUX)), str(FMU)], capture_output=True, text=True, timeout=120)
+def drive(tmp_path, *args):
+    """The driver's reports for `args`: (natively, under Wine)."""
+    linux = subprocess.run([str(built(DRIVER_LINUX)), *args], capture_output=True, text=True, timeout=120)
     assert linux.returncode == 0, linux.stderr
     # The driver and the stand-in side by side: a DLL's imports are looked up in the
     # directory of the program first.
     for f in (built(DRIVER_WIN), built(SHIM)):
         (tmp_path / f.name).write_bytes(f.read_bytes())
     env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(tmp_path / "wineprefix"), DISPLAY="")
-    wine = subprocess.run(["wine", str(tmp_path / DRIVER_WIN.name), str(FMU)], capture_output=True, text=True,
+    wine = subprocess.run(["wine", str(tmp_path / DRIVER_WIN.name), *args], capture_output=True, text=True,
                           env=env, timeout=600)
     assert wine.returncode == 0, wine.stdout + wine.stderr
-    report = linux.stdout
-    assert "fallen false" in report and "identical true" in report
-    assert float(re.search(r"^x1 (\S+)", report, re.MULTILINE).group(1)) > 20.0
+    return linux.stdout, wine.stdout
+
+
+def test_under_wine_the_win64_binary_walks_and_round_trips_as_the_linux64_one(tmp_path):
+    linux, wine = drive(tmp_path, str(FMU))
+    assert "fallen false" in linux and "identical true" in linux
+    assert float(re.search(r"^x1 (\S+)", linux, re.MULTILINE).group(1)) > 20.0
     # Every Real output after every step, and the state's bytes: the same bits.
-    assert wine.stdout == report
+    assert wine == linux
+
+
+def test_under_wine_the_fmi3_entry_points_match_linux_and_fmi2(tmp_path):
+    linux, wine = drive(tmp_path, "--fmi3", str(FMU3))
+    assert "fallen false" in linux and "identical true" in linux
+    assert wine == linux
+    # The same walk as through FMI 2.0: every output's final bits.
+    fmi2, _ = drive(tmp_path, str(FMU))
+    finals = lambda report: dict(re.findall(r"^(\S+) \S+ ([0-9a-f]{16})$", report, re.MULTILINE))
+    f2, f3 = finals(fmi2), finals(linux)
+    assert f3["x1"] == f2["x1"] and f3["omega[7]"] == f2["omega_8"]
+    shared = set(f2) & set(f3)
+    assert len(shared) > 30 and all(f2[k] == f3[k] for k in shared)
