@@ -1,5 +1,6 @@
 //! Hot-loop benchmarks: one RK4 step of the coupled system, one control step, one 5 s episode.
 
+use cpg_biped_core::batch::step_in_lanes;
 use cpg_biped_core::oscillator::action_to_inputs;
 use cpg_biped_core::{Control, ModelParams, Simulation, ThetaPreset};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -41,6 +42,53 @@ fn control_step(c: &mut Criterion) {
     });
 }
 
+/// Four trials' control steps: one after another on the scalar path, and side by side in
+/// SIMD lanes (trial-steps per second: four divided by the time).
+fn four_trials(c: &mut Criterion) {
+    let start = walking_simulation();
+    let thetas = [
+        ThetaPreset::Ht,
+        ThetaPreset::RlFlat,
+        ThetaPreset::RlSlope,
+        ThetaPreset::Ht,
+    ];
+    let controls = thetas.map(|t| Control::Stochastic(t.theta(0.01)));
+    let sims = || {
+        (0..4u64)
+            .map(|k| {
+                let mut s = start.clone();
+                s.reset(Some(k), true);
+                for _ in 0..150 {
+                    s.step(&controls[k as usize]).unwrap();
+                }
+                s
+            })
+            .collect::<Vec<_>>()
+    };
+    let four = sims();
+    c.bench_function("control_step_x4_scalar", |b| {
+        b.iter_batched_ref(
+            || four.clone(),
+            |sims| {
+                for (s, c) in sims.iter_mut().zip(&controls) {
+                    s.step(c).unwrap();
+                }
+            },
+            criterion::BatchSize::SmallInput,
+        )
+    });
+    c.bench_function("control_step_x4_lanes", |b| {
+        b.iter_batched_ref(
+            || four.clone(),
+            |sims| {
+                let mut refs: Vec<&mut Simulation> = sims.iter_mut().collect();
+                step_in_lanes(&mut refs, &controls)
+            },
+            criterion::BatchSize::SmallInput,
+        )
+    });
+}
+
 fn episode_5s(c: &mut Criterion) {
     let control = Control::Stochastic(ThetaPreset::Ht.theta(0.01));
     let mut sim = Simulation::new(ModelParams::default(), 0).unwrap();
@@ -60,5 +108,5 @@ fn episode_5s(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, rk4_step, control_step, episode_5s);
+criterion_group!(benches, rk4_step, control_step, four_trials, episode_5s);
 criterion_main!(benches);

@@ -5,13 +5,17 @@
 //! (cos φ, −sin φ) from its upper to its lower joint, so φ = π/2 hangs straight down).
 //! Indices: 2 right thigh, 3 left thigh, 4 right shank, 5 left shank.
 
+use crate::lanes::Real;
 use crate::params::BodyParams;
-use nalgebra::{Matrix2, Vector2, Vector6};
+use nalgebra::{Vector2, Vector6};
+use std::f64::consts::FRAC_PI_2;
 
 /// Index of the hip x coordinate in q.
 pub const HIP_X: usize = 0;
 /// Index of the hip height in q.
 pub const HIP_Y: usize = 1;
+/// Where q̇ starts in a coupled state (q, q̇, …).
+pub const QD: usize = 6;
 
 /// One leg: right (links 2, 4) or left (links 3, 5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -112,38 +116,37 @@ pub fn segment_direction_derivative(sin: f64, cos: f64) -> Vector2<f64> {
 /// cos φ = −sin a. Legs stay near vertical, so `libm::sincos` takes its fast path without
 /// range reduction. `libm` (pure Rust) gives the same bits natively and in wasm.
 #[inline(always)]
-pub fn sin_cos_near_vertical(phi: f64) -> (f64, f64) {
-    let (sa, ca) = libm::sincos(phi - std::f64::consts::FRAC_PI_2);
+pub fn sin_cos_near_vertical<T: Real>(phi: T) -> (T, T) {
+    let (sa, ca) = (phi - T::splat(FRAC_PI_2)).sin_cos();
     (ca, -sa)
 }
 
-/// Positions and velocities of one leg's joints, m and m/s.
+/// Positions and velocities of one leg's joints as (x, y), m and m/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LegKinematics {
-    pub knee: Vector2<f64>,
-    pub ankle: Vector2<f64>,
-    pub ankle_velocity: Vector2<f64>,
+pub struct LegKinematics<T = f64> {
+    pub knee: [T; 2],
+    pub ankle: [T; 2],
+    pub ankle_velocity: [T; 2],
     /// sin φ, cos φ of the thigh and shank.
-    pub thigh_sin_cos: (f64, f64),
-    pub shank_sin_cos: (f64, f64),
+    pub thigh_sin_cos: (T, T),
+    pub shank_sin_cos: (T, T),
 }
 
-/// Joint positions and the ankle velocity of `leg`.
-#[inline]
-pub fn leg_kinematics(
-    c: &BodyConstants,
-    q: &Vector6<f64>,
-    qd: &Vector6<f64>,
-    leg: Leg,
-) -> LegKinematics {
-    let (st, ct) = sin_cos_near_vertical(q[leg.thigh()]);
-    let (ss, cs) = sin_cos_near_vertical(q[leg.shank()]);
-    let hip = Vector2::new(q[HIP_X], q[HIP_Y]);
-    let knee = hip + segment_direction(st, ct) * c.thigh_length;
-    let ankle = knee + segment_direction(ss, cs) * c.shank_length;
-    let ankle_velocity = Vector2::new(qd[HIP_X], qd[HIP_Y])
-        + segment_direction_derivative(st, ct) * (c.thigh_length * qd[leg.thigh()])
-        + segment_direction_derivative(ss, cs) * (c.shank_length * qd[leg.shank()]);
+/// Joint positions and the ankle velocity of `leg`, from q = `x[0..6]` and q̇ = `x[6..12]`
+/// of a coupled state.
+#[inline(always)]
+pub fn leg_kinematics<T: Real>(c: &BodyConstants, x: &[T], leg: Leg) -> LegKinematics<T> {
+    let (t, s) = (leg.thigh(), leg.shank());
+    let (st, ct) = sin_cos_near_vertical(x[t]);
+    let (ss, cs) = sin_cos_near_vertical(x[s]);
+    let (l1, l2) = (T::splat(c.thigh_length), T::splat(c.shank_length));
+    let knee = [x[HIP_X] + ct * l1, x[HIP_Y] + (-st) * l1];
+    let ankle = [knee[0] + cs * l2, knee[1] + (-ss) * l2];
+    let (thigh_speed, shank_speed) = (l1 * x[QD + t], l2 * x[QD + s]);
+    let ankle_velocity = [
+        x[QD + HIP_X] + (-st) * thigh_speed + (-ss) * shank_speed,
+        x[QD + HIP_Y] + (-ct) * thigh_speed + (-cs) * shank_speed,
+    ];
     LegKinematics {
         knee,
         ankle,
@@ -153,95 +156,121 @@ pub fn leg_kinematics(
     }
 }
 
-/// Generalized force of a force `f` (N) applied at the ankle of `leg`, via the ankle Jacobian.
-#[inline]
-pub fn add_ankle_force(
+/// Adds to `gen` the generalized force of a force `f` (N) at the ankle of `leg`, via the
+/// ankle Jacobian.
+#[inline(always)]
+pub fn add_ankle_force<T: Real>(
     c: &BodyConstants,
-    k: &LegKinematics,
+    k: &LegKinematics<T>,
     leg: Leg,
-    f: Vector2<f64>,
-    gen: &mut Vector6<f64>,
+    f: [T; 2],
+    gen: &mut [T; 6],
 ) {
     let (st, ct) = k.thigh_sin_cos;
     let (ss, cs) = k.shank_sin_cos;
-    gen[HIP_X] += f.x;
-    gen[HIP_Y] += f.y;
-    gen[leg.thigh()] += c.thigh_length * segment_direction_derivative(st, ct).dot(&f);
-    gen[leg.shank()] += c.shank_length * segment_direction_derivative(ss, cs).dot(&f);
+    gen[HIP_X] += f[0];
+    gen[HIP_Y] += f[1];
+    gen[leg.thigh()] += T::splat(c.thigh_length) * ((-st) * f[0] + (-ct) * f[1]);
+    gen[leg.shank()] += T::splat(c.shank_length) * ((-ss) * f[0] + (-cs) * f[1]);
 }
 
-/// Solves M(q)·q̈ = `gen_force` − (gravity-free velocity-product terms are added here),
-/// given the generalized forces without the Coriolis/centrifugal part.
+/// q̈ from M(q)·q̈ = `gen_force` + gravity − the velocity-product terms, with q̇ =
+/// `x[6..12]` of a coupled state.
 ///
 /// M has the block form [[m I, Bᵣᵀ, Bₗᵀ], [Bᵣ, Aᵣ, 0], [Bₗ, 0, Aₗ]], with a 2×2 block
-/// per leg. It is solved exactly by a Schur complement on the hip block.
-/// Gravity is included here. Returns q̈.
+/// per leg. It is solved exactly by a Schur complement on the hip block, written out entry
+/// by entry (products summed column by column, as nalgebra's 2×2 products do).
 #[inline(always)]
-pub fn accelerations(
+pub fn accelerations<T: Real>(
     c: &BodyConstants,
-    legs: &[LegKinematics; 2],
-    qd: &Vector6<f64>,
-    gen_force: &Vector6<f64>,
-) -> Vector6<f64> {
-    let mut schur = Matrix2::identity() * c.total_mass;
-    let mut hip_rhs = Vector2::new(
-        gen_force[HIP_X] + c.hip_weight[0],
-        gen_force[HIP_Y] - c.hip_weight[1],
-    );
-    let mut leg_rhs = [Vector2::zeros(); 2];
-    let mut leg_inv = [Matrix2::zeros(); 2];
-    let mut coupling = [Matrix2::zeros(); 2];
+    legs: &[LegKinematics<T>; 2],
+    x: &[T],
+    gen_force: &[T; 6],
+) -> [T; 6] {
+    let zero = T::splat(0.0);
+    let thigh_moment = T::splat(c.thigh_moment);
+    let shank_moment = T::splat(c.shank_moment);
+    let coupling_k = T::splat(c.thigh_shank_coupling);
+    let (thigh_inertia, shank_inertia) = (T::splat(c.thigh_inertia), T::splat(c.shank_inertia));
+    // The Schur complement S = m I − Σ Bᵀ A⁻¹ B, as [[s11, s12], [s21, s22]].
+    let mut schur = [T::splat(c.total_mass), zero, zero, T::splat(c.total_mass)];
+    let mut hip_rhs = [
+        gen_force[HIP_X] + T::splat(c.hip_weight[0]),
+        gen_force[HIP_Y] - T::splat(c.hip_weight[1]),
+    ];
+    let mut leg_rhs = [[zero; 2]; 2];
+    let mut leg_inv = [[zero; 4]; 2];
+    let mut coupling = [[zero; 4]; 2];
     for leg in Leg::BOTH {
         let k = &legs[leg as usize];
         let (st, ct) = k.thigh_sin_cos;
         let (ss, cs) = k.shank_sin_cos;
-        let wt = qd[leg.thigh()];
-        let ws = qd[leg.shank()];
+        let wt = x[QD + leg.thigh()];
+        let ws = x[QD + leg.shank()];
         // cos(φt − φs), sin(φt − φs)
         let cos_d = ct * cs + st * ss;
         let sin_d = st * cs - ct * ss;
-        let j_ts = c.thigh_shank_coupling * cos_d;
-        let a = Matrix2::new(c.thigh_inertia, j_ts, j_ts, c.shank_inertia);
-        let inv_det = 1.0 / (c.thigh_inertia * c.shank_inertia - j_ts * j_ts);
-        let a_inv = Matrix2::new(c.shank_inertia, -j_ts, -j_ts, c.thigh_inertia) * inv_det;
-        debug_assert!((a * a_inv - Matrix2::identity()).norm() < 1e-9);
-        // Rows: thigh, shank; columns: x, y.
-        let b = Matrix2::new(
-            -c.thigh_moment * st,
-            -c.thigh_moment * ct,
-            -c.shank_moment * ss,
-            -c.shank_moment * cs,
-        );
+        let j_ts = coupling_k * cos_d;
+        // A⁻¹ of A = [[I_t, j], [j, I_s]], as [[a11, a12], [a21, a22]].
+        let inv_det = T::splat(1.0) / (thigh_inertia * shank_inertia - j_ts * j_ts);
+        let a = [
+            shank_inertia * inv_det,
+            (-j_ts) * inv_det,
+            (-j_ts) * inv_det,
+            thigh_inertia * inv_det,
+        ];
+        // B: rows thigh, shank; columns x, y.
+        let b = [
+            (-thigh_moment) * st,
+            (-thigh_moment) * ct,
+            (-shank_moment) * ss,
+            (-shank_moment) * cs,
+        ];
         // Velocity-product terms, moved to the right-hand side.
-        hip_rhs.x += c.thigh_moment * ct * wt * wt + c.shank_moment * cs * ws * ws;
-        hip_rhs.y -= c.thigh_moment * st * wt * wt + c.shank_moment * ss * ws * ws;
-        let rhs = Vector2::new(
-            gen_force[leg.thigh()] + c.thigh_weight[1] * ct
-                - c.thigh_weight[0] * st
-                - c.thigh_shank_coupling * sin_d * ws * ws,
-            gen_force[leg.shank()] + c.shank_weight[1] * cs - c.shank_weight[0] * ss
-                + c.thigh_shank_coupling * sin_d * wt * wt,
-        );
-        let a_inv_b = a_inv * b;
-        schur -= b.transpose() * a_inv_b;
-        hip_rhs -= a_inv_b.transpose() * rhs;
+        hip_rhs[0] += thigh_moment * ct * wt * wt + shank_moment * cs * ws * ws;
+        hip_rhs[1] -= thigh_moment * st * wt * wt + shank_moment * ss * ws * ws;
+        let rhs = [
+            gen_force[leg.thigh()] + T::splat(c.thigh_weight[1]) * ct
+                - T::splat(c.thigh_weight[0]) * st
+                - coupling_k * sin_d * ws * ws,
+            gen_force[leg.shank()] + T::splat(c.shank_weight[1]) * cs
+                - T::splat(c.shank_weight[0]) * ss
+                + coupling_k * sin_d * wt * wt,
+        ];
+        // P = A⁻¹ B; S −= Bᵀ P; hip_rhs −= Pᵀ rhs.
+        let p = [
+            a[0] * b[0] + a[1] * b[2],
+            a[0] * b[1] + a[1] * b[3],
+            a[2] * b[0] + a[3] * b[2],
+            a[2] * b[1] + a[3] * b[3],
+        ];
+        schur[0] -= b[0] * p[0] + b[2] * p[2];
+        schur[1] -= b[0] * p[1] + b[2] * p[3];
+        schur[2] -= b[1] * p[0] + b[3] * p[2];
+        schur[3] -= b[1] * p[1] + b[3] * p[3];
+        hip_rhs[0] -= p[0] * rhs[0] + p[2] * rhs[1];
+        hip_rhs[1] -= p[1] * rhs[0] + p[3] * rhs[1];
         leg_rhs[leg as usize] = rhs;
-        leg_inv[leg as usize] = a_inv;
+        leg_inv[leg as usize] = a;
         coupling[leg as usize] = b;
     }
-    let inv_det = 1.0 / (schur.m11 * schur.m22 - schur.m12 * schur.m21);
-    let hip_acc = Vector2::new(
-        (schur.m22 * hip_rhs.x - schur.m12 * hip_rhs.y) * inv_det,
-        (schur.m11 * hip_rhs.y - schur.m21 * hip_rhs.x) * inv_det,
-    );
-    let mut qdd = Vector6::zeros();
-    qdd[HIP_X] = hip_acc.x;
-    qdd[HIP_Y] = hip_acc.y;
+    let inv_det = T::splat(1.0) / (schur[0] * schur[3] - schur[1] * schur[2]);
+    let hip_acc = [
+        (schur[3] * hip_rhs[0] - schur[1] * hip_rhs[1]) * inv_det,
+        (schur[0] * hip_rhs[1] - schur[2] * hip_rhs[0]) * inv_det,
+    ];
+    let mut qdd = [zero; 6];
+    qdd[HIP_X] = hip_acc[0];
+    qdd[HIP_Y] = hip_acc[1];
     for leg in Leg::BOTH {
         let i = leg as usize;
-        let acc = leg_inv[i] * (leg_rhs[i] - coupling[i] * hip_acc);
-        qdd[leg.thigh()] = acc.x;
-        qdd[leg.shank()] = acc.y;
+        let (a, b, r) = (&leg_inv[i], &coupling[i], &leg_rhs[i]);
+        let d = [
+            r[0] - (b[0] * hip_acc[0] + b[1] * hip_acc[1]),
+            r[1] - (b[2] * hip_acc[0] + b[3] * hip_acc[1]),
+        ];
+        qdd[leg.thigh()] = a[0] * d[0] + a[1] * d[1];
+        qdd[leg.shank()] = a[2] * d[0] + a[3] * d[1];
     }
     qdd
 }

@@ -3,6 +3,7 @@
 //! Forces in N, positions in m, velocities in m/s. There is no Coulomb friction and no slip:
 //! while in contact the ankle is tied to its touch-down anchor (x_a0, y_a0).
 
+use crate::lanes::Real;
 use crate::params::GroundParams;
 use crate::terrain::Terrain;
 use nalgebra::Vector2;
@@ -35,21 +36,40 @@ pub fn ground_force(
     ankle_velocity: Vector2<f64>,
     anchor: Vector2<f64>,
 ) -> GroundForce {
-    if ankle.y < terrain.height(ankle.x) {
-        let fx = -g.stiffness * (ankle.x - anchor.x) - g.damping * ankle_velocity.x;
-        let fy = -g.stiffness * (ankle.y - anchor.y) + g.damping * (-ankle_velocity.y).max(0.0);
-        GroundForce {
-            force: Vector2::new(fx, fy),
-            touching: true,
-            ankle,
-        }
-    } else {
-        GroundForce {
-            force: Vector2::zeros(),
-            touching: false,
-            ankle,
-        }
+    let (force, touching) = ankle_force(
+        g,
+        terrain,
+        [ankle.x, ankle.y],
+        [ankle_velocity.x, ankle_velocity.y],
+        [anchor.x, anchor.y],
+    );
+    GroundForce {
+        force: Vector2::new(force[0], force[1]),
+        touching,
+        ankle,
     }
+}
+
+/// [`ground_force`] for one trial or several lane by lane: (Fx, Fy) in N and whether the
+/// ankle is in geometric contact.
+#[inline(always)]
+pub fn ankle_force<T: Real>(
+    g: &GroundParams,
+    terrain: &Terrain,
+    ankle: [T; 2],
+    ankle_velocity: [T; 2],
+    anchor: [T; 2],
+) -> ([T; 2], T::Mask) {
+    let touching = ankle[1].lt(terrain.height_of(ankle[0]));
+    let (stiffness, damping) = (T::splat(g.stiffness), T::splat(g.damping));
+    let fx = -stiffness * (ankle[0] - anchor[0]) - damping * ankle_velocity[0];
+    let fy =
+        -stiffness * (ankle[1] - anchor[1]) + damping * (-ankle_velocity[1]).max(T::splat(0.0));
+    let zero = T::splat(0.0);
+    (
+        [T::select(touching, fx, zero), T::select(touching, fy, zero)],
+        touching,
+    )
 }
 
 #[cfg(test)]

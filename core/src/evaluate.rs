@@ -5,9 +5,10 @@
 //! counts do not depend on how trials are spread over threads.
 
 use crate::actor::{Theta, ThetaPreset};
+use crate::batch::{run_episode, run_episodes, Episode};
 use crate::error::{check_positive, Error, Result};
 use crate::params::ModelParams;
-use crate::sim::{Control, Simulation};
+use crate::sim::{Control, Simulation, StepOutcome};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -65,12 +66,7 @@ pub fn trial_start(
 
 /// Runs trial `index` of `task`.
 pub fn run_trial(model: &ModelParams, task: &TestTask, index: u32) -> Result<TrialResult> {
-    let mut trial = Trial::start(model, task, index)?;
-    loop {
-        if let Some(result) = trial.advance(u64::MAX)? {
-            return Ok(result);
-        }
-    }
+    run_episode(Trial::start(model, task, index)?)
 }
 
 /// One trial of a test task, run a number of control steps at a time (for a caller that
@@ -101,20 +97,18 @@ impl Trial {
     /// Runs up to `steps` more control steps; the result once the walker has fallen (or its
     /// state gone non-finite) or the time limit is reached, else `None`.
     pub fn advance(&mut self, steps: u64) -> Result<Option<TrialResult>> {
-        for _ in 0..steps.min(self.steps_left) {
-            self.steps_left -= 1;
-            self.steps_run += 1;
-            match self.sim.step(&self.control) {
-                Ok(o) if o.fallen => self.steps_left = 0,
-                Ok(_) => {}
-                Err(Error::NonFinite { .. }) => self.steps_left = 0,
-                Err(e) => return Err(e),
-            }
-            if self.steps_left == 0 {
+        for _ in 0..steps {
+            let Some(control) = self.next_control() else {
                 break;
-            }
+            };
+            let outcome = self.sim.step(&control);
+            self.record(outcome)?;
         }
-        Ok((self.steps_left == 0).then(|| match self.sim.fall() {
+        Ok((self.steps_left == 0).then(|| self.result()))
+    }
+
+    fn result(&self) -> TrialResult {
+        match self.sim.fall() {
             Some(f) => TrialResult {
                 success: false,
                 walk_time_s: f.time_s,
@@ -123,7 +117,33 @@ impl Trial {
                 success: true,
                 walk_time_s: self.sim.time(),
             },
-        }))
+        }
+    }
+}
+
+impl Episode for Trial {
+    type Output = TrialResult;
+    fn simulation(&mut self) -> &mut Simulation {
+        &mut self.sim
+    }
+    fn next_control(&mut self) -> Option<Control> {
+        (self.steps_left > 0).then(|| {
+            self.steps_left -= 1;
+            self.steps_run += 1;
+            self.control
+        })
+    }
+    fn record(&mut self, outcome: Result<StepOutcome>) -> Result<()> {
+        match outcome {
+            Ok(o) if o.fallen => self.steps_left = 0,
+            Ok(_) => {}
+            Err(Error::NonFinite { .. }) => self.steps_left = 0,
+            Err(e) => return Err(e),
+        }
+        Ok(())
+    }
+    fn finish(self) -> TrialResult {
+        self.result()
     }
 }
 
@@ -131,7 +151,9 @@ impl Trial {
 pub fn run_test_task(model: &ModelParams, task: &TestTask) -> Result<TestSummary> {
     task.validate()?;
     model.validate()?;
-    let results: Vec<Result<TrialResult>> = map_trials(task.trials, |i| run_trial(model, task, i));
+    let results = run_episodes(task.trials as usize, |i| {
+        Trial::start(model, task, i as u32)
+    });
     let mut tally = TestTally::default();
     for r in results {
         tally.add(r?);
@@ -220,55 +242,96 @@ pub fn walk(
     limit_s: f64,
     measure_work: bool,
 ) -> Result<Walk> {
-    let mut sim = trial_start(model, seed, index, true)?;
-    let control = Control::Stochastic(*theta);
-    let dtc = model.timing.control_interval;
-    let steps = (limit_s / dtc).round() as u64;
-    let start_x = sim.state().x[crate::body::HIP_X];
-    let mut work = 0.0;
-    let mut min_hip = f64::INFINITY;
-    for _ in 0..steps {
-        if measure_work {
-            let o = sim.outputs();
+    run_episode(WalkEpisode::start(
+        model,
+        theta,
+        seed,
+        index,
+        limit_s,
+        measure_work,
+    )?)
+}
+
+/// [`walk`] as an [`Episode`], for [`run_episodes`].
+pub struct WalkEpisode {
+    sim: Simulation,
+    control: Control,
+    steps_left: u64,
+    measure_work: bool,
+    start_x: f64,
+    work: f64,
+    min_hip: f64,
+}
+
+impl WalkEpisode {
+    /// The walk of [`walk`] at its start.
+    pub fn start(
+        model: &ModelParams,
+        theta: &Theta,
+        seed: u64,
+        index: u64,
+        limit_s: f64,
+        measure_work: bool,
+    ) -> Result<Self> {
+        let sim = trial_start(model, seed, index, true)?;
+        Ok(Self {
+            start_x: sim.state().x[crate::body::HIP_X],
+            sim,
+            control: Control::Stochastic(*theta),
+            steps_left: (limit_s / model.timing.control_interval).round() as u64,
+            measure_work,
+            work: 0.0,
+            min_hip: f64::INFINITY,
+        })
+    }
+}
+
+impl Episode for WalkEpisode {
+    type Output = Walk;
+    fn simulation(&mut self) -> &mut Simulation {
+        &mut self.sim
+    }
+    fn next_control(&mut self) -> Option<Control> {
+        if self.steps_left == 0 {
+            return None;
+        }
+        self.steps_left -= 1;
+        if self.measure_work {
+            let o = self.sim.outputs();
             let r = &o.physical[8..12]; // ȧ2, ȧ3, ȧ4, ȧ5
             let rates = [r[0], r[1], r[2] - r[0], r[3] - r[1], r[2], r[3]];
-            work += o
+            self.work += o
                 .torques
                 .iter()
                 .zip(rates)
                 .map(|(t, w)| (t * w).abs())
                 .sum::<f64>()
-                * dtc;
+                * self.sim.params().timing.control_interval;
         }
-        match sim.step(&control) {
-            Ok(o) if o.fallen => break,
-            Ok(_) => {}
-            Err(Error::NonFinite { .. }) => break,
+        Some(self.control)
+    }
+    fn record(&mut self, outcome: Result<StepOutcome>) -> Result<()> {
+        match outcome {
+            Ok(o) if o.fallen => self.steps_left = 0,
+            Ok(_) => {
+                let hip = self.sim.model().hip_height(&self.sim.state().x);
+                self.min_hip = self.min_hip.min(hip);
+            }
+            Err(Error::NonFinite { .. }) => self.steps_left = 0,
             Err(e) => return Err(e),
         }
-        min_hip = min_hip.min(sim.model().hip_height(&sim.state().x));
+        Ok(())
     }
-    let fall = sim.fall();
-    Ok(Walk {
-        min_hip_height_m: min_hip,
-        walk_time_s: fall.map_or(sim.time(), |f| f.time_s),
-        fell: fall.is_some(),
-        distance_m: sim.state().x[crate::body::HIP_X] - start_x,
-        joint_work_j: work,
-    })
-}
-
-/// `f(0..n)` in parallel with the `parallel` feature, in index order either way.
-#[cfg(feature = "parallel")]
-pub(crate) fn map_trials<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync + Send) -> Vec<T> {
-    use rayon::prelude::*;
-    (0..n).into_par_iter().map(f).collect()
-}
-
-/// `f(0..n)` in index order.
-#[cfg(not(feature = "parallel"))]
-pub(crate) fn map_trials<T: Send>(n: u32, f: impl Fn(u32) -> T + Sync + Send) -> Vec<T> {
-    (0..n).map(f).collect()
+    fn finish(self) -> Walk {
+        let fall = self.sim.fall();
+        Walk {
+            min_hip_height_m: self.min_hip,
+            walk_time_s: fall.map_or(self.sim.time(), |f| f.time_s),
+            fell: fall.is_some(),
+            distance_m: self.sim.state().x[crate::body::HIP_X] - self.start_x,
+            joint_work_j: self.work,
+        }
+    }
 }
 
 /// Policy variance θ9 of test tasks, calibrated on the paper's level-ground cells

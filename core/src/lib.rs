@@ -6,21 +6,26 @@
 //!
 //! Modules are named after what they hold: [`body`] (linkage dynamics), [`contact`]
 //! (ground), [`terrain`], [`oscillator`] (basic CPG and torques), [`actor`] (feedback,
-//! policy), [`cost`], [`sim`] (the coupled system, RK4, control), [`gait`] (metrics),
+//! policy), [`cost`], [`dynamics`] (eq. 6 and its RK4 step, generic over [`lanes`]: one
+//! trial, or four in SIMD lanes), [`sim`] (the coupled system, control), [`batch`] (trials in
+//! SIMD lanes), [`gait`] (metrics),
 //! [`run`] (whole runs), [`learner`] (the CPG-actor-critic), [`evaluate`] (test tasks),
 //! [`best_window`] (the best stretch of a learning curve), [`options`] (the model choices
 //! of the page and the Python package). No I/O happens here; everything
 //! builds for wasm32.
 
 pub mod actor;
+pub mod batch;
 pub mod best_window;
 pub mod body;
 pub mod contact;
 pub mod cost;
+pub mod dynamics;
 pub mod error;
 pub mod evaluate;
 pub mod gait;
 pub mod golden;
+pub mod lanes;
 pub mod learner;
 pub mod options;
 pub mod oscillator;

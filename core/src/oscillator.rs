@@ -5,6 +5,7 @@
 //! (4,5) right knee, (6,7) left knee, (8,9) right ankle, (10,11) left ankle; even indices
 //! are flexors, odd ones extensors. Time constants in s; outputs are dimensionless.
 
+use crate::lanes::Real;
 use crate::params::{OscillatorParams, TorqueGains};
 use nalgebra::{SMatrix, SVector};
 
@@ -105,8 +106,9 @@ impl Oscillator {
 
     /// du += W·y, written out for the fixed [`TOPOLOGY`] (a test checks it against W).
     #[inline(always)]
-    fn add_synaptic_drive(&self, y: &NeuronVector, du: &mut NeuronVector) {
+    fn add_synaptic_drive<T: Real>(&self, y: &[T; NEURONS], du: &mut [T; NEURONS]) {
         let [w_pair, w_hips, w_ext] = self.synapse_weights;
+        let (w_pair, w_hips, w_ext) = (T::splat(w_pair), T::splat(w_hips), T::splat(w_ext));
         for pair in 0..JOINTS {
             let (f, e) = (2 * pair, 2 * pair + 1);
             du[f] += w_pair * y[e];
@@ -127,9 +129,16 @@ impl Oscillator {
     /// Outputs y_i = max(0, u_i).
     #[inline(always)]
     pub fn outputs(u: &NeuronVector) -> NeuronVector {
+        let u: &[f64; NEURONS] = u.as_slice().try_into().expect("12 neurons");
+        NeuronVector::from(Self::outputs_of(u))
+    }
+
+    /// [`Self::outputs`] for one trial or several lane by lane.
+    #[inline(always)]
+    pub fn outputs_of<T: Real>(u: &[T; NEURONS]) -> [T; NEURONS] {
         let mut y = *u;
         for yi in y.iter_mut() {
-            *yi = yi.max(0.0);
+            *yi = yi.max(T::splat(0.0));
         }
         y
     }
@@ -137,7 +146,6 @@ impl Oscillator {
     /// (u̇, v̇) for the membrane states `u`, adaptation states `v`, outputs `y` and the
     /// external inputs `external` (the indirect control signal, eq. 7):
     /// τ u̇ = −u + Σ w y − β v + u0 + I, τ' v̇ = −v + y.
-    #[inline(always)]
     pub fn derivatives(
         &self,
         u: &NeuronVector,
@@ -145,15 +153,30 @@ impl Oscillator {
         y: &NeuronVector,
         external: &NeuronVector,
     ) -> (NeuronVector, NeuronVector) {
-        let mut du = NeuronVector::zeros();
-        let mut dv = NeuronVector::zeros();
+        let array = |n: &NeuronVector| -> [f64; NEURONS] { n.as_slice().try_into().expect("12") };
+        let (du, dv) = self.derivatives_of(&array(u), &array(v), &array(y), &array(external));
+        (NeuronVector::from(du), NeuronVector::from(dv))
+    }
+
+    /// [`Self::derivatives`] for one trial or several lane by lane.
+    #[inline(always)]
+    pub fn derivatives_of<T: Real>(
+        &self,
+        u: &[T; NEURONS],
+        v: &[T; NEURONS],
+        y: &[T; NEURONS],
+        external: &[T; NEURONS],
+    ) -> ([T; NEURONS], [T; NEURONS]) {
+        let (beta, u0) = (T::splat(self.beta), T::splat(self.u0));
+        let mut du = [T::splat(0.0); NEURONS];
+        let mut dv = [T::splat(0.0); NEURONS];
         for i in 0..NEURONS {
-            du[i] = external[i] - u[i] - self.beta * v[i] + self.u0;
-            dv[i] = (y[i] - v[i]) * self.inv_tau_adapt[i];
+            du[i] = external[i] - u[i] - beta * v[i] + u0;
+            dv[i] = (y[i] - v[i]) * T::splat(self.inv_tau_adapt[i]);
         }
         self.add_synaptic_drive(y, &mut du);
-        for i in 0..NEURONS {
-            du[i] *= self.inv_tau[i];
+        for (dui, inv_tau) in du.iter_mut().zip(self.inv_tau.iter()) {
+            *dui *= T::splat(*inv_tau);
         }
         (du, dv)
     }
@@ -174,14 +197,26 @@ pub fn action_to_inputs(action: &[f64; JOINTS]) -> NeuronVector {
 /// knee L, ankle R, ankle L. The ankle torques are gated by the contact flags Ξ4, Ξ5.
 #[inline]
 pub fn joint_torques(g: &TorqueGains, y: &NeuronVector, contact: [bool; 2]) -> [f64; JOINTS] {
-    let gate = |c: bool| if c { 1.0 } else { 0.0 };
+    let y: &[f64; NEURONS] = y.as_slice().try_into().expect("12 neurons");
+    joint_torques_of(g, y, contact.map(|c| if c { 1.0 } else { 0.0 }))
+}
+
+/// [`joint_torques`] for one trial or several lane by lane, the ankles times `ankle_gate`
+/// (Ξ4, Ξ5 as 1 or 0).
+#[inline(always)]
+pub fn joint_torques_of<T: Real>(
+    g: &TorqueGains,
+    y: &[T; NEURONS],
+    ankle_gate: [T; 2],
+) -> [T; JOINTS] {
+    let s = T::splat;
     [
-        g.hip_extensor * y[1] - g.hip_flexor * y[0],
-        g.hip_extensor * y[3] - g.hip_flexor * y[2],
-        g.knee_extensor * y[5] - g.knee_flexor * y[4],
-        g.knee_extensor * y[7] - g.knee_flexor * y[6],
-        (g.ankle_extensor * y[9] - g.ankle_flexor * y[8]) * gate(contact[0]),
-        (g.ankle_extensor * y[11] - g.ankle_flexor * y[10]) * gate(contact[1]),
+        s(g.hip_extensor) * y[1] - s(g.hip_flexor) * y[0],
+        s(g.hip_extensor) * y[3] - s(g.hip_flexor) * y[2],
+        s(g.knee_extensor) * y[5] - s(g.knee_flexor) * y[4],
+        s(g.knee_extensor) * y[7] - s(g.knee_flexor) * y[6],
+        (s(g.ankle_extensor) * y[9] - s(g.ankle_flexor) * y[8]) * ankle_gate[0],
+        (s(g.ankle_extensor) * y[11] - s(g.ankle_flexor) * y[10]) * ankle_gate[1],
     ]
 }
 
@@ -218,8 +253,9 @@ mod tests {
         };
         let osc = Oscillator::new(&p);
         let y = NeuronVector::from_fn(|i, _| 0.3 + 0.17 * i as f64);
-        let mut du = NeuronVector::zeros();
-        osc.add_synaptic_drive(&y, &mut du);
+        let mut du = [0.0; NEURONS];
+        osc.add_synaptic_drive(&y.into(), &mut du);
+        let du = NeuronVector::from(du);
         let dense = osc.weight_matrix() * y;
         assert!((du - dense).norm() < 1e-14, "{du} vs {dense}");
     }

@@ -9,14 +9,13 @@
 //! [`Simulation::snapshot`] and [`Simulation::restore`] copy out and back bit for bit.
 
 use crate::actor::{policy_mean, sensory_feedback, Feedback, Theta};
-use crate::body::{self, BodyConstants, Leg, LegKinematics, HIP_X, HIP_Y};
-use crate::contact::{ground_force, GroundForce};
+use crate::body::{self, BodyConstants, Leg, LegKinematics, HIP_X, HIP_Y, QD};
+use crate::contact::GroundForce;
 use crate::cost::step_cost;
+use crate::dynamics::{self, U};
 use crate::error::{invalid, Error, Result};
-use crate::oscillator::{
-    action_to_inputs, joint_torques, NeuronVector, Oscillator, JOINTS, NEURONS,
-};
-use crate::params::{KneeStop, ModelParams, PerturbationShape};
+use crate::oscillator::{action_to_inputs, NeuronVector, Oscillator, JOINTS, NEURONS};
+use crate::params::{ModelParams, PerturbationShape};
 use nalgebra::{SVector, Vector2, Vector6};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -28,10 +27,6 @@ use std::f64::consts::FRAC_PI_2;
 pub const STATE_DIM: usize = 36;
 /// The coupled state vector (x, ν).
 pub type StateVector = SVector<f64, STATE_DIM>;
-
-const QD: usize = 6;
-const U: usize = 12;
-const V: usize = 24;
 
 /// A foot must have been in the air this long before a contact counts as a touch-down
 /// for gait metrics, s (filters the grazes at lift-off; a choice).
@@ -107,6 +102,72 @@ pub struct SimState {
     pub fall: Option<Fall>,
     /// The generator of perturbations and policy noise.
     pub rng: ChaCha8Rng,
+}
+
+/// What [`SimState::book_step`] needs of the state an RK4 step ends in.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StepEnd {
+    /// Every entry is finite.
+    pub finite: bool,
+    /// (x1, h1), m.
+    pub hip: [f64; 2],
+    /// φ2, φ3, rad.
+    pub thighs: [f64; 2],
+}
+
+impl SimState {
+    /// Books one RK4 step that started at `self.x` and ended at `end`: swing times and
+    /// touch-downs of the start state (`touching`; the anchors already updated), the step
+    /// count and the first fall. A non-finite end is an error, the step not counted; the
+    /// caller then keeps `self.x`, else sets it to the end state.
+    pub(crate) fn book_step(
+        &mut self,
+        m: &Model,
+        end: &StepEnd,
+        touching: [bool; 2],
+        touchdowns: &mut [Option<Touchdown>; 2],
+    ) -> Result<()> {
+        let dt = m.params.timing.dt;
+        if !end.finite {
+            let time_s = self.steps as f64 * dt;
+            self.fall.get_or_insert(Fall {
+                time_s,
+                cause: FallCause::NonFinite,
+            });
+            return Err(Error::NonFinite { time_s });
+        }
+        let min_swing_steps = (MIN_SWING_TIME_S / dt).round() as u64;
+        for i in 0..2 {
+            if touching[i] {
+                if self.air_steps[i] >= min_swing_steps {
+                    touchdowns[i] = Some(Touchdown {
+                        time_s: self.steps as f64 * dt,
+                        ankle_x: self.anchors[i].x,
+                    });
+                }
+                self.air_steps[i] = 0;
+            } else {
+                self.air_steps[i] += 1;
+            }
+        }
+        self.steps += 1;
+        if self.fall.is_none() {
+            let cause = if end.hip[1] - m.params.terrain.height(end.hip[0])
+                < m.params.fall.min_hip_height
+            {
+                Some(FallCause::HipTooLow)
+            } else if m.thighs_overturned(end.thighs) {
+                Some(FallCause::ThighOverturned)
+            } else {
+                None
+            };
+            self.fall = cause.map(|cause| Fall {
+                time_s: self.steps as f64 * dt,
+                cause,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// What one control interval did.
@@ -213,98 +274,40 @@ impl Model {
         ]
     }
 
+    /// Both legs' kinematics in state `x`.
     #[inline]
-    fn legs(&self, q: &Vector6<f64>, qd: &Vector6<f64>) -> [LegKinematics; 2] {
+    fn legs(&self, x: &StateVector) -> [LegKinematics; 2] {
         [
-            body::leg_kinematics(&self.body, q, qd, Leg::Right),
-            body::leg_kinematics(&self.body, q, qd, Leg::Left),
+            body::leg_kinematics(&self.body, x.as_slice(), Leg::Right),
+            body::leg_kinematics(&self.body, x.as_slice(), Leg::Left),
         ]
     }
 
     /// The time derivative of the coupled state (eq. 6) with the anchors and the neuron
     /// inputs held; also returns the ground forces and joint torques it used.
-    #[inline(always)]
+    #[inline]
     pub fn evaluate(
         &self,
         x: &StateVector,
         anchors: &[Vector2<f64>; 2],
         inputs: &NeuronVector,
     ) -> (StateVector, [GroundForce; 2], [f64; JOINTS]) {
-        let q: Vector6<f64> = segment::<6>(x, 0);
-        let qd: Vector6<f64> = segment::<6>(x, QD);
-        let u: NeuronVector = segment::<NEURONS>(x, U);
-        let v: NeuronVector = segment::<NEURONS>(x, V);
-        let legs = self.legs(&q, &qd);
-        let p = &self.params;
-
-        let mut gen = Vector6::zeros();
-        let mut forces = [GroundForce {
-            force: Vector2::zeros(),
-            touching: false,
-            ankle: Vector2::zeros(),
-        }; 2];
-        for leg in Leg::BOTH {
-            let k = &legs[leg as usize];
-            let gf = ground_force(
-                &p.ground,
-                &p.terrain,
-                k.ankle,
-                k.ankle_velocity,
-                anchors[leg as usize],
-            );
-            body::add_ankle_force(&self.body, k, leg, gf.force, &mut gen);
-            forces[leg as usize] = gf;
-        }
-        let y = Oscillator::outputs(&u);
-        let torques = joint_torques(
-            &p.torque,
-            &y,
-            [forces[0].indicator(), forces[1].indicator()],
+        let d = dynamics::derivative(
+            self,
+            state_array(x),
+            &anchor_arrays(anchors),
+            neuron_array(inputs),
         );
-        let pass = &p.passive;
-        for leg in Leg::BOTH {
-            let (t, s) = (leg.thigh(), leg.shank());
-            let i = leg as usize;
-            // Active torques: hip +1 on the thigh; knee +1 thigh, −1 shank; ankle −1 shank.
-            gen[t] += torques[i] + torques[2 + i];
-            gen[s] -= torques[2 + i] + torques[4 + i];
-            // Passive hip damping on the absolute thigh rate.
-            gen[t] -= pass.hip_damping * (q[t] - self.vertical_angle).abs() * qd[t];
-            // Passive knee: damping, stop damping and the stop S(Δ).
-            let hyperextension = q[t] - q[s];
-            let over = hyperextension.max(0.0);
-            let stop = match pass.knee_stop {
-                KneeStop::Smooth => over,
-                KneeStop::AsPrinted => {
-                    if hyperextension > 0.0 {
-                        1.0
-                    } else {
-                        0.0
-                    }
-                }
-            };
-            let knee = -(pass.knee_damping + pass.knee_stop_damping * over) * (qd[t] - qd[s])
-                - pass.knee_stop_stiffness * stop;
-            gen[t] += knee;
-            gen[s] -= knee;
-        }
-        let qdd = body::accelerations(&self.body, &legs, &qd, &gen);
-        let (du, dv) = self.oscillator.derivatives(&u, &v, &y, inputs);
-
-        let mut dx = StateVector::zeros();
-        set_segment(&mut dx, 0, &qd);
-        set_segment(&mut dx, QD, &qdd);
-        set_segment(&mut dx, U, &du);
-        set_segment(&mut dx, V, &dv);
-        (dx, forces, torques)
+        let force = |i: usize| GroundForce {
+            force: Vector2::new(d.forces[i][0], d.forces[i][1]),
+            touching: d.touching[i],
+            ankle: Vector2::new(d.ankles[i][0], d.ankles[i][1]),
+        };
+        (StateVector::from(d.dx), [force(0), force(1)], d.torques)
     }
 
-    /// One classical RK4 step of `dt` with the inputs held (docs/model.md §7).
-    ///
-    /// The anchors are discrete state, updated between steps only (docs/model.md §3): a
-    /// foot in the air at the step's start state gets its anchor moved to its ankle, then
-    /// all four stages use the same anchors. Returns which feet touched the ground at the
-    /// start state.
+    /// One classical RK4 step of `dt` with the inputs held ([`dynamics::rk4_step`]).
+    /// Returns which feet touched the ground at the start state.
     ///
     /// Always inlined: in the FMU's shared library the compiler otherwise kept it a separate
     /// function and copied the state in and out with memcpy, 25 % slower than in the core.
@@ -316,43 +319,18 @@ impl Model {
         inputs: &NeuronVector,
         dt: f64,
     ) -> [bool; 2] {
-        let (k1, touching) = self.evaluate_and_anchor(x, anchors, inputs);
-        let k2 = self.evaluate(&axpy(x, 0.5 * dt, &k1), anchors, inputs).0;
-        let k3 = self.evaluate(&axpy(x, 0.5 * dt, &k2), anchors, inputs).0;
-        let k4 = self.evaluate(&axpy(x, dt, &k3), anchors, inputs).0;
-        let h = dt / 6.0;
-        for i in 0..STATE_DIM {
-            x[i] += h * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        }
+        let x: &mut [f64; STATE_DIM] = x.as_mut_slice().try_into().expect("36 states");
+        let mut a = anchor_arrays(anchors);
+        let touching = dynamics::rk4_step(self, x, &mut a, neuron_array(inputs), dt);
+        *anchors = a.map(|[x, y]| Vector2::new(x, y));
         touching
-    }
-
-    /// `evaluate` at a step's start state, first moving the anchors of airborne feet to
-    /// their ankles (an airborne foot exerts no force, so its k1 is unaffected).
-    #[inline(always)]
-    fn evaluate_and_anchor(
-        &self,
-        x: &StateVector,
-        anchors: &mut [Vector2<f64>; 2],
-        inputs: &NeuronVector,
-    ) -> (StateVector, [bool; 2]) {
-        let (k1, forces, _) = self.evaluate(x, anchors, inputs);
-        let mut touching = [false; 2];
-        for i in 0..2 {
-            touching[i] = forces[i].touching;
-            if !forces[i].touching {
-                anchors[i] = forces[i].ankle;
-            }
-        }
-        (k1, touching)
     }
 
     /// Ankle positions of a state, m.
     #[inline]
     pub fn ankles(&self, x: &StateVector) -> [Vector2<f64>; 2] {
-        let q: Vector6<f64> = segment::<6>(x, 0);
-        let legs = self.legs(&q, &Vector6::zeros());
-        [legs[0].ankle, legs[1].ankle]
+        self.legs(x)
+            .map(|leg| Vector2::new(leg.ankle[0], leg.ankle[1]))
     }
 
     /// Hip height above the terrain under it, m.
@@ -365,12 +343,35 @@ impl Model {
     /// the model frame's vertical (φ = π/2).
     #[inline]
     pub fn thigh_overturned(&self, x: &StateVector) -> bool {
-        self.params.fall.max_thigh_angle.is_some_and(|limit| {
-            Leg::BOTH
-                .iter()
-                .any(|leg| (x[leg.thigh()] - FRAC_PI_2).abs() > limit)
-        })
+        self.thighs_overturned([x[Leg::Right.thigh()], x[Leg::Left.thigh()]])
     }
+
+    /// [`Self::thigh_overturned`] of the thigh angles φ2, φ3.
+    #[inline]
+    fn thighs_overturned(&self, thighs: [f64; 2]) -> bool {
+        self.params
+            .fall
+            .max_thigh_angle
+            .is_some_and(|limit| thighs.iter().any(|phi| (phi - FRAC_PI_2).abs() > limit))
+    }
+}
+
+/// A state as the array [`dynamics`] takes.
+#[inline(always)]
+fn state_array(x: &StateVector) -> &[f64; STATE_DIM] {
+    x.as_slice().try_into().expect("36 states")
+}
+
+/// Neuron inputs as the array [`dynamics`] takes.
+#[inline(always)]
+fn neuron_array(n: &NeuronVector) -> &[f64; NEURONS] {
+    n.as_slice().try_into().expect("12 neurons")
+}
+
+/// Anchors as (x, y) arrays.
+#[inline(always)]
+fn anchor_arrays(anchors: &[Vector2<f64>; 2]) -> [[f64; 2]; 2] {
+    anchors.map(|a| [a.x, a.y])
 }
 
 /// Entries `start..start + N` of a state, copied.
@@ -379,12 +380,6 @@ fn segment<const N: usize>(x: &StateVector, start: usize) -> SVector<f64, N> {
     let mut out = [0.0; N];
     out.copy_from_slice(&x.as_slice()[start..start + N]);
     SVector::from(out)
-}
-
-/// Writes `v` into entries `start..start + N`.
-#[inline(always)]
-fn set_segment<const N: usize>(x: &mut StateVector, start: usize, v: &SVector<f64, N>) {
-    x.as_mut_slice()[start..start + N].copy_from_slice(v.as_slice());
 }
 
 /// Rejects a non-finite action, naming its index.
@@ -398,16 +393,6 @@ fn check_action(u: &[f64; JOINTS]) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// x + h·k, element by element.
-#[inline(always)]
-fn axpy(x: &StateVector, h: f64, k: &StateVector) -> StateVector {
-    let mut out = *x;
-    for i in 0..STATE_DIM {
-        out[i] += h * k[i];
-    }
-    out
 }
 
 /// The CPG-coupled biped: a [`Model`] and its dynamic [`SimState`].
@@ -529,18 +514,27 @@ impl Simulation {
     /// Errors: a non-finite external action (naming `action[k]`), or a state that became
     /// non-finite (the state is left at the last finite step and the run counts as fallen).
     pub fn step(&mut self, control: &Control) -> Result<StepOutcome> {
-        let (feedback, mean, action) = self.begin_interval(control)?;
+        let chosen = self.begin_interval(control)?;
         let touchdowns = self.integrate(self.model.steps_per_interval)?;
-        let cost = self.cost();
-        Ok(StepOutcome {
+        Ok(self.end_interval(chosen, touchdowns))
+    }
+
+    /// The outcome of the interval that began with `chosen` (ω, μ, u) and found
+    /// `touchdowns`, at its end.
+    pub(crate) fn end_interval(
+        &self,
+        (feedback, mean, action): (Feedback, [f64; JOINTS], [f64; JOINTS]),
+        touchdowns: [Option<Touchdown>; 2],
+    ) -> StepOutcome {
+        StepOutcome {
             time_s: self.time(),
-            cost,
+            cost: self.cost(),
             fallen: self.fallen(),
             feedback,
             mean,
             action,
             touchdowns,
-        })
+        }
     }
 
     /// True when the model time is a control instant (the actor acts at the next step).
@@ -583,7 +577,7 @@ impl Simulation {
     }
 
     /// Observes ω, chooses the action of the interval starting now and holds it.
-    fn begin_interval(
+    pub(crate) fn begin_interval(
         &mut self,
         control: &Control,
     ) -> Result<(Feedback, [f64; JOINTS], [f64; JOINTS])> {
@@ -627,50 +621,19 @@ impl Simulation {
     fn integrate(&mut self, n: u32) -> Result<[Option<Touchdown>; 2]> {
         let m = &self.model;
         let dt = m.params.timing.dt;
-        let min_swing_steps = (MIN_SWING_TIME_S / dt).round() as u64;
         let st = &mut self.state;
         let inputs = action_to_inputs(&st.held_action);
         let mut touchdowns = [None; 2];
         for _ in 0..n {
             let mut next = st.x;
             let touching = m.rk4_step(&mut next, &mut st.anchors, &inputs, dt);
-            if !next.sum().is_finite() {
-                let time_s = st.steps as f64 * dt;
-                st.fall.get_or_insert(Fall {
-                    time_s,
-                    cause: FallCause::NonFinite,
-                });
-                return Err(Error::NonFinite { time_s });
-            }
-            // Swing bookkeeping for the step's start state (anchors are already updated).
-            for i in 0..2 {
-                if touching[i] {
-                    if st.air_steps[i] >= min_swing_steps {
-                        touchdowns[i] = Some(Touchdown {
-                            time_s: st.steps as f64 * dt,
-                            ankle_x: st.anchors[i].x,
-                        });
-                    }
-                    st.air_steps[i] = 0;
-                } else {
-                    st.air_steps[i] += 1;
-                }
-            }
+            let end = StepEnd {
+                finite: next.iter().fold(true, |all, v| all & v.is_finite()),
+                hip: [next[HIP_X], next[HIP_Y]],
+                thighs: [next[Leg::Right.thigh()], next[Leg::Left.thigh()]],
+            };
+            st.book_step(m, &end, touching, &mut touchdowns)?;
             st.x = next;
-            st.steps += 1;
-            if st.fall.is_none() {
-                let cause = if m.hip_height(&st.x) < m.params.fall.min_hip_height {
-                    Some(FallCause::HipTooLow)
-                } else if m.thigh_overturned(&st.x) {
-                    Some(FallCause::ThighOverturned)
-                } else {
-                    None
-                };
-                st.fall = cause.map(|cause| Fall {
-                    time_s: st.steps as f64 * dt,
-                    cause,
-                });
-            }
         }
         Ok(touchdowns)
     }
@@ -681,7 +644,7 @@ impl Simulation {
         let (_, forces, torques) = self.evaluate_now();
         let q: Vector6<f64> = segment::<6>(x, 0);
         let qd: Vector6<f64> = segment::<6>(x, QD);
-        let legs = self.model.legs(&q, &qd);
+        let legs = self.model.legs(x);
         let terrain = &self.model.params.terrain;
         let mut physical = [0.0; 12];
         for i in 0..6 {
@@ -699,15 +662,15 @@ impl Simulation {
             ground_forces: [p(forces[0].force), p(forces[1].force)],
             joints: [
                 [q[HIP_X], q[HIP_Y]],
-                p(legs[0].knee),
-                p(legs[1].knee),
-                p(legs[0].ankle),
-                p(legs[1].ankle),
+                legs[0].knee,
+                legs[1].knee,
+                legs[0].ankle,
+                legs[1].ankle,
             ],
             hip_height: self.model.hip_height(x),
             ankle_heights: [
-                legs[0].ankle.y - terrain.height(legs[0].ankle.x),
-                legs[1].ankle.y - terrain.height(legs[1].ankle.x),
+                legs[0].ankle[1] - terrain.height(legs[0].ankle[0]),
+                legs[1].ankle[1] - terrain.height(legs[1].ankle[0]),
             ],
         }
     }

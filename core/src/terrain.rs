@@ -4,6 +4,7 @@
 //! the ground, so the ground is level in it and gravity is tilted instead.
 
 use crate::error::{check_finite, invalid, Result};
+use crate::lanes::Real;
 use serde::{Deserialize, Serialize};
 
 /// A terrain height profile. Positive slope degrees climb in +x (an up-slope).
@@ -103,12 +104,19 @@ impl Terrain {
     /// Terrain height at `x`, m.
     #[inline(always)]
     pub fn height(&self, x: f64) -> f64 {
+        self.height_of(x)
+    }
+
+    /// [`Self::height`] for one trial or several lane by lane.
+    #[inline(always)]
+    pub fn height_of<T: Real>(&self, x: T) -> T {
         match self {
-            Terrain::Level | Terrain::Incline { .. } => 0.0,
+            Terrain::Level | Terrain::Incline { .. } => T::splat(0.0),
             Terrain::Slope { degrees, start_x } => {
-                libm::tan(degrees.to_radians()) * (x - start_x).max(0.0)
+                T::splat(libm::tan(degrees.to_radians()))
+                    * (x - T::splat(*start_x)).max(T::splat(0.0))
             }
-            Terrain::Profile { points } => profile_height(points, x),
+            Terrain::Profile { points } => x.map(|x| profile_height(points, x)),
         }
     }
 

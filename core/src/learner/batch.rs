@@ -7,10 +7,11 @@
 
 use super::{CurveRow, Learner};
 use crate::actor::{score_function, Theta};
+use crate::batch::{run_episode, run_episodes, Episode};
 use crate::error::{invalid, Error, Result};
-use crate::evaluate::{map_trials, trial_start, walk, Walk};
+use crate::evaluate::{trial_start, Walk, WalkEpisode};
 use crate::params::ModelParams;
-use crate::sim::Control;
+use crate::sim::{Control, Simulation, StepOutcome};
 use serde::{Deserialize, Serialize};
 
 /// What a walk measures besides its [`Walk`].
@@ -69,62 +70,122 @@ impl WalkOutcome {
 impl WalkJob {
     /// Runs the walk.
     pub fn run(&self) -> Result<WalkOutcome> {
+        run_episode(self.start()?)
+    }
+
+    /// The walk at its start, as an [`Episode`].
+    fn start(&self) -> Result<JobEpisode> {
         self.theta.validate("job.theta")?;
         if !(self.limit_s > 0.0 && self.limit_s.is_finite()) {
             return Err(invalid("job.limit_s", "must be a time above 0 s"));
         }
-        match self.kind {
-            WalkKind::Walk | WalkKind::WalkWithWork => {
-                let work = self.kind == WalkKind::WalkWithWork;
-                let w = walk(
-                    &self.model,
-                    &self.theta,
-                    self.seed,
-                    self.stream,
-                    self.limit_s,
-                    work,
-                )?;
-                Ok(WalkOutcome::Walk(w))
-            }
-            WalkKind::ScoredEpisode => self.scored_episode().map(WalkOutcome::ScoredEpisode),
+        Ok(match self.kind {
+            WalkKind::Walk | WalkKind::WalkWithWork => JobEpisode::Walk(WalkEpisode::start(
+                &self.model,
+                &self.theta,
+                self.seed,
+                self.stream,
+                self.limit_s,
+                self.kind == WalkKind::WalkWithWork,
+            )?),
+            WalkKind::ScoredEpisode => JobEpisode::Scored(ScoredRun::start(self)?),
+        })
+    }
+}
+
+/// A [`WalkJob`] under way.
+enum JobEpisode {
+    Walk(WalkEpisode),
+    Scored(ScoredRun),
+}
+
+impl Episode for JobEpisode {
+    type Output = WalkOutcome;
+    fn simulation(&mut self) -> &mut Simulation {
+        match self {
+            JobEpisode::Walk(w) => w.simulation(),
+            JobEpisode::Scored(e) => &mut e.sim,
         }
     }
-
-    /// The natural actor-critic's episode: ψ of every control step summed.
-    fn scored_episode(&self) -> Result<ScoredEpisode> {
-        let mut sim = trial_start(&self.model, self.seed, self.stream, true)?;
-        let control = Control::Stochastic(self.theta);
-        let steps = (self.limit_s / self.model.timing.control_interval).round() as u64;
-        let start_x = sim.state().x[crate::body::HIP_X];
-        let mut score_sum = [0.0; 8];
-        let mut reward = 0.0;
-        for _ in 0..steps {
-            let o = match sim.step(&control) {
-                Ok(o) => o,
-                Err(Error::NonFinite { .. }) => break,
-                Err(e) => return Err(e),
-            };
-            let psi = score_function(&self.theta, &o.feedback, &o.action);
-            for (sum, p) in score_sum.iter_mut().zip(psi.iter()) {
-                *sum += p;
-            }
-            reward += 1.0 - o.cost;
-            if o.fallen {
-                break;
-            }
+    fn next_control(&mut self) -> Option<Control> {
+        match self {
+            JobEpisode::Walk(w) => w.next_control(),
+            JobEpisode::Scored(e) => (e.steps_left > 0).then(|| {
+                e.steps_left -= 1;
+                Control::Stochastic(e.theta)
+            }),
         }
-        let fall = sim.fall();
-        Ok(ScoredEpisode {
+    }
+    fn record(&mut self, outcome: Result<StepOutcome>) -> Result<()> {
+        match self {
+            JobEpisode::Walk(w) => w.record(outcome),
+            JobEpisode::Scored(e) => e.record(outcome),
+        }
+    }
+    fn finish(self) -> WalkOutcome {
+        match self {
+            JobEpisode::Walk(w) => WalkOutcome::Walk(w.finish()),
+            JobEpisode::Scored(e) => WalkOutcome::ScoredEpisode(e.finish()),
+        }
+    }
+}
+
+/// The natural actor-critic's episode under way: ψ of every control step summed.
+struct ScoredRun {
+    sim: Simulation,
+    theta: Theta,
+    steps_left: u64,
+    start_x: f64,
+    score_sum: [f64; 8],
+    reward: f64,
+}
+
+impl ScoredRun {
+    fn start(job: &WalkJob) -> Result<Self> {
+        let sim = trial_start(&job.model, job.seed, job.stream, true)?;
+        Ok(Self {
+            start_x: sim.state().x[crate::body::HIP_X],
+            sim,
+            theta: job.theta,
+            steps_left: (job.limit_s / job.model.timing.control_interval).round() as u64,
+            score_sum: [0.0; 8],
+            reward: 0.0,
+        })
+    }
+
+    fn record(&mut self, outcome: Result<StepOutcome>) -> Result<()> {
+        let o = match outcome {
+            Ok(o) => o,
+            Err(Error::NonFinite { .. }) => {
+                self.steps_left = 0;
+                return Ok(());
+            }
+            Err(e) => return Err(e),
+        };
+        let psi = score_function(&self.theta, &o.feedback, &o.action);
+        for (sum, p) in self.score_sum.iter_mut().zip(psi.iter()) {
+            *sum += p;
+        }
+        self.reward += 1.0 - o.cost;
+        if o.fallen {
+            self.steps_left = 0;
+        }
+        Ok(())
+    }
+
+    fn finish(self) -> ScoredEpisode {
+        let fall = self.sim.fall();
+        ScoredEpisode {
             walk: Walk {
-                walk_time_s: fall.map_or(sim.time(), |f| f.time_s),
+                walk_time_s: fall.map_or(self.sim.time(), |f| f.time_s),
                 fell: fall.is_some(),
-                distance_m: sim.state().x[crate::body::HIP_X] - start_x,
+                distance_m: self.sim.state().x[crate::body::HIP_X] - self.start_x,
                 joint_work_j: 0.0,
                 min_hip_height_m: 0.0,
             },
-            score_sum,
-            reward,
-        })
+            score_sum: self.score_sum,
+            reward: self.reward,
+        }
     }
 }
 
@@ -189,9 +250,10 @@ impl<S, P> InProgress<S, P> {
     }
 }
 
-/// Runs `jobs` (in parallel with the `parallel` feature), in job order.
+/// Runs `jobs` in SIMD lanes ([`run_episodes`]; in parallel with the `parallel` feature),
+/// in job order: the outcomes of [`WalkJob::run`] of each.
 pub fn run_walks(jobs: &[WalkJob]) -> Result<Vec<WalkOutcome>> {
-    map_trials(jobs.len() as u32, |i| jobs[i as usize].run())
+    run_episodes(jobs.len(), |i| jobs[i].start())
         .into_iter()
         .collect()
 }

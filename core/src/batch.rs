@@ -1,0 +1,304 @@
+//! Independent trials of one model stepped together in SIMD lanes ([`crate::lanes`]).
+//!
+//! Each lane is a whole [`Simulation`]: the actor, the noise, the bookkeeping and the fall
+//! stay the scalar code, once per control interval and lane; only the RK4 steps between
+//! control instants run [`crate::dynamics`] on [`LANES`] trials at once. That code performs
+//! the same IEEE operations in every lane as the scalar path, so a trial in a lane follows
+//! the scalar simulator's trajectory bit for bit, whatever lane it runs in and whoever
+//! shares the batch.
+//!
+//! [`run_episodes`] keeps the lanes full: when a trial ends, its lane takes the next one.
+
+use crate::dynamics;
+use crate::error::Result;
+use crate::lanes::{mask_lane, F64x4, LANES};
+use crate::oscillator::{action_to_inputs, NEURONS};
+use crate::sim::{Control, Simulation, StepEnd, StepOutcome, Touchdown, STATE_DIM};
+use nalgebra::Vector2;
+
+/// One control step of each simulation in `sims` (at most [`LANES`], all of the same
+/// [`crate::ModelParams`]) under its control in `controls`: the same outcomes, bit for bit,
+/// as [`Simulation::step`] of each.
+pub fn step_in_lanes(
+    sims: &mut [&mut Simulation],
+    controls: &[Control],
+) -> Vec<Result<StepOutcome>> {
+    let count = sims.len();
+    assert!(count <= LANES && count == controls.len());
+    let mut chosen = Vec::with_capacity(sims.len());
+    for (sim, control) in sims.iter_mut().zip(controls) {
+        chosen.push(sim.begin_interval(control));
+    }
+    let mut lanes: Vec<(usize, &mut Simulation)> = Vec::with_capacity(LANES);
+    for (i, (sim, c)) in sims.iter_mut().zip(&chosen).enumerate() {
+        if c.is_ok() {
+            lanes.push((i, &mut **sim));
+        }
+    }
+    let mut integrated: Vec<Option<Result<[Option<Touchdown>; 2]>>> =
+        (0..count).map(|_| None).collect();
+    if !lanes.is_empty() {
+        let steps = lanes[0].1.model().steps_per_interval;
+        let results = integrate_in_lanes(&mut lanes, steps);
+        for ((i, _), r) in lanes.iter().zip(results) {
+            integrated[*i] = Some(r);
+        }
+    }
+    sims.iter()
+        .zip(chosen)
+        .zip(integrated)
+        .map(|((sim, chosen), touchdowns)| {
+            let chosen = chosen?;
+            let touchdowns = touchdowns.expect("integrated")?;
+            Ok(sim.end_interval(chosen, touchdowns))
+        })
+        .collect()
+}
+
+/// `n` RK4 steps of every simulation in `lanes` with its held action, as
+/// [`Simulation`]'s own integration does them; a lane whose state turns non-finite stops
+/// there with the error, as the scalar path does.
+fn integrate_in_lanes(
+    lanes: &mut [(usize, &mut Simulation)],
+    n: u32,
+) -> Vec<Result<[Option<Touchdown>; 2]>> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2.
+        return unsafe { integrate_in_lanes_avx2(lanes, n) };
+    }
+    integrate_in_lanes_portable(lanes, n)
+}
+
+/// [`integrate_in_lanes_portable`] compiled for AVX2 (the same operations: AVX2 brings no
+/// fused multiply-add).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn integrate_in_lanes_avx2(
+    lanes: &mut [(usize, &mut Simulation)],
+    n: u32,
+) -> Vec<Result<[Option<Touchdown>; 2]>> {
+    integrate_in_lanes_portable(lanes, n)
+}
+
+#[inline(always)]
+fn integrate_in_lanes_portable(
+    lanes: &mut [(usize, &mut Simulation)],
+    n: u32,
+) -> Vec<Result<[Option<Touchdown>; 2]>> {
+    let count = lanes.len();
+    let model = lanes[0].1.model().clone();
+    let dt = model.params.timing.dt;
+    // Gather; an unused lane repeats lane 0, so that it computes finite numbers.
+    let lane_of = |k: usize| k.min(count - 1);
+    let mut x = [F64x4::splat(0.0); STATE_DIM];
+    let mut anchors = [[F64x4::splat(0.0); 2]; 2];
+    let mut inputs = [F64x4::splat(0.0); NEURONS];
+    {
+        let states: Vec<_> = (0..LANES).map(|k| lanes[lane_of(k)].1.state()).collect();
+        for (j, xj) in x.iter_mut().enumerate() {
+            *xj = F64x4::new([0, 1, 2, 3].map(|k| states[k].x[j]));
+        }
+        for (leg, anchor) in anchors.iter_mut().enumerate() {
+            anchor[0] = F64x4::new([0, 1, 2, 3].map(|k| states[k].anchors[leg].x));
+            anchor[1] = F64x4::new([0, 1, 2, 3].map(|k| states[k].anchors[leg].y));
+        }
+        let held: Vec<_> = states
+            .iter()
+            .map(|s| action_to_inputs(&s.held_action))
+            .collect();
+        for j in 0..NEURONS {
+            inputs[j] = F64x4::new([0, 1, 2, 3].map(|k| held[k][j]));
+        }
+    }
+    let mut results: Vec<Option<Result<[Option<Touchdown>; 2]>>> =
+        (0..count).map(|_| None).collect();
+    let mut touchdowns = vec![[None; 2]; count];
+    let mut live = [false; LANES];
+    live[..count].fill(true);
+    for _ in 0..n {
+        let mut next = x;
+        let touching = dynamics::rk4_step(&model, &mut next, &mut anchors, &inputs, dt);
+        let finite = all_finite(&next);
+        let hip = [next[0].to_array(), next[1].to_array()];
+        let thighs = [next[2].to_array(), next[3].to_array()];
+        let anchor_lanes = anchors.map(|a| [a[0].to_array(), a[1].to_array()]);
+        for k in 0..count {
+            if !live[k] {
+                continue;
+            }
+            let st = lanes[k].1.state_mut();
+            for (leg, anchor) in anchor_lanes.iter().enumerate() {
+                st.anchors[leg] = Vector2::new(anchor[0][k], anchor[1][k]);
+            }
+            let end = StepEnd {
+                finite: mask_lane(finite, k),
+                hip: [hip[0][k], hip[1][k]],
+                thighs: [thighs[0][k], thighs[1][k]],
+            };
+            let touching = [mask_lane(touching[0], k), mask_lane(touching[1], k)];
+            if let Err(e) = st.book_step(&model, &end, touching, &mut touchdowns[k]) {
+                // The scalar path keeps the state the step started from.
+                scatter(&x, k, &mut st.x);
+                results[k] = Some(Err(e));
+                live[k] = false;
+            }
+        }
+        if live[..count].iter().all(|&l| l) {
+            x = next;
+        } else {
+            let keep = F64x4::new(live.map(|l| if l { 0.0 } else { f64::from_bits(u64::MAX) }));
+            for j in 0..STATE_DIM {
+                x[j] = keep.select(x[j], next[j]);
+            }
+        }
+    }
+    for k in 0..count {
+        if live[k] {
+            scatter(&x, k, &mut lanes[k].1.state_mut().x);
+            results[k] = Some(Ok(touchdowns[k]));
+        }
+    }
+    results
+        .into_iter()
+        .map(|r| r.expect("every lane settled"))
+        .collect()
+}
+
+/// The lanes whose every entry is finite: v·0 is ±0 for a finite v and NaN otherwise, and a
+/// sum of those is 0 only if every term is.
+#[inline(always)]
+fn all_finite(x: &[F64x4; STATE_DIM]) -> F64x4 {
+    let mut partial = [F64x4::splat(0.0); 4];
+    for (j, v) in x.iter().enumerate() {
+        partial[j % 4] += *v * F64x4::splat(0.0);
+    }
+    ((partial[0] + partial[1]) + (partial[2] + partial[3])).simd_eq(F64x4::splat(0.0))
+}
+
+/// Lane `k` of `x` into a scalar state.
+fn scatter(x: &[F64x4; STATE_DIM], k: usize, out: &mut crate::sim::StateVector) {
+    for j in 0..STATE_DIM {
+        out[j] = x[j].to_array()[k];
+    }
+}
+
+/// A trial run control step by control step: a test task's trial, a learner's walk.
+pub trait Episode {
+    type Output;
+    /// The simulation the episode runs.
+    fn simulation(&mut self) -> &mut Simulation;
+    /// The control of the next control step; `None` once the episode is over.
+    fn next_control(&mut self) -> Option<Control>;
+    /// Takes the outcome of the step run under the last control.
+    fn record(&mut self, outcome: Result<StepOutcome>) -> Result<()>;
+    /// What the episode found, once over.
+    fn finish(self) -> Self::Output;
+}
+
+/// Runs `episode` to its end on the scalar simulator.
+pub fn run_episode<E: Episode>(mut episode: E) -> Result<E::Output> {
+    while let Some(control) = episode.next_control() {
+        let outcome = episode.simulation().step(&control);
+        episode.record(outcome)?;
+    }
+    Ok(episode.finish())
+}
+
+/// Runs episodes `0..n`, each started by `start(i)`, in SIMD lanes: on every rayon thread
+/// (with the `parallel` feature) [`LANES`] episodes at a time, a lane refilled with the next
+/// episode as soon as its own ends. Results in index order, the same as [`run_episode`] of
+/// each, whatever the thread count. Episodes must share their model parameters with the
+/// first one a thread starts; one that does not runs alone on the scalar path.
+pub fn run_episodes<E, F>(n: usize, start: F) -> Vec<Result<E::Output>>
+where
+    E: Episode + Send,
+    E::Output: Send,
+    F: Fn(usize) -> Result<E> + Sync,
+{
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let work = || run_lanes(n, &next, &start);
+    let parts: Vec<Vec<(usize, Result<E::Output>)>> = workers(work);
+    let mut results: Vec<Option<Result<E::Output>>> = (0..n).map(|_| None).collect();
+    for (i, r) in parts.into_iter().flatten() {
+        results[i] = Some(r);
+    }
+    results
+        .into_iter()
+        .map(|r| r.expect("every episode ran"))
+        .collect()
+}
+
+/// `work` on each of rayon's threads, their results.
+#[cfg(feature = "parallel")]
+fn workers<T: Send>(work: impl Fn() -> T + Sync) -> Vec<T> {
+    use rayon::prelude::*;
+    (0..rayon::current_num_threads())
+        .into_par_iter()
+        .map(|_| work())
+        .collect()
+}
+
+/// `work` once, on this thread.
+#[cfg(not(feature = "parallel"))]
+fn workers<T: Send>(work: impl Fn() -> T + Sync) -> Vec<T> {
+    vec![work()]
+}
+
+/// One thread's share of [`run_episodes`]: episodes taken from `next` until none is left.
+fn run_lanes<E: Episode, F: Fn(usize) -> Result<E>>(
+    n: usize,
+    next: &std::sync::atomic::AtomicUsize,
+    start: &F,
+) -> Vec<(usize, Result<E::Output>)> {
+    use std::sync::atomic::Ordering;
+    let mut done = Vec::new();
+    let mut lanes: Vec<(usize, E, Control)> = Vec::with_capacity(LANES);
+    let mut params = None;
+    loop {
+        // Fill the lanes with episodes that have a step to run.
+        while lanes.len() < LANES {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            if i >= n {
+                break;
+            }
+            let mut episode = match start(i) {
+                Ok(e) => e,
+                Err(e) => {
+                    done.push((i, Err(e)));
+                    continue;
+                }
+            };
+            let own = episode.simulation().params().clone();
+            if *params.get_or_insert_with(|| own.clone()) != own {
+                done.push((i, run_episode(episode)));
+                continue;
+            }
+            match episode.next_control() {
+                Some(control) => lanes.push((i, episode, control)),
+                None => done.push((i, Ok(episode.finish()))),
+            }
+        }
+        if lanes.is_empty() {
+            return done;
+        }
+        let controls: Vec<Control> = lanes.iter().map(|l| l.2).collect();
+        let outcomes = {
+            let mut sims: Vec<&mut Simulation> =
+                lanes.iter_mut().map(|l| l.1.simulation()).collect();
+            step_in_lanes(&mut sims, &controls)
+        };
+        let mut kept = Vec::with_capacity(LANES);
+        for ((i, mut episode, _), outcome) in lanes.drain(..).zip(outcomes) {
+            if let Err(e) = episode.record(outcome) {
+                done.push((i, Err(e)));
+                continue;
+            }
+            match episode.next_control() {
+                Some(control) => kept.push((i, episode, control)),
+                None => done.push((i, Ok(episode.finish()))),
+            }
+        }
+        lanes = kept;
+    }
+}

@@ -1,0 +1,143 @@
+//! The time derivative of the coupled system (eq. 6) and its RK4 step (docs/model.md §7),
+//! for one trial (`T = f64`, [`crate::Simulation`]) or several side by side in SIMD lanes
+//! (`T =` [`crate::lanes::F64x4`], [`crate::batch`]): one implementation, the same IEEE
+//! operations in every lane.
+
+use crate::body::{self, Leg, QD};
+use crate::contact::ankle_force;
+use crate::lanes::Real;
+use crate::oscillator::{joint_torques_of, Oscillator, JOINTS, NEURONS};
+use crate::params::KneeStop;
+use crate::sim::{Model, STATE_DIM};
+
+/// Where u and v start in a coupled state (q, q̇, u, v).
+pub const U: usize = 12;
+pub const V: usize = 24;
+
+/// What one evaluation of eq. (6) found.
+#[derive(Debug, Clone, Copy)]
+pub struct Derivative<T: Real> {
+    /// d/dt of (q, q̇, u, v).
+    pub dx: [T; STATE_DIM],
+    /// Ground forces (Fx, Fy) at the right and left ankle, N.
+    pub forces: [[T; 2]; 2],
+    /// Geometric contact of each ankle.
+    pub touching: [T::Mask; 2],
+    /// The ankles (x, y), m.
+    pub ankles: [[T; 2]; 2],
+    /// Joint torques, N·m ([`crate::oscillator::joint_torques`]).
+    pub torques: [T; JOINTS],
+}
+
+/// The time derivative of the coupled state `x` (eq. 6) with the anchors and the neuron
+/// inputs held.
+#[inline(always)]
+pub fn derivative<T: Real>(
+    m: &Model,
+    x: &[T; STATE_DIM],
+    anchors: &[[T; 2]; 2],
+    inputs: &[T; NEURONS],
+) -> Derivative<T> {
+    let p = &m.params;
+    let s = T::splat;
+    let legs = [
+        body::leg_kinematics(&m.body, x, Leg::Right),
+        body::leg_kinematics(&m.body, x, Leg::Left),
+    ];
+    let contact = |i: usize| {
+        let k = &legs[i];
+        ankle_force(&p.ground, &p.terrain, k.ankle, k.ankle_velocity, anchors[i])
+    };
+    let (right, left) = (contact(0), contact(1));
+    let mut gen = [s(0.0); 6];
+    body::add_ankle_force(&m.body, &legs[0], Leg::Right, right.0, &mut gen);
+    body::add_ankle_force(&m.body, &legs[1], Leg::Left, left.0, &mut gen);
+    let forces = [right.0, left.0];
+    let touching = [right.1, left.1];
+    let u: &[T; NEURONS] = x[U..U + NEURONS].try_into().expect("12 neurons");
+    let v: &[T; NEURONS] = x[V..V + NEURONS].try_into().expect("12 neurons");
+    let y = Oscillator::outputs_of(u);
+    // Ξ = step(Fy), as 1 or 0.
+    let gate = |f: &[T; 2]| T::select(f[1].gt(s(0.0)), s(1.0), s(0.0));
+    let torques = joint_torques_of(&p.torque, &y, [gate(&forces[0]), gate(&forces[1])]);
+    let pass = &p.passive;
+    let vertical = s(m.vertical_angle);
+    for leg in Leg::BOTH {
+        let (t, sh) = (leg.thigh(), leg.shank());
+        let i = leg as usize;
+        // Active torques: hip +1 on the thigh; knee +1 thigh, −1 shank; ankle −1 shank.
+        gen[t] += torques[i] + torques[2 + i];
+        gen[sh] -= torques[2 + i] + torques[4 + i];
+        // Passive hip damping on the absolute thigh rate.
+        gen[t] -= s(pass.hip_damping) * (x[t] - vertical).abs() * x[QD + t];
+        // Passive knee: damping, stop damping and the stop S(Δ).
+        let hyperextension = x[t] - x[sh];
+        let over = hyperextension.max(s(0.0));
+        let stop = match pass.knee_stop {
+            KneeStop::Smooth => over,
+            KneeStop::AsPrinted => T::select(hyperextension.gt(s(0.0)), s(1.0), s(0.0)),
+        };
+        let knee = -(s(pass.knee_damping) + s(pass.knee_stop_damping) * over)
+            * (x[QD + t] - x[QD + sh])
+            - s(pass.knee_stop_stiffness) * stop;
+        gen[t] += knee;
+        gen[sh] -= knee;
+    }
+    let qdd = body::accelerations(&m.body, &legs, x, &gen);
+    let (du, dv) = m.oscillator.derivatives_of(u, v, &y, inputs);
+
+    let mut dx = [s(0.0); STATE_DIM];
+    dx[..QD].copy_from_slice(&x[QD..U]);
+    dx[QD..U].copy_from_slice(&qdd);
+    dx[U..V].copy_from_slice(&du);
+    dx[V..].copy_from_slice(&dv);
+    Derivative {
+        dx,
+        forces,
+        touching,
+        ankles: [legs[0].ankle, legs[1].ankle],
+        torques,
+    }
+}
+
+/// One classical RK4 step of `dt` with the inputs held (docs/model.md §7).
+///
+/// The anchors are discrete state, updated between steps only (docs/model.md §3): a foot in
+/// the air at the step's start state gets its anchor moved to its ankle (an airborne foot
+/// exerts no force, so k1 is unaffected), then all four stages use the same anchors.
+/// Returns which feet touched the ground at the start state.
+#[inline(always)]
+pub fn rk4_step<T: Real>(
+    m: &Model,
+    x: &mut [T; STATE_DIM],
+    anchors: &mut [[T; 2]; 2],
+    inputs: &[T; NEURONS],
+    dt: f64,
+) -> [T::Mask; 2] {
+    let k1 = derivative(m, x, anchors, inputs);
+    for (anchor, (&touching, ankle)) in anchors.iter_mut().zip(k1.touching.iter().zip(k1.ankles)) {
+        for c in 0..2 {
+            anchor[c] = T::select(touching, anchor[c], ankle[c]);
+        }
+    }
+    let half = T::splat(0.5 * dt);
+    let k2 = derivative(m, &axpy(x, half, &k1.dx), anchors, inputs).dx;
+    let k3 = derivative(m, &axpy(x, half, &k2), anchors, inputs).dx;
+    let k4 = derivative(m, &axpy(x, T::splat(dt), &k3), anchors, inputs).dx;
+    let h = T::splat(dt / 6.0);
+    let two = T::splat(2.0);
+    for i in 0..STATE_DIM {
+        x[i] += h * (k1.dx[i] + two * (k2[i] + k3[i]) + k4[i]);
+    }
+    k1.touching
+}
+
+/// x + h·k, element by element.
+#[inline(always)]
+fn axpy<T: Real>(x: &[T; STATE_DIM], h: T, k: &[T; STATE_DIM]) -> [T; STATE_DIM] {
+    let mut out = *x;
+    for i in 0..STATE_DIM {
+        out[i] += h * k[i];
+    }
+    out
+}

@@ -1,0 +1,164 @@
+//! The batched simulator against the scalar one: every trial in a SIMD lane follows the
+//! scalar trajectory bit for bit, including a lane refilled after a fall.
+
+use cpg_biped_core::batch::{run_episode, run_episodes, step_in_lanes};
+use cpg_biped_core::evaluate::{run_test_task, trial_start, TestTask, Trial, WalkEpisode};
+use cpg_biped_core::learner::batch::{run_walks, WalkJob, WalkKind};
+use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
+
+/// θ_HT, θ = 0 (falls within a second) and two learnt θ, with the test variance: lanes
+/// whose trials end at very different times.
+fn mixed_thetas() -> [Theta; 4] {
+    [
+        ThetaPreset::Ht.theta(0.01),
+        ThetaPreset::Zero.theta(0.01),
+        ThetaPreset::RlFlat.theta(0.01),
+        ThetaPreset::RlSlope.theta(0.02),
+    ]
+}
+
+fn bits(sim: &Simulation) -> Vec<u64> {
+    let st = sim.state();
+    st.x.iter()
+        .chain(st.anchors.iter().flat_map(|a| [&a.x, &a.y]))
+        .map(|v| v.to_bits())
+        .collect()
+}
+
+/// Four lanes stepped together for 3 s equal four scalar runs, state and outcome, at every
+/// control step; on level ground and on a slope.
+#[test]
+fn lanes_step_exactly_as_the_scalar_simulator() {
+    for terrain in [Terrain::Level, Terrain::slope(-2.9)] {
+        let mut model = ModelParams::default();
+        model.terrain = terrain.clone();
+        let start = |k: u64| trial_start(&model, 7, k, true).unwrap();
+        let mut scalar: Vec<Simulation> = (0..4).map(start).collect();
+        let mut lanes: Vec<Simulation> = (0..4).map(start).collect();
+        let controls = mixed_thetas().map(Control::Stochastic);
+        for step in 0..300 {
+            let expected: Vec<_> = scalar
+                .iter_mut()
+                .zip(&controls)
+                .map(|(s, c)| s.step(c).unwrap())
+                .collect();
+            let mut refs: Vec<&mut Simulation> = lanes.iter_mut().collect();
+            let got = step_in_lanes(&mut refs, &controls);
+            for k in 0..4 {
+                assert_eq!(
+                    got[k].as_ref().unwrap(),
+                    &expected[k],
+                    "{terrain:?} lane {k} step {step}"
+                );
+                assert_eq!(
+                    bits(&lanes[k]),
+                    bits(&scalar[k]),
+                    "{terrain:?} lane {k} step {step}"
+                );
+                assert_eq!(lanes[k].state(), scalar[k].state());
+            }
+        }
+        assert!(
+            scalar[1].fallen() && !scalar[0].fallen(),
+            "the lanes end apart"
+        );
+    }
+}
+
+/// Fewer sims than lanes, and each lane's own errors: a non-finite action is refused for
+/// its lane only.
+#[test]
+fn a_partial_batch_and_a_refused_action_stay_in_their_lanes() {
+    let model = ModelParams::default();
+    let mut a = trial_start(&model, 1, 0, true).unwrap();
+    let mut b = trial_start(&model, 1, 1, true).unwrap();
+    let mut a_scalar = a.clone();
+    let good = Control::Stochastic(ThetaPreset::Ht.theta(0.01));
+    let bad = Control::External([f64::NAN, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    let expected = a_scalar.step(&good).unwrap();
+    let mut refs = vec![&mut a, &mut b];
+    let got = step_in_lanes(&mut refs, &[good, bad]);
+    assert_eq!(got[0].as_ref().unwrap(), &expected);
+    let err = got[1].as_ref().unwrap_err().to_string();
+    assert!(err.contains("action[0]"), "{err}");
+    assert_eq!(bits(&a), bits(&a_scalar));
+    assert_eq!(b.time(), 0.0, "the refused lane did not move");
+}
+
+/// Trials of very different lengths through four lanes: each refilled lane starts exactly
+/// like a fresh scalar trial, so every result equals the scalar run's, with 1 and 2 threads.
+#[test]
+fn refilled_lanes_give_the_scalar_results_whatever_the_threads() {
+    let model = ModelParams::default();
+    let thetas = mixed_thetas();
+    let start = |i: usize| {
+        let theta = thetas[i % 4];
+        WalkEpisode::start(&model, &theta, 3, i as u64 / 4, 4.0, i.is_multiple_of(3))
+    };
+    let scalar: Vec<_> = (0..22)
+        .map(|i| run_episode(start(i).unwrap()).unwrap())
+        .collect();
+    assert!(scalar.iter().any(|w| w.fell) && scalar.iter().any(|w| !w.fell));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let lanes: Vec<_> = pool.install(|| run_episodes(22, start));
+        let lanes: Vec<_> = lanes.into_iter().map(|r| r.unwrap()).collect();
+        assert_eq!(lanes, scalar, "{threads} threads");
+    }
+}
+
+/// A test task in lanes equals its trials run one by one on the scalar path.
+#[test]
+fn a_test_task_in_lanes_equals_its_trials_one_by_one() {
+    let model = ModelParams::default();
+    let task = TestTask {
+        theta: ThetaPreset::RlFlat.theta(0.05),
+        trials: 9,
+        limit_s: 6.0,
+        seed: 11,
+        perturb: true,
+    };
+    let summary = run_test_task(&model, &task).unwrap();
+    let mut total = 0.0;
+    let mut successes = 0;
+    for i in 0..task.trials {
+        let r = run_episode(Trial::start(&model, &task, i).unwrap()).unwrap();
+        total += r.walk_time_s;
+        successes += r.success as u32;
+    }
+    assert_eq!(summary.successes, successes);
+    assert_eq!(summary.mean_walk_time_s, total / task.trials as f64);
+    assert!(successes > 0 && successes < task.trials, "{summary:?}");
+}
+
+/// Walk jobs of two models in one batch: each runs as alone.
+#[test]
+fn walk_jobs_of_different_models_each_run_as_alone() {
+    let level = ModelParams::default();
+    let mut slope = ModelParams::default();
+    slope.terrain = Terrain::slope(2.9);
+    let jobs: Vec<WalkJob> = (0..7u64)
+        .map(|i| WalkJob {
+            model: if i.is_multiple_of(2) {
+                level.clone()
+            } else {
+                slope.clone()
+            },
+            theta: ThetaPreset::Ht.theta(0.01),
+            seed: 5,
+            stream: i,
+            limit_s: 3.0,
+            kind: if i == 3 {
+                WalkKind::ScoredEpisode
+            } else {
+                WalkKind::Walk
+            },
+        })
+        .collect();
+    let batched = run_walks(&jobs).unwrap();
+    let alone: Vec<_> = jobs.iter().map(|j| j.run().unwrap()).collect();
+    assert_eq!(batched, alone);
+}
