@@ -116,10 +116,14 @@ fn integrate_in_lanes_portable(
     let mut touchdowns = vec![[None; 2]; count];
     let mut live = [false; LANES];
     live[..count].fill(true);
+    // The step goes from `x` to `next`, then the two buffers swap roles (no copy of the
+    // state).
+    let mut buffers = [x, [F64x4::splat(0.0); STATE_DIM]];
+    let (first, second) = buffers.split_at_mut(1);
+    let (mut x, mut next) = (&mut first[0], &mut second[0]);
     for _ in 0..n {
-        let mut next = x;
-        let touching = dynamics::rk4_step(&model, &mut next, &mut anchors, &inputs, dt);
-        let finite = all_finite(&next);
+        let touching = dynamics::rk4_step(&model, x, next, &mut anchors, &inputs, dt);
+        let finite = dynamics::all_finite(next);
         let hip = [next[0].to_array(), next[1].to_array()];
         let thighs = [next[2].to_array(), next[3].to_array()];
         let anchor_lanes = anchors.map(|a| [a[0].to_array(), a[1].to_array()]);
@@ -139,23 +143,23 @@ fn integrate_in_lanes_portable(
             let touching = [mask_lane(touching[0], k), mask_lane(touching[1], k)];
             if let Err(e) = st.book_step(&model, &end, touching, &mut touchdowns[k]) {
                 // The scalar path keeps the state the step started from.
-                scatter(&x, k, &mut st.x);
+                scatter(x, k, &mut st.x);
                 results[k] = Some(Err(e));
                 live[k] = false;
             }
         }
-        if live[..count].iter().all(|&l| l) {
-            x = next;
-        } else {
+        if !live[..count].iter().all(|&l| l) {
+            // A lane that has stopped keeps its state.
             let keep = F64x4::new(live.map(|l| if l { 0.0 } else { f64::from_bits(u64::MAX) }));
             for j in 0..STATE_DIM {
-                x[j] = keep.select(x[j], next[j]);
+                next[j] = keep.select(x[j], next[j]);
             }
         }
+        std::mem::swap(&mut x, &mut next);
     }
     for k in 0..count {
         if live[k] {
-            scatter(&x, k, &mut lanes[k].1.state_mut().x);
+            scatter(x, k, &mut lanes[k].1.state_mut().x);
             results[k] = Some(Ok(touchdowns[k]));
         }
     }
@@ -163,17 +167,6 @@ fn integrate_in_lanes_portable(
         .into_iter()
         .map(|r| r.expect("every lane settled"))
         .collect()
-}
-
-/// The lanes whose every entry is finite: v·0 is ±0 for a finite v and NaN otherwise, and a
-/// sum of those is 0 only if every term is.
-#[inline(always)]
-fn all_finite(x: &[F64x4; STATE_DIM]) -> F64x4 {
-    let mut partial = [F64x4::splat(0.0); 4];
-    for (j, v) in x.iter().enumerate() {
-        partial[j % 4] += *v * F64x4::splat(0.0);
-    }
-    ((partial[0] + partial[1]) + (partial[2] + partial[3])).simd_eq(F64x4::splat(0.0))
 }
 
 /// Lane `k` of `x` into a scalar state.

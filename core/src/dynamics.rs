@@ -84,13 +84,18 @@ pub fn derivative<T: Real>(
         gen[sh] -= knee;
     }
     let qdd = body::accelerations(&m.body, &legs, x, &gen);
-    let (du, dv) = m.oscillator.derivatives_of(u, v, &y, inputs);
-
     let mut dx = [s(0.0); STATE_DIM];
     dx[..QD].copy_from_slice(&x[QD..U]);
     dx[QD..U].copy_from_slice(&qdd);
-    dx[U..V].copy_from_slice(&du);
-    dx[V..].copy_from_slice(&dv);
+    let (du, dv) = dx[U..].split_at_mut(NEURONS);
+    m.oscillator.derivatives_into(
+        u,
+        v,
+        &y,
+        inputs,
+        du.try_into().expect("12 neurons"),
+        dv.try_into().expect("12 neurons"),
+    );
     Derivative {
         dx,
         forces,
@@ -105,11 +110,13 @@ pub fn derivative<T: Real>(
 /// The anchors are discrete state, updated between steps only (docs/model.md §3): a foot in
 /// the air at the step's start state gets its anchor moved to its ankle (an airborne foot
 /// exerts no force, so k1 is unaffected), then all four stages use the same anchors.
-/// Returns which feet touched the ground at the start state.
+/// The step goes from `x` to `next`. Returns which feet touched the ground at the start
+/// state.
 #[inline(always)]
 pub fn rk4_step<T: Real>(
     m: &Model,
-    x: &mut [T; STATE_DIM],
+    x: &[T; STATE_DIM],
+    next: &mut [T; STATE_DIM],
     anchors: &mut [[T; 2]; 2],
     inputs: &[T; NEURONS],
     dt: f64,
@@ -121,23 +128,38 @@ pub fn rk4_step<T: Real>(
         }
     }
     let half = T::splat(0.5 * dt);
-    let k2 = derivative(m, &axpy(x, half, &k1.dx), anchors, inputs).dx;
-    let k3 = derivative(m, &axpy(x, half, &k2), anchors, inputs).dx;
-    let k4 = derivative(m, &axpy(x, T::splat(dt), &k3), anchors, inputs).dx;
+    // One buffer holds each stage's state in turn.
+    let mut at = [T::splat(0.0); STATE_DIM];
+    stage(x, half, &k1.dx, &mut at);
+    let k2 = derivative(m, &at, anchors, inputs).dx;
+    stage(x, half, &k2, &mut at);
+    let k3 = derivative(m, &at, anchors, inputs).dx;
+    stage(x, T::splat(dt), &k3, &mut at);
+    let k4 = derivative(m, &at, anchors, inputs).dx;
     let h = T::splat(dt / 6.0);
     let two = T::splat(2.0);
     for i in 0..STATE_DIM {
-        x[i] += h * (k1.dx[i] + two * (k2[i] + k3[i]) + k4[i]);
+        next[i] = x[i] + h * (k1.dx[i] + two * (k2[i] + k3[i]) + k4[i]);
     }
     k1.touching
 }
 
-/// x + h·k, element by element.
+/// Whether every entry of `x` is finite (lane by lane): v·0 is ±0 for a finite v and NaN
+/// otherwise, and a sum of those is 0 only if every term is.
 #[inline(always)]
-fn axpy<T: Real>(x: &[T; STATE_DIM], h: T, k: &[T; STATE_DIM]) -> [T; STATE_DIM] {
-    let mut out = *x;
-    for i in 0..STATE_DIM {
-        out[i] += h * k[i];
+pub fn all_finite<T: Real>(x: &[T; STATE_DIM]) -> T::Mask {
+    let zero = T::splat(0.0);
+    let mut partial = [zero; 4];
+    for (j, v) in x.iter().enumerate() {
+        partial[j % 4] += *v * zero;
     }
-    out
+    ((partial[0] + partial[1]) + (partial[2] + partial[3])).equals(zero)
+}
+
+/// An RK4 stage's state x + h·k into `out`, element by element.
+#[inline(always)]
+fn stage<T: Real>(x: &[T; STATE_DIM], h: T, k: &[T; STATE_DIM], out: &mut [T; STATE_DIM]) {
+    for i in 0..STATE_DIM {
+        out[i] = x[i] + h * k[i];
+    }
 }

@@ -144,6 +144,7 @@ pub trait Real:
     fn abs(self) -> Self;
     fn lt(self, other: Self) -> Self::Mask;
     fn gt(self, other: Self) -> Self::Mask;
+    fn equals(self, other: Self) -> Self::Mask;
     /// `if_true` where `mask` holds, else `if_false`.
     fn select(mask: Self::Mask, if_true: Self, if_false: Self) -> Self;
     /// `f` applied lane by lane.
@@ -173,6 +174,10 @@ impl Real for f64 {
     #[inline(always)]
     fn gt(self, other: Self) -> bool {
         self > other
+    }
+    #[inline(always)]
+    fn equals(self, other: Self) -> bool {
+        self == other
     }
     #[inline(always)]
     fn select(mask: bool, if_true: Self, if_false: Self) -> Self {
@@ -216,6 +221,10 @@ impl Real for F64x4 {
     #[inline(always)]
     fn gt(self, other: Self) -> F64x4 {
         self.simd_gt(other)
+    }
+    #[inline(always)]
+    fn equals(self, other: Self) -> F64x4 {
+        self.simd_eq(other)
     }
     #[inline(always)]
     fn select(mask: F64x4, if_true: Self, if_false: Self) -> Self {

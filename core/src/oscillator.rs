@@ -154,31 +154,39 @@ impl Oscillator {
         external: &NeuronVector,
     ) -> (NeuronVector, NeuronVector) {
         let array = |n: &NeuronVector| -> [f64; NEURONS] { n.as_slice().try_into().expect("12") };
-        let (du, dv) = self.derivatives_of(&array(u), &array(v), &array(y), &array(external));
+        let (mut du, mut dv) = ([0.0; NEURONS], [0.0; NEURONS]);
+        self.derivatives_into(
+            &array(u),
+            &array(v),
+            &array(y),
+            &array(external),
+            &mut du,
+            &mut dv,
+        );
         (NeuronVector::from(du), NeuronVector::from(dv))
     }
 
-    /// [`Self::derivatives`] for one trial or several lane by lane.
+    /// [`Self::derivatives`] for one trial or several lane by lane, written into `du` and
+    /// `dv` (in place in the caller's state derivative, with no copy).
     #[inline(always)]
-    pub fn derivatives_of<T: Real>(
+    pub fn derivatives_into<T: Real>(
         &self,
         u: &[T; NEURONS],
         v: &[T; NEURONS],
         y: &[T; NEURONS],
         external: &[T; NEURONS],
-    ) -> ([T; NEURONS], [T; NEURONS]) {
+        du: &mut [T; NEURONS],
+        dv: &mut [T; NEURONS],
+    ) {
         let (beta, u0) = (T::splat(self.beta), T::splat(self.u0));
-        let mut du = [T::splat(0.0); NEURONS];
-        let mut dv = [T::splat(0.0); NEURONS];
         for i in 0..NEURONS {
             du[i] = external[i] - u[i] - beta * v[i] + u0;
             dv[i] = (y[i] - v[i]) * T::splat(self.inv_tau_adapt[i]);
         }
-        self.add_synaptic_drive(y, &mut du);
+        self.add_synaptic_drive(y, du);
         for (dui, inv_tau) in du.iter_mut().zip(self.inv_tau.iter()) {
             *dui *= T::splat(*inv_tau);
         }
-        (du, dv)
     }
 }
 

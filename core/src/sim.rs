@@ -319,9 +319,10 @@ impl Model {
         inputs: &NeuronVector,
         dt: f64,
     ) -> [bool; 2] {
-        let x: &mut [f64; STATE_DIM] = x.as_mut_slice().try_into().expect("36 states");
+        let next: &mut [f64; STATE_DIM] = x.as_mut_slice().try_into().expect("36 states");
+        let start = *next;
         let mut a = anchor_arrays(anchors);
-        let touching = dynamics::rk4_step(self, x, &mut a, neuron_array(inputs), dt);
+        let touching = dynamics::rk4_step(self, &start, next, &mut a, neuron_array(inputs), dt);
         *anchors = a.map(|[x, y]| Vector2::new(x, y));
         touching
     }
@@ -624,16 +625,20 @@ impl Simulation {
         let st = &mut self.state;
         let inputs = action_to_inputs(&st.held_action);
         let mut touchdowns = [None; 2];
+        let inputs = neuron_array(&inputs);
+        let mut next = [0.0; STATE_DIM];
         for _ in 0..n {
-            let mut next = st.x;
-            let touching = m.rk4_step(&mut next, &mut st.anchors, &inputs, dt);
+            let mut anchors = anchor_arrays(&st.anchors);
+            let touching =
+                dynamics::rk4_step(m, state_array(&st.x), &mut next, &mut anchors, inputs, dt);
+            st.anchors = anchors.map(|[x, y]| Vector2::new(x, y));
             let end = StepEnd {
-                finite: next.iter().fold(true, |all, v| all & v.is_finite()),
+                finite: dynamics::all_finite(&next),
                 hip: [next[HIP_X], next[HIP_Y]],
                 thighs: [next[Leg::Right.thigh()], next[Leg::Left.thigh()]],
             };
             st.book_step(m, &end, touching, &mut touchdowns)?;
-            st.x = next;
+            st.x = StateVector::from(next);
         }
         Ok(touchdowns)
     }
