@@ -95,7 +95,7 @@ fn integrate_in_lanes_portable(
     let mut anchors = [[F64x4::splat(0.0); 2]; 2];
     let mut inputs = [F64x4::splat(0.0); NEURONS];
     {
-        let states: Vec<_> = (0..LANES).map(|k| lanes[lane_of(k)].1.state()).collect();
+        let states: [_; LANES] = std::array::from_fn(|k| lanes[lane_of(k)].1.state());
         for (j, xj) in x.iter_mut().enumerate() {
             *xj = F64x4::new([0, 1, 2, 3].map(|k| states[k].x[j]));
         }
@@ -103,17 +103,14 @@ fn integrate_in_lanes_portable(
             anchor[0] = F64x4::new([0, 1, 2, 3].map(|k| states[k].anchors[leg].x));
             anchor[1] = F64x4::new([0, 1, 2, 3].map(|k| states[k].anchors[leg].y));
         }
-        let held: Vec<_> = states
-            .iter()
-            .map(|s| action_to_inputs(&s.held_action))
-            .collect();
+        let held = states.map(|s| action_to_inputs(&s.held_action));
         for j in 0..NEURONS {
             inputs[j] = F64x4::new([0, 1, 2, 3].map(|k| held[k][j]));
         }
     }
     let mut results: Vec<Option<Result<[Option<Touchdown>; 2]>>> =
         (0..count).map(|_| None).collect();
-    let mut touchdowns = vec![[None; 2]; count];
+    let mut touchdowns = [[None; 2]; LANES];
     let mut live = [false; LANES];
     live[..count].fill(true);
     // The step goes from `x` to `next`, then the two buffers swap roles (no copy of the

@@ -25,7 +25,7 @@ pub struct Derivative<T: Real> {
     pub touching: [T::Mask; 2],
     /// The ankles (x, y), m.
     pub ankles: [[T; 2]; 2],
-    /// Joint torques, N·m ([`crate::oscillator::joint_torques`]).
+    /// Joint torques, N·m ([`crate::oscillator::joint_torques_of`]).
     pub torques: [T; JOINTS],
 }
 

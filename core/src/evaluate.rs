@@ -6,7 +6,7 @@
 
 use crate::actor::{Theta, ThetaPreset};
 use crate::batch::{run_episode, run_episodes, Episode};
-use crate::error::{check_positive, Error, Result};
+use crate::error::{check_positive, Result};
 use crate::params::ModelParams;
 use crate::sim::{Control, Simulation, StepOutcome};
 use rand::SeedableRng;
@@ -134,11 +134,9 @@ impl Episode for Trial {
         })
     }
     fn record(&mut self, outcome: Result<StepOutcome>) -> Result<()> {
-        match outcome {
-            Ok(o) if o.fallen => self.steps_left = 0,
-            Ok(_) => {}
-            Err(Error::NonFinite { .. }) => self.steps_left = 0,
-            Err(e) => return Err(e),
+        match StepOutcome::unless_non_finite(outcome)? {
+            Some(o) if !o.fallen => {}
+            _ => self.steps_left = 0,
         }
         Ok(())
     }
@@ -218,6 +216,19 @@ pub struct Walk {
 pub const MIN_WALKING_SPEED: f64 = 0.3;
 
 impl Walk {
+    /// The walk of `sim` so far, from hip x `start_x` m: its time until the fall or now, and
+    /// its distance; no joints' work or hip height measured (0).
+    pub(crate) fn so_far(sim: &Simulation, start_x: f64) -> Walk {
+        let fall = sim.fall();
+        Walk {
+            walk_time_s: fall.map_or(sim.time(), |f| f.time_s),
+            fell: fall.is_some(),
+            distance_m: sim.state().x[crate::body::HIP_X] - start_x,
+            joint_work_j: 0.0,
+            min_hip_height_m: 0.0,
+        }
+    }
+
     /// The share of [`MIN_WALKING_SPEED`]'s distance the walk covered, in [0, 1].
     pub fn progress(&self) -> f64 {
         if self.walk_time_s <= 0.0 {
@@ -311,25 +322,20 @@ impl Episode for WalkEpisode {
         Some(self.control)
     }
     fn record(&mut self, outcome: Result<StepOutcome>) -> Result<()> {
-        match outcome {
-            Ok(o) if o.fallen => self.steps_left = 0,
-            Ok(_) => {
+        match StepOutcome::unless_non_finite(outcome)? {
+            Some(o) if !o.fallen => {
                 let hip = self.sim.model().hip_height(&self.sim.state().x);
                 self.min_hip = self.min_hip.min(hip);
             }
-            Err(Error::NonFinite { .. }) => self.steps_left = 0,
-            Err(e) => return Err(e),
+            _ => self.steps_left = 0,
         }
         Ok(())
     }
     fn finish(self) -> Walk {
-        let fall = self.sim.fall();
         Walk {
             min_hip_height_m: self.min_hip,
-            walk_time_s: fall.map_or(self.sim.time(), |f| f.time_s),
-            fell: fall.is_some(),
-            distance_m: self.sim.state().x[crate::body::HIP_X] - self.start_x,
             joint_work_j: self.work,
+            ..Walk::so_far(&self.sim, self.start_x)
         }
     }
 }

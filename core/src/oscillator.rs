@@ -202,15 +202,8 @@ pub fn action_to_inputs(action: &[f64; JOINTS]) -> NeuronVector {
 }
 
 /// Joint torques of eq. (18), N·m, positive = extensor, order: hip R, hip L, knee R,
-/// knee L, ankle R, ankle L. The ankle torques are gated by the contact flags Ξ4, Ξ5.
-#[inline]
-pub fn joint_torques(g: &TorqueGains, y: &NeuronVector, contact: [bool; 2]) -> [f64; JOINTS] {
-    let y: &[f64; NEURONS] = y.as_slice().try_into().expect("12 neurons");
-    joint_torques_of(g, y, contact.map(|c| if c { 1.0 } else { 0.0 }))
-}
-
-/// [`joint_torques`] for one trial or several lane by lane, the ankles times `ankle_gate`
-/// (Ξ4, Ξ5 as 1 or 0).
+/// knee L, ankle R, ankle L, for one trial or several lane by lane. The ankle torques are
+/// gated by the contact flags Ξ4, Ξ5, given as `ankle_gate` (1 or 0).
 #[inline(always)]
 pub fn joint_torques_of<T: Real>(
     g: &TorqueGains,

@@ -39,10 +39,8 @@ pub fn simulate_with(
     // The summary describes the walk: it stops at the fall, while the run may go on.
     let mut walk_end_x = None;
     for _ in 0..steps {
-        let outcome = match sim.step(&control) {
-            Ok(o) => o,
-            Err(crate::Error::NonFinite { .. }) => break,
-            Err(e) => return Err(e),
+        let Some(outcome) = StepOutcome::unless_non_finite(sim.step(&control))? else {
+            break;
         };
         if walk_end_x.is_none() {
             gait.push(&outcome, sim.model().hip_height(&sim.state().x));

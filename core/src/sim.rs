@@ -189,6 +189,18 @@ pub struct StepOutcome {
     pub touchdowns: [Option<Touchdown>; 2],
 }
 
+impl StepOutcome {
+    /// A step's result for a run that ends where the state turns non-finite: the outcome of a
+    /// step that ran, `None` for a non-finite state, and any other error as it is.
+    pub fn unless_non_finite(result: Result<StepOutcome>) -> Result<Option<StepOutcome>> {
+        match result {
+            Ok(o) => Ok(Some(o)),
+            Err(Error::NonFinite { .. }) => Ok(None),
+            Err(e) => Err(e),
+        }
+    }
+}
+
 /// Instantaneous quantities of a state, for output and drawing.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Outputs {

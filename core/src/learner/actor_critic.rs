@@ -8,7 +8,7 @@
 use crate::actor::{score_function, Theta, THETA_DIM};
 use crate::error::{check_non_negative, check_positive, invalid, Error, Result};
 use crate::params::ModelParams;
-use crate::sim::{Control, Simulation};
+use crate::sim::{Control, Simulation, StepOutcome};
 use nalgebra::{SMatrix, SVector};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -500,13 +500,9 @@ impl ActorCritic {
             };
             let value = self.state.value_weights.dot(&phi);
             let control = Control::Stochastic(theta);
-            let outcome = match self.sim.step(&control) {
-                Ok(o) => o,
-                Err(Error::NonFinite { .. }) => {
-                    fell = true;
-                    break;
-                }
-                Err(e) => return Err(e),
+            let Some(outcome) = StepOutcome::unless_non_finite(self.sim.step(&control))? else {
+                fell = true;
+                break;
             };
             steps += 1;
             let psi = score_function(&theta, &outcome.feedback, &outcome.action);

@@ -8,7 +8,7 @@
 use super::{CurveRow, Learner};
 use crate::actor::{score_function, Theta};
 use crate::batch::{run_episode, run_episodes, Episode};
-use crate::error::{invalid, Error, Result};
+use crate::error::{invalid, Result};
 use crate::evaluate::{trial_start, Walk, WalkEpisode};
 use crate::params::ModelParams;
 use crate::sim::{Control, Simulation, StepOutcome};
@@ -154,13 +154,9 @@ impl ScoredRun {
     }
 
     fn record(&mut self, outcome: Result<StepOutcome>) -> Result<()> {
-        let o = match outcome {
-            Ok(o) => o,
-            Err(Error::NonFinite { .. }) => {
-                self.steps_left = 0;
-                return Ok(());
-            }
-            Err(e) => return Err(e),
+        let Some(o) = StepOutcome::unless_non_finite(outcome)? else {
+            self.steps_left = 0;
+            return Ok(());
         };
         let psi = score_function(&self.theta, &o.feedback, &o.action);
         for (sum, p) in self.score_sum.iter_mut().zip(psi.iter()) {
@@ -174,15 +170,8 @@ impl ScoredRun {
     }
 
     fn finish(self) -> ScoredEpisode {
-        let fall = self.sim.fall();
         ScoredEpisode {
-            walk: Walk {
-                walk_time_s: fall.map_or(self.sim.time(), |f| f.time_s),
-                fell: fall.is_some(),
-                distance_m: self.sim.state().x[crate::body::HIP_X] - self.start_x,
-                joint_work_j: 0.0,
-                min_hip_height_m: 0.0,
-            },
+            walk: Walk::so_far(&self.sim, self.start_x),
             score_sum: self.score_sum,
             reward: self.reward,
         }
