@@ -7,7 +7,7 @@ use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
 use cpg_biped_core::evaluate::{
-    paper_table, run_test_task, TestTask, CELL_TOLERANCE, TEST_VARIANCE,
+    paper_table, run_test_task, run_test_tasks, TestTask, CELL_TOLERANCE, TEST_VARIANCE,
 };
 use cpg_biped_core::{ModelParams, Theta};
 use std::path::{Path, PathBuf};
@@ -172,11 +172,11 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
     let table = paper_table(n).ok_or_else(|| format!("--table: no table {n}"))?;
     let variance = args.variance.unwrap_or(TEST_VARIANCE);
     let started = std::time::Instant::now();
-    let ours = table.successes(|slope, preset| {
-        let task = test_task(preset.theta(variance), args);
-        run_test_task(&model(slope, args)?, &task)
-            .map(|s| s.successes)
-            .map_err(|e| e.to_string())
+    let ours = table.successes_by_row(|slope, presets| {
+        // The row's two θ share its model, so their trials run in one batch.
+        let tasks = presets.map(|preset| test_task(preset.theta(variance), args));
+        let summaries = run_test_tasks(&model(slope, args)?, &tasks).map_err(|e| e.to_string())?;
+        Ok::<_, String>([summaries[0].successes, summaries[1].successes])
     })?;
     let secs = started.elapsed().as_secs_f64();
     let within = table.cells_within_tolerance(&ours, args.trials);

@@ -9,11 +9,11 @@
 //!
 //! [`run_episodes`] keeps the lanes full: when a trial ends, its lane takes the next one.
 
-use crate::dynamics;
+use crate::dynamics::{self, Derivative};
 use crate::error::Result;
 use crate::lanes::{mask_lane, F64x4, LANES};
 use crate::oscillator::{action_to_inputs, NEURONS};
-use crate::sim::{Control, Simulation, StepEnd, StepOutcome, Touchdown, STATE_DIM};
+use crate::sim::{Control, Model, Simulation, StepEnd, StepOutcome, Touchdown, STATE_DIM};
 use nalgebra::Vector2;
 
 /// One control step of each simulation in `sims` (at most [`LANES`], all of the same
@@ -67,7 +67,7 @@ fn integrate_in_lanes(
         // SAFETY: the CPU has AVX2.
         return unsafe { integrate_in_lanes_avx2(lanes, n) };
     }
-    integrate_in_lanes_portable(lanes, n)
+    integrate_in_lanes_portable(lanes, n, dynamics::derivative_out_of_line)
 }
 
 /// [`integrate_in_lanes_portable`] compiled for AVX2 (the same operations: AVX2 brings no
@@ -78,13 +78,37 @@ unsafe fn integrate_in_lanes_avx2(
     lanes: &mut [(usize, &mut Simulation)],
     n: u32,
 ) -> Vec<Result<[Option<Touchdown>; 2]>> {
-    integrate_in_lanes_portable(lanes, n)
+    integrate_in_lanes_portable(lanes, n, |m, x, anchors, inputs| {
+        derivative_avx2(m, x, anchors, inputs)
+    })
 }
 
+/// [`dynamics::derivative`] compiled for AVX2, out of line as
+/// [`dynamics::derivative_out_of_line`] is.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline(never)]
+fn derivative_avx2(
+    m: &Model,
+    x: &[F64x4; STATE_DIM],
+    anchors: &[[F64x4; 2]; 2],
+    inputs: &[F64x4; NEURONS],
+) -> Derivative<F64x4> {
+    dynamics::derivative(m, x, anchors, inputs)
+}
+
+/// The lanes' integration with eq. (6) evaluated by `derive` (a copy of
+/// [`dynamics::derivative`]).
 #[inline(always)]
 fn integrate_in_lanes_portable(
     lanes: &mut [(usize, &mut Simulation)],
     n: u32,
+    derive: impl Fn(
+        &Model,
+        &[F64x4; STATE_DIM],
+        &[[F64x4; 2]; 2],
+        &[F64x4; NEURONS],
+    ) -> Derivative<F64x4>,
 ) -> Vec<Result<[Option<Touchdown>; 2]>> {
     let count = lanes.len();
     let model = lanes[0].1.model().clone();
@@ -119,7 +143,13 @@ fn integrate_in_lanes_portable(
     let (first, second) = buffers.split_at_mut(1);
     let (mut x, mut next) = (&mut first[0], &mut second[0]);
     for _ in 0..n {
-        let touching = dynamics::rk4_step(&model, x, next, &mut anchors, &inputs, dt);
+        let touching = dynamics::rk4_step_with(
+            |x, anchors| derive(&model, x, anchors, &inputs),
+            x,
+            next,
+            &mut anchors,
+            dt,
+        );
         let finite = dynamics::all_finite(next);
         let hip = [next[0].to_array(), next[1].to_array()];
         let thighs = [next[2].to_array(), next[3].to_array()];
@@ -129,18 +159,18 @@ fn integrate_in_lanes_portable(
                 continue;
             }
             let st = lanes[k].1.state_mut();
-            for (leg, anchor) in anchor_lanes.iter().enumerate() {
-                st.anchors[leg] = Vector2::new(anchor[0][k], anchor[1][k]);
-            }
             let end = StepEnd {
                 finite: mask_lane(finite, k),
                 hip: [hip[0][k], hip[1][k]],
                 thighs: [thighs[0][k], thighs[1][k]],
+                anchors_x: [anchor_lanes[0][0][k], anchor_lanes[1][0][k]],
             };
             let touching = [mask_lane(touching[0], k), mask_lane(touching[1], k)];
             if let Err(e) = st.book_step(&model, &end, touching, &mut touchdowns[k]) {
-                // The scalar path keeps the state the step started from.
+                // The scalar path keeps the state the step started from, with the anchors
+                // updated.
                 scatter(x, k, &mut st.x);
+                scatter_anchors(&anchors, k, &mut st.anchors);
                 results[k] = Some(Err(e));
                 live[k] = false;
             }
@@ -156,7 +186,9 @@ fn integrate_in_lanes_portable(
     }
     for k in 0..count {
         if live[k] {
-            scatter(x, k, &mut lanes[k].1.state_mut().x);
+            let st = lanes[k].1.state_mut();
+            scatter(x, k, &mut st.x);
+            scatter_anchors(&anchors, k, &mut st.anchors);
             results[k] = Some(Ok(touchdowns[k]));
         }
     }
@@ -170,6 +202,13 @@ fn integrate_in_lanes_portable(
 fn scatter(x: &[F64x4; STATE_DIM], k: usize, out: &mut crate::sim::StateVector) {
     for j in 0..STATE_DIM {
         out[j] = x[j].to_array()[k];
+    }
+}
+
+/// Lane `k` of `anchors` into a scalar state's anchors.
+fn scatter_anchors(anchors: &[[F64x4; 2]; 2], k: usize, out: &mut [Vector2<f64>; 2]) {
+    for (leg, anchor) in anchors.iter().enumerate() {
+        out[leg] = Vector2::new(anchor[0].to_array()[k], anchor[1].to_array()[k]);
     }
 }
 

@@ -132,13 +132,46 @@ pub struct LegKinematics<T = f64> {
     pub shank_sin_cos: (T, T),
 }
 
-/// Joint positions and the ankle velocity of `leg`, from q = `x[0..6]` and q̇ = `x[6..12]`
-/// of a coupled state.
+/// Both legs' joint positions and ankle velocities, right then left, from q = `x[0..6]` and
+/// q̇ = `x[6..12]` of a coupled state. The four segment angles' sin and cos are evaluated
+/// together ([`Real::sin_cos_of_four`]).
 #[inline(always)]
-pub fn leg_kinematics<T: Real>(c: &BodyConstants, x: &[T], leg: Leg) -> LegKinematics<T> {
+pub fn legs_kinematics<T: Real>(c: &BodyConstants, x: &[T]) -> [LegKinematics<T>; 2] {
+    let (right, left) = (Leg::Right, Leg::Left);
+    let segments = [right.thigh(), left.thigh(), right.shank(), left.shank()];
+    let [right_thigh, left_thigh, right_shank, left_shank] =
+        T::sin_cos_of_four(segments.map(|i| x[i] - T::splat(FRAC_PI_2)));
+    // sin φ = cos a, cos φ = −sin a ([`sin_cos_near_vertical`]).
+    let near_vertical = |(sa, ca): (T, T)| (ca, -sa);
+    [
+        leg_kinematics(
+            c,
+            x,
+            right,
+            near_vertical(right_thigh),
+            near_vertical(right_shank),
+        ),
+        leg_kinematics(
+            c,
+            x,
+            left,
+            near_vertical(left_thigh),
+            near_vertical(left_shank),
+        ),
+    ]
+}
+
+/// Joint positions and the ankle velocity of `leg`, from q = `x[0..6]` and q̇ = `x[6..12]`
+/// of a coupled state and (sin φ, cos φ) of the leg's thigh and shank.
+#[inline(always)]
+fn leg_kinematics<T: Real>(
+    c: &BodyConstants,
+    x: &[T],
+    leg: Leg,
+    (st, ct): (T, T),
+    (ss, cs): (T, T),
+) -> LegKinematics<T> {
     let (t, s) = (leg.thigh(), leg.shank());
-    let (st, ct) = sin_cos_near_vertical(x[t]);
-    let (ss, cs) = sin_cos_near_vertical(x[s]);
     let (l1, l2) = (T::splat(c.thigh_length), T::splat(c.shank_length));
     let knee = [x[HIP_X] + ct * l1, x[HIP_Y] + (-st) * l1];
     let ankle = [knee[0] + cs * l2, knee[1] + (-ss) * l2];

@@ -40,10 +40,7 @@ pub fn derivative<T: Real>(
 ) -> Derivative<T> {
     let p = &m.params;
     let s = T::splat;
-    let legs = [
-        body::leg_kinematics(&m.body, x, Leg::Right),
-        body::leg_kinematics(&m.body, x, Leg::Left),
-    ];
+    let legs = body::legs_kinematics(&m.body, x);
     let contact = |i: usize| {
         let k = &legs[i];
         ankle_force(&p.ground, &p.terrain, k.ankle, k.ankle_velocity, anchors[i])
@@ -105,6 +102,21 @@ pub fn derivative<T: Real>(
     }
 }
 
+/// [`derivative`] as a function of its own, which [`rk4_step`] calls for its four stages.
+///
+/// Inlining the four stages made a step's code larger than the CPU's instruction caches
+/// hold: a step with one out-of-line copy runs 1.24–1.29× faster (docs/usage.md,
+/// "Implementation choices").
+#[inline(never)]
+pub fn derivative_out_of_line<T: Real>(
+    m: &Model,
+    x: &[T; STATE_DIM],
+    anchors: &[[T; 2]; 2],
+    inputs: &[T; NEURONS],
+) -> Derivative<T> {
+    derivative(m, x, anchors, inputs)
+}
+
 /// One classical RK4 step of `dt` with the inputs held (docs/model.md §7).
 ///
 /// The anchors are discrete state, updated between steps only (docs/model.md §3): a foot in
@@ -121,7 +133,27 @@ pub fn rk4_step<T: Real>(
     inputs: &[T; NEURONS],
     dt: f64,
 ) -> [T::Mask; 2] {
-    let k1 = derivative(m, x, anchors, inputs);
+    rk4_step_with(
+        |x, anchors| derivative_out_of_line(m, x, anchors, inputs),
+        x,
+        next,
+        anchors,
+        dt,
+    )
+}
+
+/// [`rk4_step`] with eq. (6) evaluated by `derive(state, anchors)`: [`derivative`] of the
+/// model and the held inputs, compiled where the caller chooses (the lanes' AVX2 copy,
+/// [`crate::batch`]).
+#[inline(always)]
+pub fn rk4_step_with<T: Real>(
+    derive: impl Fn(&[T; STATE_DIM], &[[T; 2]; 2]) -> Derivative<T>,
+    x: &[T; STATE_DIM],
+    next: &mut [T; STATE_DIM],
+    anchors: &mut [[T; 2]; 2],
+    dt: f64,
+) -> [T::Mask; 2] {
+    let k1 = derive(x, anchors);
     for (anchor, (&touching, ankle)) in anchors.iter_mut().zip(k1.touching.iter().zip(k1.ankles)) {
         for c in 0..2 {
             anchor[c] = T::select(touching, anchor[c], ankle[c]);
@@ -131,11 +163,11 @@ pub fn rk4_step<T: Real>(
     // One buffer holds each stage's state in turn.
     let mut at = [T::splat(0.0); STATE_DIM];
     stage(x, half, &k1.dx, &mut at);
-    let k2 = derivative(m, &at, anchors, inputs).dx;
+    let k2 = derive(&at, anchors).dx;
     stage(x, half, &k2, &mut at);
-    let k3 = derivative(m, &at, anchors, inputs).dx;
+    let k3 = derive(&at, anchors).dx;
     stage(x, T::splat(dt), &k3, &mut at);
-    let k4 = derivative(m, &at, anchors, inputs).dx;
+    let k4 = derive(&at, anchors).dx;
     let h = T::splat(dt / 6.0);
     let two = T::splat(2.0);
     for i in 0..STATE_DIM {

@@ -147,18 +147,44 @@ impl Episode for Trial {
 
 /// Runs every trial (in parallel with the `parallel` feature) and sums them up.
 pub fn run_test_task(model: &ModelParams, task: &TestTask) -> Result<TestSummary> {
-    task.validate()?;
-    model.validate()?;
-    let results = run_episodes(task.trials as usize, |i| {
-        Trial::start(model, task, i as u32)
-    });
-    let mut tally = TestTally::default();
-    for r in results {
-        tally.add(r?);
+    run_test_tasks(model, std::slice::from_ref(task)).map(|mut summaries| summaries.remove(0))
+}
+
+/// [`run_test_task`] of each task in `tasks`, all of one model, with every task's trials in
+/// one batch: the lanes and threads stay full until the last trial of the last task, not of
+/// each. Each summary is what [`run_test_task`] gives for its task alone, bit for bit.
+pub fn run_test_tasks(model: &ModelParams, tasks: &[TestTask]) -> Result<Vec<TestSummary>> {
+    for task in tasks {
+        task.validate()?;
     }
-    tally
-        .summary()
-        .ok_or_else(|| crate::error::invalid("trials", "must be at least 1"))
+    model.validate()?;
+    // Trial k of the batch is trial k − first[t] of the task t with first[t] ≤ k.
+    let first: Vec<usize> = tasks
+        .iter()
+        .scan(0, |next, task| {
+            let start = *next;
+            *next += task.trials as usize;
+            Some(start)
+        })
+        .collect();
+    let total = tasks.iter().map(|t| t.trials as usize).sum();
+    let task_of = |k: usize| first.partition_point(|&start| start <= k) - 1;
+    let results = run_episodes(total, |k| {
+        let t = task_of(k);
+        Trial::start(model, &tasks[t], (k - first[t]) as u32)
+    });
+    let mut tallies = vec![TestTally::default(); tasks.len()];
+    for (k, r) in results.into_iter().enumerate() {
+        tallies[task_of(k)].add(r?);
+    }
+    tallies
+        .iter()
+        .map(|tally| {
+            tally
+                .summary()
+                .ok_or_else(|| crate::error::invalid("trials", "must be at least 1"))
+        })
+        .collect()
 }
 
 /// The counts of a test task's trials so far, added in trial order (so a task run in pieces
@@ -365,12 +391,19 @@ impl PaperTable {
         &self,
         mut run: impl FnMut(f64, ThetaPreset) -> std::result::Result<u32, E>,
     ) -> std::result::Result<[[u32; 2]; 3], E> {
+        self.successes_by_row(|slope, [ht, learned]| Ok([run(slope, ht)?, run(slope, learned)?]))
+    }
+
+    /// [`Self::successes`] a row at a time: `run(the row's slope in degrees, [θ_HT, the
+    /// learned θ])` gives both cells of the row (for [`run_test_tasks`], which runs them in
+    /// one batch). The first error stops it.
+    pub fn successes_by_row<E>(
+        &self,
+        mut run: impl FnMut(f64, [ThetaPreset; 2]) -> std::result::Result<[u32; 2], E>,
+    ) -> std::result::Result<[[u32; 2]; 3], E> {
         let mut ours = [[0; 2]; 3];
         for (&(_, slope, _, _), row) in self.rows.iter().zip(&mut ours) {
-            let presets = [ThetaPreset::Ht, self.learned];
-            for (cell, preset) in row.iter_mut().zip(presets) {
-                *cell = run(slope, preset)?;
-            }
+            *row = run(slope, [ThetaPreset::Ht, self.learned])?;
         }
         Ok(ours)
     }

@@ -113,11 +113,13 @@ pub(crate) struct StepEnd {
     pub hip: [f64; 2],
     /// φ2, φ3, rad.
     pub thighs: [f64; 2],
+    /// The anchors' x after the step's update (the touch-down points), m.
+    pub anchors_x: [f64; 2],
 }
 
 impl SimState {
     /// Books one RK4 step that started at `self.x` and ended at `end`: swing times and
-    /// touch-downs of the start state (`touching`; the anchors already updated), the step
+    /// touch-downs of the start state (`touching`; the anchors in `end`), the step
     /// count and the first fall. A non-finite end is an error, the step not counted; the
     /// caller then keeps `self.x`, else sets it to the end state.
     pub(crate) fn book_step(
@@ -136,13 +138,12 @@ impl SimState {
             });
             return Err(Error::NonFinite { time_s });
         }
-        let min_swing_steps = (MIN_SWING_TIME_S / dt).round() as u64;
         for i in 0..2 {
             if touching[i] {
-                if self.air_steps[i] >= min_swing_steps {
+                if self.air_steps[i] >= m.min_swing_steps {
                     touchdowns[i] = Some(Touchdown {
                         time_s: self.steps as f64 * dt,
-                        ankle_x: self.anchors[i].x,
+                        ankle_x: end.anchors_x[i],
                     });
                 }
                 self.air_steps[i] = 0;
@@ -232,6 +233,8 @@ pub struct Model {
     /// φ of the vertical the angles the model reads are measured from, rad
     /// ([`crate::Terrain::vertical_angle`]).
     pub vertical_angle: f64,
+    /// [`MIN_SWING_TIME_S`] in integration steps.
+    pub min_swing_steps: u64,
 }
 
 impl Model {
@@ -243,6 +246,7 @@ impl Model {
             oscillator: Oscillator::new(&params.oscillator),
             steps_per_interval: params.timing.steps_per_interval(),
             vertical_angle: params.terrain.vertical_angle(),
+            min_swing_steps: (MIN_SWING_TIME_S / params.timing.dt).round() as u64,
             params,
         })
     }
@@ -289,10 +293,7 @@ impl Model {
     /// Both legs' kinematics in state `x`.
     #[inline]
     fn legs(&self, x: &StateVector) -> [LegKinematics; 2] {
-        [
-            body::leg_kinematics(&self.body, x.as_slice(), Leg::Right),
-            body::leg_kinematics(&self.body, x.as_slice(), Leg::Left),
-        ]
+        body::legs_kinematics(&self.body, x.as_slice())
     }
 
     /// The time derivative of the coupled state (eq. 6) with the anchors and the neuron
@@ -648,6 +649,7 @@ impl Simulation {
                 finite: dynamics::all_finite(&next),
                 hip: [next[HIP_X], next[HIP_Y]],
                 thighs: [next[Leg::Right.thigh()], next[Leg::Left.thigh()]],
+                anchors_x: [anchors[0][0], anchors[1][0]],
             };
             st.book_step(m, &end, touching, &mut touchdowns)?;
             st.x = StateVector::from(next);

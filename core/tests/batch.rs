@@ -2,7 +2,9 @@
 //! scalar trajectory bit for bit, including a lane refilled after a fall.
 
 use cpg_biped_core::batch::{run_episode, run_episodes, step_in_lanes};
-use cpg_biped_core::evaluate::{run_test_task, trial_start, TestTask, Trial, WalkEpisode};
+use cpg_biped_core::evaluate::{
+    run_test_task, run_test_tasks, trial_start, TestTask, Trial, WalkEpisode,
+};
 use cpg_biped_core::learner::batch::{run_walks, WalkJob, WalkKind};
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 
@@ -132,6 +134,37 @@ fn a_test_task_in_lanes_equals_its_trials_one_by_one() {
     assert_eq!(summary.successes, successes);
     assert_eq!(summary.mean_walk_time_s, total / task.trials as f64);
     assert!(successes > 0 && successes < task.trials, "{summary:?}");
+}
+
+/// Several tasks of one model in one batch (a table's row): each summary as its task alone
+/// gives it, and a bad task is refused by name.
+#[test]
+fn test_tasks_in_one_batch_each_equal_their_task_alone() {
+    let model = ModelParams::default();
+    let task = |preset: ThetaPreset, trials, seed| TestTask {
+        theta: preset.theta(0.05),
+        trials,
+        limit_s: 4.0,
+        seed,
+        perturb: true,
+    };
+    let tasks = [
+        task(ThetaPreset::RlFlat, 5, 3),
+        task(ThetaPreset::Ht, 1, 4),
+        task(ThetaPreset::RlSlope, 6, 3),
+    ];
+    let together = run_test_tasks(&model, &tasks).unwrap();
+    let alone: Vec<_> = tasks
+        .iter()
+        .map(|t| run_test_task(&model, t).unwrap())
+        .collect();
+    assert_eq!(together, alone);
+    let times: Vec<f64> = alone.iter().map(|s| s.mean_walk_time_s).collect();
+    assert!(times[0] != times[2], "the tasks must differ: {times:?}");
+    let mut bad = tasks;
+    bad[1].trials = 0;
+    let err = run_test_tasks(&model, &bad).unwrap_err().to_string();
+    assert!(err.contains("trials"), "{err}");
 }
 
 /// Walk jobs of two models in one batch: each runs as alone.
