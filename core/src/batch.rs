@@ -153,7 +153,7 @@ fn integrate_in_lanes_portable(
         let finite = dynamics::all_finite(next);
         let hip = [next[0].to_array(), next[1].to_array()];
         let thighs = [next[2].to_array(), next[3].to_array()];
-        let anchor_lanes = anchors.map(|a| [a[0].to_array(), a[1].to_array()]);
+        let anchors_x = [anchors[0][0].to_array(), anchors[1][0].to_array()];
         for k in 0..count {
             if !live[k] {
                 continue;
@@ -163,7 +163,7 @@ fn integrate_in_lanes_portable(
                 finite: mask_lane(finite, k),
                 hip: [hip[0][k], hip[1][k]],
                 thighs: [thighs[0][k], thighs[1][k]],
-                anchors_x: [anchor_lanes[0][0][k], anchor_lanes[1][0][k]],
+                anchors_x: [anchors_x[0][k], anchors_x[1][k]],
             };
             let touching = [mask_lane(touching[0], k), mask_lane(touching[1], k)];
             if let Err(e) = st.book_step(&model, &end, touching, &mut touchdowns[k]) {

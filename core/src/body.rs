@@ -117,8 +117,13 @@ pub fn segment_direction_derivative(sin: f64, cos: f64) -> Vector2<f64> {
 /// range reduction. `libm` (pure Rust) gives the same bits natively and in wasm.
 #[inline(always)]
 pub fn sin_cos_near_vertical<T: Real>(phi: T) -> (T, T) {
-    let (sa, ca) = (phi - T::splat(FRAC_PI_2)).sin_cos();
-    (ca, -sa)
+    segment_sin_cos((phi - T::splat(FRAC_PI_2)).sin_cos())
+}
+
+/// (sin φ, cos φ) from (sin a, cos a) of a = φ − π/2: (cos a, −sin a).
+#[inline(always)]
+fn segment_sin_cos<T: Real>((sin_a, cos_a): (T, T)) -> (T, T) {
+    (cos_a, -sin_a)
 }
 
 /// Positions and velocities of one leg's joints as (x, y), m and m/s.
@@ -141,22 +146,20 @@ pub fn legs_kinematics<T: Real>(c: &BodyConstants, x: &[T]) -> [LegKinematics<T>
     let segments = [right.thigh(), left.thigh(), right.shank(), left.shank()];
     let [right_thigh, left_thigh, right_shank, left_shank] =
         T::sin_cos_of_four(segments.map(|i| x[i] - T::splat(FRAC_PI_2)));
-    // sin φ = cos a, cos φ = −sin a ([`sin_cos_near_vertical`]).
-    let near_vertical = |(sa, ca): (T, T)| (ca, -sa);
     [
         leg_kinematics(
             c,
             x,
             right,
-            near_vertical(right_thigh),
-            near_vertical(right_shank),
+            segment_sin_cos(right_thigh),
+            segment_sin_cos(right_shank),
         ),
         leg_kinematics(
             c,
             x,
             left,
-            near_vertical(left_thigh),
-            near_vertical(left_shank),
+            segment_sin_cos(left_thigh),
+            segment_sin_cos(left_shank),
         ),
     ]
 }

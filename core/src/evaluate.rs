@@ -158,24 +158,19 @@ pub fn run_test_tasks(model: &ModelParams, tasks: &[TestTask]) -> Result<Vec<Tes
         task.validate()?;
     }
     model.validate()?;
-    // Trial k of the batch is trial k − first[t] of the task t with first[t] ≤ k.
-    let first: Vec<usize> = tasks
+    // The batch's trials as (task, trial index), task by task.
+    let trials: Vec<(usize, u32)> = tasks
         .iter()
-        .scan(0, |next, task| {
-            let start = *next;
-            *next += task.trials as usize;
-            Some(start)
-        })
+        .enumerate()
+        .flat_map(|(t, task)| (0..task.trials).map(move |i| (t, i)))
         .collect();
-    let total = tasks.iter().map(|t| t.trials as usize).sum();
-    let task_of = |k: usize| first.partition_point(|&start| start <= k) - 1;
-    let results = run_episodes(total, |k| {
-        let t = task_of(k);
-        Trial::start(model, &tasks[t], (k - first[t]) as u32)
+    let results = run_episodes(trials.len(), |k| {
+        let (t, i) = trials[k];
+        Trial::start(model, &tasks[t], i)
     });
     let mut tallies = vec![TestTally::default(); tasks.len()];
-    for (k, r) in results.into_iter().enumerate() {
-        tallies[task_of(k)].add(r?);
+    for (&(t, _), r) in trials.iter().zip(results) {
+        tallies[t].add(r?);
     }
     tallies
         .iter()

@@ -266,6 +266,7 @@ impl Real for F64x4 {
     }
     #[inline(always)]
     fn sin_cos_of_four(x: [Self; 4]) -> [(Self, Self); 4] {
+        // Written out: `array::map` may stay out of line, outside the AVX2 code.
         [
             x[0].sin_cos(),
             x[1].sin_cos(),
