@@ -114,18 +114,26 @@ fn default_budget(learner: &str, task: Task) -> u64 {
     }
 }
 
-/// Whether a run's final successes per terrain meet its task's goal: 95 of 100 at 1000 s
-/// from zero; on the slope 90 up and 95 on level ground and down. (A run's goal also asks
-/// for a walking speed of at least `MIN_WALKING_SPEED`.)
-fn meets_goal(task: Task, successes: &[u32], trials: u32) -> bool {
+/// Mean test walk, s, that the natural actor-critic's goal from zero asks for (issue 35: the
+/// paper's 30.9 s in a tenth of its episodes).
+const NAC_GOAL_MEAN_WALK_S: f64 = 30.0;
+
+/// Whether a run's final test meets its learner's goal on the task. From zero: the natural
+/// actor-critic a mean walk of 30 s, every other learner 95 of 100 at 1000 s; on the slope
+/// 90 up and 95 on level ground and down. Every goal also asks for a walking speed of at
+/// least `MIN_WALKING_SPEED`.
+fn meets_goal(task: Task, learner: &str, r: &RunResult, trials: u32) -> bool {
     let per_100 = |s: u32| s as f64 * 100.0 / trials as f64;
-    match task {
-        Task::Zero => per_100(successes[0]) >= 95.0,
-        Task::Slope => successes
+    let test = match task {
+        Task::Zero if learner == "nac" => r.mean_walk_s[0] >= NAC_GOAL_MEAN_WALK_S,
+        Task::Zero => per_100(r.successes[0]) >= 95.0,
+        Task::Slope => r
+            .successes
             .iter()
             .zip(spec(task).terrains)
             .all(|(&s, (_, slope))| per_100(s) >= if slope > 0.0 { 90.0 } else { 95.0 }),
-    }
+    };
+    test && r.speed_mps >= MIN_WALKING_SPEED
 }
 
 fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
@@ -241,7 +249,11 @@ fn run_one(
     let done = dir.join("test.json");
     if done.is_file() {
         let text = fs::read_to_string(&done).map_err(|e| format!("{}: {e}", done.display()))?;
-        return serde_json::from_str(&text).map_err(|e| format!("{}: {e}", done.display()));
+        let mut r: RunResult =
+            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", done.display()))?;
+        // The goal as this build judges it, whichever build tested the run.
+        r.goal = meets_goal(args.task, learner, &r, args.trials);
+        return Ok(r);
     }
     let s = spec(args.task);
     let budget = args.episodes.unwrap_or(default_budget(learner, args.task));
@@ -290,18 +302,19 @@ fn run_one(
     let simulated_s = checkpoint["run"]["simulated_s"].as_f64().unwrap_or(0.0);
     let along = test_along(args, &dir, &model, budget, episodes)?;
     let speed_mps = walking_speed(&model, theta)?;
-    let result = RunResult {
+    let mut result = RunResult {
         learner: learner.into(),
         seed,
         episodes,
         simulated_s,
         wall_s,
-        goal: meets_goal(args.task, &successes, args.trials) && speed_mps >= MIN_WALKING_SPEED,
+        goal: false,
         speed_mps,
         successes,
         mean_walk_s: means,
         along,
     };
+    result.goal = meets_goal(args.task, learner, &result, args.trials);
     let mut best_file = checkpoint;
     best_file["test"] = serde_json::json!({
         "trials": args.trials,
@@ -480,6 +493,15 @@ fn summary(args: &CompareArgs, results: &[RunResult]) -> String {
         "\nMedian (range) over seeds {}. Test: best.json, {} trials of {} s, seed 1, θ9 = its test variance.\n",
         args.seeds, args.trials, s.limit
     ));
+    let goal = match args.task {
+        Task::Zero => format!(
+            "95 of 100 trials walk 1000 s (nac: a mean walk of at least {NAC_GOAL_MEAN_WALK_S} s)"
+        ),
+        Task::Slope => "90 of 100 trials up the slope, 95 on level ground and down it".into(),
+    };
+    out.push_str(&format!(
+        "Goal: {goal}, at {MIN_WALKING_SPEED} m/s or faster.\n"
+    ));
     out
 }
 
@@ -598,14 +620,48 @@ mod tests {
     }
 
     #[test]
-    fn goals_are_per_100_trials_and_per_terrain() {
-        assert!(meets_goal(Task::Zero, &[95], 100));
-        assert!(!meets_goal(Task::Zero, &[94], 100));
-        assert!(meets_goal(Task::Zero, &[19], 20));
+    fn goals_are_per_100_trials_per_terrain_and_per_learner() {
+        let run = |successes: Vec<u32>, mean_walk_s: Vec<f64>, speed_mps: f64| RunResult {
+            learner: String::new(),
+            seed: 1,
+            episodes: 0,
+            simulated_s: 0.0,
+            wall_s: 0.0,
+            successes,
+            mean_walk_s,
+            speed_mps,
+            goal: false,
+            along: vec![],
+        };
+        let zero = |s: u32, mean: f64| run(vec![s], vec![mean], 1.0);
+        assert!(meets_goal(Task::Zero, "cma-es", &zero(95, 990.0), 100));
+        assert!(!meets_goal(Task::Zero, "cma-es", &zero(94, 990.0), 100));
+        assert!(meets_goal(Task::Zero, "cma-es", &zero(19, 990.0), 20));
+        // The natural actor-critic's goal from zero is a mean walk of 30 s.
+        assert!(meets_goal(Task::Zero, "nac", &zero(0, 30.0), 100));
+        assert!(!meets_goal(Task::Zero, "nac", &zero(90, 29.9), 100));
+        // Every goal asks for walking speed: a θ that stands still walks the test.
+        assert!(!meets_goal(
+            Task::Zero,
+            "cma-es",
+            &run(vec![100], vec![1000.0], 0.1),
+            100
+        ));
         // Slope: level 95, up 90, down 95 (Table 2's order).
-        assert!(meets_goal(Task::Slope, &[95, 90, 95], 100));
-        assert!(!meets_goal(Task::Slope, &[95, 89, 95], 100));
-        assert!(!meets_goal(Task::Slope, &[94, 100, 100], 100));
+        let slope = |s: [u32; 3]| run(s.to_vec(), vec![20.0; 3], 1.0);
+        assert!(meets_goal(Task::Slope, "nac", &slope([95, 90, 95]), 100));
+        assert!(!meets_goal(
+            Task::Slope,
+            "cma-es",
+            &slope([95, 89, 95]),
+            100
+        ));
+        assert!(!meets_goal(
+            Task::Slope,
+            "cma-es",
+            &slope([94, 100, 100]),
+            100
+        ));
     }
 
     #[test]

@@ -34,7 +34,9 @@ pub const CHECKPOINT_FORMAT: &str = "cpg-biped-nac-checkpoint";
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct NacParams {
-    /// Episodes per update.
+    /// Episodes per update. 100: the critic fits nine unknowns (w and J), and with 20
+    /// episodes its fit is mostly noise; from θ = 0, 4 of 10 seeds walked 30 s on average
+    /// with 20, 7 with 50, 8 with 100 and 7 with 200 (docs/learners.md).
     pub batch: u32,
     /// Length limit of an episode, s (at most 10).
     pub episode_s: f64,
@@ -57,7 +59,7 @@ pub struct NacParams {
 impl Default for NacParams {
     fn default() -> Self {
         Self {
-            batch: 20,
+            batch: 100,
             episode_s: 10.0,
             variance: 0.5,
             kl_step: 20.0,
