@@ -2,7 +2,8 @@
 //! (DIR/TASK/LEARNER/seed-N), its θ is tested at episode milestones along the run, and its
 //! best.json is tested at the end. Writes DIR/TASK/results.csv (a row a run),
 //! DIR/TASK/along.csv (a row a milestone), DIR/TASK/summary.md and DIR/TASK/comparison.svg.
-//! A run whose test.json exists is not run again, so an interrupted benchmark resumes.
+//! A run whose test.json exists is not run again, so an interrupted benchmark resumes; read
+//! with another `--trials` than it was tested with, it is refused.
 
 use crate::files::{read_theta, write_atomic, write_json_atomic};
 use crate::train::{self, TrainArgs};
@@ -161,6 +162,8 @@ struct RunResult {
     episodes: u64,
     simulated_s: f64,
     wall_s: f64,
+    /// Trials of the final test on each terrain.
+    trials: u32,
     /// Successes per final-test terrain.
     successes: Vec<u32>,
     /// Mean walking time per final-test terrain, s.
@@ -249,10 +252,20 @@ fn run_one(
     let done = dir.join("test.json");
     if done.is_file() {
         let text = fs::read_to_string(&done).map_err(|e| format!("{}: {e}", done.display()))?;
-        let mut r: RunResult =
-            serde_json::from_str(&text).map_err(|e| format!("{}: {e}", done.display()))?;
+        let mut r: RunResult = serde_json::from_str(&text)
+            .map_err(|e| format!("{}: {e} (remove it to test the run again)", done.display()))?;
+        if r.trials != args.trials {
+            return Err(format!(
+                "--trials {}: {} was tested with {} trials (pass --trials {}, or remove it to \
+                 test the run again)",
+                args.trials,
+                done.display(),
+                r.trials,
+                r.trials
+            ));
+        }
         // The goal as this build judges it, whichever build tested the run.
-        r.goal = meets_goal(args.task, learner, &r, args.trials);
+        r.goal = meets_goal(args.task, learner, &r, r.trials);
         return Ok(r);
     }
     let s = spec(args.task);
@@ -308,6 +321,7 @@ fn run_one(
         episodes,
         simulated_s,
         wall_s,
+        trials: args.trials,
         goal: false,
         speed_mps,
         successes,
@@ -627,6 +641,7 @@ mod tests {
             episodes: 0,
             simulated_s: 0.0,
             wall_s: 0.0,
+            trials: 100,
             successes,
             mean_walk_s,
             speed_mps,

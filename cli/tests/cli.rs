@@ -1325,3 +1325,63 @@ fn bad_learner_names_files_and_options_are_refused_by_name() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A benchmark run already tested is read back, not run again; read with another `--trials`
+/// it is refused, naming the argument, instead of being labelled with the new count.
+#[test]
+fn compare_keeps_a_tested_run_and_refuses_other_trials() {
+    let dir = scratch("compare-cache");
+    let out = dir.to_str().unwrap();
+    let compare = |trials: &str| {
+        cpg_biped(&[
+            "compare",
+            "--task",
+            "zero",
+            "--learners",
+            "cma-es",
+            "--seeds",
+            "1",
+            "--episodes",
+            "24",
+            "--trials",
+            trials,
+            "--along-trials",
+            "1",
+            "--along-limit",
+            "1",
+            "--out",
+            out,
+        ])
+    };
+    let first = compare("2");
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    let test_json = dir.join("zero/cma-es/seed-1/test.json");
+    let tested = std::fs::read_to_string(&test_json).unwrap();
+    let results = std::fs::read_to_string(dir.join("zero/results.csv")).unwrap();
+    assert!(results.lines().nth(1).unwrap().ends_with(",2"), "{results}");
+    // The same benchmark again: the run is read back and the tables are the same.
+    std::fs::remove_file(dir.join("zero/cma-es/seed-1/best.json")).unwrap();
+    let again = compare("2");
+    assert!(again.status.success());
+    assert!(
+        !dir.join("zero/cma-es/seed-1/best.json").exists(),
+        "the run was trained again"
+    );
+    assert_eq!(std::fs::read_to_string(&test_json).unwrap(), tested);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("zero/results.csv")).unwrap(),
+        results
+    );
+    let other = compare("3");
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert!(!other.status.success());
+    assert!(
+        err.contains("--trials 3") && err.contains("tested with 2 trials"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
