@@ -123,10 +123,10 @@ const NAC_GOAL_MEAN_WALK_S: f64 = 30.0;
 /// actor-critic a mean walk of 30 s, every other learner 95 of 100 at 1000 s; on the slope
 /// 90 up and 95 on level ground and down. Every goal also asks for a walking speed of at
 /// least `MIN_WALKING_SPEED`.
-fn meets_goal(task: Task, learner: &str, r: &RunResult, trials: u32) -> bool {
-    let per_100 = |s: u32| s as f64 * 100.0 / trials as f64;
+fn meets_goal(task: Task, r: &RunResult) -> bool {
+    let per_100 = |s: u32| s as f64 * 100.0 / r.trials as f64;
     let test = match task {
-        Task::Zero if learner == "nac" => r.mean_walk_s[0] >= NAC_GOAL_MEAN_WALK_S,
+        Task::Zero if r.learner == "nac" => r.mean_walk_s[0] >= NAC_GOAL_MEAN_WALK_S,
         Task::Zero => per_100(r.successes[0]) >= 95.0,
         Task::Slope => r
             .successes
@@ -229,7 +229,7 @@ pub fn run(args: CompareArgs) -> Result<(), String> {
         .into_iter()
         .flatten()
         .collect();
-    write_results(&task_dir, args.task, &results, args.trials)?;
+    write_results(&task_dir, args.task, &results)?;
     let summary = summary(&args, &results);
     write_atomic(&task_dir.join("summary.md"), summary.as_bytes())?;
     outln!("{summary}");
@@ -265,7 +265,7 @@ fn run_one(
             ));
         }
         // The goal as this build judges it, whichever build tested the run.
-        r.goal = meets_goal(args.task, learner, &r, r.trials);
+        r.goal = meets_goal(args.task, &r);
         return Ok(r);
     }
     let s = spec(args.task);
@@ -328,7 +328,7 @@ fn run_one(
         mean_walk_s: means,
         along,
     };
-    result.goal = meets_goal(args.task, learner, &result, args.trials);
+    result.goal = meets_goal(args.task, &result);
     let mut best_file = checkpoint;
     best_file["test"] = serde_json::json!({
         "trials": args.trials,
@@ -416,7 +416,7 @@ fn test_along(
     Ok(out)
 }
 
-fn write_results(dir: &Path, task: Task, results: &[RunResult], trials: u32) -> Result<(), String> {
+fn write_results(dir: &Path, task: Task, results: &[RunResult]) -> Result<(), String> {
     let terrains = spec(task).terrains;
     let mut csv = String::from("learner,seed,episodes,simulated_s,wall_s,speed_mps,goal");
     for (name, _) in &terrains {
@@ -432,7 +432,7 @@ fn write_results(dir: &Path, task: Task, results: &[RunResult], trials: u32) -> 
         for (s, m) in r.successes.iter().zip(&r.mean_walk_s) {
             csv.push_str(&format!(",{s},{m:.2}"));
         }
-        csv.push_str(&format!(",{trials}\n"));
+        csv.push_str(&format!(",{}\n", r.trials));
         for (e, m) in &r.along {
             along.push_str(&format!("{},{},{e},{m:.3}\n", r.learner, r.seed));
         }
@@ -635,48 +635,36 @@ mod tests {
 
     #[test]
     fn goals_are_per_100_trials_per_terrain_and_per_learner() {
-        let run = |successes: Vec<u32>, mean_walk_s: Vec<f64>, speed_mps: f64| RunResult {
-            learner: String::new(),
-            seed: 1,
-            episodes: 0,
-            simulated_s: 0.0,
-            wall_s: 0.0,
-            trials: 100,
-            successes,
-            mean_walk_s,
-            speed_mps,
-            goal: false,
-            along: vec![],
-        };
-        let zero = |s: u32, mean: f64| run(vec![s], vec![mean], 1.0);
-        assert!(meets_goal(Task::Zero, "cma-es", &zero(95, 990.0), 100));
-        assert!(!meets_goal(Task::Zero, "cma-es", &zero(94, 990.0), 100));
-        assert!(meets_goal(Task::Zero, "cma-es", &zero(19, 990.0), 20));
+        let run =
+            |learner: &str, trials, successes: Vec<u32>, mean_walk_s: Vec<f64>, speed| RunResult {
+                learner: learner.into(),
+                seed: 1,
+                episodes: 0,
+                simulated_s: 0.0,
+                wall_s: 0.0,
+                trials,
+                successes,
+                mean_walk_s,
+                speed_mps: speed,
+                goal: false,
+                along: vec![],
+            };
+        let zero =
+            |learner, trials, s: u32, mean: f64| run(learner, trials, vec![s], vec![mean], 1.0);
+        assert!(meets_goal(Task::Zero, &zero("cma-es", 100, 95, 990.0)));
+        assert!(!meets_goal(Task::Zero, &zero("cma-es", 100, 94, 990.0)));
+        assert!(meets_goal(Task::Zero, &zero("cma-es", 20, 19, 990.0)));
         // The natural actor-critic's goal from zero is a mean walk of 30 s.
-        assert!(meets_goal(Task::Zero, "nac", &zero(0, 30.0), 100));
-        assert!(!meets_goal(Task::Zero, "nac", &zero(90, 29.9), 100));
+        assert!(meets_goal(Task::Zero, &zero("nac", 100, 0, 30.0)));
+        assert!(!meets_goal(Task::Zero, &zero("nac", 100, 90, 29.9)));
         // Every goal asks for walking speed: a θ that stands still walks the test.
-        assert!(!meets_goal(
-            Task::Zero,
-            "cma-es",
-            &run(vec![100], vec![1000.0], 0.1),
-            100
-        ));
+        let standing = run("cma-es", 100, vec![100], vec![1000.0], 0.1);
+        assert!(!meets_goal(Task::Zero, &standing));
         // Slope: level 95, up 90, down 95 (Table 2's order).
-        let slope = |s: [u32; 3]| run(s.to_vec(), vec![20.0; 3], 1.0);
-        assert!(meets_goal(Task::Slope, "nac", &slope([95, 90, 95]), 100));
-        assert!(!meets_goal(
-            Task::Slope,
-            "cma-es",
-            &slope([95, 89, 95]),
-            100
-        ));
-        assert!(!meets_goal(
-            Task::Slope,
-            "cma-es",
-            &slope([94, 100, 100]),
-            100
-        ));
+        let slope = |learner, s: [u32; 3]| run(learner, 100, s.to_vec(), vec![20.0; 3], 1.0);
+        assert!(meets_goal(Task::Slope, &slope("nac", [95, 90, 95])));
+        assert!(!meets_goal(Task::Slope, &slope("cma-es", [95, 89, 95])));
+        assert!(!meets_goal(Task::Slope, &slope("cma-es", [94, 100, 100])));
     }
 
     #[test]
