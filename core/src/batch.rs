@@ -13,8 +13,19 @@ use crate::dynamics::{self, Derivative};
 use crate::error::Result;
 use crate::lanes::{mask_lane, F64x4, LANES};
 use crate::oscillator::{action_to_inputs, NEURONS};
-use crate::sim::{Control, Model, Simulation, StepEnd, StepOutcome, Touchdown, STATE_DIM};
+use crate::sim::{
+    Control, Model, SimState, Simulation, StepEnd, StepOutcome, Touchdown, STATE_DIM,
+};
+use arrayvec::ArrayVec;
 use nalgebra::Vector2;
+
+/// Up to [`LANES`] values, held inline: the lanes' bookkeeping allocates nothing per
+/// control step.
+pub type PerLane<T> = ArrayVec<T, LANES>;
+
+/// What the integration of one lane's control interval gives: its touch-downs, or the
+/// error that stopped it.
+type LaneIntegration = Result<[Option<Touchdown>; 2]>;
 
 /// One control step of each simulation in `sims` (at most [`LANES`], all of the same
 /// [`crate::ModelParams`]) under its control in `controls`: the same outcomes, bit for bit,
@@ -22,26 +33,28 @@ use nalgebra::Vector2;
 pub fn step_in_lanes(
     sims: &mut [&mut Simulation],
     controls: &[Control],
-) -> Vec<Result<StepOutcome>> {
+) -> PerLane<Result<StepOutcome>> {
     let count = sims.len();
     assert!(count <= LANES && count == controls.len());
-    let mut chosen = Vec::with_capacity(sims.len());
-    for (sim, control) in sims.iter_mut().zip(controls) {
-        chosen.push(sim.begin_interval(control));
-    }
-    let mut lanes: Vec<(usize, &mut Simulation)> = Vec::with_capacity(LANES);
-    for (i, (sim, c)) in sims.iter_mut().zip(&chosen).enumerate() {
-        if c.is_ok() {
-            lanes.push((i, &mut **sim));
+    let chosen: PerLane<_> = sims
+        .iter_mut()
+        .zip(controls)
+        .map(|(sim, control)| sim.begin_interval(control))
+        .collect();
+    let mut integrated: [Option<LaneIntegration>; LANES] = Default::default();
+    {
+        let mut lanes: PerLane<(usize, &mut Simulation)> = PerLane::new();
+        for (i, (sim, c)) in sims.iter_mut().zip(&chosen).enumerate() {
+            if c.is_ok() {
+                lanes.push((i, &mut **sim));
+            }
         }
-    }
-    let mut integrated: Vec<Option<Result<[Option<Touchdown>; 2]>>> =
-        (0..count).map(|_| None).collect();
-    if !lanes.is_empty() {
-        let steps = lanes[0].1.model().steps_per_interval;
-        let results = integrate_in_lanes(&mut lanes, steps);
-        for ((i, _), r) in lanes.iter().zip(results) {
-            integrated[*i] = Some(r);
+        if !lanes.is_empty() {
+            let steps = lanes[0].1.model().steps_per_interval;
+            let results = integrate_in_lanes(&mut lanes, steps);
+            for ((i, _), r) in lanes.iter().zip(results) {
+                integrated[*i] = Some(r);
+            }
         }
     }
     sims.iter()
@@ -58,10 +71,7 @@ pub fn step_in_lanes(
 /// `n` RK4 steps of every simulation in `lanes` with its held action, as
 /// [`Simulation`]'s own integration does them; a lane whose state turns non-finite stops
 /// there with the error, as the scalar path does.
-fn integrate_in_lanes(
-    lanes: &mut [(usize, &mut Simulation)],
-    n: u32,
-) -> Vec<Result<[Option<Touchdown>; 2]>> {
+fn integrate_in_lanes(lanes: &mut [(usize, &mut Simulation)], n: u32) -> PerLane<LaneIntegration> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2.
@@ -77,7 +87,7 @@ fn integrate_in_lanes(
 unsafe fn integrate_in_lanes_avx2(
     lanes: &mut [(usize, &mut Simulation)],
     n: u32,
-) -> Vec<Result<[Option<Touchdown>; 2]>> {
+) -> PerLane<LaneIntegration> {
     integrate_in_lanes_portable(lanes, n, |m, x, anchors, inputs| {
         derivative_avx2(m, x, anchors, inputs)
     })
@@ -109,9 +119,16 @@ fn integrate_in_lanes_portable(
         &[[F64x4; 2]; 2],
         &[F64x4; NEURONS],
     ) -> Derivative<F64x4>,
-) -> Vec<Result<[Option<Touchdown>; 2]>> {
+) -> PerLane<LaneIntegration> {
     let count = lanes.len();
-    let model = lanes[0].1.model().clone();
+    let mut model = None;
+    let mut states: PerLane<&mut SimState> = PerLane::new();
+    for (_, sim) in lanes.iter_mut() {
+        let (m, st) = sim.model_and_state_mut();
+        model.get_or_insert(m);
+        states.push(st);
+    }
+    let model = model.expect("at least one lane");
     let dt = model.params.timing.dt;
     // Gather; an unused lane repeats lane 0, so that it computes finite numbers.
     let lane_of = |k: usize| k.min(count - 1);
@@ -119,7 +136,7 @@ fn integrate_in_lanes_portable(
     let mut anchors = [[F64x4::splat(0.0); 2]; 2];
     let mut inputs = [F64x4::splat(0.0); NEURONS];
     {
-        let states: [_; LANES] = std::array::from_fn(|k| lanes[lane_of(k)].1.state());
+        let states: [&SimState; LANES] = std::array::from_fn(|k| &*states[lane_of(k)]);
         for (j, xj) in x.iter_mut().enumerate() {
             *xj = F64x4::new([0, 1, 2, 3].map(|k| states[k].x[j]));
         }
@@ -132,8 +149,7 @@ fn integrate_in_lanes_portable(
             inputs[j] = F64x4::new([0, 1, 2, 3].map(|k| held[k][j]));
         }
     }
-    let mut results: Vec<Option<Result<[Option<Touchdown>; 2]>>> =
-        (0..count).map(|_| None).collect();
+    let mut results: [Option<LaneIntegration>; LANES] = Default::default();
     let mut touchdowns = [[None; 2]; LANES];
     let mut live = [false; LANES];
     live[..count].fill(true);
@@ -144,7 +160,7 @@ fn integrate_in_lanes_portable(
     let (mut x, mut next) = (&mut first[0], &mut second[0]);
     for _ in 0..n {
         let touching = dynamics::rk4_step_with(
-            |x, anchors| derive(&model, x, anchors, &inputs),
+            |x, anchors| derive(model, x, anchors, &inputs),
             x,
             next,
             &mut anchors,
@@ -158,7 +174,7 @@ fn integrate_in_lanes_portable(
             if !live[k] {
                 continue;
             }
-            let st = lanes[k].1.state_mut();
+            let st = &mut *states[k];
             let end = StepEnd {
                 finite: mask_lane(finite, k),
                 hip: [hip[0][k], hip[1][k]],
@@ -166,7 +182,7 @@ fn integrate_in_lanes_portable(
                 anchors_x: [anchors_x[0][k], anchors_x[1][k]],
             };
             let touching = [mask_lane(touching[0], k), mask_lane(touching[1], k)];
-            if let Err(e) = st.book_step(&model, &end, touching, &mut touchdowns[k]) {
+            if let Err(e) = st.book_step(model, &end, touching, &mut touchdowns[k]) {
                 // The scalar path keeps the state the step started from, with the anchors
                 // updated.
                 scatter(x, k, &mut st.x);
@@ -186,7 +202,7 @@ fn integrate_in_lanes_portable(
     }
     for k in 0..count {
         if live[k] {
-            let st = lanes[k].1.state_mut();
+            let st = &mut *states[k];
             scatter(x, k, &mut st.x);
             scatter_anchors(&anchors, k, &mut st.anchors);
             results[k] = Some(Ok(touchdowns[k]));
@@ -194,6 +210,7 @@ fn integrate_in_lanes_portable(
     }
     results
         .into_iter()
+        .take(count)
         .map(|r| r.expect("every lane settled"))
         .collect()
 }
@@ -282,7 +299,7 @@ fn run_lanes<E: Episode, F: Fn(usize) -> Result<E>>(
 ) -> Vec<(usize, Result<E::Output>)> {
     use std::sync::atomic::Ordering;
     let mut done = Vec::new();
-    let mut lanes: Vec<(usize, E, Control)> = Vec::with_capacity(LANES);
+    let mut lanes: PerLane<(usize, E, Control)> = PerLane::new();
     let mut params = None;
     loop {
         // Fill the lanes with episodes that have a step to run.
@@ -311,13 +328,13 @@ fn run_lanes<E: Episode, F: Fn(usize) -> Result<E>>(
         if lanes.is_empty() {
             return done;
         }
-        let controls: Vec<Control> = lanes.iter().map(|l| l.2).collect();
+        let controls: PerLane<Control> = lanes.iter().map(|l| l.2).collect();
         let outcomes = {
-            let mut sims: Vec<&mut Simulation> =
+            let mut sims: PerLane<&mut Simulation> =
                 lanes.iter_mut().map(|l| l.1.simulation()).collect();
             step_in_lanes(&mut sims, &controls)
         };
-        let mut kept = Vec::with_capacity(LANES);
+        let mut kept = PerLane::new();
         for ((i, mut episode, _), outcome) in lanes.drain(..).zip(outcomes) {
             if let Err(e) = episode.record(outcome) {
                 done.push((i, Err(e)));

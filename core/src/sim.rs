@@ -705,4 +705,10 @@ impl Simulation {
     pub fn state_mut(&mut self) -> &mut SimState {
         &mut self.state
     }
+
+    /// The model beside the mutable state, for the lanes, which read the one while they
+    /// write the other.
+    pub(crate) fn model_and_state_mut(&mut self) -> (&Model, &mut SimState) {
+        (&self.model, &mut self.state)
+    }
 }

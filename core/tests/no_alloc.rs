@@ -1,6 +1,9 @@
-//! The control step (100 RK4 steps, contact, actor) performs no heap allocation.
+//! The control step (100 RK4 steps, contact, actor) performs no heap allocation, scalar or
+//! in SIMD lanes, on level ground and on a terrain profile (whose model holds a Vec).
 
-use cpg_biped_core::{Control, ModelParams, Simulation, ThetaPreset};
+use cpg_biped_core::batch::step_in_lanes;
+use cpg_biped_core::evaluate::trial_start;
+use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, ThetaPreset};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -29,25 +32,70 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-#[test]
-fn stepping_does_not_allocate() {
-    let mut sim = Simulation::new(ModelParams::default(), 1).unwrap();
-    sim.reset(Some(1), true);
-    let stochastic = Control::Stochastic(ThetaPreset::Ht.theta(0.02));
-    sim.step(&stochastic).unwrap();
+/// The allocations this thread makes while `f` runs.
+fn allocations_of(f: impl FnOnce()) -> usize {
     COUNTING.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::SeqCst);
-    for _ in 0..300 {
-        sim.step(&stochastic).unwrap();
-        sim.step(&Control::External([0.1; 6])).unwrap();
-    }
+    f();
     let after = ALLOCATIONS.load(Ordering::SeqCst);
     COUNTING.with(|c| c.set(false));
-    assert_eq!(
-        after - before,
-        0,
-        "the step allocated {} times",
-        after - before
-    );
-    assert!(sim.time() > 6.0);
+    after - before
+}
+
+fn models() -> [ModelParams; 2] {
+    let profile = ModelParams {
+        terrain: Terrain::Profile {
+            points: vec![(0.0, 0.0), (5.0, 0.1), (50.0, 0.1)],
+        },
+        ..ModelParams::default()
+    };
+    [ModelParams::default(), profile]
+}
+
+#[test]
+fn stepping_does_not_allocate() {
+    for model in models() {
+        let mut sim = Simulation::new(model.clone(), 1).unwrap();
+        sim.reset(Some(1), true);
+        let stochastic = Control::Stochastic(ThetaPreset::Ht.theta(0.02));
+        sim.step(&stochastic).unwrap();
+        let n = allocations_of(|| {
+            for _ in 0..300 {
+                sim.step(&stochastic).unwrap();
+                sim.step(&Control::External([0.1; 6])).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "{:?}: the step allocated {n} times", model.terrain);
+        assert!(sim.time() > 6.0);
+    }
+}
+
+#[test]
+fn stepping_in_lanes_does_not_allocate() {
+    for model in models() {
+        let mut sims: Vec<Simulation> = (0..4)
+            .map(|k| trial_start(&model, 3, k, true).unwrap())
+            .collect();
+        let controls = [
+            ThetaPreset::Ht,
+            ThetaPreset::RlFlat,
+            ThetaPreset::Ht,
+            ThetaPreset::Rl,
+        ]
+        .map(|p| Control::Stochastic(p.theta(0.01)));
+        let [a, b, c, d] = &mut sims[..] else {
+            unreachable!("four simulations")
+        };
+        let mut lanes = [a, b, c, d];
+        step_in_lanes(&mut lanes, &controls);
+        let n = allocations_of(|| {
+            for _ in 0..300 {
+                for outcome in step_in_lanes(&mut lanes, &controls) {
+                    outcome.unwrap();
+                }
+            }
+        });
+        assert_eq!(n, 0, "{:?}: 4 lanes allocated {n} times", model.terrain);
+        assert!(sims.iter().all(|s| s.time() > 3.0));
+    }
 }
