@@ -48,12 +48,18 @@ pub struct NacParams {
     pub kl_step: f64,
     /// θ9 the recommended θ is meant to be tested with.
     pub test_variance: f64,
-    /// Walks of the check, on fresh seeds, at `variance`; it passes when all walk
-    /// `check_s` at the least walking speed. Checked after updates whose whole batch walked
-    /// `episode_s` so.
+    /// Walks of the check, on fresh seeds, at `check_variance`; it passes when all walk
+    /// `check_s` at the least walking speed.
     pub check_trials: u32,
     /// Length of a check walk, s; each `episode_s` of it counts as an episode (as CMA-ES's).
     pub check_s: f64,
+    /// θ9 of the check's walks: five times the test's, as CMA-ES's check.
+    pub check_variance: f64,
+    /// The check runs after updates whose batch walked at least this share of `episode_s`
+    /// on average (0–1]. 0.4: under θ9 = 0.5 a batch rarely walks whole (from θ = 0, the
+    /// batch mean walk of runs whose θ walks 100 s at θ9 = 0.05 is 4.9–8.4 s of 10;
+    /// docs/learners.md).
+    pub check_from_walk_share: f64,
 }
 
 impl Default for NacParams {
@@ -66,6 +72,8 @@ impl Default for NacParams {
             test_variance: TEST_VARIANCE,
             check_trials: 4,
             check_s: 100.0,
+            check_variance: 0.05,
+            check_from_walk_share: 0.4,
         }
     }
 }
@@ -89,6 +97,11 @@ impl NacParams {
             return Err(invalid("nac.check_trials", "must be at least 1"));
         }
         check_positive("nac.check_s", self.check_s)?;
+        check_positive("nac.check_variance", self.check_variance)?;
+        check_positive("nac.check_from_walk_share", self.check_from_walk_share)?;
+        if self.check_from_walk_share > 1.0 {
+            return Err(invalid("nac.check_from_walk_share", "must be at most 1"));
+        }
         Ok(())
     }
 }
@@ -213,7 +226,8 @@ impl NaturalActorCritic {
     }
 
     /// The batch's episodes: Ψ_i and R_i, the critic's fit, the actor's natural step; then
-    /// the check is asked for if the whole batch walked, or the update's row returned.
+    /// the check of the new θ is asked for if the batch walked `check_from_walk_share` of
+    /// its episodes on average, or the update's row returned.
     fn tell_batch(&mut self, check_seed: u64, outcomes: &[WalkOutcome]) -> Result<Told<Phase>> {
         let batch: Vec<_> = outcomes
             .iter()
@@ -266,13 +280,13 @@ impl NaturalActorCritic {
             )),
             theta: self.recommended()?.theta,
         };
-        if !batch.iter().all(|e| e.walk.walked()) {
+        let p = &self.params;
+        if row.mean_walk_s < p.check_from_walk_share * p.episode_s {
             return Ok(Told::Row(Box::new(CurveRow::Iteration(row))));
         }
-        let p = &self.params;
         let theta = Theta::new(
             self.state.theta.0[..8].try_into().expect("eight"),
-            p.variance,
+            p.check_variance,
         );
         let jobs = check_jobs(&self.model, &theta, check_seed, p.check_trials, p.check_s);
         let row = Box::new(row);
@@ -364,7 +378,7 @@ impl Learner for NaturalActorCritic {
     }
 
     /// One update: a batch of episodes, the critic's fit, the actor's natural step; then,
-    /// if the whole batch walked `episode_s`, the check.
+    /// if the batch walked long enough on average, the check.
     fn iterate(&mut self) -> Result<CurveRow> {
         iterate_batch(self)
     }
@@ -454,6 +468,54 @@ mod tests {
         );
     }
 
+    /// A batch of `n` made-up episodes that each walk `walk_s` at 0.5 m/s.
+    fn episodes(n: usize, walk_s: f64) -> Vec<WalkOutcome> {
+        (0..n)
+            .map(|i| {
+                WalkOutcome::ScoredEpisode(super::super::batch::ScoredEpisode {
+                    walk: crate::evaluate::Walk {
+                        walk_time_s: walk_s,
+                        fell: true,
+                        distance_m: 0.5 * walk_s,
+                        joint_work_j: 0.0,
+                        min_hip_height_m: 0.8,
+                    },
+                    score_sum: std::array::from_fn(|j| ((i * 7 + j * 3) % 11) as f64 - 5.0),
+                    reward: (i % 5) as f64,
+                })
+            })
+            .collect()
+    }
+
+    /// The check follows a batch whose mean walk reaches `check_from_walk_share` of an
+    /// episode, not one below it, and walks at `check_variance`.
+    #[test]
+    fn the_check_follows_a_batch_that_walked_long_enough_on_average() {
+        let params = NacParams {
+            batch: 10,
+            episode_s: 1.0,
+            ..NacParams::default()
+        };
+        let start = crate::actor::ThetaPreset::Ht.theta(0.0);
+        let mut nac = NaturalActorCritic::new(ModelParams::default(), params, &start, 1).unwrap();
+        nac.ask_walks().unwrap();
+        let row = nac.tell_walks(&episodes(10, 0.39)).unwrap();
+        assert!(
+            row.is_some(),
+            "a batch walking 0.39 of its episodes was checked"
+        );
+        nac.ask_walks().unwrap();
+        assert!(nac.tell_walks(&episodes(10, 0.41)).unwrap().is_none());
+        let check = nac.ask_walks().unwrap();
+        assert_eq!(check.len(), params.check_trials as usize);
+        for job in &check {
+            assert_eq!(job.kind, WalkKind::Walk);
+            assert_eq!(job.limit_s, params.check_s);
+            assert_eq!(job.theta.0[8], params.check_variance);
+            assert_eq!(job.theta.0[..8], nac.state().theta.0[..8]);
+        }
+    }
+
     #[test]
     fn too_small_a_batch_determines_nothing() {
         let scores = vec![DVector::from_element(3, 1.0); 3];
@@ -484,6 +546,20 @@ mod tests {
                     ..NacParams::default()
                 },
                 "nac.episode_s",
+            ),
+            (
+                NacParams {
+                    check_from_walk_share: 1.5,
+                    ..NacParams::default()
+                },
+                "nac.check_from_walk_share",
+            ),
+            (
+                NacParams {
+                    check_variance: 0.0,
+                    ..NacParams::default()
+                },
+                "nac.check_variance",
             ),
         ] {
             let e = bad.validate().unwrap_err().to_string();
