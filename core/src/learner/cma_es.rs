@@ -10,7 +10,9 @@
 use super::batch::{
     check_jobs, iterate_batch, walks_of, BatchLearner, InProgress, Told, WalkJob, WalkKind,
 };
-use super::{CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome};
+use super::{
+    CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome, CHECK_VARIANCE,
+};
 use crate::actor::Theta;
 use crate::error::{check_positive, invalid, Error, Result};
 use crate::evaluate::{Walk, TEST_VARIANCE};
@@ -286,7 +288,7 @@ impl Default for CmaEsParams {
             trials: 2,
             episode_s: 10.0,
             variance: None,
-            check_variance: 0.05,
+            check_variance: CHECK_VARIANCE,
             test_variance: TEST_VARIANCE,
             check_trials: 4,
             check_s: 100.0,

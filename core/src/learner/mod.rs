@@ -105,6 +105,10 @@ pub trait Learner: Send {
     }
 }
 
+/// θ9 of the checks' walks of CMA-ES and the natural actor-critic: five times the test's,
+/// so that a θ that passes walks on for long at the test variance (docs/learners.md).
+pub const CHECK_VARIANCE: f64 = 0.05;
+
 /// What a learner's check of its θ found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CheckOutcome {

@@ -15,7 +15,9 @@
 use super::batch::{
     check_jobs, iterate_batch, walks_of, BatchLearner, InProgress, Told, WalkJob, WalkKind,
 };
-use super::{CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome};
+use super::{
+    CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome, CHECK_VARIANCE,
+};
 use crate::actor::Theta;
 use crate::error::{check_positive, invalid, Error, Result};
 use crate::evaluate::TEST_VARIANCE;
@@ -53,7 +55,7 @@ pub struct NacParams {
     pub check_trials: u32,
     /// Length of a check walk, s; each `episode_s` of it counts as an episode (as CMA-ES's).
     pub check_s: f64,
-    /// θ9 of the check's walks: five times the test's, as CMA-ES's check.
+    /// θ9 of the check's walks ([`CHECK_VARIANCE`], as CMA-ES's).
     pub check_variance: f64,
     /// The check runs after updates whose batch walked at least this share of `episode_s`
     /// on average (0–1]. 0.4: under θ9 = 0.5 a batch rarely walks whole (from θ = 0, the
@@ -72,7 +74,7 @@ impl Default for NacParams {
             test_variance: TEST_VARIANCE,
             check_trials: 4,
             check_s: 100.0,
-            check_variance: 0.05,
+            check_variance: CHECK_VARIANCE,
             check_from_walk_share: 0.4,
         }
     }
