@@ -373,6 +373,7 @@ fn task(theta: Theta, trials: u32, limit_s: f64, seed: u64) -> TestTask {
         limit_s,
         seed,
         perturb: true,
+        push: None,
     }
 }
 

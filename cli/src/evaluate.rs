@@ -7,9 +7,9 @@ use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
 use cpg_biped_core::evaluate::{
-    paper_table, run_test_task, run_test_tasks, TestTask, CELL_TOLERANCE, TEST_VARIANCE,
+    paper_table, run_test_task, run_test_tasks, Push, TestTask, CELL_TOLERANCE, TEST_VARIANCE,
 };
-use cpg_biped_core::{ModelParams, Theta};
+use cpg_biped_core::{ModelParams, Terrain, Theta};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -50,6 +50,24 @@ pub struct EvaluateArgs {
     /// `test_variance`, a checkpoint's recommendation, else its θ9), else the calibrated 0.01].
     #[arg(long, allow_negative_numbers = true)]
     variance: Option<f64>,
+    /// Push each trial once: the hip's forward velocity changes by DV m/s (negative:
+    /// backward) at a time drawn from [5 s, 5 s + --push-window] (docs/model.md §8).
+    #[arg(
+        long,
+        value_name = "DV",
+        allow_negative_numbers = true,
+        conflicts_with_all = ["table", "along"]
+    )]
+    push: Option<f64>,
+    /// With --push: the window of push times after 5 s, s [default: one stride of θ's
+    /// mean-policy walk on level ground, else of θ_HT's].
+    #[arg(
+        long,
+        value_name = "S",
+        requires = "push",
+        allow_negative_numbers = true
+    )]
+    push_window: Option<f64>,
     /// Number of trials.
     #[arg(long, default_value_t = 100)]
     trials: u32,
@@ -77,16 +95,17 @@ pub struct EvaluateArgs {
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Run the paper's Table 1 or 2 and print ours beside the paper's.
-    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=2), conflicts_with = "slope")]
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=2), conflicts_with_all = ["slope", "terrain"])]
     table: Option<u8>,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
 }
 
-fn model(slope: f64, args: &EvaluateArgs) -> Result<ModelParams, String> {
+/// The model of `args` on `terrain`.
+fn model(terrain: Terrain, args: &EvaluateArgs) -> Result<ModelParams, String> {
     let mut m = ModelParams::default();
-    m.terrain = args.terrain.terrain_with_slope(slope)?;
+    m.terrain = terrain;
     args.model.apply(&mut m)?;
     if let Some(p) = args.perturbation {
         m.posture.perturbation = p;
@@ -108,6 +127,7 @@ fn test_task(theta: Theta, args: &EvaluateArgs) -> TestTask {
         limit_s: args.limit,
         seed: args.seed,
         perturb: true,
+        push: None,
     }
 }
 
@@ -128,14 +148,35 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             .unwrap_or(TEST_VARIANCE),
     );
     theta.validate("--variance").map_err(|e| e.to_string())?;
-    let mut m = model(args.terrain.slope, &args)?;
+    let mut m = model(args.terrain.terrain()?, &args)?;
     let source = format!("--theta {}", args.theta);
     if args.file_model {
         m = file_model(&source, file.model.as_ref(), &m)?;
     } else if let Some(trained) = &file.model {
         check_trained_model(&source, trained, &m, args.other_model)?;
     }
-    let task = test_task(theta, &args);
+    let push = match args.push {
+        Some(dv) => {
+            let push = match args.push_window {
+                Some(window_s) => Push {
+                    delta_v_mps: dv,
+                    window_s,
+                },
+                None => Push::over_a_stride(&m, &theta, dv)
+                    .map_err(|e| format!("--push-window: {e}"))?,
+            };
+            push.validate(["--push", "--push-window"])
+                .map_err(|e| e.to_string())?;
+            Some(push)
+        }
+        None => None,
+    };
+    let task = TestTask {
+        push,
+        ..test_task(theta, &args)
+    };
+    task.validate()
+        .map_err(|e| e.to_string().replace("`limit_s`", "`--limit`"))?;
     let started = std::time::Instant::now();
     let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
     let secs = started.elapsed().as_secs_f64();
@@ -148,14 +189,24 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             "limit_s": args.limit,
             "perturbation_rad": m.posture.perturbation,
             "seed": args.seed,
+            "push_mps": push.map(|p| p.delta_v_mps),
+            "push_window_s": push.map(|p| p.window_s),
             "wall_time_s": secs,
         });
         args.model.add_to_json(&mut v);
         args.terrain.add_to_json(&mut v);
         outln!("{v}");
     } else {
+        let pushed = match push {
+            Some(p) => format!(
+                ", pushed by {} m/s in [5, {:.3}] s",
+                p.delta_v_mps,
+                5.0 + p.window_s
+            ),
+            None => String::new(),
+        };
         outln!(
-            "{} of {} trials walked {} s (mean walking time {:.2} s); θ9 = {}, slope {}, {:.1} trials/s",
+            "{} of {} trials walked {} s (mean walking time {:.2} s); θ9 = {}, terrain {}{pushed}, {:.1} trials/s",
             s.successes,
             s.trials,
             args.limit,
@@ -175,7 +226,11 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
     let ours = table.successes_by_row(|slope, presets| {
         // The row's two θ share its model, so their trials run in one batch.
         let tasks = presets.map(|preset| test_task(preset.theta(variance), args));
-        let summaries = run_test_tasks(&model(slope, args)?, &tasks).map_err(|e| e.to_string())?;
+        let summaries = run_test_tasks(
+            &model(args.terrain.terrain_with_slope(slope)?, args)?,
+            &tasks,
+        )
+        .map_err(|e| e.to_string())?;
         Ok::<_, String>([summaries[0].successes, summaries[1].successes])
     })?;
     let secs = started.elapsed().as_secs_f64();
@@ -279,7 +334,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
     Theta::new([0.0; 8], variance)
         .validate("--variance")
         .map_err(|e| e.to_string())?;
-    let m = model(args.terrain.slope, args)?;
+    let m = model(args.terrain.terrain()?, args)?;
     let checkpoint_path = dir.join("checkpoint.json");
     if checkpoint_path.is_file() {
         let trained = read_checkpoint(&checkpoint_path)

@@ -10,6 +10,7 @@ mod files;
 mod model_args;
 mod plot;
 mod posture_args;
+mod robustness;
 mod simulate;
 mod terrain_args;
 mod train;
@@ -37,6 +38,9 @@ enum Command {
     Train(train::TrainArgs),
     /// Run the paper's test task (or its Table 1 or 2) and count successes.
     Evaluate(evaluate::EvaluateArgs),
+    /// Test one θ on the paper's five slopes, rough ground of ±1 to ±5 cm and pushes of
+    /// −1.5 to +1.5 m/s (docs/robustness.md).
+    Robustness(robustness::RobustnessArgs),
     /// Benchmark learners: train each for several seeds, test the runs, write a table and
     /// a figure (docs/learners.md).
     Compare(compare::CompareArgs),
@@ -48,6 +52,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Train(args) => train::run(args),
         Command::Evaluate(args) => evaluate::run(args),
+        Command::Robustness(args) => robustness::run(args),
         Command::Compare(args) => compare::run(args),
     };
     match result {

@@ -1,7 +1,7 @@
 //! The terrain options shared by `simulate`, `train` and `evaluate`.
 
 use clap::{Args, ValueEnum};
-use cpg_biped_core::terrain::{InclineVertical, Terrain, DEFAULT_SLOPE_START_X};
+use cpg_biped_core::terrain::{parse_terrain, InclineVertical, Terrain, DEFAULT_SLOPE_START_X};
 
 /// `--angles-from`: the vertical an incline's angles are read from ([`InclineVertical`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -12,9 +12,22 @@ pub enum AnglesFrom {
     Gravity,
 }
 
-/// `--slope DEG [--slope-start M | --incline [--angles-from slope-normal|gravity]]`.
-#[derive(Args, Debug, Clone, Copy)]
+/// `--terrain SPEC`, or `--slope DEG [--slope-start M | --incline [--angles-from
+/// slope-normal|gravity]]`.
+#[derive(Args, Debug, Clone)]
 pub struct TerrainArgs {
+    /// The terrain: level, slope:DEG[:START_M] (START_M defaults to 0.5), rough:AMP_M[:SPACING_M[:SEED]]
+    /// (heights uniform in ±AMP_M every SPACING_M m from x = 0.5 m, linear between; defaults
+    /// 0.3 m and seed 1; in evaluate and train each trial draws its own profile from its
+    /// seed), or FILE.csv (x,height per line, m). Instead of --slope and its options.
+    #[arg(
+        long,
+        value_name = "SPEC",
+        value_parser = parse_terrain_arg,
+        conflicts_with_all = ["slope", "slope_start", "incline"],
+        allow_hyphen_values = true
+    )]
+    pub terrain: Option<Terrain>,
     /// Terrain slope in degrees (positive = up-slope).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub slope: f64,
@@ -31,11 +44,19 @@ pub struct TerrainArgs {
     pub angles_from: Option<AnglesFrom>,
 }
 
+/// `--terrain`'s parser: the core's [`parse_terrain`], reading a FILE.csv from disk.
+fn parse_terrain_arg(spec: &str) -> Result<Terrain, String> {
+    parse_terrain(spec, |path| std::fs::read_to_string(path))
+}
+
 impl TerrainArgs {
-    /// The terrain of these options: level for 0°, else a slope from x = `--slope-start`, or
-    /// an incline.
+    /// The terrain of these options: `--terrain`'s, else level for 0°, else a slope from
+    /// x = `--slope-start`, or an incline.
     pub fn terrain(&self) -> Result<Terrain, String> {
-        self.terrain_with_slope(self.slope)
+        match &self.terrain {
+            Some(t) => Ok(t.clone()),
+            None => self.terrain_with_slope(self.slope),
+        }
     }
 
     /// The same with `slope_deg` in place of `--slope` (a row of a paper table).
@@ -75,6 +96,9 @@ impl TerrainArgs {
     /// `--slope` for a summary line: "5.7°", "5.7° incline" or "5.7° incline (angles from
     /// gravity)".
     pub fn slope_label(&self) -> String {
+        if let Some(t) = &self.terrain {
+            return t.describe();
+        }
         if self.incline {
             format!("{}° incline{}", self.slope, self.angles_note())
         } else {
@@ -93,14 +117,22 @@ impl TerrainArgs {
 
     /// Where the slope begins, m; none on an incline (for JSON output).
     pub fn slope_start_m(&self) -> Option<f64> {
-        (!self.incline).then_some(self.slope_start)
+        match &self.terrain {
+            Some(Terrain::Slope { start_x, .. }) => Some(*start_x),
+            Some(_) => None,
+            None => (!self.incline).then_some(self.slope_start),
+        }
     }
 
-    /// Adds these options to a JSON result object: `slope_deg` and the slope's form
-    /// ([`Self::add_form_to_json`]).
+    /// Adds these options to a JSON result object: `terrain` (as `--terrain` writes it),
+    /// `slope_deg` and the slope's form ([`Self::add_form_to_json`]).
     pub fn add_to_json(&self, result: &mut serde_json::Value) {
+        let terrain = self.terrain().ok();
         if let Some(members) = result.as_object_mut() {
-            members.insert("slope_deg".into(), self.slope.into());
+            let slope = terrain.as_ref().map_or(self.slope, Terrain::slope_degrees);
+            members.insert("slope_deg".into(), slope.into());
+            let described = terrain.as_ref().map(Terrain::describe);
+            members.insert("terrain".into(), described.into());
         }
         self.add_form_to_json(result);
     }

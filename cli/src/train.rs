@@ -49,7 +49,7 @@ pub struct TrainArgs {
     #[arg(long, default_value = "runs/train")]
     out: PathBuf,
     /// Continue the run saved in this folder (bit-identically); writes there.
-    #[arg(long, conflicts_with_all = ["from", "slope", "slope_start", "incline", "angles_from", "u0", "leg_offsets", "dt", "knee_stop", "fall_height", "fall_thigh_angle", "variance"])]
+    #[arg(long, conflicts_with_all = ["from", "terrain", "slope", "slope_start", "incline", "angles_from", "u0", "leg_offsets", "dt", "knee_stop", "fall_height", "fall_thigh_angle", "variance"])]
     resume: Option<PathBuf>,
     /// Re-training: forget the critic (r = 0) before the first episode.
     #[arg(long)]

@@ -1385,3 +1385,131 @@ fn compare_keeps_a_tested_run_and_refuses_other_trials() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `--terrain` and `--push` errors name the argument and the part of it that is wrong.
+#[test]
+fn bad_terrains_and_pushes_name_the_argument() {
+    let missing = scratch("terrain-csv").join("none.csv");
+    let missing = missing.to_str().unwrap();
+    let cases: [(&[&str], &str); 9] = [
+        (&["evaluate", "--terrain", "hills"], "--terrain"),
+        (&["evaluate", "--terrain", "rough:x"], "AMP_M"),
+        (
+            &["evaluate", "--terrain", "rough:0.9"],
+            "AMP_M: must lie in",
+        ),
+        (&["simulate", "--terrain", "slope:60"], "--terrain"),
+        (
+            &["train", "--episodes", "1", "--terrain", "rough:0.01:0"],
+            "SPACING_M",
+        ),
+        (&["evaluate", "--terrain", missing], "cannot read"),
+        (
+            &["evaluate", "--terrain", "level", "--slope", "2"],
+            "--slope",
+        ),
+        (&["evaluate", "--push", "nan", "--trials", "1"], "`--push`"),
+        (
+            &["evaluate", "--push", "1", "--limit", "5", "--trials", "1"],
+            "`--limit`",
+        ),
+    ];
+    for (args, needle) in cases {
+        let out = cpg_biped(args);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(needle),
+            "{args:?}: `{err}` does not name {needle}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+/// `--terrain slope:DEG` is `--slope DEG`; rough ground, a CSV profile and a push each change
+/// what a test finds, and say so in the JSON.
+#[test]
+fn terrains_and_pushes_reach_the_test() {
+    let brief = ["evaluate", "--trials", "8", "--limit", "8", "--json"];
+    let run = |extra: &[&str]| cpg_biped_json(&[&brief[..], extra].concat());
+    let slope = run(&["--slope", "-2.9"]);
+    let spec = run(&["--terrain", "slope:-2.9"]);
+    assert_eq!(slope["successes"], spec["successes"]);
+    assert_eq!(slope["mean_walk_time_s"], spec["mean_walk_time_s"]);
+    assert_eq!(spec["terrain"], "slope:-2.9");
+    let level = run(&[]);
+    let rough = run(&["--terrain", "rough:0.03"]);
+    assert_eq!(rough["terrain"], "rough:0.03:0.3:1");
+    assert!(
+        rough["mean_walk_time_s"].as_f64() < level["mean_walk_time_s"].as_f64(),
+        "θ_HT stumbles on ±3 cm: {rough} against {level}"
+    );
+    // A step of 10 cm at x = 3 m, as a CSV profile: θ_HT cannot climb it.
+    let dir = scratch("terrain-step");
+    let csv = dir.join("step.csv");
+    std::fs::write(&csv, "x,height\n0,0\n2.99,0\n3,0.1\n").unwrap();
+    let step = run(&["--terrain", csv.to_str().unwrap()]);
+    assert_eq!(step["successes"], 0, "{step}");
+    let pushed = run(&["--push", "-1.5", "--push-window", "0.5"]);
+    assert_eq!(pushed["push_mps"], -1.5);
+    assert!(
+        pushed["mean_walk_time_s"].as_f64() < level["mean_walk_time_s"].as_f64(),
+        "{pushed}"
+    );
+}
+
+/// The report's rows are `evaluate`'s: its slope rows equal `evaluate --slope`, its rough
+/// rows `evaluate --terrain rough:A`, its push rows `evaluate --push`; it writes its figure.
+#[test]
+fn the_robustness_report_is_evaluate_row_by_row() {
+    let dir = scratch("robustness");
+    let figure = dir.join("robustness.svg");
+    let report = cpg_biped_json(&[
+        "robustness",
+        "--trials",
+        "4",
+        "--limit",
+        "7",
+        "--seed",
+        "3",
+        "--json",
+        "--figure",
+        figure.to_str().unwrap(),
+    ]);
+    let rows = report["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 14);
+    let evaluate = |extra: &[&str]| {
+        let base = [
+            "evaluate", "--trials", "4", "--limit", "7", "--seed", "3", "--json",
+        ];
+        cpg_biped_json(&[&base[..], extra].concat())
+    };
+    for (row, extra) in [
+        (0, vec!["--slope", "0"]),
+        (2, vec!["--slope", "-2.9"]),
+        (3, vec!["--slope", "5.7"]),
+        (7, vec!["--terrain", "rough:0.03"]),
+    ] {
+        let ours = &rows[row]["summary"];
+        let theirs = evaluate(&extra);
+        assert_eq!(ours["successes"], theirs["successes"], "{extra:?}");
+        assert_eq!(
+            ours["mean_walk_time_s"], theirs["mean_walk_time_s"],
+            "{extra:?}"
+        );
+    }
+    let push = &rows[10];
+    assert_eq!(push["name"], "push -1 m/s");
+    let window = push["push_window_s"].as_f64().unwrap();
+    assert!((window - 1.126).abs() < 0.01, "θ_HT's stride: {window}");
+    let theirs = evaluate(&["--push", "-1"]);
+    assert_eq!(
+        push["summary"]["mean_walk_time_s"],
+        theirs["mean_walk_time_s"]
+    );
+    let svg = std::fs::read_to_string(&figure).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("rough ±3 cm"),
+        "{svg:.200}"
+    );
+}

@@ -36,6 +36,7 @@ fn main() {
                     limit_s: 20.0,
                     seed: 1,
                     perturb: true,
+                    push: None,
                 };
                 let s = run_test_task(&m, &t).unwrap();
                 line += &format!(

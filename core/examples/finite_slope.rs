@@ -34,6 +34,7 @@ fn main() {
             limit_s: 20.0,
             seed,
             perturb: true,
+            push: None,
         };
         run_test_task(&model, &task).unwrap().successes
     };

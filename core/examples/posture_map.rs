@@ -41,6 +41,7 @@ fn main() {
                     limit_s: limit,
                     seed: 1,
                     perturb: false,
+                    push: None,
                 };
                 let s = run_test_task(&m, &task).unwrap();
                 s.successes as f64 / s.trials as f64

@@ -70,6 +70,7 @@ fn successes(model: &ModelParams, preset: ThetaPreset, slope: f64, trials: u32) 
         limit_s: 20.0,
         seed: 1,
         perturb: true,
+        push: None,
     };
     run_test_task(&m, &task).unwrap().successes
 }

@@ -13,7 +13,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-/// A test task: θ (θ9 is the test-time policy variance), trials, time limit, seed.
+/// A test task: θ (θ9 is the test-time policy variance), trials, time limit, seed, and
+/// optionally a push of every trial.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct TestTask {
     pub theta: Theta,
@@ -21,6 +22,101 @@ pub struct TestTask {
     pub limit_s: f64,
     pub seed: u64,
     pub perturb: bool,
+    /// A push of each trial; `None`: none.
+    #[serde(default)]
+    pub push: Option<Push>,
+}
+
+/// A push (docs/model.md §8): once in a trial, the hip's forward velocity ẋ1 changes by
+/// `delta_v_mps`, every other state variable kept. It comes at the first control instant at
+/// or after a time drawn uniformly from [[`PUSH_EARLIEST_S`], PUSH_EARLIEST_S +
+/// `window_s`], from ChaCha8 keyed by the run's seed and the trial (not the trial's own
+/// stream, so a push leaves the trial's noise as it was).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Push {
+    /// Δv, m/s (positive: forward).
+    pub delta_v_mps: f64,
+    /// The width of the window the push time is drawn from, s: one stride of the walker
+    /// ([`stride_period`]) spreads the pushes over the gait's phases.
+    pub window_s: f64,
+}
+
+/// The earliest time of a push, s: the walk has settled from its start by then.
+pub const PUSH_EARLIEST_S: f64 = 5.0;
+
+/// The largest |Δv| of a push, m/s (the walkers go 0.8–2.1 m/s).
+pub const MAX_PUSH_MPS: f64 = 10.0;
+
+impl Push {
+    /// A push of `delta_v_mps` spread over one stride of θ's gait: the stride period of θ's
+    /// mean-policy walk ([`stride_period`]) on `model` made level, else θ_HT's there. An error
+    /// if neither walks (then give the window).
+    pub fn over_a_stride(model: &ModelParams, theta: &Theta, delta_v_mps: f64) -> Result<Push> {
+        let mut level = model.clone();
+        level.terrain = crate::Terrain::Level;
+        let ht = ThetaPreset::Ht.theta(0.0);
+        let window_s = match stride_period(&level, theta)? {
+            Some(period) => period,
+            None => stride_period(&level, &ht)?.ok_or_else(|| {
+                crate::error::invalid(
+                    "push.window_s",
+                    "neither θ nor θ_HT walks 20 s on level ground in this model to give a stride; give the window",
+                )
+            })?,
+        };
+        Ok(Push {
+            delta_v_mps,
+            window_s,
+        })
+    }
+
+    /// Checks Δv (finite, at most [`MAX_PUSH_MPS`]) and the window (finite, non-negative);
+    /// errors name them as `names` (Δv's, the window's).
+    pub fn validate(&self, names: [&str; 2]) -> Result<()> {
+        let dv = self.delta_v_mps;
+        crate::error::check_finite(names[0], dv)?;
+        if dv.abs() > MAX_PUSH_MPS {
+            return Err(crate::error::invalid(
+                names[0],
+                format!("must lie in [-{MAX_PUSH_MPS}, {MAX_PUSH_MPS}] m/s, got {dv}"),
+            ));
+        }
+        crate::error::check_non_negative(names[1], self.window_s)
+    }
+
+    /// The control step of trial `index` of a run seeded `seed` at whose start the push
+    /// comes (control steps counted from 0).
+    pub fn control_step(&self, seed: u64, index: u64, control_interval: f64) -> u64 {
+        let mut key = [0u8; 32];
+        key[..8].copy_from_slice(&seed.to_le_bytes());
+        key[8..16].copy_from_slice(&index.to_le_bytes());
+        key[24..].copy_from_slice(b"push-at!");
+        let u: f64 = rand::RngExt::random(&mut ChaCha8Rng::from_seed(key));
+        let at_s = PUSH_EARLIEST_S + u * self.window_s;
+        // The first control instant at or after it (1e-9: a time on an instant stays there).
+        (at_s / control_interval - 1e-9).ceil() as u64
+    }
+
+    /// Pushes `sim` now.
+    pub fn apply(&self, sim: &mut Simulation) {
+        sim.state_mut().x[crate::body::QD + crate::body::HIP_X] += self.delta_v_mps;
+    }
+}
+
+/// The stride period of θ's gait under the policy's mean from the unperturbed start on
+/// `model`'s terrain over 20 s, s; `None` if it falls or makes fewer than 3 strides in the
+/// second half (then a push window needs another source, e.g. θ_HT's 1.126 s).
+pub fn stride_period(model: &ModelParams, theta: &Theta) -> Result<Option<f64>> {
+    let config = crate::run::RunConfig {
+        theta: Theta::new(theta.0[..8].try_into().expect("8 weights"), 0.0),
+        seed: 0,
+        perturb: false,
+        duration_s: 20.0,
+        stop_on_fall: true,
+    };
+    let summary = crate::run::simulate(model, &config)?;
+    Ok(summary.stride_period_s.filter(|_| !summary.fell))
 }
 
 /// The outcome of one trial.
@@ -45,7 +141,21 @@ impl TestTask {
         if self.trials == 0 {
             return Err(crate::error::invalid("trials", "must be at least 1"));
         }
-        check_positive("limit_s", self.limit_s)
+        check_positive("limit_s", self.limit_s)?;
+        if let Some(push) = &self.push {
+            push.validate(["push.delta_v_mps", "push.window_s"])?;
+            let latest = PUSH_EARLIEST_S + push.window_s;
+            if self.limit_s <= latest {
+                return Err(crate::error::invalid(
+                    "limit_s",
+                    format!(
+                        "must exceed the latest push time, {latest} s, got {}",
+                        self.limit_s
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 }
 
@@ -57,7 +167,9 @@ pub fn trial_start(
     index: u64,
     perturb: bool,
 ) -> Result<Simulation> {
-    let mut sim = Simulation::new(model.clone(), seed)?;
+    let mut params = model.clone();
+    params.terrain = model.terrain.for_trial(seed, index)?;
+    let mut sim = Simulation::new(params, seed)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(index);
     sim.reset_with_rng(rng, perturb);
@@ -76,6 +188,8 @@ pub struct Trial {
     control: Control,
     steps_left: u64,
     steps_run: u64,
+    /// The push and the control step it comes at.
+    push: Option<(Push, u64)>,
 }
 
 impl Trial {
@@ -86,6 +200,10 @@ impl Trial {
             control: Control::Stochastic(task.theta),
             steps_left: (task.limit_s / model.timing.control_interval).round() as u64,
             steps_run: 0,
+            push: task.push.map(|p| {
+                let step = p.control_step(task.seed, index.into(), model.timing.control_interval);
+                (p, step)
+            }),
         })
     }
 
@@ -127,11 +245,17 @@ impl Episode for Trial {
         &mut self.sim
     }
     fn next_control(&mut self) -> Option<Control> {
-        (self.steps_left > 0).then(|| {
-            self.steps_left -= 1;
-            self.steps_run += 1;
-            self.control
-        })
+        if self.steps_left == 0 {
+            return None;
+        }
+        if let Some((push, at)) = self.push {
+            if self.steps_run == at {
+                push.apply(&mut self.sim);
+            }
+        }
+        self.steps_left -= 1;
+        self.steps_run += 1;
+        Some(self.control)
     }
     fn record(&mut self, outcome: Result<StepOutcome>) -> Result<()> {
         match StepOutcome::unless_non_finite(outcome)? {

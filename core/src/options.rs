@@ -13,6 +13,10 @@ use serde::{Deserialize, Serialize};
 pub struct ModelOptions {
     /// The tonic drive u0.
     pub u0: f64,
+    /// The terrain, in place of the slope's options (which must then keep their defaults);
+    /// `None`: the slope's. Front-ends read it from text with
+    /// [`crate::terrain::parse_terrain`].
+    pub terrain: Option<Terrain>,
     /// The slope, degrees (positive: up).
     pub slope_deg: f64,
     /// Where a height-profile slope begins, m of x; `None` on an incline, where the robot
@@ -35,6 +39,7 @@ impl Default for ModelOptions {
         let m = ModelParams::default();
         Self {
             u0: m.oscillator.u0,
+            terrain: None,
             slope_deg: 0.0,
             slope_start: Some(DEFAULT_SLOPE_START_X),
             incline: false,
@@ -62,7 +67,29 @@ impl ModelOptions {
             .posture
             .with_leg_offsets(self.leg_offsets, [&legs[0], &legs[1]], &m.body)
             .map_err(|e| e.to_string())?;
+        let slope = Self::default();
+        if let Some(terrain) = &self.terrain {
+            let defaults = self.slope_deg == slope.slope_deg
+                && self.slope_start == slope.slope_start
+                && self.incline == slope.incline
+                && self.angles_from == slope.angles_from;
+            if !defaults {
+                return Err(format!(
+                    "{}: give either it or {}, {}, {} and {}",
+                    name("terrain"),
+                    name("slope_deg"),
+                    name("slope_start"),
+                    name("incline"),
+                    name("angles_from")
+                ));
+            }
+            terrain.validate("terrain").map_err(|e| {
+                e.to_string()
+                    .replace("`terrain", &format!("`{}", name("terrain")))
+            })?;
+        }
         m.terrain = match (self.incline, self.slope_start) {
+            _ if self.terrain.is_some() => self.terrain.clone().expect("checked"),
             (true, None) => Terrain::incline_from(self.slope_deg, self.angles_from),
             (true, Some(_)) => {
                 return Err(format!(
@@ -115,12 +142,13 @@ impl ModelOptions {
                 InclineVertical::SlopeNormal,
             ),
             Terrain::Incline { degrees, vertical } => (*degrees, None, true, *vertical),
-            Terrain::Profile { .. } => return None,
+            Terrain::Profile { .. } | Terrain::Rough(_) => return None,
         };
         // The offsets of m's legs from docs/model.md's, as short as still exact: the
         // calibrated [-0.08, -0.04], not their differences, which differ in the last bit.
         let options = Self {
             u0: m.oscillator.u0,
+            terrain: None,
             slope_deg,
             slope_start,
             incline,

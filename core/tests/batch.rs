@@ -122,6 +122,7 @@ fn a_test_task_in_lanes_equals_its_trials_one_by_one() {
         limit_s: 6.0,
         seed: 11,
         perturb: true,
+        push: None,
     };
     let summary = run_test_task(&model, &task).unwrap();
     let mut total = 0.0;
@@ -147,6 +148,7 @@ fn test_tasks_in_one_batch_each_equal_their_task_alone() {
         limit_s: 4.0,
         seed,
         perturb: true,
+        push: None,
     };
     let tasks = [
         task(ThetaPreset::RlFlat, 5, 3),
@@ -194,4 +196,85 @@ fn walk_jobs_of_different_models_each_run_as_alone() {
     let batched = run_walks(&jobs).unwrap();
     let alone: Vec<_> = jobs.iter().map(|j| j.run().unwrap()).collect();
     assert_eq!(batched, alone);
+}
+
+/// A push changes the hip's forward velocity by Δv and nothing else, at the control step
+/// its draw gives, within [5 s, 5 s + window].
+#[test]
+fn a_push_changes_exactly_the_hips_forward_velocity() {
+    use cpg_biped_core::body::{HIP_X, QD};
+    use cpg_biped_core::evaluate::{Push, PUSH_EARLIEST_S};
+    let model = ModelParams::default();
+    let push = Push {
+        delta_v_mps: 0.8,
+        window_s: 1.1,
+    };
+    let dtc = model.timing.control_interval;
+    let mut steps = Vec::new();
+    for index in 0..40 {
+        let step = push.control_step(7, index, dtc);
+        let at = step as f64 * dtc;
+        assert!(
+            (PUSH_EARLIEST_S..=PUSH_EARLIEST_S + 1.1 + dtc).contains(&at),
+            "{at}"
+        );
+        steps.push(step);
+    }
+    steps.sort_unstable();
+    steps.dedup();
+    assert!(steps.len() > 20, "the push times spread: {steps:?}");
+    let mut sim = Simulation::new(model, 1).unwrap();
+    let before = sim.snapshot();
+    push.apply(&mut sim);
+    let after = sim.snapshot();
+    for j in 0..before.x.len() {
+        let expected = before.x[j] + if j == QD + HIP_X { 0.8 } else { 0.0 };
+        assert_eq!(after.x[j], expected, "state entry {j}");
+    }
+    assert_eq!(after.anchors, before.anchors);
+    assert_eq!(after.steps, before.steps);
+}
+
+/// On rough ground every trial walks its own profile, drawn from the run's seed: the counts
+/// are the same at 1 and 2 threads and differ from another seed's; a pushed test too.
+#[test]
+fn rough_ground_and_pushes_do_not_depend_on_the_thread_count() {
+    use cpg_biped_core::evaluate::Push;
+    use cpg_biped_core::terrain::parse_terrain;
+    let mut model = ModelParams::default();
+    model.terrain = parse_terrain("rough:0.03", |_| unreachable!()).unwrap();
+    let task = |seed| TestTask {
+        theta: ThetaPreset::Ht.theta(0.01),
+        trials: 12,
+        limit_s: 8.0,
+        seed,
+        perturb: true,
+        push: None,
+    };
+    let pushed = TestTask {
+        push: Some(Push {
+            delta_v_mps: -1.0,
+            window_s: 0.5,
+        }),
+        ..task(1)
+    };
+    let level = ModelParams::default();
+    let run = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            (
+                run_test_task(&model, &task(1)).unwrap(),
+                run_test_task(&model, &task(2)).unwrap(),
+                run_test_task(&level, &pushed).unwrap(),
+            )
+        })
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one, two);
+    assert_ne!(one.0.mean_walk_time_s, one.1.mean_walk_time_s);
+    let unpushed = run_test_task(&level, &task(1)).unwrap();
+    assert_ne!(one.2.mean_walk_time_s, unpushed.mean_walk_time_s);
 }

@@ -421,6 +421,7 @@ fn evaluation_does_not_depend_on_the_thread_count() {
         limit_s: 4.0,
         seed: 9,
         perturb: true,
+        push: None,
     };
     let m = ModelParams::default();
     let run = |threads| {
@@ -445,6 +446,7 @@ fn a_test_task_run_trial_by_trial_sums_as_the_whole() {
         limit_s: 4.0,
         seed: 3,
         perturb: true,
+        push: None,
     };
     let m = ModelParams::default();
     let whole = run_test_task(&m, &task).unwrap();

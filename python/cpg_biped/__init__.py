@@ -4,13 +4,15 @@ from the project's Rust core (nothing is re-implemented here).
 - ``Simulation``: the coupled system stepped one control interval (0.01 s) at a time with
   your u; ``reset``, ``step``, ``feedback``, ``snapshot`` and ``restore``.
 - ``evaluate(theta, ...)`` and ``train(learner=..., ...)``: the CLI's test task and learners,
-  which release the GIL while Rust runs.
+  which release the GIL while Rust runs; ``evaluate(..., push=DV)`` pushes each trial.
+- ``robustness(theta, ...)``: ``cpg-biped robustness``'s report (slopes, rough ground, pushes).
 - ``load_theta(name_or_path)``: a shipped walker (``thetas/``) or any θ file.
 - The Gymnasium environment ``CpgBiped-v0`` (``cpg_biped.env``), registered on import.
 
 Model options (every function and the environment take them as keywords, with the CLI's
-names): u0, slope (degrees), slope_start (m), incline, angles_from, leg_offsets (rad),
-fall_height (m), fall_thigh_angle (rad).
+names): u0, terrain ("level", "slope:DEG[:START_M]", "rough:AMP_M[:SPACING_M[:SEED]]" or a
+path to a .csv of x,height), slope (degrees), slope_start (m), incline, angles_from,
+leg_offsets (rad), fall_height (m), fall_thigh_angle (rad).
 """
 
 import json
@@ -25,14 +27,24 @@ OPTIONS = tuple(_core.OPTIONS)
 PRESETS = {name: np.array(weights) for name, weights in _core.presets()}
 SHIPPED_WALKERS = {name: json.loads(text) for name, text in _core.shipped_walkers()}
 
-__all__ = ["Simulation", "evaluate", "train", "load_theta", "policy_mean", "OPTIONS", "PRESETS", "SHIPPED_WALKERS"]
+__all__ = ["Simulation", "evaluate", "robustness", "train", "load_theta", "policy_mean", "OPTIONS", "PRESETS", "SHIPPED_WALKERS"]
 
 
-def evaluate(theta, trials=100, limit=20.0, seed=1, variance=0.01, **options):
+def evaluate(theta, trials=100, limit=20.0, seed=1, variance=0.01, push=None, push_window=None, **options):
     """The test task: ``trials`` walks of θ (8 or 9 numbers; with 8, θ9 = ``variance``) from
-    randomised starts, each until a fall or ``limit`` s. Returns a dict with ``successes``,
-    ``trials`` and ``mean_walk_time_s``, as ``cpg-biped evaluate --json``."""
-    return _core.evaluate(_floats(theta, "theta"), trials, limit, seed, variance, **options)
+    randomised starts, each until a fall or ``limit`` s; with ``push`` (m/s) each is pushed
+    once in [5 s, 5 s + ``push_window``] (default: one stride of θ), as ``evaluate --push``.
+    Returns a dict with ``successes``, ``trials`` and ``mean_walk_time_s``, as ``cpg-biped
+    evaluate --json``."""
+    return _core.evaluate(_floats(theta, "theta"), trials, limit, seed, variance, push, push_window, **options)
+
+
+def robustness(theta, trials=100, limit=20.0, seed=1, variance=0.01, **options):
+    """``cpg-biped robustness``: the test task of θ on the five slopes of the paper's Tables
+    1–2, rough ground of ±1, ±2, ±3 and ±5 cm and pushes of −1.5, −1, −0.6, +1 and +1.5 m/s.
+    Returns one dict per row: ``name``, ``condition``, ``push_window_s`` and ``summary``
+    (``successes``, ``trials``, ``mean_walk_time_s``)."""
+    return json.loads(_core.robustness(_floats(theta, "theta"), trials, limit, seed, variance, **options))
 
 
 def train(learner="cma-es", start=None, episodes=5000, seed=1, variance=0.1, **options):

@@ -3,12 +3,13 @@
 //! raises `ValueError` with a message naming the argument; a panic is caught and raised as
 //! `RuntimeError`, never unwound into Python.
 
-use cpg_biped_core::evaluate::{run_test_task, TestTask};
+use cpg_biped_core::evaluate::{run_test_task, Push, TestTask};
 use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams};
 use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
 use cpg_biped_core::learner::{ActorCritic, CurveRow, Learner, LearnerPreset, RECOMMENDED_LEARNER};
 use cpg_biped_core::options::ModelOptions;
-use cpg_biped_core::terrain::InclineVertical;
+use cpg_biped_core::robustness::robustness_report;
+use cpg_biped_core::terrain::{parse_terrain, InclineVertical};
 use cpg_biped_core::{actor, Control, ModelParams, Theta};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -29,7 +30,7 @@ fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 }
 
 /// The options `Simulation`, `evaluate` and `train` take, with the CLI's names.
-const OPTIONS: [&str; 8] = [
+const OPTIONS: [&str; 9] = [
     "u0",
     "slope",
     "slope_start",
@@ -38,9 +39,12 @@ const OPTIONS: [&str; 8] = [
     "leg_offsets",
     "fall_height",
     "fall_thigh_angle",
+    "terrain",
 ];
 
-/// The model of keyword `options` ([`ModelOptions`], the CLI's `--u0`, `--slope` (degrees),
+/// The model of keyword `options` ([`ModelOptions`], the CLI's `--u0`, `--terrain` (text:
+/// "level", "slope:DEG[:START_M]", "rough:AMP_M[:SPACING_M[:SEED]]" or a path ending in
+/// ".csv"), `--slope` (degrees),
 /// `--slope-start` (m; None on an incline), `--incline`, `--angles-from` ("slope-normal" or
 /// "gravity"), `--leg-offsets` (right, left; rad), `--fall-height` (m), `--fall-thigh-angle`
 /// (rad, or None)); an unknown or ill-typed option is a `ValueError` naming it.
@@ -53,6 +57,12 @@ fn model_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<ModelParams> {
             let bad = |e: PyErr| value_error(format!("{key}: {e}"));
             match key.as_str() {
                 "u0" => o.u0 = value.extract().map_err(bad)?,
+                "terrain" => {
+                    let spec: String = value.extract().map_err(bad)?;
+                    let terrain = parse_terrain(&spec, |path| std::fs::read_to_string(path))
+                        .map_err(|e| value_error(format!("terrain: {e}")))?;
+                    o.terrain = Some(terrain);
+                }
                 "slope" => o.slope_deg = value.extract().map_err(bad)?,
                 "slope_start" => {
                     o.slope_start = value.extract().map_err(bad)?;
@@ -288,9 +298,12 @@ fn policy_mean(theta: Vec<f64>, omega: Vec<f64>) -> PyResult<Vec<f64>> {
 }
 
 /// The paper's test task (`cpg-biped evaluate`): `trials` walks of θ from randomised starts
-/// until a fall or `limit` s; returns {"successes", "trials", "mean_walk_time_s"}.
+/// until a fall or `limit` s, each pushed by `push` m/s (`evaluate --push`) in [5 s, 5 s +
+/// `push_window`] if given (the window defaults to one stride of θ); returns {"successes",
+/// "trials", "mean_walk_time_s"}.
 #[pyfunction]
-#[pyo3(signature = (theta, trials=100, limit=20.0, seed=1, variance=0.01, **options))]
+#[pyo3(signature = (theta, trials=100, limit=20.0, seed=1, variance=0.01, push=None, push_window=None, **options))]
+#[allow(clippy::too_many_arguments)]
 fn evaluate(
     py: Python<'_>,
     theta: Vec<f64>,
@@ -298,23 +311,71 @@ fn evaluate(
     limit: f64,
     seed: u64,
     variance: f64,
+    push: Option<f64>,
+    push_window: Option<f64>,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Py<PyDict>> {
     let model = model_of(options)?;
+    let theta = theta_of(theta, variance, "theta")?;
+    let push = match (push, push_window) {
+        (Some(dv), Some(window_s)) => Some(Push {
+            delta_v_mps: dv,
+            window_s,
+        }),
+        (Some(dv), None) => {
+            let over = || Push::over_a_stride(&model, &theta, dv).map_err(value_error);
+            Some(py.detach(|| guarded(over))?)
+        }
+        (None, Some(_)) => return Err(value_error("push_window: needs push")),
+        (None, None) => None,
+    };
+    if let Some(p) = &push {
+        p.validate(["push", "push_window"]).map_err(value_error)?;
+    }
     let task = TestTask {
-        theta: theta_of(theta, variance, "theta")?,
+        theta,
         trials,
         limit_s: limit,
         seed,
         perturb: true,
+        push,
     };
-    task.validate().map_err(value_error)?;
+    task.validate()
+        .map_err(|e| value_error(e.to_string().replace("`limit_s`", "`limit`")))?;
     let summary = py.detach(|| guarded(|| run_test_task(&model, &task).map_err(value_error)))?;
     let d = PyDict::new(py);
     d.set_item("successes", summary.successes)?;
     d.set_item("trials", summary.trials)?;
     d.set_item("mean_walk_time_s", summary.mean_walk_time_s)?;
     Ok(d.unbind())
+}
+
+/// The robustness report (`cpg-biped robustness --json`'s rows): θ on the five slopes, rough
+/// ground and pushes, `trials` trials of `limit` s each; a list of dicts with "name",
+/// "condition", "push_window_s" and "successes", "trials", "mean_walk_time_s".
+#[pyfunction]
+#[pyo3(signature = (theta, trials=100, limit=20.0, seed=1, variance=0.01, **options))]
+fn robustness(
+    py: Python<'_>,
+    theta: Vec<f64>,
+    trials: u32,
+    limit: f64,
+    seed: u64,
+    variance: f64,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<String> {
+    let model = model_of(options)?;
+    let theta = theta_of(theta, variance, "theta")?;
+    if trials == 0 {
+        return Err(value_error("trials: must be at least 1"));
+    }
+    let rows = py.detach(|| {
+        guarded(|| {
+            robustness_report(&model, &theta, trials, limit, seed)
+                .map_err(|e| value_error(e.to_string().replace("`limit_s`", "`limit`")))
+        })
+    })?;
+    serde_json::to_string(&rows).map_err(value_error)
 }
 
 /// A learner run (`cpg-biped train`): `learner` from θ `start` (8 or 9 numbers) for at most
@@ -415,6 +476,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(policy_mean, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(train, m)?)?;
+    m.add_function(wrap_pyfunction!(robustness, m)?)?;
     m.add_function(wrap_pyfunction!(shipped_walkers, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add("OPTIONS", OPTIONS.to_vec())?;

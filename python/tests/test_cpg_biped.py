@@ -208,3 +208,31 @@ def test_shell_commands_run_as_ray_tasks_in_the_current_directory(tmp_path, monk
     assert shell.main(["true", "--log", "ok.csv"]) == 0
     with pytest.raises(SystemExit):
         shell.parse(["true", "--cpus-per-task", "0"])
+
+
+def test_terrain_and_push_are_the_clis():
+    rough = cpg_biped.evaluate(THETA_HT, trials=6, limit=8.0, terrain="rough:0.03")
+    theirs = cli("evaluate", "--trials", "6", "--limit", "8", "--terrain", "rough:0.03", "--json")
+    assert rough["mean_walk_time_s"] == theirs["mean_walk_time_s"]
+    assert rough["mean_walk_time_s"] < 8.0
+    pushed = cpg_biped.evaluate(THETA_HT, trials=6, limit=8.0, push=-1.0)
+    theirs = cli("evaluate", "--trials", "6", "--limit", "8", "--push", "-1", "--json")
+    assert pushed["mean_walk_time_s"] == theirs["mean_walk_time_s"]
+    env = CpgBipedEnv(terrain="slope:2.9")
+    env.reset(seed=1)
+    with pytest.raises(ValueError, match="terrain: AMP_M: must lie in"):
+        cpg_biped.Simulation(terrain="rough:2")
+    with pytest.raises(ValueError, match="terrain: give either it or slope"):
+        cpg_biped.evaluate(THETA_HT, terrain="level", slope=2.0)
+    with pytest.raises(ValueError, match="`push`: must be finite"):
+        cpg_biped.evaluate(THETA_HT, push=float("nan"))
+    with pytest.raises(ValueError, match="`limit`: must exceed the latest push time"):
+        cpg_biped.evaluate(THETA_HT, push=1.0, limit=5.0)
+
+
+def test_the_robustness_report_has_every_row():
+    rows = cpg_biped.robustness(THETA_HT, trials=2, limit=7.0)
+    assert [r["name"] for r in rows][:2] == ["level", "slope +2.9°"]
+    assert len(rows) == 14 and all(r["summary"]["trials"] == 2 for r in rows)
+    level = cpg_biped.evaluate(THETA_HT, trials=2, limit=7.0)
+    assert rows[0]["summary"]["mean_walk_time_s"] == level["mean_walk_time_s"]

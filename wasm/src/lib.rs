@@ -82,6 +82,7 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
     };
     let options = ModelOptions {
         u0: page.u0,
+        terrain: None,
         slope_deg: page.slope_deg,
         slope_start: page.slope_start,
         incline: page.incline,
@@ -607,6 +608,7 @@ impl TestRun {
             limit_s,
             seed: seed as u64,
             perturb: true,
+            push: None,
         };
         task.validate().map_err(js)?;
         Ok(TestRun {

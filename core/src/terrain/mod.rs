@@ -3,6 +3,15 @@
 //! All heights are in the model frame. On an [`Terrain::Incline`] that frame is turned with
 //! the ground, so the ground is level in it and gravity is tilted instead.
 
+mod rough;
+mod spec;
+
+pub use rough::{
+    RoughGround, RoughSpec, DEFAULT_ROUGH_SEED, DEFAULT_ROUGH_SPACING, MAX_ROUGH_AMPLITUDE,
+    MIN_ROUGH_SPACING, ROUGH_END_X, ROUGH_START_X,
+};
+pub use spec::{parse_terrain, profile_from_csv, TERRAIN_SPEC_FORMS};
+
 use crate::error::{check_finite, invalid, Result};
 use crate::lanes::Real;
 use serde::{Deserialize, Serialize};
@@ -18,6 +27,10 @@ pub enum Terrain {
     Slope { degrees: f64, start_x: f64 },
     /// Piecewise-linear through `points` (x, y), sorted by x; constant beyond both ends.
     Profile { points: Vec<(f64, f64)> },
+    /// Rough ground ([`RoughGround`]): random heights every `spacing` m from x = 0.5 m.
+    /// In a test task or a learner's walk each trial walks its own profile
+    /// ([`RoughGround::for_trial`]).
+    Rough(RoughGround),
     /// The whole world turned by `degrees`, the robot starting on the slope (a reading the
     /// paper leaves open; docs/ablations.md §1.2): y_g = 0 in the model frame, whose x runs up
     /// the slope and y along its normal, and gravity is tilted by `degrees` in that frame
@@ -117,6 +130,7 @@ impl Terrain {
                     * (x - T::splat(*start_x)).max(T::splat(0.0))
             }
             Terrain::Profile { points } => x.map(|x| profile_height(points, x)),
+            Terrain::Rough(rough) => x.map(|x| rough.height(x)),
         }
     }
 
@@ -154,6 +168,37 @@ impl Terrain {
                     }
                 }
                 Ok(())
+            }
+            Terrain::Rough(rough) => rough::check_spec(field, &rough.spec()),
+        }
+    }
+
+    /// This terrain as one trial of a run sees it: rough ground gets the trial's own profile
+    /// ([`RoughGround::for_trial`]); every other terrain is the same for all trials.
+    pub fn for_trial(&self, run_seed: u64, index: u64) -> Result<Terrain> {
+        match self {
+            Terrain::Rough(rough) => Ok(Terrain::Rough(rough.for_trial(run_seed, index)?)),
+            other => Ok(other.clone()),
+        }
+    }
+
+    /// The terrain in words, as [`parse_terrain`] reads it back where it can: `level`,
+    /// `slope:5.7`, `slope:5.7:1.5`, `rough:0.03:0.3:1`, `incline:5.7` or `profile of N points`.
+    pub fn describe(&self) -> String {
+        match self {
+            Terrain::Level => "level".into(),
+            Terrain::Slope { degrees, start_x } if *start_x == DEFAULT_SLOPE_START_X => {
+                format!("slope:{degrees}")
+            }
+            Terrain::Slope { degrees, start_x } => format!("slope:{degrees}:{start_x}"),
+            Terrain::Incline { degrees, vertical } => match vertical {
+                InclineVertical::SlopeNormal => format!("incline:{degrees}"),
+                InclineVertical::Gravity => format!("incline:{degrees} (angles from gravity)"),
+            },
+            Terrain::Profile { points } => format!("profile of {} points", points.len()),
+            Terrain::Rough(r) => {
+                let s = r.spec();
+                format!("rough:{}:{}:{}", s.amplitude, s.spacing, s.seed)
             }
         }
     }
@@ -230,6 +275,27 @@ mod tests {
             Terrain::incline_from(0.0, InclineVertical::Gravity),
             Terrain::Level
         );
+    }
+
+    #[test]
+    fn rough_ground_round_trips_through_json_by_its_spec() {
+        let t = parse_terrain("rough:0.02:0.4:3", |_| unreachable!()).unwrap();
+        let json = serde_json::to_string(&t).unwrap();
+        assert_eq!(
+            json,
+            r#"{"kind":"rough","amplitude":0.02,"spacing":0.4,"seed":3}"#
+        );
+        let back: Terrain = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, t);
+        assert_eq!(back.height(7.3), t.height(7.3));
+        assert_eq!(t.describe(), "rough:0.02:0.4:3");
+        let bad = r#"{"kind":"rough","amplitude":-1,"spacing":0.4,"seed":3}"#;
+        let e = serde_json::from_str::<Terrain>(bad)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("terrain.amplitude"), "{e}");
+        let extra = r#"{"kind":"rough","amplitude":0.01,"spacing":0.4,"seed":3,"x":1}"#;
+        assert!(serde_json::from_str::<Terrain>(extra).is_err());
     }
 
     #[test]
