@@ -11,6 +11,7 @@ use cpg_biped_core::best_window::{lowest_cost_window, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::evaluate::TEST_VARIANCE;
 use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams, Objective, SearchSpace};
 use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
+use cpg_biped_core::learner::training_set::TrainingSet;
 use cpg_biped_core::learner::{
     learner_names, ActorCritic, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerParams,
     LearnerPreset, Phase,
@@ -48,8 +49,14 @@ pub struct TrainArgs {
     /// Output folder for curve.csv, checkpoint.json, curve.svg and best.json.
     #[arg(long, default_value = "runs/train")]
     out: PathBuf,
+    /// With --learner cma-es or nac: learn over a set of terrains and pushes, each walk
+    /// drawing one, the check walking each: comma-separated --terrain values and push:DV
+    /// items (level ground pushed by DV m/s in [5 s, 5 s + one stride of θ_HT]), e.g.
+    /// level,slope:5.7,slope:-5.7,rough:0.03,push:-1,push:1.5 (docs/learners.md).
+    #[arg(long, value_name = "SET", conflicts_with_all = ["terrain", "slope", "slope_start", "incline"])]
+    terrains: Option<String>,
     /// Continue the run saved in this folder (bit-identically); writes there.
-    #[arg(long, conflicts_with_all = ["from", "terrain", "slope", "slope_start", "incline", "angles_from", "u0", "leg_offsets", "dt", "knee_stop", "fall_height", "fall_thigh_angle", "variance"])]
+    #[arg(long, conflicts_with_all = ["from", "terrains", "terrain", "slope", "slope_start", "incline", "angles_from", "u0", "leg_offsets", "dt", "knee_stop", "fall_height", "fall_thigh_angle", "variance"])]
     resume: Option<PathBuf>,
     /// Re-training: forget the critic (r = 0) before the first episode.
     #[arg(long)]
@@ -293,16 +300,36 @@ fn new_learner(args: &TrainArgs) -> Result<Box<dyn Learner>, String> {
     theta
         .validate("--from/--variance")
         .map_err(|e| e.to_string())?;
-    let learner: Box<dyn Learner> = match choice {
-        LearnerChoice::ActorCritic(p) => {
+    let set = match &args.terrains {
+        Some(spec) => Some(
+            TrainingSet::parse(spec, &model, |path| std::fs::read_to_string(path))
+                .map_err(|e| format!("--terrains: {e}"))?,
+        ),
+        None => None,
+    };
+    let with_set = |e: cpg_biped_core::Error| format!("--terrains: {e}");
+    let learner: Box<dyn Learner> = match (choice, set) {
+        (LearnerChoice::ActorCritic(_), Some(_)) => {
+            return Err("--terrains: only --learner cma-es and nac take it".into())
+        }
+        (LearnerChoice::ActorCritic(p), None) => {
             Box::new(ActorCritic::new(model, p, theta, args.seed).map_err(|e| e.to_string())?)
         }
-        LearnerChoice::CmaEs(p) => {
-            Box::new(CmaEs::new(model, p, &theta, args.seed).map_err(|e| e.to_string())?)
+        (LearnerChoice::CmaEs(p), set) => {
+            let learner = CmaEs::new(model, p, &theta, args.seed).map_err(|e| e.to_string())?;
+            match set {
+                Some(set) => Box::new(learner.with_training_set(set).map_err(with_set)?),
+                None => Box::new(learner),
+            }
         }
-        LearnerChoice::Nac(p) => Box::new(
-            NaturalActorCritic::new(model, p, &theta, args.seed).map_err(|e| e.to_string())?,
-        ),
+        (LearnerChoice::Nac(p), set) => {
+            let learner =
+                NaturalActorCritic::new(model, p, &theta, args.seed).map_err(|e| e.to_string())?;
+            match set {
+                Some(set) => Box::new(learner.with_training_set(set).map_err(with_set)?),
+                None => Box::new(learner),
+            }
+        }
     };
     Ok(learner)
 }

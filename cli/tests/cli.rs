@@ -1391,8 +1391,36 @@ fn compare_keeps_a_tested_run_and_refuses_other_trials() {
 fn bad_terrains_and_pushes_name_the_argument() {
     let missing = scratch("terrain-csv").join("none.csv");
     let missing = missing.to_str().unwrap();
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 12] = [
         (&["evaluate", "--terrain", "hills"], "--terrain"),
+        (
+            &[
+                "train",
+                "--episodes",
+                "1",
+                "--learner",
+                "cma-es",
+                "--terrains",
+                "level,hills",
+            ],
+            "--terrains: `hills`: unknown terrain",
+        ),
+        (
+            &[
+                "train",
+                "--episodes",
+                "1",
+                "--learner",
+                "nac",
+                "--terrains",
+                "push:fast",
+            ],
+            "--terrains: `push:fast`: DV",
+        ),
+        (
+            &["train", "--episodes", "1", "--terrains", "level"],
+            "only --learner cma-es and nac",
+        ),
         (&["evaluate", "--terrain", "rough:x"], "AMP_M"),
         (
             &["evaluate", "--terrain", "rough:0.9"],

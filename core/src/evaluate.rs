@@ -104,6 +104,37 @@ impl Push {
     }
 }
 
+/// A push due at a control step of an episode ([`Push::control_step`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ScheduledPush {
+    push: Push,
+    step: u64,
+}
+
+impl ScheduledPush {
+    /// `push` of trial `index` of a run seeded `seed` in `model`.
+    pub(crate) fn of(
+        push: Option<Push>,
+        model: &ModelParams,
+        seed: u64,
+        index: u64,
+    ) -> Option<Self> {
+        push.map(|push| ScheduledPush {
+            push,
+            step: push.control_step(seed, index, model.timing.control_interval),
+        })
+    }
+
+    /// Pushes `sim` if control step `steps_run` (counted from 0) is the push's.
+    pub(crate) fn at(this: &Option<Self>, steps_run: u64, sim: &mut Simulation) {
+        if let Some(s) = this {
+            if s.step == steps_run {
+                s.push.apply(sim);
+            }
+        }
+    }
+}
+
 /// The stride period of θ's gait under the policy's mean from the unperturbed start on
 /// `model`'s terrain over 20 s, s; `None` if it falls or makes fewer than 3 strides in the
 /// second half (then a push window needs another source, e.g. θ_HT's 1.126 s).
@@ -188,8 +219,7 @@ pub struct Trial {
     control: Control,
     steps_left: u64,
     steps_run: u64,
-    /// The push and the control step it comes at.
-    push: Option<(Push, u64)>,
+    push: Option<ScheduledPush>,
 }
 
 impl Trial {
@@ -200,10 +230,7 @@ impl Trial {
             control: Control::Stochastic(task.theta),
             steps_left: (task.limit_s / model.timing.control_interval).round() as u64,
             steps_run: 0,
-            push: task.push.map(|p| {
-                let step = p.control_step(task.seed, index.into(), model.timing.control_interval);
-                (p, step)
-            }),
+            push: ScheduledPush::of(task.push, model, task.seed, index.into()),
         })
     }
 
@@ -248,11 +275,7 @@ impl Episode for Trial {
         if self.steps_left == 0 {
             return None;
         }
-        if let Some((push, at)) = self.push {
-            if self.steps_run == at {
-                push.apply(&mut self.sim);
-            }
-        }
+        ScheduledPush::at(&self.push, self.steps_run, &mut self.sim);
         self.steps_left -= 1;
         self.steps_run += 1;
         Some(self.control)
@@ -405,6 +428,7 @@ pub fn walk(
         index,
         limit_s,
         measure_work,
+        None,
     )?)
 }
 
@@ -413,6 +437,8 @@ pub struct WalkEpisode {
     sim: Simulation,
     control: Control,
     steps_left: u64,
+    steps_run: u64,
+    push: Option<ScheduledPush>,
     measure_work: bool,
     start_x: f64,
     work: f64,
@@ -420,7 +446,8 @@ pub struct WalkEpisode {
 }
 
 impl WalkEpisode {
-    /// The walk of [`walk`] at its start.
+    /// The walk of [`walk`] at its start, pushed once by `push` if given (as a test task's
+    /// trial `index` of `seed`).
     pub fn start(
         model: &ModelParams,
         theta: &Theta,
@@ -428,6 +455,7 @@ impl WalkEpisode {
         index: u64,
         limit_s: f64,
         measure_work: bool,
+        push: Option<Push>,
     ) -> Result<Self> {
         let sim = trial_start(model, seed, index, true)?;
         Ok(Self {
@@ -435,6 +463,8 @@ impl WalkEpisode {
             sim,
             control: Control::Stochastic(*theta),
             steps_left: (limit_s / model.timing.control_interval).round() as u64,
+            steps_run: 0,
+            push: ScheduledPush::of(push, model, seed, index),
             measure_work,
             work: 0.0,
             min_hip: f64::INFINITY,
@@ -451,6 +481,8 @@ impl Episode for WalkEpisode {
         if self.steps_left == 0 {
             return None;
         }
+        ScheduledPush::at(&self.push, self.steps_run, &mut self.sim);
+        self.steps_run += 1;
         self.steps_left -= 1;
         if self.measure_work {
             let o = self.sim.outputs();

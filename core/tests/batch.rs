@@ -95,7 +95,15 @@ fn refilled_lanes_give_the_scalar_results_whatever_the_threads() {
     let thetas = mixed_thetas();
     let start = |i: usize| {
         let theta = thetas[i % 4];
-        WalkEpisode::start(&model, &theta, 3, i as u64 / 4, 4.0, i.is_multiple_of(3))
+        WalkEpisode::start(
+            &model,
+            &theta,
+            3,
+            i as u64 / 4,
+            4.0,
+            i.is_multiple_of(3),
+            None,
+        )
     };
     let scalar: Vec<_> = (0..22)
         .map(|i| run_episode(start(i).unwrap()).unwrap())
@@ -191,6 +199,7 @@ fn walk_jobs_of_different_models_each_run_as_alone() {
             } else {
                 WalkKind::Walk
             },
+            push: None,
         })
         .collect();
     let batched = run_walks(&jobs).unwrap();

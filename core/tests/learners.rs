@@ -325,3 +325,79 @@ fn each_row_names_its_best_walker() {
         assert!(r.best_walk_s > 0.0 && r.best_walk_s <= 1.0);
     }
 }
+
+/// A training set: every walk of a batch walks a condition drawn from the set (CMA-ES's
+/// candidates share walk k's), the same at 1 and 2 threads; the check walks each condition;
+/// a resumed run keeps its set.
+#[test]
+fn a_training_set_draws_the_same_conditions_at_one_and_two_threads() {
+    use cpg_biped_core::learner::training_set::TrainingSet;
+    use cpg_biped_core::Terrain;
+    let set = TrainingSet::parse(
+        "level,slope:-5.7,rough:0.02,push:1",
+        &ModelParams::default(),
+        |_| unreachable!(),
+    )
+    .unwrap();
+    type Make<'a> = Box<dyn Fn() -> Box<dyn BatchLearner> + Sync + 'a>;
+    let learners: [(&str, Make); 2] = [
+        (
+            "cma-es",
+            Box::new(|| Box::new(cma_es(3).with_training_set(set.clone()).unwrap())),
+        ),
+        (
+            "nac",
+            Box::new(|| Box::new(nac(3).with_training_set(set.clone()).unwrap())),
+        ),
+    ];
+    for (name, make) in learners {
+        let run = |threads| {
+            in_pool(threads, || {
+                let mut l = make();
+                let jobs = l.ask_walks().unwrap();
+                let rows = rows(l.as_mut(), 4);
+                (jobs, rows, l.checkpoint_json())
+            })
+        };
+        let (one, two) = (run(1), run(2));
+        assert_eq!(one, two, "{name}");
+        let (jobs, _, checkpoint) = one;
+        let kind = |j: &WalkJob| match (&j.model.terrain, j.push) {
+            (_, Some(_)) => "push",
+            (Terrain::Level, None) => "level",
+            (Terrain::Slope { .. }, None) => "slope",
+            (Terrain::Rough(_), None) => "rough",
+            _ => "other",
+        };
+        let kinds: std::collections::BTreeSet<_> = jobs.iter().map(kind).collect();
+        if name == "cma-es" {
+            // Walk k of every candidate walks the same condition.
+            for pair in jobs.chunks(2).collect::<Vec<_>>().windows(2) {
+                assert_eq!(kind(&pair[0][0]), kind(&pair[1][0]));
+                assert_eq!(kind(&pair[0][1]), kind(&pair[1][1]));
+            }
+        } else {
+            assert_eq!(kinds.len(), 4, "{kinds:?}");
+        }
+        assert!(!kinds.contains("other"));
+        let resumed = cpg_biped_core::learner::from_checkpoint_json(&checkpoint).unwrap();
+        assert_eq!(resumed.checkpoint_json(), checkpoint, "{name}");
+        assert!(checkpoint.contains("\"terrains\""), "{name}");
+    }
+    // A check walks every condition: at least one walk of each.
+    let mut l = cma_es(3).with_training_set(set).unwrap();
+    for _ in 0..40 {
+        let jobs = l.ask_walks().unwrap();
+        let outcomes = run_walks(&jobs).unwrap();
+        if l.tell_walks(&outcomes).unwrap().is_none() {
+            let check = l.ask_walks().unwrap();
+            assert_eq!(check.len(), 4);
+            assert!(check.iter().any(|j| j.push.is_some()));
+            assert!(check
+                .iter()
+                .any(|j| matches!(j.model.terrain, Terrain::Rough(_))));
+            return;
+        }
+    }
+    panic!("no check in 40 generations");
+}

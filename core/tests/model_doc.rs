@@ -33,6 +33,7 @@ fn model_paths() -> BTreeSet<String> {
             points: vec![(0.0, 0.0), (1.0, 0.1)],
         },
         Terrain::incline(5.7),
+        cpg_biped_core::terrain::parse_terrain("rough:0.03", |_| unreachable!()).unwrap(),
     ];
     let mut paths = BTreeSet::new();
     for terrain in terrains {

@@ -8,7 +8,9 @@ use cpg_biped_core::actor::Feedback;
 use cpg_biped_core::actor::Theta;
 use cpg_biped_core::params::FallParams;
 use cpg_biped_core::sim::{Outputs, SimState};
-use cpg_biped_core::terrain::InclineVertical;
+use cpg_biped_core::terrain::{
+    InclineVertical, RoughGround, RoughSpec, DEFAULT_ROUGH_SEED, DEFAULT_ROUGH_SPACING,
+};
 use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation, Terrain};
 use serde::{Deserialize, Serialize};
 
@@ -52,6 +54,25 @@ pub struct Settings {
     /// A fall also: a thigh turned further than this from the vertical, rad; 0 = off.
     #[serde(default)]
     pub fall_thigh_angle: f64,
+    /// Rough ground's amplitude, m; 0: none.
+    #[serde(default)]
+    pub rough_amplitude: f64,
+    /// Rough ground's spacing, m.
+    #[serde(default = "default_rough_spacing")]
+    pub rough_spacing: f64,
+    /// Rough ground's seed.
+    #[serde(default = "default_rough_seed")]
+    pub rough_seed: i32,
+}
+
+/// The default spacing of rough ground, for snapshots saved before it existed.
+fn default_rough_spacing() -> f64 {
+    DEFAULT_ROUGH_SPACING
+}
+
+/// The default seed of rough ground, for snapshots saved before it existed.
+fn default_rough_seed() -> i32 {
+    DEFAULT_ROUGH_SEED as i32
 }
 
 /// docs/model.md §8's fall height, for snapshots saved before `fall_height` existed.
@@ -78,6 +99,9 @@ impl Settings {
             incline_from_gravity: false,
             fall_height: 0.0,
             fall_thigh_angle: 0.0,
+            rough_amplitude: 0.0,
+            rough_spacing: 0.0,
+            rough_seed: 0,
         };
         for v in d.reals.iter().chain(&d.integers).chain(&d.booleans) {
             if v.causality == Causality::Parameter {
@@ -104,6 +128,9 @@ impl Settings {
             Binding::SlopeInclineFromGravity => self.incline_from_gravity = v != 0.0,
             Binding::FallHeight => self.fall_height = v,
             Binding::FallThighAngle => self.fall_thigh_angle = v,
+            Binding::RoughAmplitude => self.rough_amplitude = v,
+            Binding::RoughSpacing => self.rough_spacing = v,
+            Binding::RoughSeed => self.rough_seed = v as i32,
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -126,6 +153,9 @@ impl Settings {
             Binding::SlopeInclineFromGravity => flag(self.incline_from_gravity),
             Binding::FallHeight => self.fall_height,
             Binding::FallThighAngle => self.fall_thigh_angle,
+            Binding::RoughAmplitude => self.rough_amplitude,
+            Binding::RoughSpacing => self.rough_spacing,
+            Binding::RoughSeed => self.rough_seed as f64,
             _ => unreachable!("not a parameter: {b:?}"),
         }
     }
@@ -150,6 +180,28 @@ impl Settings {
         } else {
             Terrain::slope_from(self.slope_deg, self.slope_start)
         };
+        if self.rough_amplitude != 0.0 {
+            if m.terrain != Terrain::Level {
+                return Err(format!(
+                    "rough_amplitude: rough ground needs slope_deg = 0 (and slope_incline off), got slope_deg = {}",
+                    self.slope_deg
+                ));
+            }
+            if self.rough_seed < 0 {
+                return Err(format!("rough_seed: must be >= 0, got {}", self.rough_seed));
+            }
+            let spec = RoughSpec {
+                amplitude: self.rough_amplitude,
+                spacing: self.rough_spacing,
+                seed: self.rough_seed as u64,
+            };
+            let rough = RoughGround::new(spec).map_err(|e| {
+                e.to_string()
+                    .replace("`terrain.amplitude`", "`rough_amplitude`")
+                    .replace("`terrain.spacing`", "`rough_spacing`")
+            })?;
+            m.terrain = Terrain::Rough(rough);
+        }
         m.timing.dt = self.step_size;
         m.fall.min_hip_height = self.fall_height;
         // 0 is off (docs/model.md's fall); fmi2SetReal refuses a negative one (its min), `validate` too.

@@ -5,7 +5,10 @@
 
 use cpg_biped_core::actor::ThetaPreset;
 use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
-use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
+use cpg_biped_core::terrain::{
+    DEFAULT_ROUGH_SEED, DEFAULT_ROUGH_SPACING, DEFAULT_SLOPE_START_X, MAX_ROUGH_AMPLITUDE,
+    MIN_ROUGH_SPACING,
+};
 
 /// FMI base type of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,6 +58,12 @@ pub enum Binding {
     FallHeight,
     /// A fall also: a thigh turned further than this from the vertical, rad; 0 = off.
     FallThighAngle,
+    /// Rough ground's amplitude A, m; 0 = none.
+    RoughAmplitude,
+    /// Rough ground's spacing, m.
+    RoughSpacing,
+    /// Rough ground's seed.
+    RoughSeed,
     /// u_1..u_6.
     Input(usize),
     /// x1, h1, a2..a5 and their rates (docs/model.md §1).
@@ -472,6 +481,40 @@ pub fn variables() -> Vec<Variable> {
         "if above 0, the robot has also fallen once a thigh is turned further than this from the vertical, so that legs windmilling round a held-up hip do not count as walking (the CLI's --fall-thigh-angle; 0 = off, the specified fall; docs/ablations.md §5.13)",
     )
     .min = Some(0.0);
+    let v = b.add(
+        "rough_amplitude",
+        Real,
+        Parameter,
+        Fixed,
+        B::RoughAmplitude,
+        Some(0.0),
+        Some("m"),
+        "if above 0, the ground is rough instead of sloped (the CLI's --terrain rough:A:SPACING:SEED, docs/model.md §3): flat to x = 0.5 m, then heights uniform in ±rough_amplitude every rough_spacing m, linear between; needs slope_deg = 0",
+    );
+    v.min = Some(0.0);
+    v.max = Some(MAX_ROUGH_AMPLITUDE);
+    let v = b.add(
+        "rough_spacing",
+        Real,
+        Parameter,
+        Fixed,
+        B::RoughSpacing,
+        Some(DEFAULT_ROUGH_SPACING),
+        Some("m"),
+        "with rough_amplitude: the distance between two random heights",
+    );
+    v.min = Some(MIN_ROUGH_SPACING);
+    b.add(
+        "rough_seed",
+        Integer,
+        Parameter,
+        Fixed,
+        B::RoughSeed,
+        Some(DEFAULT_ROUGH_SEED as f64),
+        None,
+        "with rough_amplitude: the seed of the rough ground's heights (ChaCha8)",
+    )
+    .min = Some(0.0);
     b.0
 }
 
@@ -596,10 +639,11 @@ mod tests {
         let d = Dispatch::new();
         assert_eq!(d.reals.len() + d.integers.len() + d.booleans.len(), n);
         // 9 θ + u0 + slope + slope start + step_size + 6 inputs + 12 + 8 + 12 + 6 + cost
-        // + 10 joints + 2 leg offsets + fall_height + fall_thigh_angle.
+        // + 10 joints + 2 leg offsets + fall_height + fall_thigh_angle + rough_amplitude and
+        // rough_spacing.
         assert_eq!(
             d.reals.len(),
-            9 + 4 + 6 + 12 + 8 + 12 + 6 + 1 + 10 + 2 + 1 + 1
+            9 + 4 + 6 + 12 + 8 + 12 + 6 + 1 + 10 + 2 + 1 + 1 + 2
         );
         // The leg offsets come last, after the joints, so earlier value references are kept.
         let joint_vr = |name: &str| all.iter().find(|v| v.var.name == name).unwrap().vr;
@@ -607,7 +651,14 @@ mod tests {
         // And fall_height after them.
         assert_eq!(joint_vr("fall_height"), joint_vr("leg_offset_left") + 1);
         assert_eq!(joint_vr("fall_thigh_angle"), joint_vr("fall_height") + 1);
-        assert_eq!(d.integers.len(), 2);
+        // And rough ground's after them (its seed the last Integer).
+        assert_eq!(
+            joint_vr("rough_amplitude"),
+            joint_vr("fall_thigh_angle") + 1
+        );
+        assert_eq!(joint_vr("rough_spacing"), joint_vr("rough_amplitude") + 1);
+        assert_eq!(joint_vr("rough_seed"), joint_vr("knee_stop") + 1);
+        assert_eq!(d.integers.len(), 3);
         assert_eq!(d.booleans.len(), 8);
         // So are slope_incline and slope_incline_from_gravity, after the outputs.
         assert_eq!(joint_vr("slope_incline"), joint_vr("fallen") + 1);

@@ -128,6 +128,24 @@ def test_slope_incline_from_gravity_reads_angles_as_the_cli_does(capfd):
     assert "slope_incline_from_gravity: needs slope_incline" in printed, printed
 
 
+def test_rough_ground_is_the_clis_terrain(capfd):
+    """rough_amplitude, rough_spacing and rough_seed are `--terrain rough:A:SPACING:SEED`:
+    θ_HT falls on ±3 cm at the CLI's time; another seed is another profile; a slope beside
+    rough ground is refused, naming the variable."""
+    fall = cli_fall_time("--terrain", "rough:0.03:0.3:1")
+    r = simulate_fmu(str(FMU), start_values={"rough_amplitude": 0.03}, output=["x1", "fallen"])
+    assert r["fallen"][-1]
+    assert r["time"][-1] == pytest.approx(fall, abs=0.011)
+    other = simulate_fmu(str(FMU), stop_time=r["time"][-1] - 0.5,
+                         start_values={"rough_amplitude": 0.03, "rough_seed": 2}, output=["x1"])
+    assert not np.array_equal(other["x1"], r["x1"][: len(other["x1"])])
+    capfd.readouterr()
+    with pytest.raises(Exception, match="fmi2ExitInitializationMode"):
+        simulate_fmu(str(FMU), stop_time=1.0, start_values={"rough_amplitude": 0.01, "slope_deg": 2.9})
+    printed = capfd.readouterr().out
+    assert "rough_amplitude: rough ground needs slope_deg = 0" in printed, printed
+
+
 def test_fall_height_sets_when_the_robot_has_fallen(capfd):
     """fall_height is the CLI's --fall-height: θ_HT up the 2.9° slope falls at the CLI's time for
     each height, earlier for a higher one; 0 is refused with the variable's name."""

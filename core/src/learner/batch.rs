@@ -9,7 +9,7 @@ use super::{CurveRow, Learner};
 use crate::actor::{score_function, Theta};
 use crate::batch::{run_episode, run_episodes, Episode};
 use crate::error::{invalid, Result};
-use crate::evaluate::{trial_start, Walk, WalkEpisode};
+use crate::evaluate::{trial_start, Push, ScheduledPush, Walk, WalkEpisode};
 use crate::params::ModelParams;
 use crate::sim::{Control, Simulation, StepOutcome};
 use serde::{Deserialize, Serialize};
@@ -38,6 +38,9 @@ pub struct WalkJob {
     pub stream: u64,
     pub limit_s: f64,
     pub kind: WalkKind,
+    /// A push of the walk (a training set's), as a test task's trial `stream` of `seed`.
+    #[serde(default)]
+    pub push: Option<Push>,
 }
 
 /// A natural actor-critic episode: Ψ = Σ_t ψ_t over θ1..θ8 and its return, Σ_t (1 − c_t)
@@ -87,6 +90,7 @@ impl WalkJob {
                 self.stream,
                 self.limit_s,
                 self.kind == WalkKind::WalkWithWork,
+                self.push,
             )?),
             WalkKind::ScoredEpisode => JobEpisode::Scored(ScoredRun::start(self)?),
         })
@@ -111,6 +115,8 @@ impl Episode for JobEpisode {
         match self {
             JobEpisode::Walk(w) => w.next_control(),
             JobEpisode::Scored(e) => (e.steps_left > 0).then(|| {
+                ScheduledPush::at(&e.push, e.steps_run, &mut e.sim);
+                e.steps_run += 1;
                 e.steps_left -= 1;
                 Control::Stochastic(e.theta)
             }),
@@ -135,6 +141,8 @@ struct ScoredRun {
     sim: Simulation,
     theta: Theta,
     steps_left: u64,
+    steps_run: u64,
+    push: Option<ScheduledPush>,
     start_x: f64,
     score_sum: [f64; 8],
     reward: f64,
@@ -148,6 +156,8 @@ impl ScoredRun {
             sim,
             theta: job.theta,
             steps_left: (job.limit_s / job.model.timing.control_interval).round() as u64,
+            steps_run: 0,
+            push: ScheduledPush::of(job.push, &job.model, job.seed, job.stream),
             score_sum: [0.0; 8],
             reward: 0.0,
         })
@@ -274,6 +284,7 @@ pub fn check_jobs(
             stream,
             limit_s,
             kind: WalkKind::Walk,
+            push: None,
         })
         .collect()
 }

@@ -10,6 +10,7 @@
 use super::batch::{
     check_jobs, iterate_batch, walks_of, BatchLearner, InProgress, Told, WalkJob, WalkKind,
 };
+use super::training_set::{passed_check, TrainingSet};
 use super::{
     CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome, CHECK_VARIANCE,
 };
@@ -368,6 +369,9 @@ struct CmaEsCheckpoint {
     model: ModelParams,
     params: CmaEsParams,
     state: CmaEsState,
+    /// The training set, if any (`train --terrains`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    terrains: Option<TrainingSet>,
 }
 
 /// What a generation in progress needs to take its walks' outcomes.
@@ -392,6 +396,8 @@ pub struct CmaEs {
     params: CmaEsParams,
     state: CmaEsState,
     generation: Option<InProgress<CmaEsState, Phase>>,
+    /// Walks draw their terrain or push from this set, if any.
+    terrains: Option<TrainingSet>,
 }
 
 impl CmaEs {
@@ -417,7 +423,22 @@ impl CmaEs {
             model,
             params,
             generation: None,
+            terrains: None,
         })
+    }
+
+    /// Learning over `set`: walk k of every candidate of a generation walks the condition
+    /// drawn for k (the same for all candidates, so that they are ranked on the same
+    /// terrains), and the check walks every condition.
+    pub fn with_training_set(mut self, set: TrainingSet) -> Result<Self> {
+        set.validate("terrains")?;
+        self.terrains = Some(set);
+        Ok(self)
+    }
+
+    /// The training set, if any.
+    pub fn training_set(&self) -> Option<&TrainingSet> {
+        self.terrains.as_ref()
     }
 
     pub fn from_checkpoint_json(text: &str) -> Result<Self> {
@@ -449,6 +470,7 @@ impl CmaEs {
             params: c.params,
             state: c.state,
             generation: None,
+            terrains: c.terrains,
         };
         learner.recommended()?;
         Ok(learner)
@@ -561,8 +583,12 @@ impl Learner for CmaEs {
             Some(g) => (
                 g.clone(),
                 format!(
-                    "CMA-ES mean that walked {} s in {} of {} fresh trials",
-                    self.params.check_s, self.params.check_trials, self.params.check_trials
+                    "CMA-ES mean that {}",
+                    passed_check(
+                        self.terrains.as_ref(),
+                        self.params.check_s,
+                        self.params.check_trials
+                    )
                 ),
             ),
             None => (current, "CMA-ES mean (no check passed yet)".to_string()),
@@ -590,6 +616,7 @@ impl Learner for CmaEs {
             model: self.model.clone(),
             params: self.params,
             state: state.clone(),
+            terrains: self.terrains.clone(),
         })
         .expect("checkpoints serialise")
     }
@@ -622,14 +649,19 @@ impl BatchLearner for CmaEs {
                     }
                 };
             for k in 0..trials {
-                jobs.push(WalkJob {
+                let mut job = WalkJob {
                     model: model.clone(),
                     theta,
                     seed,
                     stream: (c * trials + k) as u64,
                     limit_s: self.params.episode_s,
                     kind,
-                });
+                    push: None,
+                };
+                if let Some(set) = &self.terrains {
+                    set.apply(set.draw(seed, k as u64), &mut job);
+                }
+                jobs.push(job);
             }
         }
         self.generation = Some(InProgress {
@@ -719,7 +751,10 @@ impl CmaEs {
         let mean: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
         let (theta, model) = self.decode(&mean, self.params.check_variance)?;
         let p = &self.params;
-        let jobs = check_jobs(&model, &theta, check_seed, p.check_trials, p.check_s);
+        let mut jobs = check_jobs(&model, &theta, check_seed, p.check_trials, p.check_s);
+        if let Some(set) = &self.terrains {
+            jobs = set.check_jobs(jobs);
+        }
         let row = Box::new(row);
         Ok(Told::More(jobs, Phase::Checking { mean, row }))
     }

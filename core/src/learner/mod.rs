@@ -18,6 +18,7 @@ pub mod actor_critic;
 pub mod batch;
 pub mod cma_es;
 pub mod natural_ac;
+pub mod training_set;
 
 pub use actor_critic::*;
 pub use batch::{iterate_batch, BatchLearner, WalkJob, WalkOutcome};

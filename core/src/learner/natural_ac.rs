@@ -15,6 +15,7 @@
 use super::batch::{
     check_jobs, iterate_batch, walks_of, BatchLearner, InProgress, Told, WalkJob, WalkKind,
 };
+use super::training_set::{passed_check, TrainingSet};
 use super::{
     CheckOutcome, CurveRow, IterationRecord, Learner, Recommendation, WalkOutcome, CHECK_VARIANCE,
 };
@@ -162,6 +163,9 @@ struct NacCheckpoint {
     model: ModelParams,
     params: NacParams,
     state: NacState,
+    /// The training set, if any (`train --terrains`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    terrains: Option<TrainingSet>,
 }
 
 /// What an update in progress needs to take its walks' outcomes.
@@ -180,6 +184,8 @@ pub struct NaturalActorCritic {
     params: NacParams,
     state: NacState,
     update: Option<InProgress<NacState, Phase>>,
+    /// Walks draw their terrain or push from this set, if any.
+    terrains: Option<TrainingSet>,
 }
 
 impl NaturalActorCritic {
@@ -199,7 +205,20 @@ impl NaturalActorCritic {
             model,
             params,
             update: None,
+            terrains: None,
         })
+    }
+
+    /// Learning over `set`: each episode walks a condition drawn from it, the check every one.
+    pub fn with_training_set(mut self, set: TrainingSet) -> Result<Self> {
+        set.validate("terrains")?;
+        self.terrains = Some(set);
+        Ok(self)
+    }
+
+    /// The training set, if any.
+    pub fn training_set(&self) -> Option<&TrainingSet> {
+        self.terrains.as_ref()
     }
 
     pub fn from_checkpoint_json(text: &str) -> Result<Self> {
@@ -220,6 +239,7 @@ impl NaturalActorCritic {
             params: c.params,
             state: c.state,
             update: None,
+            terrains: c.terrains,
         })
     }
 
@@ -290,7 +310,10 @@ impl NaturalActorCritic {
             self.state.theta.0[..8].try_into().expect("eight"),
             p.check_variance,
         );
-        let jobs = check_jobs(&self.model, &theta, check_seed, p.check_trials, p.check_s);
+        let mut jobs = check_jobs(&self.model, &theta, check_seed, p.check_trials, p.check_s);
+        if let Some(set) = &self.terrains {
+            jobs = set.check_jobs(jobs);
+        }
         let row = Box::new(row);
         Ok(Told::More(jobs, Phase::Checking { row }))
     }
@@ -327,7 +350,7 @@ impl BatchLearner for NaturalActorCritic {
         let before = Box::new(self.state.clone());
         let seed: u64 = self.state.rng.next_u64();
         let check_seed: u64 = self.state.rng.next_u64();
-        let jobs: Vec<WalkJob> = (0..self.params.batch as u64)
+        let mut jobs: Vec<WalkJob> = (0..self.params.batch as u64)
             .map(|stream| WalkJob {
                 model: self.model.clone(),
                 theta: self.state.theta,
@@ -335,8 +358,14 @@ impl BatchLearner for NaturalActorCritic {
                 stream,
                 limit_s: self.params.episode_s,
                 kind: WalkKind::ScoredEpisode,
+                push: None,
             })
             .collect();
+        if let Some(set) = &self.terrains {
+            for job in &mut jobs {
+                set.apply(set.draw(seed, job.stream), job);
+            }
+        }
         self.update = Some(InProgress {
             before,
             jobs: jobs.clone(),
@@ -391,8 +420,12 @@ impl Learner for NaturalActorCritic {
             Some(w) => (
                 w,
                 format!(
-                    "θ that walked {} s in {} of {} fresh trials",
-                    self.params.check_s, self.params.check_trials, self.params.check_trials
+                    "θ that {}",
+                    passed_check(
+                        self.terrains.as_ref(),
+                        self.params.check_s,
+                        self.params.check_trials
+                    )
                 ),
             ),
             None => (
@@ -417,6 +450,7 @@ impl Learner for NaturalActorCritic {
             model: self.model.clone(),
             params: self.params,
             state: InProgress::checkpoint_state(&self.update, &self.state).clone(),
+            terrains: self.terrains.clone(),
         })
         .expect("checkpoints serialise")
     }
