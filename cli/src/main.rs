@@ -12,6 +12,7 @@ mod plot;
 mod posture_args;
 mod robustness;
 mod simulate;
+mod stability;
 mod terrain_args;
 mod train;
 
@@ -41,6 +42,9 @@ enum Command {
     /// Test one θ on the paper's five slopes, rough ground of ±1 to ±5 cm and pushes of
     /// −1.5 to +1.5 m/s (docs/robustness.md).
     Robustness(robustness::RobustnessArgs),
+    /// The Floquet multipliers of θ's gait: the stride-to-stride return map on the right
+    /// foot's touch-down, linearised (docs/robustness.md).
+    Stability(stability::StabilityArgs),
     /// Benchmark learners: train each for several seeds, test the runs, write a table and
     /// a figure (docs/learners.md).
     Compare(compare::CompareArgs),
@@ -53,6 +57,7 @@ fn main() -> ExitCode {
         Command::Train(args) => train::run(args),
         Command::Evaluate(args) => evaluate::run(args),
         Command::Robustness(args) => robustness::run(args),
+        Command::Stability(args) => stability::run(args),
         Command::Compare(args) => compare::run(args),
     };
     match result {

@@ -1541,3 +1541,26 @@ fn the_robustness_report_is_evaluate_row_by_row() {
         "{svg:.200}"
     );
 }
+
+/// `stability --json` gives the multipliers as [re, im] pairs, largest first, their largest
+/// modulus and whether two ε agree; a θ that falls is an error naming it.
+#[test]
+fn stability_reports_the_gaits_multipliers() {
+    let v = cpg_biped_json(&["stability", "--theta", "ht", "--json"]);
+    let multipliers = v["multipliers"].as_array().unwrap();
+    assert_eq!(multipliers.len(), 47);
+    let modulus = |m: &serde_json::Value| m[0].as_f64().unwrap().hypot(m[1].as_f64().unwrap());
+    let largest = v["max_abs_multiplier"].as_f64().unwrap();
+    assert_eq!(modulus(&multipliers[0]), largest);
+    assert!(modulus(&multipliers[1]) <= largest);
+    assert_eq!(v["converged"], true);
+    let period = v["stride_period_s"].as_f64().unwrap();
+    assert!((period - 1.126).abs() < 0.01, "{period}");
+    let out = cpg_biped(&["stability", "--theta", "zero"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--theta zero: the walker falls within 20 s"),
+        "{err}"
+    );
+}

@@ -9,7 +9,7 @@
 //! policy), [`cost`], [`dynamics`] (eq. 6 and its RK4 step, generic over [`lanes`]: one
 //! trial, or four in SIMD lanes), [`sim`] (the coupled system, control), [`batch`] (trials in
 //! SIMD lanes), [`gait`] (metrics),
-//! [`run`] (whole runs), [`learner`] (the CPG-actor-critic), [`evaluate`] (test tasks, pushes), [`robustness`] (slopes, rough ground and pushes in one report),
+//! [`run`] (whole runs), [`learner`] (the CPG-actor-critic), [`evaluate`] (test tasks, pushes), [`robustness`] (slopes, rough ground and pushes in one report), [`stability`] (the gait's Floquet multipliers),
 //! [`best_window`] (the best stretch of a learning curve), [`options`] (the model choices
 //! of the page and the Python package). No I/O happens here; everything
 //! builds for wasm32.
@@ -33,6 +33,7 @@ pub mod params;
 pub mod robustness;
 pub mod run;
 pub mod sim;
+pub mod stability;
 pub mod terrain;
 
 pub use actor::{Theta, ThetaPreset};

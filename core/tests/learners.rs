@@ -231,6 +231,42 @@ fn long_checks_count_their_episodes_and_failed_checks_restart_the_search() {
     }
 }
 
+/// A search that stalls, no candidate ever walking all its walks and so no check, starts
+/// again from its first mean after `restart_after_generations_without_check` generations.
+#[test]
+fn a_search_without_checks_restarts_after_its_limit() {
+    let params = CmaEsParams {
+        population: 4,
+        trials: 1,
+        episode_s: 2.0,
+        sigma0: 1e-6,
+        restart_after_generations_without_check: 3,
+        ..CmaEsParams::default()
+    };
+    // θ = 0 with a tiny σ falls within 2 s in every walk.
+    let mut l = CmaEs::new(
+        ModelParams::default(),
+        params,
+        &ThetaPreset::Zero.theta(0.0),
+        4,
+    )
+    .unwrap();
+    for generation in 1..=6 {
+        let CurveRow::Iteration(r) = l.iterate().unwrap() else {
+            panic!("CMA-ES reports iterations")
+        };
+        assert!(r.check.is_none(), "θ ≈ 0 walked 2 s");
+        assert_eq!(
+            l.state().restarts,
+            generation / 3,
+            "generation {generation}"
+        );
+        assert_eq!(l.state().generations_without_check, generation % 3);
+    }
+    assert_eq!(l.state().optimizer.sigma, params.sigma0);
+    assert_eq!(l.state().optimizer.mean.as_slice(), &l.state().start[..]);
+}
+
 /// The page runs a batch learner's walks one job at a time in Web Workers, from the jobs'
 /// JSON: in any order, given back in job order, the run is the same as `iterate`'s on rayon.
 #[test]

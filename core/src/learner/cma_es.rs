@@ -279,6 +279,11 @@ pub struct CmaEsParams {
     /// population): its population has settled on a gait that drifts off its cycle, and
     /// 10 s walks give no pressure away from it. 0: never.
     pub restart_after_failed_checks: u32,
+    /// After this many generations in a row with no check (no candidate walked all its
+    /// walks), the search restarts too: it has stalled short of walking. 30 is Hansen's
+    /// history length for TolFun, 10 + ⌈30·n/λ⌉ with n = 8 and λ = 12; walkers from θ = 0
+    /// get their first check within 5–16 generations. 0: never.
+    pub restart_after_generations_without_check: u32,
 }
 
 impl Default for CmaEsParams {
@@ -296,6 +301,7 @@ impl Default for CmaEsParams {
             objective: Objective::Walk,
             search: SearchSpace::Feedback,
             restart_after_failed_checks: 5,
+            restart_after_generations_without_check: 30,
         }
     }
 }
@@ -359,6 +365,9 @@ pub struct CmaEsState {
     pub failed_checks: u32,
     /// Restarts so far.
     pub restarts: u32,
+    /// Generations since the last check or restart (or the start) with no check.
+    #[serde(default)]
+    pub generations_without_check: u32,
 }
 
 /// A CMA-ES checkpoint: everything to continue the run bit-identically.
@@ -419,6 +428,7 @@ impl CmaEs {
                 passed: None,
                 failed_checks: 0,
                 restarts: 0,
+                generations_without_check: 0,
             },
             model,
             params,
@@ -506,6 +516,7 @@ impl CmaEs {
         o.path_sigma = DVector::zeros(n);
         o.path_c = DVector::zeros(n);
         self.state.failed_checks = 0;
+        self.state.generations_without_check = 0;
         self.state.restarts += 1;
     }
 
@@ -746,8 +757,18 @@ impl CmaEs {
             theta: self.recommended()?.theta,
         };
         if !walked_all[best] {
+            self.state.generations_without_check += 1;
+            let limit = self.params.restart_after_generations_without_check;
+            if limit > 0 && self.state.generations_without_check >= limit {
+                self.restart();
+            }
+            let row = IterationRecord {
+                step_size: self.state.optimizer.sigma, // σ0 after a restart
+                ..row
+            };
             return Ok(Told::Row(Box::new(CurveRow::Iteration(row))));
         }
+        self.state.generations_without_check = 0;
         let mean: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
         let (theta, model) = self.decode(&mean, self.params.check_variance)?;
         let p = &self.params;
