@@ -125,10 +125,18 @@ impl ModelOptions {
     }
 
     /// The choices that make `m`, if there are any: its terrain (level ground as a slope of
-    /// 0° from the default x = 0.5 m; no general profile), u0, fall and a posture with
-    /// docs/model.md's legs turned, every other parameter at its default. `None` otherwise.
+    /// 0° from the default x = 0.5 m; rough ground as `terrain`; no general profile), u0,
+    /// fall and a posture with docs/model.md's legs turned, every other parameter at its
+    /// default. `None` otherwise.
     pub fn of(m: &ModelParams) -> Option<Self> {
+        let rough = matches!(m.terrain, Terrain::Rough(_)).then(|| m.terrain.clone());
         let (slope_deg, slope_start, incline, angles_from) = match &m.terrain {
+            Terrain::Rough(_) => (
+                0.0,
+                Some(DEFAULT_SLOPE_START_X),
+                false,
+                InclineVertical::SlopeNormal,
+            ),
             Terrain::Level => (
                 0.0,
                 Some(DEFAULT_SLOPE_START_X),
@@ -142,13 +150,13 @@ impl ModelOptions {
                 InclineVertical::SlopeNormal,
             ),
             Terrain::Incline { degrees, vertical } => (*degrees, None, true, *vertical),
-            Terrain::Profile { .. } | Terrain::Rough(_) => return None,
+            Terrain::Profile { .. } => return None,
         };
         // The offsets of m's legs from docs/model.md's, as short as still exact: the
         // calibrated [-0.08, -0.04], not their differences, which differ in the last bit.
         let options = Self {
             u0: m.oscillator.u0,
-            terrain: None,
+            terrain: rough,
             slope_deg,
             slope_start,
             incline,

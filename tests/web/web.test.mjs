@@ -42,6 +42,7 @@ async function setUpTest(page, preset, slope = 0) {
   await page.selectOption("#preset", preset);
   await setRange(page, "theta-9", 0.01);
   await page.selectOption("#posture", "taga");
+  await page.selectOption("#ground", "0");
   await page.selectOption("#slope-form", "profile");
   await setNumber(page, "slope-start", 0.5);
   await setRange(page, "slope", slope);
@@ -198,7 +199,7 @@ for (const [engine, launched] of Object.entries(engines)) for (const [scheme, ur
     t.diagnostic(`click latencies ${latencies} ms`);
     await page.waitForFunction(() => Number(document.getElementById("episodes").textContent) >= 50, null, { timeout: 60000 });
     // The learner sets θ and keeps its model while it trains: their controls are off.
-    const learnerControls = ["#theta-1", "#theta-9", "#slope", "#u0", "#preset", "#posture", "#slope-form", "#slope-start", "#fall-height", "#fall-thigh-angle", "#learner", "#load-theta"];
+    const learnerControls = ["#theta-1", "#theta-9", "#slope", "#u0", "#preset", "#posture", "#slope-form", "#ground", "#slope-start", "#fall-height", "#fall-thigh-angle", "#learner", "#load-theta"];
     for (const id of learnerControls) assert.equal(await page.isDisabled(id), true, `${id} is on while training`);
     assert.equal(await page.isDisabled("#test"), false, "the test task runs beside training");
     await page.click("#train-toggle");
@@ -508,6 +509,32 @@ test("http: the slope start moves the slope; the test task matches the CLI's --s
   // Later tests on this origin start from level ground and docs/model.md's slope start.
   await setNumber(page, "slope-start", 0.5);
   await setRange(page, "slope", 0);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// Rough ground replaces the slope: the walker walks it and the canvas draws it, the test
+// task counts what the CLI's --terrain rough:A counts (each trial its own profile), the link
+// carries it, and a θ file from a rough model brings it.
+test("http: rough ground reaches the walker, the drawing and the test task as the CLI's --terrain", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  await setUpTest(page, "ht");
+  await pause(page);
+  const level = await page.locator("#scene").screenshot();
+  await page.selectOption("#ground", "0.03");
+  assert.equal(await page.isDisabled("#slope"), true, "rough ground replaces the slope");
+  assert.equal(await page.isDisabled("#slope-form"), true);
+  await runModelTime(page, 8);
+  assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), true, "θ_HT falls on ±3 cm within 8 s");
+  const rough = await page.locator("#scene").screenshot();
+  assert.notDeepEqual(level, rough, "the rough ground was not drawn");
+  const ours = await pageTestTask(page);
+  assert.equal(ours, cliTestTask("ht", ["--terrain", "rough:0.03"]));
+  await page.click("#share");
+  assert.match(await page.inputValue("#share-url"), /&rough=0.03$/);
+  // Back to the slope for the later tests on this origin.
+  await page.selectOption("#ground", "0");
+  assert.equal(await page.isDisabled("#slope"), false);
   assert.deepEqual(errors, []);
   await page.close();
 });

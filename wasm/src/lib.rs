@@ -12,8 +12,8 @@ use cpg_biped_core::learner::{
 };
 use cpg_biped_core::options::ModelOptions;
 use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
-use cpg_biped_core::terrain::{InclineVertical, DEFAULT_SLOPE_START_X};
-use cpg_biped_core::{Control, ModelParams, Simulation, Theta, ThetaPreset};
+use cpg_biped_core::terrain::{parse_terrain, InclineVertical, DEFAULT_SLOPE_START_X};
+use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 use serde::{Deserialize, Serialize};
 use wasm_bindgen::prelude::*;
 
@@ -41,7 +41,8 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
 /// `--slope-start`), or by tilting gravity if `incline` (`Terrain::Incline`, the CLI's
 /// `--incline`; `slope_start` is then `null`, since the robot starts on the slope), whose
 /// angles are read from `angles_from`: `"slope-normal"` or `"gravity"` (`InclineVertical`,
-/// the CLI's `--angles-from`; `"gravity"` needs `incline`);
+/// the CLI's `--angles-from`; `"gravity"` needs `incline`); `terrain`, if given and not
+/// `null`, is the CLI's `--terrain` text in place of the slope (`"rough:0.03"`);
 /// `leg_offsets` (right, left; rad) turn the legs of the initial posture (`[0, 0]` is
 /// docs/model.md's); a fall is the hip below `fall_height` m above the terrain (the CLI's
 /// `--fall-height`), or, unless `fall_thigh_angle` is `null`, a thigh turned further than it
@@ -62,6 +63,11 @@ struct PageModel {
     /// Required even though it may be `null`, as `slope_start`.
     #[serde(deserialize_with = "Option::deserialize")]
     fall_thigh_angle: Option<f64>,
+    /// The terrain as the CLI's `--terrain` writes it, in place of the slope (which must then
+    /// be 0, from 0.5 m, not an incline); `null` or left out: the slope. The page offers
+    /// rough ground, `"rough:A"`.
+    #[serde(default)]
+    terrain: Option<String>,
 }
 
 /// Model parameters from the page's `model` JSON ([`PageModel`]): defaults with its
@@ -80,9 +86,20 @@ fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
             page.leg_offsets.len()
         ));
     };
+    let terrain = match &page.terrain {
+        Some(spec) => Some(
+            parse_terrain(spec, |_| {
+                Err(std::io::Error::other(
+                    "the page takes no terrain files; use the CLI or Python",
+                ))
+            })
+            .map_err(|e| format!("model.terrain: {e}"))?,
+        ),
+        None => None,
+    };
     let options = ModelOptions {
         u0: page.u0,
-        terrain: None,
+        terrain,
         slope_deg: page.slope_deg,
         slope_start: page.slope_start,
         incline: page.incline,
@@ -111,6 +128,7 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
         leg_offsets: o.leg_offsets.to_vec(),
         fall_height: o.fall_height,
         fall_thigh_angle: o.fall_thigh_angle,
+        terrain: o.terrain.as_ref().map(Terrain::describe),
     };
     serde_json::to_string(&page).ok()
 }

@@ -19,6 +19,8 @@ const SLOPE_FORMS = {
   incline: { incline: true, anglesFrom: "slope-normal" },
   "incline-gravity": { incline: true, anglesFrom: "gravity" },
 };
+// #ground values: rough ground's amplitude A, m (the CLI's --terrain rough:A); 0: the slope.
+const ROUGH_AMPLITUDES = [0, 0.01, 0.02, 0.03, 0.05];
 const ANGLES_FROM = [...new Set(Object.values(SLOPE_FORMS).map((f) => f.anglesFrom))];
 /** The #slope-form value of this slope form and reading of its angles, or undefined. */
 const slopeFormOf = (incline, anglesFrom) =>
@@ -33,7 +35,7 @@ let wasmModule = null; // the compiled wasm, which every worker instantiates
 let walker = null;
 // slopeStart (m of x) and fallHeight (m), set from the core's defaults once the wasm is
 // loaded (restoreSettings); fallThighAngle (rad) is null while off, as in docs/model.md §8.
-let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], fallHeight: null, fallThighAngle: null, preset: "ht", learner: "cma-es" };
+let settings = { theta: [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0], u0: 5.5, slope: 0, slopeStart: null, incline: false, anglesFrom: "slope-normal", posture: "taga", legOffsets: [0, 0], fallHeight: null, fallThighAngle: null, rough: 0, preset: "ht", learner: "cma-es" };
 let playing = false;
 let lastFrame = 0;
 let owed = 0;

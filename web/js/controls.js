@@ -75,6 +75,7 @@ function syncSliders() {
   $("slope-start").value = String(settings.slopeStart);
   $("fall-height").value = String(settings.fallHeight);
   $("fall-thigh-angle").value = settings.fallThighAngle === null ? "" : String(settings.fallThighAngle);
+  $("ground").value = String(settings.rough);
   lockLearnerControls();
   $("learner").value = settings.learner;
 }
@@ -144,7 +145,8 @@ function thetaFromJson(json) {
 function shareLink() {
   const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&slope_start=${settings.slopeStart}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`
     + (settings.posture === "custom" ? `&leg_offsets=${settings.legOffsets.join(",")}` : "") + `&fall_height=${settings.fallHeight}`
-    + (settings.fallThighAngle === null ? "" : `&fall_thigh_angle=${settings.fallThighAngle}`);
+    + (settings.fallThighAngle === null ? "" : `&fall_thigh_angle=${settings.fallThighAngle}`)
+    + (settings.rough > 0 ? `&rough=${settings.rough}` : "");
   history.replaceState(null, "", "#" + hash);
   const field = $("share-url");
   field.hidden = false;
@@ -185,6 +187,13 @@ function wire() {
   $("posture").onchange = () => {
     settings.posture = $("posture").value;
     $("custom-offsets").hidden = settings.posture !== "custom";
+    trainerFresh = true;
+    resetWalker();
+    persist();
+  };
+  $("ground").onchange = () => {
+    settings.rough = Number($("ground").value);
+    lockLearnerControls();
     trainerFresh = true;
     resetWalker();
     persist();
@@ -232,7 +241,7 @@ function wire() {
     resetWalker();
     persist();
   };
-  $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle }, null, 2));
+  $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle, rough: settings.rough }, null, 2));
   $("load-theta").onchange = (ev) => readJsonFile(ev.target, applyThetaFile);
   $("save-checkpoint").onclick = () => {
     if (isBatch(settings.learner) && batch) download("cpg-biped-checkpoint.json", batch.learning.checkpoint());
@@ -326,7 +335,11 @@ function applyThetaFile(json) {
   const offsets = json.posture === "custom" ? json.leg_offsets : settings.legOffsets;
   const offsetsProblem = legOffsetsError(offsets);
   if (offsetsProblem) throw new Error(offsetsProblem);
+  // A file with u0 but no rough was saved before rough ground: the slope.
+  const rough = json.rough ?? (json.u0 === undefined ? settings.rough : 0);
+  if (!ROUGH_AMPLITUDES.includes(rough)) throw new Error(`rough must be one of ${ROUGH_AMPLITUDES.join(", ")} m, got ${JSON.stringify(rough)}`);
   clearError();
+  settings.rough = rough;
   settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice(); settings.fallHeight = fallHeight; settings.fallThighAngle = fallThighAngle;
   if (cliModel !== undefined) showModel(cliModel, "the θ file comes from a model the page has no controls for (its own terrain, posture or parameters): its θ is loaded, and the walker and the test task use the page's settings");
   applyTheta(theta); // syncs the controls, posture and slope form included

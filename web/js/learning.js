@@ -125,7 +125,11 @@ function lockLearnerControls() {
   const ids = ["preset", "posture", "offset-right", "offset-left", "slope-form", "fall-height", "fall-thigh-angle", "learner", "load-theta"];
   for (const id of ids) $(id).disabled = training;
   for (const input of $("sliders").querySelectorAll("input")) input.disabled = training;
-  $("slope-start").disabled = training || settings.incline;
+  $("slope-start").disabled = training || settings.incline || settings.rough > 0;
+  $("ground").disabled = training;
+  // Rough ground replaces the slope.
+  $("slope").disabled = training || settings.rough > 0;
+  $("slope-form").disabled = training || settings.rough > 0;
   $("use-best").disabled = training || !(bestStretch || batch);
   for (const id of ["seed", "workers"]) $(id).disabled = training;
   $("sliders").title = training ? "The learner sets θ while it trains: stop training to change θ or the model" : "";

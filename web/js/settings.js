@@ -11,12 +11,28 @@ function showModel(json, unshown) {
     return;
   }
   const model = JSON.parse(json);
+  const rough = roughOf(model.terrain);
+  if (rough === undefined) {
+    showError(unshown);
+    return;
+  }
+  settings.rough = rough;
   Object.assign(settings, { u0: model.u0, slope: model.slope_deg, incline: model.incline, anglesFrom: model.angles_from, fallHeight: model.fall_height, fallThighAngle: model.fall_thigh_angle });
   // Level ground and the incline have no slope start: the page keeps its own.
   if (model.slope_start !== null && model.slope_deg !== 0) settings.slopeStart = model.slope_start;
   const calibrated = Array.from(wasm_bindgen.calibratedLegOffsets());
   settings.posture = model.leg_offsets.every((v) => v === 0) ? "taga" : model.leg_offsets.every((v, i) => v === calibrated[i]) ? "turned" : "custom";
   if (settings.posture === "custom") settings.legOffsets = model.leg_offsets.slice();
+}
+
+/** The #ground amplitude of a model's `terrain` text (null or absent: 0, the slope), or
+ * undefined if the page has no control for it (another spacing or seed, or amplitude). */
+function roughOf(terrain) {
+  if (terrain === null || terrain === undefined) return 0;
+  const [kind, amplitude, spacing, seed] = String(terrain).split(":");
+  const a = Number(amplitude);
+  if (kind !== "rough" || Number(spacing) !== 0.3 || Number(seed) !== 1 || !ROUGH_AMPLITUDES.includes(a) || a === 0) return undefined;
+  return a;
 }
 
 function persist() {
@@ -28,7 +44,7 @@ function validSettings(s) {
     && Number.isFinite(s.u0) && Number.isFinite(s.slope) && Math.abs(s.slope) <= 6 && Number.isFinite(s.slopeStart)
     && typeof s.incline === "boolean" && anglesFromError(s.incline, s.anglesFrom) === null && POSTURES.includes(s.posture)
     && legOffsetsError(s.legOffsets) === null && fallHeightError(s.fallHeight) === null
-    && fallThighAngleError(s.fallThighAngle) === null;
+    && fallThighAngleError(s.fallThighAngle) === null && ROUGH_AMPLITUDES.includes(s.rough);
 }
 
 /** Why this thigh limit (rad, or null for none) is not valid, or null. */
@@ -69,10 +85,11 @@ function restoreSettings() {
     const legOffsets = hash.has("leg_offsets") ? hash.get("leg_offsets").split(",").map(Number) : [0, 0];
     const fallHeight = hash.has("fall_height") ? Number(hash.get("fall_height")) : defaultFallHeight;
     const fallThighAngle = hash.has("fall_thigh_angle") ? Number(hash.get("fall_thigh_angle")) : null;
-    const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, fallHeight, fallThighAngle, preset: "custom", learner: BATCH_LEARNERS[0] };
+    const rough = Number(hash.get("rough") ?? 0);
+    const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, fallHeight, fallThighAngle, rough, preset: "custom", learner: BATCH_LEARNERS[0] };
     if (s.theta.length === 8) s.theta.push(0);
     if (validSettings(s)) { settings = s; return; }
-    showError("the link's θ, u0, slope, slope_start, incline, angles_from, posture, leg_offsets, fall_height or fall_thigh_angle is not valid; using the defaults");
+    showError("the link's θ, u0, slope, slope_start, incline, angles_from, posture, leg_offsets, fall_height, fall_thigh_angle or rough is not valid; using the defaults");
   }
   try {
     const s = JSON.parse(localStorage.getItem(STORAGE_KEY) || "null");
@@ -83,6 +100,7 @@ function restoreSettings() {
     if (s && s.anglesFrom === undefined) s.anglesFrom = "slope-normal"; // saved before the angles-from choice
     if (s && s.fallHeight === undefined) s.fallHeight = defaultFallHeight; // saved before the fall-height choice
     if (s && s.fallThighAngle === undefined) s.fallThighAngle = null; // saved before the thigh limit
+    if (s && s.rough === undefined) s.rough = 0; // saved before rough ground
     if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
     if (!(settings.learner in LEARNERS) && !BATCH_LEARNERS.includes(settings.learner)) settings.learner = BATCH_LEARNERS[0]; // saved before the learner choice
   } catch (e) { /* ignore a corrupt entry */ }
@@ -96,7 +114,13 @@ function legOffsets() {
   return settings.posture === "custom" ? Float64Array.from(settings.legOffsets) : new Float64Array(2);
 }
 
-/** The model choices for the walker, the learner and the test task (wasm's `model` JSON). */
+/** The model choices for the walker, the learner and the test task (wasm's `model` JSON).
+ * Rough ground (#ground) replaces the slope: each trial of the test task and each learning
+ * walk then draws its own profile, as the CLI's --terrain rough:A does. */
 function modelJson() {
-  return JSON.stringify({ u0: settings.u0, slope_deg: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle });
+  const common = { u0: settings.u0, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle };
+  if (settings.rough > 0) {
+    return JSON.stringify({ ...common, slope_deg: 0, slope_start: wasm_bindgen.defaultSlopeStart(), incline: false, angles_from: "slope-normal", terrain: `rough:${settings.rough}` });
+  }
+  return JSON.stringify({ ...common, slope_deg: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, terrain: null });
 }
