@@ -228,6 +228,17 @@ fn long_checks_count_their_episodes_and_failed_checks_restart_the_search() {
         assert_eq!(l.state().optimizer.sigma, params.sigma0);
         assert_eq!(l.state().optimizer.mean.as_slice(), &l.state().start[..]);
         assert!(!l.finished());
+        // With no check passed, the run recommends its best checked mean, not the restarted
+        // one.
+        let (genome, walked, _) = l.state().best_check.clone().expect("a check failed");
+        let r = l.recommended().unwrap();
+        assert!(
+            r.selected_by.contains("best check so far"),
+            "{}",
+            r.selected_by
+        );
+        assert_eq!(r.theta.0[..8], genome[..8]);
+        assert!(walked < 2);
     }
 }
 

@@ -11,9 +11,9 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 THIS_FILE = "tests/docs/test_references.py"
-DOCS = {name: ROOT / "docs" / f"{name}.md" for name in ("model", "results", "ablations", "learners")}
+DOCS = {name: ROOT / "docs" / f"{name}.md" for name in ("model", "results", "ablations", "learners", "robustness")}
 SECTION = r"(\d+(?:\.\d+)?)"
-CITATION = re.compile(rf"(?:docs/)?(model|results|ablations|learners)\.md §{SECTION}(?:–{SECTION})?")
+CITATION = re.compile(rf"(?:docs/)?(model|results|ablations|learners|robustness)\.md §{SECTION}(?:–{SECTION})?")
 BARE = re.compile(rf"(?<![\w.]\.md )(?<!\.md's )§{SECTION}(?:–{SECTION})?")
 # Words that narrate the order of the work rather than say what is.
 HISTORY = re.compile(

@@ -284,6 +284,10 @@ pub struct CmaEsParams {
     /// history length for TolFun, 10 + ⌈30·n/λ⌉ with n = 8 and λ = 12; walkers from θ = 0
     /// get their first check within 5–16 generations. 0: never.
     pub restart_after_generations_without_check: u32,
+    /// The check also walks this many fresh starts of `episode_s` (on the streams after its
+    /// long walks): the test task draws a new perturbed start for every trial, and a gait
+    /// whose start basin misses some of them falls within seconds. 0: none.
+    pub check_start_walks: u32,
 }
 
 impl Default for CmaEsParams {
@@ -302,6 +306,7 @@ impl Default for CmaEsParams {
             search: SearchSpace::Feedback,
             restart_after_failed_checks: 5,
             restart_after_generations_without_check: 30,
+            check_start_walks: 0,
         }
     }
 }
@@ -359,6 +364,11 @@ pub struct CmaEsState {
     /// The genome of the mean at its last passed check, once one has passed (with
     /// [`Objective::Walk`] the run stops there).
     pub passed: Option<Vec<f64>>,
+    /// The best failed check so far: the mean's genome, its walks that walked, and their mean
+    /// walking time, s (more walks walked is better, then the longer mean walk). Before a
+    /// check passes, this is the mean the run recommends.
+    #[serde(default)]
+    pub best_check: Option<(Vec<f64>, u32, f64)>,
     /// The first mean, where a restart begins again.
     pub start: Vec<f64>,
     /// Checks failed since the last passed one or restart.
@@ -426,6 +436,7 @@ impl CmaEs {
                 episodes: 0,
                 simulated_s: 0.0,
                 passed: None,
+                best_check: None,
                 failed_checks: 0,
                 restarts: 0,
                 generations_without_check: 0,
@@ -470,6 +481,10 @@ impl CmaEs {
                 .passed
                 .as_ref()
                 .is_some_and(|g| g.len() != o.mean.len())
+            || c.state
+                .best_check
+                .as_ref()
+                .is_some_and(|(g, _, _)| g.len() != o.mean.len())
         {
             return Err(Error::InvalidState(
                 "checkpoint state does not match its parameters".into(),
@@ -586,8 +601,8 @@ impl Learner for CmaEs {
         iterate_batch(self)
     }
 
-    /// The mean that passed the check, else the current mean; an error if its CPG genes
-    /// scale a constant out of range.
+    /// The mean that passed the check, else the mean of the best failed check, else the
+    /// current mean; an error if its CPG genes scale a constant out of range.
     fn recommended(&self) -> Result<Recommendation> {
         let current: Vec<f64> = self.state.optimizer.mean.iter().copied().collect();
         let (genome, selected_by) = match &self.state.passed {
@@ -602,7 +617,15 @@ impl Learner for CmaEs {
                     )
                 ),
             ),
-            None => (current, "CMA-ES mean (no check passed yet)".to_string()),
+            None => match &self.state.best_check {
+                Some((g, walked, walk_s)) => (
+                    g.clone(),
+                    format!(
+                        "CMA-ES mean of the best check so far (none passed): {walked} of its walks walked, a mean walk of {walk_s:.1} s"
+                    ),
+                ),
+                None => (current, "CMA-ES mean (no check yet)".to_string()),
+            },
         };
         let (theta, model) = self.decode(&genome, self.params.test_variance)?;
         Ok(Recommendation {
@@ -773,6 +796,11 @@ impl CmaEs {
         let (theta, model) = self.decode(&mean, self.params.check_variance)?;
         let p = &self.params;
         let mut jobs = check_jobs(&model, &theta, check_seed, p.check_trials, p.check_s);
+        let starts = check_jobs(&model, &theta, check_seed, p.check_start_walks, p.episode_s);
+        jobs.extend(starts.into_iter().map(|job| WalkJob {
+            stream: job.stream + u64::from(p.check_trials),
+            ..job
+        }));
         if let Some(set) = &self.terrains {
             jobs = set.check_jobs(jobs);
         }
@@ -795,6 +823,17 @@ impl CmaEs {
             self.state.passed = Some(mean);
             self.state.failed_checks = 0;
         } else {
+            let better = self
+                .state
+                .best_check
+                .as_ref()
+                .is_none_or(|(_, walked, walk_s)| {
+                    (outcome.successes, outcome.mean_walk_s()) > (*walked, *walk_s)
+                });
+            if better {
+                self.state.best_check =
+                    Some((mean.clone(), outcome.successes, outcome.mean_walk_s()));
+            }
             self.state.failed_checks += 1;
             let limit = self.params.restart_after_failed_checks;
             if limit > 0 && self.state.failed_checks >= limit {
