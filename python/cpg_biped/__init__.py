@@ -47,14 +47,16 @@ def robustness(theta, trials=100, limit=20.0, seed=1, variance=0.01, **options):
     return json.loads(_core.robustness(_floats(theta, "theta"), trials, limit, seed, variance, **options))
 
 
-def train(learner="cma-es", start=None, episodes=5000, seed=1, variance=0.1, **options):
+def train(learner="cma-es", start=None, episodes=5000, seed=1, variance=0.1, terrains=None, **options):
     """A learner run, as ``cpg-biped train``: ``learner`` ("cma-es", "nac" or a preset of the
     paper's actor-critic) from θ ``start`` (None: zero feedback) until it has passed its check
     or run ``episodes`` episodes. Returns a dict: ``theta`` (numpy, θ9 the test variance),
     ``selected_by``, ``episodes``, ``simulated_s``, ``finished``, ``curve`` (a list of dicts,
-    the rows of curve.csv) and ``checkpoint`` (JSON text, which ``train --resume`` takes)."""
+    the rows of curve.csv) and ``checkpoint`` (JSON text, which ``train --resume`` takes).
+    ``terrains`` is ``train --terrains``: "level,slope:5.7,rough:0.03,push:-1", ...; each
+    walk draws one, the check walks each (cma-es and nac)."""
     start = None if start is None else _floats(start, "start")
-    out = _core.train(learner, start, episodes, seed, variance, **options)
+    out = _core.train(learner, start, episodes, seed, variance, terrains, **options)
     out["theta"] = np.array(out["theta"])
     return out
 

@@ -6,6 +6,7 @@
 use cpg_biped_core::evaluate::{run_test_task, Push, TestTask};
 use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams};
 use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
+use cpg_biped_core::learner::training_set::TrainingSet;
 use cpg_biped_core::learner::{ActorCritic, CurveRow, Learner, LearnerPreset, RECOMMENDED_LEARNER};
 use cpg_biped_core::options::ModelOptions;
 use cpg_biped_core::robustness::robustness_report;
@@ -383,7 +384,8 @@ fn robustness(
 /// the test variance), "selected_by", "episodes", "simulated_s", "finished", "curve" (one
 /// dict per iteration of a batch learner, or per episode of the paper's), "checkpoint"}.
 #[pyfunction]
-#[pyo3(signature = (learner=RECOMMENDED_LEARNER, start=None, episodes=5000, seed=1, variance=0.1, **options))]
+#[pyo3(signature = (learner=RECOMMENDED_LEARNER, start=None, episodes=5000, seed=1, variance=0.1, terrains=None, **options))]
+#[allow(clippy::too_many_arguments)]
 fn train(
     py: Python<'_>,
     learner: &str,
@@ -391,18 +393,40 @@ fn train(
     episodes: u64,
     seed: u64,
     variance: f64,
+    terrains: Option<String>,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Py<PyDict>> {
     let model = model_of(options)?;
     let start = theta_of(start.unwrap_or_else(|| vec![0.0; 8]), variance, "start")?;
+    let set = match &terrains {
+        Some(spec) => Some(
+            TrainingSet::parse(spec, &model, |path| std::fs::read_to_string(path))
+                .map_err(|e| value_error(format!("terrains: {e}")))?,
+        ),
+        None => None,
+    };
+    let with_set = |e| value_error(format!("terrains: {e}"));
     let mut l: Box<dyn Learner> = match learner {
         cma_es::NAME => {
-            Box::new(CmaEs::new(model, CmaEsParams::default(), &start, seed).map_err(value_error)?)
+            let l = CmaEs::new(model, CmaEsParams::default(), &start, seed).map_err(value_error)?;
+            match set {
+                Some(set) => Box::new(l.with_training_set(set).map_err(with_set)?),
+                None => Box::new(l),
+            }
         }
-        natural_ac::NAME => Box::new(
-            NaturalActorCritic::new(model, NacParams::default(), &start, seed)
-                .map_err(value_error)?,
-        ),
+        natural_ac::NAME => {
+            let l = NaturalActorCritic::new(model, NacParams::default(), &start, seed)
+                .map_err(value_error)?;
+            match set {
+                Some(set) => Box::new(l.with_training_set(set).map_err(with_set)?),
+                None => Box::new(l),
+            }
+        }
+        _ if set.is_some() => {
+            return Err(value_error(
+                "terrains: only the cma-es and nac learners take it",
+            ))
+        }
         name => match name.parse::<LearnerPreset>() {
             Ok(preset) => Box::new(
                 ActorCritic::new(model, preset.params(), start, seed).map_err(value_error)?,

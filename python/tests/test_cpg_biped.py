@@ -230,6 +230,19 @@ def test_terrain_and_push_are_the_clis():
         cpg_biped.evaluate(THETA_HT, push=1.0, limit=5.0)
 
 
+def test_train_over_a_terrain_set_is_the_clis(tmp_path):
+    ours = cpg_biped.train("cma-es", episodes=60, seed=2, terrains="level,slope:-5.7,push:1")
+    subprocess.run([CLI, "train", "--learner", "cma-es", "--from", "zero", "--episodes", "60", "--seed", "2",
+                    "--terrains", "level,slope:-5.7,push:1", "--out", str(tmp_path), "--quiet"], check=True)
+    best = json.loads((tmp_path / "best.json").read_text())
+    assert ours["theta"].tolist() == best["theta"]
+    assert '"terrains"' in ours["checkpoint"]
+    with pytest.raises(ValueError, match="terrains: `hills`: unknown terrain"):
+        cpg_biped.train("cma-es", episodes=1, terrains="level,hills")
+    with pytest.raises(ValueError, match="terrains: only the cma-es and nac learners"):
+        cpg_biped.train("default", episodes=1, terrains="level")
+
+
 def test_the_robustness_report_has_every_row():
     rows = cpg_biped.robustness(THETA_HT, trials=2, limit=7.0)
     assert [r["name"] for r in rows][:2] == ["level", "slope +2.9°"]
