@@ -477,6 +477,10 @@ fn train(
 #[pyfunction]
 fn shipped_walkers() -> Vec<(&'static str, &'static str)> {
     vec![
+        (
+            "cma-es-all-terrain",
+            include_str!("../../thetas/cma-es-all-terrain.json"),
+        ),
         ("cma-es-zero", include_str!("../../thetas/cma-es-zero.json")),
         (
             "cma-es-slope",
