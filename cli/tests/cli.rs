@@ -86,7 +86,13 @@ fn slope_start_moves_where_the_slope_begins() {
     // The summary echoes the terrain; `gait` is the summary without it.
     let gait = |mut v: serde_json::Value| {
         let members = v.as_object_mut().unwrap();
-        for key in ["slope_deg", "slope_start_m", "incline", "angles_from", "terrain"] {
+        for key in [
+            "slope_deg",
+            "slope_start_m",
+            "incline",
+            "angles_from",
+            "terrain",
+        ] {
             assert!(members.remove(key).is_some(), "{key} missing");
         }
         v
