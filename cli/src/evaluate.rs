@@ -2,7 +2,7 @@
 
 use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_checkpoint, read_theta, write_json_atomic};
-use crate::model_args::{check_trained_model, file_model, name_options, ModelArgs};
+use crate::model_args::{check_trained_model, model_for_file, name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
@@ -141,20 +141,9 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
         return run_along(dir, &args);
     }
     let file = read_theta(&args.theta)?;
-    let theta = Theta::new(
-        file.weights,
-        args.variance
-            .or(file.test_variance)
-            .unwrap_or(TEST_VARIANCE),
-    );
-    theta.validate("--variance").map_err(|e| e.to_string())?;
-    let mut m = model(args.terrain.terrain()?, &args)?;
-    let source = format!("--theta {}", args.theta);
-    if args.file_model {
-        m = file_model(&source, file.model.as_ref(), &m)?;
-    } else if let Some(trained) = &file.model {
-        check_trained_model(&source, trained, &m, args.other_model)?;
-    }
+    let theta = file.test_theta(args.variance)?;
+    let m = model(args.terrain.terrain()?, &args)?;
+    let m = model_for_file(&args.theta, &file, m, args.file_model, args.other_model)?;
     let push = match args.push {
         Some(dv) => {
             let push = match args.push_window {

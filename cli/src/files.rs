@@ -66,6 +66,19 @@ pub struct ThetaFile {
     pub model: Option<ModelParams>,
 }
 
+impl ThetaFile {
+    /// θ to test: the file's weights with `variance` (`--variance`) if given, else the
+    /// file's test variance, else the calibrated 0.01; checked, errors naming `--variance`.
+    pub fn test_theta(&self, variance: Option<f64>) -> Result<Theta, String> {
+        let theta = Theta::new(
+            self.weights,
+            variance.or(self.test_variance).unwrap_or(TEST_VARIANCE),
+        );
+        theta.validate("--variance").map_err(|e| e.to_string())?;
+        Ok(theta)
+    }
+}
+
 /// θ from a preset name, eight numbers, or a JSON file: a checkpoint, the page's "Save θ"
 /// file, `{"theta": [..9]}` (with an optional `"model"`, as `train` and `evaluate --along`
 /// write) or a bare array of 8 or 9 numbers. Errors start with `--theta SPEC`.

@@ -140,6 +140,26 @@ pub fn check_trained_model(
     ))
 }
 
+/// The model a command runs a θ file (`--theta SPEC`) in: `here`, the command's own,
+/// checked against the file's ([`check_trained_model`]), or with `--file-model` the file's
+/// ([`file_model`]).
+pub fn model_for_file(
+    spec: &str,
+    file: &crate::files::ThetaFile,
+    here: ModelParams,
+    use_file_model: bool,
+    other_model: bool,
+) -> Result<ModelParams, String> {
+    let source = format!("--theta {spec}");
+    if use_file_model {
+        return file_model(&source, file.model.as_ref(), &here);
+    }
+    if let Some(trained) = &file.model {
+        check_trained_model(&source, trained, &here, other_model)?;
+    }
+    Ok(here)
+}
+
 /// `--file-model`: the θ file's own model (a CPG search's constants included) with this
 /// command's terrain and perturbation; an error if the file has none.
 pub fn file_model(

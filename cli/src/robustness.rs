@@ -3,11 +3,10 @@
 
 use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_theta, write_atomic};
-use crate::model_args::{check_trained_model, file_model, name_options, ModelArgs};
+use crate::model_args::{model_for_file, name_options, ModelArgs};
 use clap::Args;
-use cpg_biped_core::evaluate::TEST_VARIANCE;
 use cpg_biped_core::robustness::{robustness_report, Condition, ReportRow};
-use cpg_biped_core::{ModelParams, Theta};
+use cpg_biped_core::ModelParams;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -49,22 +48,11 @@ pub fn run(args: RobustnessArgs) -> Result<(), String> {
     at_least_one("--trials", args.trials.into())?;
     positive_seconds("--limit", args.limit)?;
     let file = read_theta(&args.theta)?;
-    let theta = Theta::new(
-        file.weights,
-        args.variance
-            .or(file.test_variance)
-            .unwrap_or(TEST_VARIANCE),
-    );
-    theta.validate("--variance").map_err(|e| e.to_string())?;
+    let theta = file.test_theta(args.variance)?;
     let mut m = ModelParams::default();
     args.model.apply(&mut m)?;
     m.validate().map_err(name_options)?;
-    let source = format!("--theta {}", args.theta);
-    if args.file_model {
-        m = file_model(&source, file.model.as_ref(), &m)?;
-    } else if let Some(trained) = &file.model {
-        check_trained_model(&source, trained, &m, args.other_model)?;
-    }
+    let m = model_for_file(&args.theta, &file, m, args.file_model, args.other_model)?;
     let started = std::time::Instant::now();
     let rows = robustness_report(&m, &theta, args.trials, args.limit, args.seed)
         .map_err(|e| e.to_string().replace("`limit_s`", "`--limit`"))?;

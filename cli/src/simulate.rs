@@ -2,7 +2,7 @@
 
 use crate::arg_checks::positive_seconds;
 use crate::files::read_theta;
-use crate::model_args::{check_trained_model, file_model, name_options, ModelArgs};
+use crate::model_args::{model_for_file, name_options, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::run::{simulate_with, RunConfig};
@@ -60,12 +60,13 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     args.model.apply(&mut params)?;
     params.validate().map_err(name_options)?;
     let file = read_theta(&args.theta)?;
-    let source = format!("--theta {}", args.theta);
-    if args.file_model {
-        params = file_model(&source, file.model.as_ref(), &params)?;
-    } else if let Some(trained) = &file.model {
-        check_trained_model(&source, trained, &params, args.other_model)?;
-    }
+    let params = model_for_file(
+        &args.theta,
+        &file,
+        params,
+        args.file_model,
+        args.other_model,
+    )?;
     let theta = Theta::new(file.weights, args.variance);
     theta
         .validate("--variance/--theta")

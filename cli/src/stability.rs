@@ -1,7 +1,7 @@
 //! `cpg-biped stability`: the Floquet multipliers of θ's gait (docs/robustness.md §3).
 
 use crate::files::read_theta;
-use crate::model_args::{check_trained_model, file_model, name_options, ModelArgs};
+use crate::model_args::{model_for_file, name_options, ModelArgs};
 use clap::Args;
 use cpg_biped_core::stability::{gait_multipliers, modulus, STABILITY_EPSILONS};
 use cpg_biped_core::{ModelParams, Theta};
@@ -32,12 +32,7 @@ pub fn run(args: StabilityArgs) -> Result<(), String> {
     let mut m = ModelParams::default();
     args.model.apply(&mut m)?;
     m.validate().map_err(name_options)?;
-    let source = format!("--theta {}", args.theta);
-    if args.file_model {
-        m = file_model(&source, file.model.as_ref(), &m)?;
-    } else if let Some(trained) = &file.model {
-        check_trained_model(&source, trained, &m, args.other_model)?;
-    }
+    let m = model_for_file(&args.theta, &file, m, args.file_model, args.other_model)?;
     let started = std::time::Instant::now();
     let s = gait_multipliers(&m, &theta).map_err(|e| match e {
         cpg_biped_core::Error::InvalidParameter { reason, .. } => {
