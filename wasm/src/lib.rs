@@ -3,7 +3,7 @@
 //! with the core's message; inputs are validated so that nothing panics.
 
 use cpg_biped_core::best_window::{BestWindowTracker, DEFAULT_BEST_WINDOW};
-use cpg_biped_core::evaluate::{TestTally, TestTask, Trial};
+use cpg_biped_core::evaluate::{Push, TestTally, TestTask, Trial};
 use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams};
 use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
 use cpg_biped_core::learner::{
@@ -300,14 +300,15 @@ impl Walker {
     pub fn terrain_height(&self, x: f64) -> f64 {
         self.sim.params().terrain.height(x)
     }
-    /// A horizontal push: adds `dv` m/s to the hip's forward velocity.
+    /// A push now (the core's `Push`, docs/model.md §8): adds `dv` m/s to the hip's forward
+    /// velocity; |dv| at most 10 m/s.
     pub fn push(&mut self, dv: f64) -> Result<(), JsError> {
-        if !dv.is_finite() || dv.abs() > 10.0 {
-            return Err(JsError::new(&format!(
-                "push: |dv| must be a finite number up to 10 m/s, got {dv}"
-            )));
-        }
-        self.sim.state_mut().x[6] += dv;
+        let push = Push {
+            delta_v_mps: dv,
+            window_s: 0.0,
+        };
+        push.validate(["push", "push.window_s"]).map_err(js)?;
+        push.apply(&mut self.sim);
         Ok(())
     }
     /// The whole dynamic state as JSON.

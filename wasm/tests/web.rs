@@ -434,3 +434,15 @@ fn learning_through_walk_jobs_is_the_cores_cma_es() {
     assert!(page.tell_walks("[1]").is_err());
     assert!(run_walk_job("{}").is_err());
 }
+
+/// The page's Push is the core's: the hip's forward velocity changes by Δv, and a bad Δv is
+/// refused by name.
+#[wasm_bindgen_test]
+fn a_push_adds_to_the_hips_forward_velocity() {
+    let mut w = Walker::new(&HT, LEVEL, 1, false).unwrap();
+    let before = w.physical()[6];
+    w.push(0.5).unwrap();
+    assert_eq!(w.physical()[6], before + 0.5);
+    assert!(w.push(f64::NAN).is_err());
+    assert!(w.push(11.0).is_err());
+}
