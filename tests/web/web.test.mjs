@@ -171,6 +171,10 @@ for (const [engine, launched] of Object.entries(engines)) for (const [scheme, ur
 
   test(`${name}: training updates the curves and counter while the UI responds`, async (t) => {
     const { page, errors } = await open(context(), url());
+    // From θ = 0 on level ground, not the settings the last test left: a learner that stops on
+    // its check within the first 100 episodes would turn the controls on again before they are
+    // looked at.
+    await setUpTest(page, "zero");
     const blank = await page.locator("#curve-steps").screenshot();
     await page.click("#train-toggle");
     // Responsive during training: a click is handled within 200 ms, timed in the page from the
