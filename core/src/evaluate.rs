@@ -53,22 +53,27 @@ impl Push {
     /// mean-policy walk ([`stride_period`]) on `model` made level, else θ_HT's there. An error
     /// if neither walks (then give the window).
     pub fn over_a_stride(model: &ModelParams, theta: &Theta, delta_v_mps: f64) -> Result<Push> {
+        Ok(Push {
+            delta_v_mps,
+            window_s: Self::stride_window(model, theta)?,
+        })
+    }
+
+    /// The window of [`Self::over_a_stride`], s: one stride of θ's gait on `model` made level,
+    /// else of θ_HT's; an error if neither walks.
+    pub fn stride_window(model: &ModelParams, theta: &Theta) -> Result<f64> {
         let mut level = model.clone();
         level.terrain = crate::Terrain::Level;
         let ht = ThetaPreset::Ht.theta(0.0);
-        let window_s = match stride_period(&level, theta)? {
-            Some(period) => period,
+        match stride_period(&level, theta)? {
+            Some(period) => Ok(period),
             None => stride_period(&level, &ht)?.ok_or_else(|| {
                 crate::error::invalid(
                     "push.window_s",
                     "neither θ nor θ_HT walks 20 s on level ground in this model to give a stride; give the window",
                 )
-            })?,
-        };
-        Ok(Push {
-            delta_v_mps,
-            window_s,
-        })
+            }),
+        }
     }
 
     /// Checks Δv (finite, at most [`MAX_PUSH_MPS`]) and the window (finite, non-negative);
@@ -88,11 +93,8 @@ impl Push {
     /// The control step of trial `index` of a run seeded `seed` at whose start the push
     /// comes (control steps counted from 0).
     pub fn control_step(&self, seed: u64, index: u64, control_interval: f64) -> u64 {
-        let mut key = [0u8; 32];
-        key[..8].copy_from_slice(&seed.to_le_bytes());
-        key[8..16].copy_from_slice(&index.to_le_bytes());
-        key[24..].copy_from_slice(b"push-at!");
-        let u: f64 = rand::RngExt::random(&mut ChaCha8Rng::from_seed(key));
+        let u: f64 =
+            rand::RngExt::random(&mut crate::keyed::keyed_rng([seed, index, 0], b"push-at!"));
         let at_s = PUSH_EARLIEST_S + u * self.window_s;
         // The first control instant at or after it (1e-9: a time on an instant stays there).
         (at_s / control_interval - 1e-9).ceil() as u64

@@ -25,6 +25,7 @@ pub mod error;
 pub mod evaluate;
 pub mod gait;
 pub mod golden;
+mod keyed;
 pub mod lanes;
 pub mod learner;
 pub mod options;

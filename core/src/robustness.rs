@@ -94,14 +94,17 @@ pub fn robustness_report(
     // Level ground and the pushes share a model: their trials run in one batch.
     let mut level = model.clone();
     level.terrain = Terrain::Level;
+    let window_s = Push::stride_window(&level, theta)?;
     let pushes: Vec<Push> = conditions
         .iter()
         .filter_map(|c| match c {
-            Condition::Push { delta_v_mps } => Some(*delta_v_mps),
+            Condition::Push { delta_v_mps } => Some(Push {
+                delta_v_mps: *delta_v_mps,
+                window_s,
+            }),
             _ => None,
         })
-        .map(|dv| Push::over_a_stride(&level, theta, dv))
-        .collect::<Result<_>>()?;
+        .collect();
     let mut level_tasks = vec![task];
     level_tasks.extend(pushes.iter().map(|p| TestTask {
         push: Some(*p),

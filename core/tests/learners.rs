@@ -430,6 +430,13 @@ fn a_training_set_draws_the_same_conditions_at_one_and_two_threads() {
         let resumed = cpg_biped_core::learner::from_checkpoint_json(&checkpoint).unwrap();
         assert_eq!(resumed.checkpoint_json(), checkpoint, "{name}");
         assert!(checkpoint.contains("\"terrains\""), "{name}");
+        // A checkpoint whose set is broken is refused by name.
+        let mut broken: serde_json::Value = serde_json::from_str(&checkpoint).unwrap();
+        broken["terrains"]["conditions"] = serde_json::json!([]);
+        let e = cpg_biped_core::learner::from_checkpoint_json(&broken.to_string())
+            .err()
+            .expect("an empty set is refused");
+        assert!(e.to_string().contains("checkpoint.terrains"), "{name}: {e}");
     }
     // A check walks every condition: at least one walk of each.
     let mut l = cma_es(3).with_training_set(set).unwrap();

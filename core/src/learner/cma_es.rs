@@ -457,11 +457,6 @@ impl CmaEs {
         Ok(self)
     }
 
-    /// The training set, if any.
-    pub fn training_set(&self) -> Option<&TrainingSet> {
-        self.terrains.as_ref()
-    }
-
     pub fn from_checkpoint_json(text: &str) -> Result<Self> {
         let c: CmaEsCheckpoint = serde_json::from_str(text)
             .map_err(|e| Error::InvalidState(format!("not a CMA-ES checkpoint: {e}")))?;
@@ -473,6 +468,9 @@ impl CmaEs {
         }
         c.model.validate()?;
         c.params.validate()?;
+        if let Some(set) = &c.terrains {
+            set.validate("checkpoint.terrains")?;
+        }
         let o = &c.state.optimizer;
         if o.mean.len() != c.params.dimension()
             || o.covariance.shape() != (o.mean.len(), o.mean.len())

@@ -216,11 +216,6 @@ impl NaturalActorCritic {
         Ok(self)
     }
 
-    /// The training set, if any.
-    pub fn training_set(&self) -> Option<&TrainingSet> {
-        self.terrains.as_ref()
-    }
-
     pub fn from_checkpoint_json(text: &str) -> Result<Self> {
         let c: NacCheckpoint = serde_json::from_str(text).map_err(|e| {
             Error::InvalidState(format!("not a natural actor-critic checkpoint: {e}"))
@@ -233,6 +228,9 @@ impl NaturalActorCritic {
         }
         c.model.validate()?;
         c.params.validate()?;
+        if let Some(set) = &c.terrains {
+            set.validate("checkpoint.terrains")?;
+        }
         c.state.theta.validate("checkpoint.theta")?;
         Ok(Self {
             model: c.model,

@@ -7,8 +7,7 @@ use crate::error::{invalid, Result};
 use crate::evaluate::{stride_period, Push};
 use crate::params::ModelParams;
 use crate::terrain::{parse_terrain, Terrain, TERRAIN_SPEC_FORMS};
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 /// What one walk of a training set walks.
@@ -113,11 +112,8 @@ impl TrainingSet {
     /// The condition of walk `k` of a batch drawn from `seed`: uniform over the set, from
     /// ChaCha8 keyed by (`seed`, `k`), so that it depends on the walk alone.
     pub fn draw(&self, seed: u64, k: u64) -> &TrainingCondition {
-        let mut key = [0u8; 32];
-        key[..8].copy_from_slice(&seed.to_le_bytes());
-        key[8..16].copy_from_slice(&k.to_le_bytes());
-        key[24..].copy_from_slice(b"terrains");
-        let i = ChaCha8Rng::from_seed(key).random_range(0..self.conditions.len());
+        let i = crate::keyed::keyed_rng([seed, k, 0], b"terrains")
+            .random_range(0..self.conditions.len());
         &self.conditions[i]
     }
 

@@ -93,12 +93,8 @@ impl RoughGround {
     /// its seed is drawn from ChaCha8 keyed by (this seed, `run_seed`, `index`), so every
     /// trial of a test walks its own profile and a run's profiles follow from its seed.
     pub fn for_trial(&self, run_seed: u64, index: u64) -> Result<Self> {
-        let mut key = [0u8; 32];
-        key[..8].copy_from_slice(&self.spec.seed.to_le_bytes());
-        key[8..16].copy_from_slice(&run_seed.to_le_bytes());
-        key[16..24].copy_from_slice(&index.to_le_bytes());
-        key[24..].copy_from_slice(b"rough-gd");
-        let seed = ChaCha8Rng::from_seed(key).random::<u64>();
+        let seed =
+            crate::keyed::keyed_rng([self.spec.seed, run_seed, index], b"rough-gd").random::<u64>();
         Self::new(RoughSpec { seed, ..self.spec })
     }
 
