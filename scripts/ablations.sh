@@ -26,7 +26,7 @@ TEST_MODEL=()
 slope() {
   local d="$OUT/slope-$1-seed$2"
   mkdir -p "$d" && echo "{$3}" > "$d/learner.json"
-  $B train --from ht --variance 0.01 --slope 5.7 --episodes 15000 --seed "$2" --out "$d" \
+  $B train --force --from ht --variance 0.01 --slope 5.7 --episodes 15000 --seed "$2" --out "$d" \
     --learner "$d/learner.json" --quiet
   local line="slope $1 seed $2:"
   for s in 0 5.7 -5.7; do
@@ -39,14 +39,14 @@ slope() {
 zero() {
   local d="$OUT/zero-$1"
   mkdir -p "$d" && echo "{$2}" > "$d/learner.json"
-  $B train --from random --episodes "${4:-50000}" --seed "${3:-1}" --out "$d" \
+  $B train --force --from random --episodes "${4:-50000}" --seed "${3:-1}" --out "$d" \
     --learner "$d/learner.json" --quiet
   echo "zero $1: $($B evaluate --theta "$d/checkpoint.json" --limit 1000 --json)" | tee -a "$OUT/summary.txt"
 }
 from19() {
   local d="$OUT/from19-$1-seed$2"
   mkdir -p "$d" && echo "{$3}" > "$d/learner.json"
-  $B train --from "$THETA19" --variance 0.1 --episodes 50000 --seed "$2" --out "$d" \
+  $B train --force --from "$THETA19" --variance 0.1 --episodes 50000 --seed "$2" --out "$d" \
     --learner "$d/learner.json" --quiet
   echo "from19 $1 seed $2: $($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --limit 1000 --json)" \
     | tee -a "$OUT/summary.txt"
@@ -58,7 +58,7 @@ warmup() { echo "\"critic_warmup_episodes\":${WARMUP:-1000},\"actor_rate\":3e-5"
 chain() {
   local d="$OUT/chain-$1-seed$2"
   mkdir -p "$d" && echo "{$3,$F01,$(warmup)}" > "$d/learner.json"
-  $B train --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
+  $B train --force --from "$OUT/zero-fixed01-b3e-5-200k-seed2/checkpoint.json" --variance 0.1 \
     --episodes 50000 --seed "$2" --out "$d" --learner "$d/learner.json" --quiet
   echo "chain $1 seed $2: $($B evaluate --theta "$d/checkpoint.json" --variance 0.01 --limit 1000 --json)" \
     | tee -a "$OUT/summary.txt"
@@ -78,7 +78,7 @@ walk1000() {
 retrain() {
   local d="$OUT/retrain-$1"
   mkdir -p "$d" && echo "{${CRITIC:-$LSTD},$F01,$(warmup)}" > "$d/learner.json"
-  $B train --from "$2" --variance 0.1 --episodes "$3" --seed "${4:-1}" --out "$d" \
+  $B train --force --from "$2" --variance 0.1 --episodes "$3" --seed "${4:-1}" --out "$d" \
     --learner "$d/learner.json" --quiet
   walk1000 "retrain $1" "$d"
 }
@@ -94,7 +94,7 @@ terrains() {
 fromht() {
   local d="$OUT/fromht-$1-seed$2"
   mkdir -p "$d" && echo "{${CRITIC:-$LSTD},$F01,$(warmup)}" > "$d/learner.json"
-  $B train --from ht --variance 0.1 --slope "$3" --episodes "$4" --seed "$2" --out "$d" \
+  $B train --force --from ht --variance 0.1 --slope "$3" --episodes "$4" --seed "$2" --out "$d" \
     --learner "$d/learner.json" --quiet "${@:5}"
   for f in checkpoint best; do terrains "fromht $1 seed $2 $f" "$d/$f.json" "${@:5}"; done
 }
@@ -135,7 +135,7 @@ finals() { along "$1" finals --finalists 5 --final-limit 1000 --final-seed 12; }
 # slow-td-retrain: slow-td with a 4,000-episode warm-up; in the model of $TEST_MODEL, as FROM's
 # run), the 1000 s tests of DIR's last θ and best window, and the pick by walking with its test.
 slow_retrain() {
-  $B train --from "$1" --variance 0.1 --episodes 50000 --seed 1 --out "$2" \
+  $B train --force --from "$1" --variance 0.1 --episodes 50000 --seed 1 --out "$2" \
     --learner slow-td-retrain --quiet "${TEST_MODEL[@]}"
   walk1000 "slow-td retrain $2" "$2"
   along "$2"
@@ -144,7 +144,7 @@ slow_retrain() {
 # $LEARNER); every test terrain.
 slowtd() {
   local d="$OUT/slowtd-$1-seed$2"
-  $B train --from ht --variance 0.1 --slope "$3" --episodes "$4" --seed "$2" --out "$d" \
+  $B train --force --from ht --variance 0.1 --slope "$3" --episodes "$4" --seed "$2" --out "$d" \
     --learner "${LEARNER:-slow-td}" --quiet "${@:5}"
   for f in checkpoint best; do terrains "slowtd $1 seed $2 $f" "$d/$f.json" "${@:5}"; done
 }
@@ -368,7 +368,7 @@ critics() {
   # §5.2: the gradient check at θ_HT on the slope, with a critic trained at fixed θ.
   d="$OUT/critic-ht-slope"
   mkdir -p "$d" && echo "{$FIX,\"actor_rate\":0.0}" > "$d/learner.json"
-  $B train --from ht --variance 0.01 --slope 5.7 --episodes 6000 --seed 1 --out "$d" \
+  $B train --force --from ht --variance 0.01 --slope 5.7 --episodes 6000 --seed 1 --out "$d" \
     --learner "$d/learner.json" --quiet
   cargo run --release -q -p cpg-biped-core --example gradient_check -- \
     5.7 2000 0.05 1.5 1 1.5 1.5 3 1.5 3 1.5 0.01 "$d/checkpoint.json" | tee "$OUT/gradient-check.txt"
@@ -387,7 +387,7 @@ critics() {
       d="$OUT/critic-${setting%%:*}-seed$seed"
       mkdir -p "$d"
       echo "{$FIX,\"actor_rate\":0.0,\"critic_warmup_episodes\":1000000${setting#*:}}" > "$d/learner.json"
-      $B train --from ht --variance 0.01 --slope 5.7 --episodes 3000 --seed $seed --out "$d" \
+      $B train --force --from ht --variance 0.01 --slope 5.7 --episodes 3000 --seed $seed --out "$d" \
         --learner "$d/learner.json" --quiet
       CRIT+=("$d/checkpoint.json")
     done
@@ -491,7 +491,7 @@ critics() {
   # The one-stage runs are then re-trained (Fig. 8) and picked by walking.
   for seed in 1 2 3 4 5 6 7 8 9 10; do
     d="$OUT/slow-td-one-stage-seed$seed"
-    $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet
+    $B train --force --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet
     walk1000 "slow-td one stage seed $seed" "$d"
     slow_retrain "$d/checkpoint.json" "$d-retrain"
   done
@@ -505,7 +505,7 @@ critics() {
     beta=${run%:*} seed=${run#*:}
     d="$OUT/slow-td-beta$beta-seed$seed"
     echo "{${SLOW_TD/3e-5/$beta},\"critic_warmup_episodes\":1000}" > "$OUT/slow-td-beta$beta.json"
-    $B train --from random --episodes 100000 --seed "$seed" --out "$d" --learner "$OUT/slow-td-beta$beta.json" --quiet
+    $B train --force --from random --episodes 100000 --seed "$seed" --out "$d" --learner "$OUT/slow-td-beta$beta.json" --quiet
     walk1000 "slow-td beta $beta seed $seed" "$d"
     along "$d"
   done
@@ -516,7 +516,7 @@ critics() {
   # to the checkpoint's model: a resumed run keeps its model).
   TEST_MODEL=(--fall-thigh-angle 1.5707963267948966)
   d="$OUT/slow-td-beta1e-4-thigh-limit-seed1"
-  $B train --from random --episodes 100000 --seed 1 --out "$d" --learner "$OUT/slow-td-beta1e-4.json" \
+  $B train --force --from random --episodes 100000 --seed 1 --out "$d" --learner "$OUT/slow-td-beta1e-4.json" \
     --quiet "${TEST_MODEL[@]}"
   walk1000 "slow-td beta 1e-4 thigh limit seed 1" "$d"
   along "$d"
@@ -547,7 +547,7 @@ critics() {
   TEST_MODEL=(--fall-thigh-angle 1.5707963267948966)
   for seed in 5 7 1 2 3; do
     d="$OUT/slow-td-one-stage-thigh-limit-seed$seed"
-    $B train --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet \
+    $B train --force --from random --episodes 250000 --seed "$seed" --out "$d" --learner slow-td --quiet \
       "${TEST_MODEL[@]}"
     walk1000 "slow-td one stage thigh limit seed $seed" "$d"
     slow_retrain "$d/best.json" "$d-retrain-best"
@@ -609,7 +609,7 @@ slopes() {
   done
   for learner in default averaged-td; do
     d="$OUT/fromht-incline-turned-$learner-seed1"
-    $B train --from ht --variance 0.1 --incline --slope 5.7 --episodes 15000 --seed 1 --out "$d" \
+    $B train --force --from ht --variance 0.1 --incline --slope 5.7 --episodes 15000 --seed 1 --out "$d" \
       --learner "$learner" --quiet "$TURNED"
     for f in checkpoint best; do terrains "fromht incline turned $learner seed 1 $f" "$d/$f.json" "$TURNED" --incline; done
   done
@@ -617,12 +617,12 @@ slopes() {
   # at 0.1 with the warm-up.
   for seed in 1 2 3; do
     d="$OUT/fromht-slope-turned-td-default-seed$seed"
-    $B train --from ht --variance 0.01 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
+    $B train --force --from ht --variance 0.01 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
       --quiet "$TURNED"
     for f in checkpoint best; do terrains "fromht slope turned td default seed $seed $f" "$d/$f.json" "$TURNED"; done
     d="$OUT/fromht-slope-turned-td-seed$seed"
     mkdir -p "$d" && echo "{$F01,$(warmup)}" > "$d/learner.json"
-    $B train --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
+    $B train --force --from ht --variance 0.1 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
       --learner "$d/learner.json" --quiet "$TURNED"
     for f in checkpoint best; do terrains "fromht slope turned td seed $seed $f" "$d/$f.json" "$TURNED"; done
   done

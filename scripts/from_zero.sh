@@ -49,16 +49,16 @@ test_task() {
   done
 }
 if [ ! -f "$out/stage1/checkpoint.json" ]; then
-  $B train --from random --episodes "$episodes1" --seed 2 --out "$out/stage1" --learner "$out/stage1.json"
+  $B train --force --from random --episodes "$episodes1" --seed 2 --out "$out/stage1" --learner "$out/stage1.json"
 fi
 suffix=$([ "$critic" = lstd ] || echo "-$critic")
 stage2="$out/stage2$suffix-seed$seed"
-$B train --from "$out/stage1/checkpoint.json" --variance 0.1 --episodes "$episodes2" --seed "$seed" \
+$B train --force --from "$out/stage1/checkpoint.json" --variance 0.1 --episodes "$episodes2" --seed "$seed" \
   --out "$stage2" --learner "$out/stage2-$critic.json"
 test_task "$stage2"
 if [ "$retrain" -gt 0 ]; then
   stage3="$stage2-retrain-seed$retrain_seed"
-  $B train --from "$stage2/checkpoint.json" --variance 0.1 --episodes "$retrain" --seed "$retrain_seed" \
+  $B train --force --from "$stage2/checkpoint.json" --variance 0.1 --episodes "$retrain" --seed "$retrain_seed" \
     --out "$stage3" --learner "$retrain_learner"
   test_task "$stage3"
 fi

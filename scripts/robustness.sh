@@ -39,7 +39,7 @@ for seed in $seeds; do
                 zero) args=(--episodes 5000) ;;
                 all-terrain) args=(--episodes 3000 --terrains "$SET") ;;
             esac
-            "$cpg" train --learner cma-es --from zero --seed "$seed" "${args[@]}" --out "$dir" --quiet > /dev/null
+            "$cpg" train --force --learner cma-es --from zero --seed "$seed" "${args[@]}" --out "$dir" --quiet > /dev/null
         fi
         report "$task-seed-$seed" "$dir/best.json"
     done

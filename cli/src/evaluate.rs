@@ -2,14 +2,15 @@
 
 use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_checkpoint, read_theta, write_json_atomic};
-use crate::model_args::{check_trained_model, model_for_file, name_options, ModelArgs};
+use crate::model_args::{check_trained_model, model_for_file, model_of, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use crate::train::load_curve;
 use clap::Args;
 use cpg_biped_core::evaluate::{
     paper_table, run_test_task, run_test_tasks, Push, TestTask, CELL_TOLERANCE, TEST_VARIANCE,
 };
-use cpg_biped_core::{ModelParams, Terrain, Theta};
+use cpg_biped_core::options::ModelOptions;
+use cpg_biped_core::{ModelParams, Theta};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -102,21 +103,24 @@ pub struct EvaluateArgs {
     json: bool,
 }
 
-/// The model of `args` on `terrain`.
-fn model(terrain: Terrain, args: &EvaluateArgs) -> Result<ModelParams, String> {
-    let mut m = ModelParams::default();
-    m.terrain = terrain;
-    args.model.apply(&mut m)?;
+/// The model of `args` with the terrain options `options` (`args`' own, or a table row's).
+fn model(options: &ModelOptions, args: &EvaluateArgs) -> Result<ModelParams, String> {
+    let mut m = model_of(options)?;
     if let Some(p) = args.perturbation {
         m.posture.perturbation = p;
+        m.validate().map_err(|e| match e {
+            cpg_biped_core::Error::InvalidParameter { reason, .. } => {
+                format!("`--perturbation`: {reason}")
+            }
+            other => other.to_string(),
+        })?;
     }
-    m.validate().map_err(|e| {
-        name_options(e).replace(
-            "posture.perturbation",
-            "--perturbation (posture.perturbation)",
-        )
-    })?;
     Ok(m)
+}
+
+/// The model options of `args`.
+fn options(args: &EvaluateArgs) -> ModelOptions {
+    args.model.options(Some(&args.terrain))
 }
 
 /// The test task of `theta` with the trials, limit and seed of `args`.
@@ -141,8 +145,10 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
         return run_along(dir, &args);
     }
     let file = read_theta(&args.theta)?;
-    let theta = file.test_theta(args.variance)?;
-    let m = model(args.terrain.terrain()?, &args)?;
+    let theta = file
+        .test_theta(args.variance, "--variance")
+        .map_err(|e| e.to_string())?;
+    let m = model(&options(&args), &args)?;
     let m = model_for_file(&args.theta, &file, m, args.file_model, args.other_model)?;
     let push = match args.push {
         Some(dv) => {
@@ -183,7 +189,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             "wall_time_s": secs,
         });
         args.model.add_to_json(&mut v);
-        args.terrain.add_to_json(&mut v);
+        args.terrain.add_to_json(&m.terrain, &mut v);
         outln!("{v}");
     } else {
         let pushed = match push {
@@ -201,7 +207,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
             args.limit,
             s.mean_walk_time_s,
             theta.variance(),
-            args.terrain.slope_label(),
+            args.terrain.slope_label(&m.terrain),
             s.trials as f64 / secs
         );
     }
@@ -215,11 +221,8 @@ fn run_table(n: u8, args: &EvaluateArgs) -> Result<(), String> {
     let ours = table.successes_by_row(|slope, presets| {
         // The row's two θ share its model, so their trials run in one batch.
         let tasks = presets.map(|preset| test_task(preset.theta(variance), args));
-        let summaries = run_test_tasks(
-            &model(args.terrain.terrain_with_slope(slope)?, args)?,
-            &tasks,
-        )
-        .map_err(|e| e.to_string())?;
+        let summaries = run_test_tasks(&model(&options(args).with_slope(slope), args)?, &tasks)
+            .map_err(|e| e.to_string())?;
         Ok::<_, String>([summaries[0].successes, summaries[1].successes])
     })?;
     let secs = started.elapsed().as_secs_f64();
@@ -323,7 +326,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
     Theta::new([0.0; 8], variance)
         .validate("--variance")
         .map_err(|e| e.to_string())?;
-    let m = model(args.terrain.terrain()?, args)?;
+    let m = model(&options(args), args)?;
     let checkpoint_path = dir.join("checkpoint.json");
     if checkpoint_path.is_file() {
         let trained = read_checkpoint(&checkpoint_path)
@@ -430,7 +433,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         "model": m,
     });
     args.model.add_to_json(&mut tested);
-    args.terrain.add_to_json(&mut tested);
+    args.terrain.add_to_json(&m.terrain, &mut tested);
     let tested_path = dir.join("tested.json");
     write_json_atomic(&tested_path, &tested)?;
     let secs = started.elapsed().as_secs_f64();

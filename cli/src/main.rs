@@ -9,7 +9,6 @@ mod evaluate;
 mod files;
 mod model_args;
 mod plot;
-mod posture_args;
 mod robustness;
 mod simulate;
 mod stability;

@@ -1,9 +1,14 @@
-//! The model options besides the terrain, shared by `simulate`, `train` and `evaluate`:
-//! `--u0`, `--leg-offsets`, `--dt`, `--knee-stop`, `--fall-height` and `--fall-thigh-angle`.
+//! The model options besides the terrain, shared by `simulate`, `train`, `evaluate`,
+//! `robustness` and `stability`: `--u0`, `--leg-offsets`, `--dt`, `--knee-stop`,
+//! `--fall-height` and `--fall-thigh-angle`. They fill the core's [`ModelOptions`], which
+//! makes and checks the model; errors name the flag ([`Naming::Cli`]).
 
-use crate::posture_args::{offset_legs, parse_leg_offsets};
+use crate::terrain_args::TerrainArgs;
 use clap::Args;
-use cpg_biped_core::params::{FallParams, OscillatorParams, PassiveParams, TimingParams};
+use cpg_biped_core::options::{ModelOptions, Naming};
+use cpg_biped_core::params::{
+    check_leg_offset, FallParams, OscillatorParams, PassiveParams, TimingParams,
+};
 use cpg_biped_core::{KneeStop, ModelParams};
 
 /// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S --fall-height H [--fall-thigh-angle A]`.
@@ -35,19 +40,27 @@ pub struct ModelArgs {
 }
 
 impl ModelArgs {
-    /// Sets `model`'s u0, RK4 step, knee stop and fall height, and turns its legs; errors name
-    /// the option. `ModelParams::validate` then checks the step and the fall height, and
-    /// [`name_options`] names their options in its error.
-    pub fn apply(&self, model: &mut ModelParams) -> Result<(), String> {
-        if !self.u0.is_finite() {
-            return Err(format!("--u0: must be finite, got {}", self.u0));
+    /// These options, and `terrain`'s if given (else level ground), as the core's.
+    pub fn options(&self, terrain: Option<&TerrainArgs>) -> ModelOptions {
+        let mut o = ModelOptions {
+            u0: self.u0,
+            leg_offsets: self.leg_offsets.unwrap_or_default(),
+            dt: self.dt,
+            knee_stop: self.knee_stop,
+            fall_height: self.fall_height,
+            fall_thigh_angle: self.fall_thigh_angle,
+            ..ModelOptions::default()
+        };
+        if let Some(terrain) = terrain {
+            terrain.set(&mut o);
         }
-        model.oscillator.u0 = self.u0;
-        model.timing.dt = self.dt;
-        model.passive.knee_stop = self.knee_stop;
-        model.fall.min_hip_height = self.fall_height;
-        model.fall.max_thigh_angle = self.fall_thigh_angle;
-        offset_legs(model, self.leg_offsets)
+        o
+    }
+
+    /// The model of these options on `terrain`'s ground (level ground if none); errors
+    /// name the flag.
+    pub fn model(&self, terrain: Option<&TerrainArgs>) -> Result<ModelParams, String> {
+        model_of(&self.options(terrain))
     }
 
     /// These options for a human header: `u0 5.5, dt 0.0001 s, smooth knee stop, fall below
@@ -88,22 +101,33 @@ impl ModelArgs {
     }
 }
 
-/// A `ModelParams::validate` error with the options of [`ModelArgs`] named beside the
-/// fields they set: `timing.dt` → `--dt (timing.dt)`, `fall.min_hip_height` →
-/// `--fall-height (fall.min_hip_height)`, `fall.max_thigh_angle` → `--fall-thigh-angle
-/// (fall.max_thigh_angle)`.
-pub fn name_options(error: impl std::fmt::Display) -> String {
-    error
-        .to_string()
-        .replace("`timing.dt`", "`--dt (timing.dt)`")
-        .replace(
-            "`fall.min_hip_height`",
-            "`--fall-height (fall.min_hip_height)`",
-        )
-        .replace(
-            "`fall.max_thigh_angle`",
-            "`--fall-thigh-angle (fall.max_thigh_angle)`",
-        )
+/// The model of `options`, a terrain FILE.csv read from disk; errors name the flag.
+pub fn model_of(options: &ModelOptions) -> Result<ModelParams, String> {
+    options
+        .model(|path| std::fs::read_to_string(path))
+        .map_err(|e| e.named(Naming::Cli))
+}
+
+/// How errors name the two numbers of `--leg-offsets`.
+const FIELDS: [&str; 2] = ["DR (right leg)", "DL (left leg)"];
+
+/// `--leg-offsets DR,DL`: rad added to the right (front) and left (rear) leg angles of
+/// Taga's initial posture, each leg straight; the hip moves so that the lower ankle
+/// keeps its clearance above the ground (`PostureParams::with_leg_offsets`).
+pub fn parse_leg_offsets(text: &str) -> Result<[f64; 2], String> {
+    let values: Vec<&str> = text.split(',').collect();
+    let [dr, dl] = values[..] else {
+        return Err(format!("expected two numbers DR,DL in rad, got `{text}`"));
+    };
+    let parse = |v: &str, which: &str| {
+        let x = v
+            .trim()
+            .parse::<f64>()
+            .map_err(|_| format!("{which}: expected a number of rad, got `{v}`"))?;
+        check_leg_offset(which, x).map_err(|e| e.to_string())?;
+        Ok::<f64, String>(x)
+    };
+    Ok([parse(dr, FIELDS[0])?, parse(dl, FIELDS[1])?])
 }
 
 /// Checks that `here`, the model a command builds from its options, is the model `trained`
@@ -282,7 +306,10 @@ mod tests {
     fn differences_name_the_options_or_the_unset_section() {
         let taga = ModelParams::default();
         let mut turned = taga.clone();
-        offset_legs(&mut turned, Some([-0.08, -0.04])).unwrap();
+        turned.posture = turned
+            .posture
+            .with_leg_offsets([-0.08, -0.04], ["r", "l"], &taga.body)
+            .unwrap();
         turned.fall.max_thigh_angle = Some(1.5);
         let between = |trained: &ModelParams, here: &ModelParams| {
             ModelDifferences::between(trained, here).to_string()

@@ -3,10 +3,9 @@
 
 use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_theta, write_atomic};
-use crate::model_args::{model_for_file, name_options, ModelArgs};
+use crate::model_args::{model_for_file, ModelArgs};
 use clap::Args;
 use cpg_biped_core::robustness::{robustness_report, Condition, ReportRow};
-use cpg_biped_core::ModelParams;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -48,10 +47,10 @@ pub fn run(args: RobustnessArgs) -> Result<(), String> {
     at_least_one("--trials", args.trials.into())?;
     positive_seconds("--limit", args.limit)?;
     let file = read_theta(&args.theta)?;
-    let theta = file.test_theta(args.variance)?;
-    let mut m = ModelParams::default();
-    args.model.apply(&mut m)?;
-    m.validate().map_err(name_options)?;
+    let theta = file
+        .test_theta(args.variance, "--variance")
+        .map_err(|e| e.to_string())?;
+    let m = args.model.model(None)?;
     let m = model_for_file(&args.theta, &file, m, args.file_model, args.other_model)?;
     let started = std::time::Instant::now();
     let rows = robustness_report(&m, &theta, args.trials, args.limit, args.seed)

@@ -2,11 +2,11 @@
 
 use crate::arg_checks::positive_seconds;
 use crate::files::read_theta;
-use crate::model_args::{model_for_file, name_options, ModelArgs};
+use crate::model_args::{model_for_file, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::run::{simulate_with, RunConfig};
-use cpg_biped_core::{ModelParams, Theta};
+use cpg_biped_core::Theta;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
@@ -55,10 +55,7 @@ pub struct SimulateArgs {
 const CSV_HEADER: &str = "time_s,x1,h1,a2,a3,a4,a5,dx1,dh1,da2,da3,da4,da5,contact_right,contact_left,tau_hip_r,tau_hip_l,tau_knee_r,tau_knee_l,tau_ankle_r,tau_ankle_l,cost";
 
 pub fn run(args: SimulateArgs) -> Result<(), String> {
-    let mut params = ModelParams::default();
-    params.terrain = args.terrain.terrain()?;
-    args.model.apply(&mut params)?;
-    params.validate().map_err(name_options)?;
+    let params = args.model.model(Some(&args.terrain))?;
     let file = read_theta(&args.theta)?;
     let params = model_for_file(
         &args.theta,
@@ -120,7 +117,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
     if args.json {
         let mut v = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
         args.model.add_to_json(&mut v);
-        args.terrain.add_to_json(&mut v);
+        args.terrain.add_to_json(&params.terrain, &mut v);
         outln!("{v}");
     } else {
         let opt =
@@ -129,7 +126,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
             "cpg-biped simulate: θ = {:?}, θ9 = {}, slope {}, {}",
             file.weights,
             args.variance,
-            args.terrain.slope_label(),
+            args.terrain.slope_label(&params.terrain),
             args.model.describe()
         );
         match summary.fall_time_s.zip(summary.fall_cause) {

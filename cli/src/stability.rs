@@ -1,10 +1,10 @@
 //! `cpg-biped stability`: the Floquet multipliers of θ's gait (docs/robustness.md §3).
 
 use crate::files::read_theta;
-use crate::model_args::{model_for_file, name_options, ModelArgs};
+use crate::model_args::{model_for_file, ModelArgs};
 use clap::Args;
 use cpg_biped_core::stability::{gait_multipliers, modulus, STABILITY_EPSILONS};
-use cpg_biped_core::{ModelParams, Theta};
+use cpg_biped_core::Theta;
 
 #[derive(Args, Debug)]
 pub struct StabilityArgs {
@@ -29,9 +29,7 @@ pub struct StabilityArgs {
 pub fn run(args: StabilityArgs) -> Result<(), String> {
     let file = read_theta(&args.theta)?;
     let theta = Theta::new(file.weights, 0.0);
-    let mut m = ModelParams::default();
-    args.model.apply(&mut m)?;
-    m.validate().map_err(name_options)?;
+    let m = args.model.model(None)?;
     let m = model_for_file(&args.theta, &file, m, args.file_model, args.other_model)?;
     let started = std::time::Instant::now();
     let s = gait_multipliers(&m, &theta).map_err(|e| match e {

@@ -3,20 +3,19 @@
 
 use crate::arg_checks::at_least_one;
 use crate::files::{read_learner, read_theta, write_atomic, write_json_atomic};
-use crate::model_args::{check_trained_model, name_options, ModelArgs};
+use crate::model_args::{check_trained_model, ModelArgs};
 use crate::plot::{plot_curve, plot_iterations};
 use crate::terrain_args::TerrainArgs;
 use clap::{Args, ValueEnum};
 use cpg_biped_core::best_window::{lowest_cost_window, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::evaluate::TEST_VARIANCE;
-use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams, Objective, SearchSpace};
-use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
+use cpg_biped_core::learner::cma_es::{Objective, SearchSpace};
 use cpg_biped_core::learner::training_set::TrainingSet;
 use cpg_biped_core::learner::{
-    learner_names, ActorCritic, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerParams,
-    LearnerPreset, Phase,
+    learner_names, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerChoice, LearnerParams,
+    Phase,
 };
-use cpg_biped_core::{ModelParams, Theta};
+use cpg_biped_core::Theta;
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -56,8 +55,11 @@ pub struct TrainArgs {
     #[arg(long, value_name = "SET", conflicts_with_all = ["terrain", "slope", "slope_start", "incline"])]
     terrains: Option<String>,
     /// Continue the run saved in this folder (bit-identically); writes there.
-    #[arg(long, conflicts_with_all = ["from", "terrains", "terrain", "slope", "slope_start", "incline", "angles_from", "u0", "leg_offsets", "dt", "knee_stop", "fall_height", "fall_thigh_angle", "variance"])]
+    #[arg(long, conflicts_with_all = ["from", "learner", "terrains", "terrain", "slope", "slope_start", "incline", "angles_from", "u0", "leg_offsets", "dt", "knee_stop", "fall_height", "fall_thigh_angle", "variance", "out", "force"])]
     resume: Option<PathBuf>,
+    /// Replace the run already saved in --out (else train refuses to).
+    #[arg(long)]
+    force: bool,
     /// Re-training: forget the critic (r = 0) before the first episode.
     #[arg(long)]
     reset_critic: bool,
@@ -133,21 +135,24 @@ impl From<ObjectiveArg> for Objective {
 
 const CURVE_HEADER: &str = "episode,phase,steps,fell,mean_cost,mean_critic,td_variance,average_cost,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9";
 
-/// The learner named by `--learner`: the paper's actor-critic with its parameters, or a
-/// new learner with its own.
-enum LearnerChoice {
-    ActorCritic(LearnerParams),
-    CmaEs(CmaEsParams),
-    Nac(NacParams),
-}
-
 pub fn run(args: TrainArgs) -> Result<(), String> {
     at_least_one("--episodes", args.episodes)?;
     at_least_one("--checkpoint-every", args.checkpoint_every)?;
     at_least_one("--best-window", args.best_window as u64)?;
     let (mut learner, out) = match &args.resume {
         Some(dir) => (read_learner(&dir.join("checkpoint.json"))?, dir.clone()),
-        None => (new_learner(&args)?, args.out.clone()),
+        None => {
+            let saved = args.out.join("checkpoint.json");
+            if saved.exists() && !args.force {
+                return Err(format!(
+                    "--out {}: holds a run ({}); --resume {} continues it, --force replaces it",
+                    args.out.display(),
+                    saved.display(),
+                    args.out.display()
+                ));
+            }
+            (new_learner(&args)?, args.out.clone())
+        }
     };
     // A resumed run keeps the command that started it.
     let command = match (&args.command, &args.resume) {
@@ -266,17 +271,12 @@ fn iteration_message(r: &IterationRecord) -> String {
 }
 
 fn new_learner(args: &TrainArgs) -> Result<Box<dyn Learner>, String> {
-    let mut model = ModelParams::default();
-    model.terrain = args.terrain.terrain()?;
-    args.model.apply(&mut model)?;
-    model.validate().map_err(name_options)?;
+    let model = args.model.model(Some(&args.terrain))?;
     let choice = match args.learner.as_deref() {
         None => LearnerChoice::ActorCritic(LearnerParams::default()),
-        Some(cma_es::NAME) => LearnerChoice::CmaEs(CmaEsParams::default()),
-        Some(natural_ac::NAME) => LearnerChoice::Nac(NacParams::default()),
-        Some(name) => match name.parse::<LearnerPreset>() {
-            Ok(preset) => LearnerChoice::ActorCritic(preset.params()),
-            Err(_) => read_learner_file(name)?,
+        Some(name) => match LearnerChoice::by_name(name) {
+            Some(choice) => choice,
+            None => read_learner_file(name)?,
         },
     };
     let choice = apply_search_options(choice, args)?;
@@ -307,31 +307,14 @@ fn new_learner(args: &TrainArgs) -> Result<Box<dyn Learner>, String> {
         ),
         None => None,
     };
-    let with_set = |e: cpg_biped_core::Error| format!("--terrains: {e}");
-    let learner: Box<dyn Learner> = match (choice, set) {
-        (LearnerChoice::ActorCritic(_), Some(_)) => {
-            return Err("--terrains: only --learner cma-es and nac take it".into())
-        }
-        (LearnerChoice::ActorCritic(p), None) => {
-            Box::new(ActorCritic::new(model, p, theta, args.seed).map_err(|e| e.to_string())?)
-        }
-        (LearnerChoice::CmaEs(p), set) => {
-            let learner = CmaEs::new(model, p, &theta, args.seed).map_err(|e| e.to_string())?;
-            match set {
-                Some(set) => Box::new(learner.with_training_set(set).map_err(with_set)?),
-                None => Box::new(learner),
+    choice
+        .start(model, &theta, args.seed, set)
+        .map_err(|e| match e {
+            cpg_biped_core::Error::InvalidParameter { field, reason } if field == "terrains" => {
+                format!("--terrains: {reason}")
             }
-        }
-        (LearnerChoice::Nac(p), set) => {
-            let learner =
-                NaturalActorCritic::new(model, p, &theta, args.seed).map_err(|e| e.to_string())?;
-            match set {
-                Some(set) => Box::new(learner.with_training_set(set).map_err(with_set)?),
-                None => Box::new(learner),
-            }
-        }
-    };
-    Ok(learner)
+            other => other.to_string(),
+        })
 }
 
 /// `--search` and `--objective` set CMA-ES's; with another learner they are an error.
@@ -370,23 +353,7 @@ fn read_learner_file(path: &str) -> Result<LearnerChoice, String> {
             learner_names()
         )
     })?;
-    let value: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("--learner {path}: {e}"))?;
-    let err = |e: &dyn std::fmt::Display| format!("--learner {path}: {e}");
-    let choice = if let Some(v) = value.get("cma_es") {
-        let p: CmaEsParams = serde_json::from_value(v.clone()).map_err(|e| err(&e))?;
-        p.validate().map_err(|e| err(&e))?;
-        LearnerChoice::CmaEs(p)
-    } else if let Some(v) = value.get("nac") {
-        let p: NacParams = serde_json::from_value(v.clone()).map_err(|e| err(&e))?;
-        p.validate().map_err(|e| err(&e))?;
-        LearnerChoice::Nac(p)
-    } else {
-        let p: LearnerParams = serde_json::from_value(value).map_err(|e| err(&e))?;
-        p.validate().map_err(|e| err(&e))?;
-        LearnerChoice::ActorCritic(p)
-    };
-    Ok(choice)
+    LearnerChoice::from_json(&text).map_err(|e| format!("--learner {path}: {e}"))
 }
 
 /// Writes the checkpoint, best.json (the actor-critic's lowest-cost window, or the learner's

@@ -164,13 +164,16 @@ fn csv_has_one_row_per_control_step() {
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
     let cases: [(&[&str], &str); 28] = [
-        (&["simulate", "--dt", "0.003"], "timing.dt"),
+        (&["simulate", "--dt", "0.003"], "`--dt`: must divide"),
         (&["simulate", "--fall-height", "0"], "--fall-height"),
         (
             &["evaluate", "--fall-height", "nan", "--trials", "1"],
             "--fall-height",
         ),
-        (&["evaluate", "--dt", "0", "--trials", "1"], "timing.dt"),
+        (
+            &["evaluate", "--dt", "0", "--trials", "1"],
+            "`--dt`: must be positive",
+        ),
         (
             &["train", "--episodes", "1", "--knee-stop", "hard"],
             "--knee-stop",
@@ -239,7 +242,7 @@ fn bad_arguments_name_the_argument_and_fail() {
         ),
         (
             &["evaluate", "--theta", "ht", "--fall-thigh-angle", "0"],
-            "`--fall-thigh-angle (fall.max_thigh_angle)`",
+            "`--fall-thigh-angle`: must be positive",
         ),
         (
             &[
@@ -1010,7 +1013,7 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
         .status
         .success());
     assert!(
-        cpg_biped(&[&from[..], &out_dir, &["--other-model"]].concat())
+        cpg_biped(&[&from[..], &out_dir, &["--other-model", "--force"]].concat())
             .status
             .success()
     );
@@ -1078,7 +1081,7 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
     let mut older = page.clone();
     older["u0"] = "fast".into();
     std::fs::write(&page_path, older.to_string()).unwrap();
-    fails_with(evaluate(page_str, &own), "u0: invalid type");
+    fails_with(evaluate(page_str, &own), "`u0`: invalid type");
     // A broken model member is an error naming the file and the member.
     let broken_path = dir.join("broken.json");
     let mut best: serde_json::Value =
@@ -1425,7 +1428,7 @@ fn bad_terrains_and_pushes_name_the_argument() {
         ),
         (
             &["train", "--episodes", "1", "--terrains", "level"],
-            "only --learner cma-es and nac",
+            "only the cma-es and nac learners take a terrain set",
         ),
         (&["evaluate", "--terrain", "rough:x"], "AMP_M"),
         (
@@ -1569,4 +1572,101 @@ fn stability_reports_the_gaits_multipliers() {
         err.contains("--theta zero: the walker falls within 20 s"),
         "{err}"
     );
+}
+
+/// `train` refuses to replace a saved run unless `--force`, and `--resume` refuses a
+/// `--learner` (the checkpoint holds its own).
+#[test]
+fn train_keeps_a_saved_run_unless_forced() {
+    let out = scratch("train-force");
+    let dir = out.to_str().unwrap();
+    let first = [
+        "train",
+        "--learner",
+        "cma-es",
+        "--from",
+        "zero",
+        "--episodes",
+        "2",
+        "--quiet",
+        "--out",
+        dir,
+    ];
+    assert!(cpg_biped(&first).status.success());
+    let saved = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
+    let again = cpg_biped(&[
+        "train",
+        "--learner",
+        "nac",
+        "--from",
+        "zero",
+        "--episodes",
+        "2",
+        "--quiet",
+        "--out",
+        dir,
+    ]);
+    assert!(!again.status.success());
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(
+        err.contains("holds a run") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("checkpoint.json")).unwrap(),
+        saved
+    );
+    let resumed = cpg_biped(&[
+        "train",
+        "--resume",
+        dir,
+        "--learner",
+        "nac",
+        "--episodes",
+        "2",
+    ]);
+    assert!(!resumed.status.success());
+    assert!(String::from_utf8_lossy(&resumed.stderr).contains("--learner"));
+    let forced = [&first[..], &["--force", "--seed", "3"]].concat();
+    assert!(cpg_biped(&forced).status.success());
+    assert_ne!(
+        std::fs::read_to_string(out.join("checkpoint.json")).unwrap(),
+        saved
+    );
+}
+
+/// A θ file's bad θ9 and a bad `--variance` are errors naming them.
+#[test]
+fn theta_files_and_variances_out_of_range_are_named() {
+    let dir = scratch("theta-range");
+    let file = dir.join("huge.json");
+    std::fs::write(&file, r#"{"theta": [0, 0, 0, 0, 0, 0, 0, 0, 1e308]}"#).unwrap();
+    let file = file.to_str().unwrap();
+    for (args, needle) in [
+        (
+            vec!["evaluate", "--theta", file, "--trials", "1"],
+            "theta[8]",
+        ),
+        (
+            vec!["evaluate", "--variance", "nan", "--trials", "1"],
+            "`--variance`: must be finite",
+        ),
+        (
+            vec!["evaluate", "--variance", "20", "--trials", "1"],
+            "`--variance`: the policy variance must lie in [0, 10]",
+        ),
+        (
+            vec!["evaluate", "--slope", "95", "--trials", "1"],
+            "`--slope`: must lie",
+        ),
+        (
+            vec!["evaluate", "--dt", "0.003", "--trials", "1"],
+            "`--dt`: must divide",
+        ),
+    ] {
+        let out = cpg_biped(&args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
 }

@@ -39,20 +39,28 @@ impl Theta {
     pub fn variance(&self) -> f64 {
         self.0[8]
     }
-    /// Rejects non-finite entries and a negative variance; `field` prefixes the name.
+    /// Rejects non-finite entries and a variance outside [0, [`MAX_POLICY_VARIANCE`]];
+    /// `field` prefixes the name.
     pub fn validate(&self, field: &str) -> Result<()> {
         for (i, v) in self.0.iter().enumerate() {
             check_finite(&format!("{field}[{}] (theta_{})", i, i + 1), *v)?;
         }
-        if self.variance() < 0.0 {
+        if !(0.0..=MAX_POLICY_VARIANCE).contains(&self.variance()) {
             return Err(invalid(
                 format!("{field}[8] (theta_9)"),
-                format!("the policy variance must be >= 0, got {}", self.variance()),
+                format!(
+                    "the policy variance must lie in [0, {MAX_POLICY_VARIANCE}], got {}",
+                    self.variance()
+                ),
             ));
         }
         Ok(())
     }
 }
+
+/// The largest policy variance θ9 a θ may hold: noise of standard deviation √10 ≈ 3.2 on
+/// each u, thirty times the learners' largest (0.1, docs/model.md §9).
+pub const MAX_POLICY_VARIANCE: f64 = 10.0;
 
 /// Builds ω from the angles a2..a5, the contact flags Ξ4, Ξ5 and the interval-averaged
 /// shank rates ȧ4, ȧ5.

@@ -16,6 +16,17 @@ pub enum Error {
     InvalidState(String),
 }
 
+impl Error {
+    /// The error for a message that already names its file: a state error's text without
+    /// its "invalid state data" prefix, any other in full.
+    pub fn reason(&self) -> String {
+        match self {
+            Error::InvalidState(reason) => reason.clone(),
+            other => other.to_string(),
+        }
+    }
+}
+
 /// Result alias of the core.
 pub type Result<T> = std::result::Result<T, Error>;
 

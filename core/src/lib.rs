@@ -11,8 +11,9 @@
 //! SIMD lanes), [`gait`] (metrics),
 //! [`run`] (whole runs), [`learner`] (the CPG-actor-critic), [`evaluate`] (test tasks, pushes), [`robustness`] (slopes, rough ground and pushes in one report), [`stability`] (the gait's Floquet multipliers),
 //! [`best_window`] (the best stretch of a learning curve), [`options`] (the model choices
-//! of the page and the Python package). No I/O happens here; everything
-//! builds for wasm32.
+//! every front-end makes, errors named as each front-end's user writes them),
+//! [`theta_file`] (θ files, read and checked). No I/O happens here; everything builds for
+//! wasm32. docs/architecture.md says where each concept lives.
 
 pub mod actor;
 pub mod batch;
@@ -36,6 +37,7 @@ pub mod run;
 pub mod sim;
 pub mod stability;
 pub mod terrain;
+pub mod theta_file;
 
 pub use actor::{Theta, ThetaPreset};
 pub use error::{Error, Result};

@@ -6,6 +6,7 @@
 use crate::variables::{Binding, Causality, Dispatch, VarType, Variability, Variable};
 use cpg_biped_core::actor::Feedback;
 use cpg_biped_core::actor::Theta;
+use cpg_biped_core::options::{ModelOptions, Naming};
 use cpg_biped_core::params::FallParams;
 use cpg_biped_core::sim::{Outputs, SimState};
 use cpg_biped_core::terrain::{
@@ -160,28 +161,17 @@ impl Settings {
         }
     }
 
-    /// The core model parameters; errors name the FMU variable.
+    /// The core model parameters: these parameters as the core's [`ModelOptions`]; errors
+    /// name the FMU variable.
     pub fn model(&self) -> Result<ModelParams, String> {
-        let mut m = ModelParams::default();
-        m.oscillator.u0 = self.u0;
         if self.incline_from_gravity && !self.incline {
             return Err(
                 "slope_incline_from_gravity: needs slope_incline (it says how an incline reads its angles)"
                     .to_string(),
             );
         }
-        m.terrain = if self.incline {
-            let vertical = if self.incline_from_gravity {
-                InclineVertical::Gravity
-            } else {
-                InclineVertical::SlopeNormal
-            };
-            Terrain::incline_from(self.slope_deg, vertical)
-        } else {
-            Terrain::slope_from(self.slope_deg, self.slope_start)
-        };
-        if self.rough_amplitude != 0.0 {
-            if m.terrain != Terrain::Level {
+        let terrain = if self.rough_amplitude != 0.0 {
+            if self.slope_deg != 0.0 || self.incline {
                 return Err(format!(
                     "rough_amplitude: rough ground needs slope_deg = 0 (and slope_incline off), got slope_deg = {}",
                     self.slope_deg
@@ -195,18 +185,18 @@ impl Settings {
                 spacing: self.rough_spacing,
                 seed: self.rough_seed as u64,
             };
-            let rough = RoughGround::new(spec).map_err(|e| {
-                e.to_string()
-                    .replace("`terrain.amplitude`", "`rough_amplitude`")
-                    .replace("`terrain.spacing`", "`rough_spacing`")
-            })?;
-            m.terrain = Terrain::Rough(rough);
-        }
-        m.timing.dt = self.step_size;
-        m.fall.min_hip_height = self.fall_height;
-        // 0 is off (docs/model.md's fall); fmi2SetReal refuses a negative one (its min), `validate` too.
-        m.fall.max_thigh_angle = (self.fall_thigh_angle != 0.0).then_some(self.fall_thigh_angle);
-        m.passive.knee_stop = match self.knee_stop {
+            Some(Terrain::Rough(RoughGround::new(spec).map_err(
+                |e| match e {
+                    cpg_biped_core::Error::InvalidParameter { field, reason } => {
+                        format!("`{}`: {reason}", field.replace("terrain.", "rough_"))
+                    }
+                    other => other.to_string(),
+                },
+            )?))
+        } else {
+            None
+        };
+        let knee_stop = match self.knee_stop {
             0 => KneeStop::Smooth,
             1 => KneeStop::AsPrinted,
             k => {
@@ -218,25 +208,30 @@ impl Settings {
         if self.seed < 0 {
             return Err(format!("seed: must be >= 0, got {}", self.seed));
         }
-        m.posture = m
-            .posture
-            .with_leg_offsets(
-                self.leg_offsets,
-                ["leg_offset_right", "leg_offset_left"],
-                &m.body,
-            )
+        let options = ModelOptions {
+            u0: self.u0,
+            terrain: terrain.as_ref().map(Terrain::describe),
+            slope: self.slope_deg,
+            slope_start: (!self.incline).then_some(self.slope_start),
+            incline: self.incline,
+            angles_from: if self.incline_from_gravity {
+                InclineVertical::Gravity
+            } else {
+                InclineVertical::SlopeNormal
+            },
+            leg_offsets: self.leg_offsets,
+            dt: self.step_size,
+            knee_stop,
+            fall_height: self.fall_height,
+            // 0 is off (docs/model.md's fall); fmi2SetReal refuses a negative one (its min).
+            fall_thigh_angle: (self.fall_thigh_angle != 0.0).then_some(self.fall_thigh_angle),
+        };
+        let m = options
+            .model(|_| Err(std::io::Error::other("the FMU takes no terrain files")))
+            .map_err(|e| e.named(Naming::Fmu))?;
+        Theta(self.theta)
+            .validate("theta")
             .map_err(|e| e.to_string())?;
-        let t = Theta(self.theta);
-        t.validate("theta").map_err(|e| e.to_string())?;
-        m.validate().map_err(|e| {
-            e.to_string()
-                .replace("`oscillator.u0`", "`u0`")
-                .replace("`terrain.degrees`", "`slope_deg`")
-                .replace("`terrain.start_x`", "`slope_start`")
-                .replace("`timing.dt`", "`step_size`")
-                .replace("`fall.min_hip_height`", "`fall_height`")
-                .replace("`fall.max_thigh_angle`", "`fall_thigh_angle`")
-        })?;
         Ok(m)
     }
 }

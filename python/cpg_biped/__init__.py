@@ -12,7 +12,8 @@ from the project's Rust core (nothing is re-implemented here).
 Model options (every function and the environment take them as keywords, with the CLI's
 names): u0, terrain ("level", "slope:DEG[:START_M]", "rough:AMP_M[:SPACING_M[:SEED]]" or a
 path to a .csv of x,height), slope (degrees), slope_start (m), incline, angles_from,
-leg_offsets (rad), fall_height (m), fall_thigh_angle (rad).
+leg_offsets (rad), dt (s), knee_stop ("smooth" or "as-printed"), fall_height (m),
+fall_thigh_angle (rad); ``OPTIONS`` lists them.
 """
 
 import json
@@ -30,21 +31,25 @@ SHIPPED_WALKERS = {name: json.loads(text) for name, text in _core.shipped_walker
 __all__ = ["Simulation", "evaluate", "robustness", "train", "load_theta", "policy_mean", "OPTIONS", "PRESETS", "SHIPPED_WALKERS"]
 
 
-def evaluate(theta, trials=100, limit=20.0, seed=1, variance=0.01, push=None, push_window=None, **options):
-    """The test task: ``trials`` walks of θ (8 or 9 numbers; with 8, θ9 = ``variance``) from
-    randomised starts, each until a fall or ``limit`` s; with ``push`` (m/s) each is pushed
-    once in [5 s, 5 s + ``push_window``] (default: one stride of θ), as ``evaluate --push``.
+def evaluate(theta, trials=100, limit=20.0, seed=1, variance=None, push=None, push_window=None, **options):
+    """The test task: ``trials`` walks of θ from randomised starts, each until a fall or
+    ``limit`` s; with ``push`` (m/s) each is pushed once in [5 s, 5 s + ``push_window``]
+    (default: one stride of θ), as ``evaluate --push``. θ is 8 or 9 numbers, what
+    ``load_theta`` returns, or a shipped walker's name or a θ file's path; ``variance``, if
+    given, is θ9 (as ``--variance``), else the file's test variance, else θ9, else 0.01.
     Returns a dict with ``successes``, ``trials`` and ``mean_walk_time_s``, as ``cpg-biped
     evaluate --json``."""
-    return _core.evaluate(_floats(theta, "theta"), trials, limit, seed, variance, push, push_window, **options)
+    theta = _test_theta(theta, variance)
+    return _core.evaluate(theta, _count(trials, "trials"), limit, seed, theta[8], push, push_window, **options)
 
 
-def robustness(theta, trials=100, limit=20.0, seed=1, variance=0.01, **options):
-    """``cpg-biped robustness``: the test task of θ on the five slopes of the paper's Tables
-    1–2, rough ground of ±1, ±2, ±3 and ±5 cm and pushes of −1.5, −1, −0.6, +1 and +1.5 m/s.
-    Returns one dict per row: ``name``, ``condition``, ``push_window_s`` and ``summary``
-    (``successes``, ``trials``, ``mean_walk_time_s``)."""
-    return json.loads(_core.robustness(_floats(theta, "theta"), trials, limit, seed, variance, **options))
+def robustness(theta, trials=100, limit=20.0, seed=1, variance=None, **options):
+    """``cpg-biped robustness``: the test task of θ (as ``evaluate`` takes it) on the five
+    slopes of the paper's Tables 1–2, rough ground of ±1, ±2, ±3 and ±5 cm and pushes of
+    −1.5, −1, −0.6, +1 and +1.5 m/s. Returns one dict per row: ``name``, ``condition``,
+    ``push_window_s`` and ``summary`` (``successes``, ``trials``, ``mean_walk_time_s``)."""
+    theta = _test_theta(theta, variance)
+    return json.loads(_core.robustness(theta, _count(trials, "trials"), limit, seed, theta[8], **options))
 
 
 def train(learner="cma-es", start=None, episodes=5000, seed=1, variance=0.1, terrains=None, **options):
@@ -62,19 +67,57 @@ def train(learner="cma-es", start=None, episodes=5000, seed=1, variance=0.1, ter
 
 
 def load_theta(name_or_path):
-    """A θ file: a shipped walker by name ("cma-es-zero", "cma-es-slope") or a path to any θ
-    file (``best.json``, the page's "Save θ"). Returns the file's dict with ``theta`` as numpy."""
+    """A θ file: a shipped walker by name ("cma-es-zero", "cma-es-slope", "cma-es-all-terrain")
+    or a path to any θ file (``best.json``, the page's "Save θ"), checked by the core. Returns
+    the file's dict with ``theta`` as numpy."""
     if name_or_path in SHIPPED_WALKERS:
-        data = json.loads(json.dumps(SHIPPED_WALKERS[name_or_path]))
-    elif os.path.exists(name_or_path):
+        return _theta_dict(json.dumps(SHIPPED_WALKERS[name_or_path]), name_or_path)
+    if os.path.isfile(name_or_path):
         with open(name_or_path, encoding="utf-8") as f:
-            data = json.load(f)
-    else:
-        raise ValueError(f"theta: {name_or_path!r} is neither a shipped walker ({', '.join(SHIPPED_WALKERS)}) nor a file")
-    if not isinstance(data, dict) or "theta" not in data:
-        raise ValueError(f"theta: {name_or_path!r} holds no \"theta\"")
-    data["theta"] = np.array(_floats(data["theta"], "theta"))
+            return _theta_dict(f.read(), name_or_path)
+    raise ValueError(f"theta: {name_or_path!r} is neither a shipped walker ({', '.join(SHIPPED_WALKERS)}) nor a file")
+
+
+def _theta_dict(text, source):
+    """A θ file's text as its dict, checked by the core (``ThetaFile``); errors name ``source``."""
+    try:
+        weights, variance, test_variance = _core.theta_file(text)
+    except ValueError as e:
+        raise ValueError(f"theta: {source}: {e}") from None
+    data = json.loads(text)
+    if not isinstance(data, dict):
+        data = {}
+    data["theta"] = np.array(weights + ([] if variance is None else [variance]))
+    if test_variance is not None:
+        data["test_variance"] = test_variance
     return data
+
+
+def _test_theta(theta, variance):
+    """θ1..θ9 to test: from 8 or 9 numbers, a ``load_theta`` dict, or a name or path."""
+    if isinstance(theta, (str, os.PathLike)):
+        theta = load_theta(os.fspath(theta))
+    if isinstance(theta, dict):
+        if "theta" not in theta:
+            raise ValueError("theta: the dict holds no \"theta\"")
+        numbers = _floats(theta["theta"], "theta")
+        variance = variance if variance is not None else theta.get("test_variance")
+    else:
+        numbers = _floats(theta, "theta")
+    if len(numbers) not in (8, 9):
+        raise ValueError(f"theta: expected 8 or 9 numbers (θ1..θ8, θ9), got {len(numbers)}")
+    if variance is None:
+        variance = numbers[8] if len(numbers) == 9 else 0.01
+    return numbers[:8] + [float(variance)]
+
+
+def _count(value, name):
+    """A whole number of at least 1, else ValueError naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name}: expected a whole number >= 1, got {value!r}")
+    if value > 2**32 - 1:
+        raise ValueError(f"{name}: at most {2**32 - 1}, got {value}")
+    return int(value)
 
 
 def _floats(values, name):

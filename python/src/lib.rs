@@ -4,17 +4,16 @@
 //! `RuntimeError`, never unwound into Python.
 
 use cpg_biped_core::evaluate::{run_test_task, Push, TestTask};
-use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams};
-use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
 use cpg_biped_core::learner::training_set::TrainingSet;
-use cpg_biped_core::learner::{ActorCritic, CurveRow, Learner, LearnerPreset, RECOMMENDED_LEARNER};
-use cpg_biped_core::options::ModelOptions;
+use cpg_biped_core::learner::{CurveRow, LearnerChoice, RECOMMENDED_LEARNER};
+use cpg_biped_core::options::{ModelOptions, Naming, OPTION_NAMES};
 use cpg_biped_core::robustness::robustness_report;
-use cpg_biped_core::terrain::{parse_terrain, InclineVertical};
+use cpg_biped_core::theta_file::ThetaFile;
 use cpg_biped_core::{actor, Control, ModelParams, Theta};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
+use pythonize::Depythonizer;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 fn value_error(e: impl std::fmt::Display) -> PyErr {
@@ -30,87 +29,26 @@ fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     })
 }
 
-/// The options `Simulation`, `evaluate` and `train` take, with the CLI's names.
-const OPTIONS: [&str; 9] = [
-    "u0",
-    "slope",
-    "slope_start",
-    "incline",
-    "angles_from",
-    "leg_offsets",
-    "fall_height",
-    "fall_thigh_angle",
-    "terrain",
-];
-
-/// The model of keyword `options` ([`ModelOptions`], the CLI's `--u0`, `--terrain` (text:
-/// "level", "slope:DEG[:START_M]", "rough:AMP_M[:SPACING_M[:SEED]]" or a path ending in
-/// ".csv"), `--slope` (degrees),
-/// `--slope-start` (m; None on an incline), `--incline`, `--angles-from` ("slope-normal" or
-/// "gravity"), `--leg-offsets` (right, left; rad), `--fall-height` (m), `--fall-thigh-angle`
-/// (rad, or None)); an unknown or ill-typed option is a `ValueError` naming it.
+/// The model of keyword `options`: the core's [`ModelOptions`] by their field names (the
+/// CLI's flags with `_` for `-`: `u0`, `terrain` (text, a path ending in ".csv" read from
+/// disk), `slope` (degrees), `slope_start` (m), `incline`, `angles_from` ("slope-normal" or
+/// "gravity"), `leg_offsets` (right, left; rad), `dt` (s), `knee_stop` ("smooth" or
+/// "as-printed"), `fall_height` (m), `fall_thigh_angle` (rad, or None)); an unknown or
+/// ill-typed option is a `ValueError` naming it.
 fn model_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<ModelParams> {
-    let mut o = ModelOptions::default();
-    let mut slope_start_given = false;
+    let mut members = Vec::new();
     if let Some(options) = options {
         for (key, value) in options.iter() {
-            let key: String = key.extract()?;
-            let bad = |e: PyErr| value_error(format!("{key}: {e}"));
-            match key.as_str() {
-                "u0" => o.u0 = value.extract().map_err(bad)?,
-                "terrain" => {
-                    let spec: String = value.extract().map_err(bad)?;
-                    let terrain = parse_terrain(&spec, |path| std::fs::read_to_string(path))
-                        .map_err(|e| value_error(format!("terrain: {e}")))?;
-                    o.terrain = Some(terrain);
-                }
-                "slope" => o.slope_deg = value.extract().map_err(bad)?,
-                "slope_start" => {
-                    o.slope_start = value.extract().map_err(bad)?;
-                    slope_start_given = true;
-                }
-                "incline" => o.incline = value.extract().map_err(bad)?,
-                "angles_from" => {
-                    let name: String = value.extract().map_err(bad)?;
-                    o.angles_from = match name.as_str() {
-                        "slope-normal" => InclineVertical::SlopeNormal,
-                        "gravity" => InclineVertical::Gravity,
-                        other => {
-                            return Err(value_error(format!(
-                            "angles_from: expected \"slope-normal\" or \"gravity\", got {other:?}"
-                        )))
-                        }
-                    }
-                }
-                "leg_offsets" => {
-                    let v: Vec<f64> = value.extract().map_err(bad)?;
-                    o.leg_offsets = v.try_into().map_err(|v: Vec<f64>| {
-                        value_error(format!(
-                            "leg_offsets: expected 2 numbers (right, left; rad), got {}",
-                            v.len()
-                        ))
-                    })?;
-                }
-                "fall_height" => o.fall_height = value.extract().map_err(bad)?,
-                "fall_thigh_angle" => o.fall_thigh_angle = value.extract().map_err(bad)?,
-                other => {
-                    return Err(value_error(format!(
-                        "unknown option {other:?}: expected one of {}",
-                        OPTIONS.join(", ")
-                    )))
-                }
-            }
+            members.push((key.extract::<String>()?, value));
         }
     }
-    // An incline has no slope start unless one is given (then it is an error).
-    if o.incline && !slope_start_given {
-        o.slope_start = None;
-    }
-    o.model(|name| match name {
-        "slope_deg" => "slope".to_string(),
-        other => other.to_string(),
-    })
-    .map_err(value_error)
+    let mut readers: Vec<(String, Depythonizer)> = members
+        .iter()
+        .map(|(key, value)| (key.clone(), Depythonizer::from_object(value)))
+        .collect();
+    ModelOptions::from_members(readers.iter_mut().map(|(k, d)| (k.clone(), d)))
+        .and_then(|o| o.model(|path| std::fs::read_to_string(path)))
+        .map_err(|e| value_error(e.named(Naming::Keyword)))
 }
 
 /// θ from 8 or 9 numbers (θ9 `variance` if 8).
@@ -162,6 +100,11 @@ impl Simulation {
             let sim = cpg_biped_core::Simulation::new(model, seed).map_err(value_error)?;
             Ok(Self { sim })
         })
+    }
+
+    /// The model parameters as JSON (docs/model.md's members; a checkpoint's `model`).
+    fn model_json(&self) -> PyResult<String> {
+        serde_json::to_string(self.sim.params()).map_err(value_error)
     }
 
     /// Back to the initial posture (randomised if `perturb`, from `seed`'s draws); the seed
@@ -405,40 +348,23 @@ fn train(
         ),
         None => None,
     };
-    let with_set = |e| value_error(format!("terrains: {e}"));
-    let mut l: Box<dyn Learner> = match learner {
-        cma_es::NAME => {
-            let l = CmaEs::new(model, CmaEsParams::default(), &start, seed).map_err(value_error)?;
-            match set {
-                Some(set) => Box::new(l.with_training_set(set).map_err(with_set)?),
-                None => Box::new(l),
+    if episodes == 0 {
+        return Err(value_error("episodes: must be at least 1"));
+    }
+    let choice = LearnerChoice::by_name(learner).ok_or_else(|| {
+        value_error(format!(
+            "learner: expected one of {}, got {learner:?}",
+            cpg_biped_core::learner::learner_names()
+        ))
+    })?;
+    let mut l = choice
+        .start(model, &start, seed, set)
+        .map_err(|e| match e {
+            cpg_biped_core::Error::InvalidParameter { field, reason } if field == "terrains" => {
+                value_error(format!("terrains: {reason}"))
             }
-        }
-        natural_ac::NAME => {
-            let l = NaturalActorCritic::new(model, NacParams::default(), &start, seed)
-                .map_err(value_error)?;
-            match set {
-                Some(set) => Box::new(l.with_training_set(set).map_err(with_set)?),
-                None => Box::new(l),
-            }
-        }
-        _ if set.is_some() => {
-            return Err(value_error(
-                "terrains: only the cma-es and nac learners take it",
-            ))
-        }
-        name => match name.parse::<LearnerPreset>() {
-            Ok(preset) => Box::new(
-                ActorCritic::new(model, preset.params(), start, seed).map_err(value_error)?,
-            ),
-            Err(_) => {
-                return Err(value_error(format!(
-                    "learner: expected one of {}, got {name:?}",
-                    cpg_biped_core::learner::learner_names()
-                )))
-            }
-        },
-    };
+            other => value_error(other),
+        })?;
     let rows = py.detach(|| {
         guarded(|| {
             let mut rows = Vec::new();
@@ -471,6 +397,14 @@ fn train(
     d.set_item("curve", parsed?)?;
     d.set_item("checkpoint", l.checkpoint_json())?;
     Ok(d.unbind())
+}
+
+/// A θ file's text read by the core (`ThetaFile::from_json`): (θ1..θ8, θ9 or None, the test
+/// variance or None); a `ValueError` saying what is wrong, naming the member.
+#[pyfunction]
+fn theta_file(text: &str) -> PyResult<(Vec<f64>, Option<f64>, Option<f64>)> {
+    let file = ThetaFile::from_json(text).map_err(|e| value_error(e.reason()))?;
+    Ok((file.weights.to_vec(), file.variance, file.test_variance))
 }
 
 /// The shipped walkers (thetas/*.json) as {name: θ file JSON text}.
@@ -506,7 +440,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(train, m)?)?;
     m.add_function(wrap_pyfunction!(robustness, m)?)?;
     m.add_function(wrap_pyfunction!(shipped_walkers, m)?)?;
+    m.add_function(wrap_pyfunction!(theta_file, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
-    m.add("OPTIONS", OPTIONS.to_vec())?;
+    m.add("OPTIONS", OPTION_NAMES.to_vec())?;
     Ok(())
 }

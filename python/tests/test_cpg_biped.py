@@ -126,17 +126,17 @@ def test_a_bad_action_is_a_value_error_naming_it(action, message):
 
 
 def test_bad_options_are_value_errors_naming_them():
-    with pytest.raises(ValueError, match=r"unknown option \"slop\": expected one of u0, slope,"):
+    with pytest.raises(ValueError, match=r"unknown option `slop`: expected one of u0, terrain, slope,"):
         CpgBipedEnv(slop=5.7)
-    with pytest.raises(ValueError, match="invalid parameter `slope`: must lie strictly between -45 and 45"):
+    with pytest.raises(ValueError, match="`slope`: must lie strictly between -45 and 45"):
         CpgBipedEnv(slope=95.0)
-    with pytest.raises(ValueError, match="slope: TypeError"):
+    with pytest.raises(ValueError, match="`slope`: "):
         cpg_biped.Simulation(slope="steep")
-    with pytest.raises(ValueError, match="slope_start: must be none"):
+    with pytest.raises(ValueError, match="`slope_start`: must be left out with incline"):
         cpg_biped.Simulation(incline=True, slope_start=1.0)
-    with pytest.raises(ValueError, match="fall_height"):
+    with pytest.raises(ValueError, match="`fall_height`: must be positive"):
         cpg_biped.Simulation(fall_height=-1.0)
-    with pytest.raises(ValueError, match="leg_offsets: expected 2 numbers"):
+    with pytest.raises(ValueError, match="`leg_offsets`: "):
         cpg_biped.Simulation(leg_offsets=[0.1])
     with pytest.raises(ValueError, match="u: expected 6 numbers"):
         cpg_biped.Simulation().step([0.0] * 7)
@@ -220,9 +220,9 @@ def test_terrain_and_push_are_the_clis():
     assert pushed["mean_walk_time_s"] == theirs["mean_walk_time_s"]
     env = CpgBipedEnv(terrain="slope:2.9")
     env.reset(seed=1)
-    with pytest.raises(ValueError, match="terrain: AMP_M: must lie in"):
+    with pytest.raises(ValueError, match="`terrain`: AMP_M: must lie in"):
         cpg_biped.Simulation(terrain="rough:2")
-    with pytest.raises(ValueError, match="terrain: give either it or slope"):
+    with pytest.raises(ValueError, match="`terrain`: give either it or the slope's options"):
         cpg_biped.evaluate(THETA_HT, terrain="level", slope=2.0)
     with pytest.raises(ValueError, match="`push`: must be finite"):
         cpg_biped.evaluate(THETA_HT, push=float("nan"))
@@ -249,3 +249,44 @@ def test_the_robustness_report_has_every_row():
     assert len(rows) == 14 and all(r["summary"]["trials"] == 2 for r in rows)
     level = cpg_biped.evaluate(THETA_HT, trials=2, limit=7.0)
     assert rows[0]["summary"]["mean_walk_time_s"] == level["mean_walk_time_s"]
+
+
+def test_evaluate_takes_what_load_theta_returns_a_name_or_a_path(tmp_path):
+    """θ as numbers, load_theta's dict, a walker's name or a θ file's path test alike;
+    ``variance`` overrides θ9 as ``--variance`` does."""
+    walker = cpg_biped.load_theta("cma-es-zero")
+    by_numbers = cpg_biped.evaluate(walker["theta"], trials=3, limit=4.0)
+    assert cpg_biped.evaluate(walker, trials=3, limit=4.0) == by_numbers
+    assert cpg_biped.evaluate("cma-es-zero", trials=3, limit=4.0) == by_numbers
+    path = tmp_path / "best.json"
+    path.write_text(json.dumps(cpg_biped.SHIPPED_WALKERS["cma-es-zero"]))
+    assert cpg_biped.evaluate(str(path), trials=3, limit=4.0) == by_numbers
+    noisy = list(walker["theta"][:8]) + [0.5]
+    assert cpg_biped.evaluate(walker["theta"], trials=3, limit=4.0, variance=0.5) == cpg_biped.evaluate(noisy, trials=3, limit=4.0)
+
+
+def test_bad_counts_theta_files_and_budgets_are_value_errors(tmp_path):
+    with pytest.raises(ValueError, match="trials: expected a whole number >= 1, got -1"):
+        cpg_biped.evaluate(THETA_HT, trials=-1)
+    with pytest.raises(ValueError, match="episodes: must be at least 1"):
+        cpg_biped.train(episodes=0)
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"theta": [0, 0, 0, 0, 0, 0, 0, 0, 1e308]}')
+    with pytest.raises(ValueError, match=r"theta: .*bad.json: .*theta\[8\]"):
+        cpg_biped.load_theta(str(bad))
+    with pytest.raises(ValueError, match=r"theta\[8\]"):
+        cpg_biped.evaluate(list(THETA_HT[:8]) + [1e308])
+
+
+def test_every_model_option_of_the_core_is_a_keyword():
+    """dt and knee_stop reach Python like every other option: the same model as the CLI's."""
+    assert set(cpg_biped.OPTIONS) >= {"dt", "knee_stop", "terrain", "slope", "leg_offsets"}
+    fine = cpg_biped.Simulation(dt=5e-5, knee_stop="as-printed")
+    coarse = cpg_biped.Simulation()
+    assert json.loads(fine.model_json())["timing"]["dt"] == 5e-5
+    assert json.loads(fine.model_json())["passive"]["knee_stop"] == "as-printed"
+    assert json.loads(coarse.model_json())["timing"]["dt"] == 1e-4
+    with pytest.raises(ValueError, match="`dt`: must divide"):
+        cpg_biped.Simulation(dt=3e-3)
+    with pytest.raises(ValueError, match="`knee_stop`: "):
+        cpg_biped.Simulation(knee_stop="hard")

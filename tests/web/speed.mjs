@@ -20,7 +20,7 @@ try {
 
   const raw = await page.evaluate((wallS) => {
     const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]); // θ9 = 0: deterministic
-    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, slope_start: 0.5, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0], fall_height: 0.7, fall_thigh_angle: null });
+    const level = JSON.stringify({ u0: 5.5, slope: 0, slope_start: 0.5, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0], fall_height: 0.7, fall_thigh_angle: null });
     let simulated = 0;
     const t0 = performance.now();
     while (performance.now() - t0 < wallS * 1000) {

@@ -382,7 +382,7 @@ for (const [engine, launched] of Object.entries(engines)) test(titled(engine, "h
   const golden = JSON.parse(fs.readFileSync(path.join(ROOT, "core", "tests", "golden", "ht_5s.json"), "utf8"));
   const rows = await page.evaluate(() => {
     const ht = JSON.parse(wasm_bindgen.presets()).ht.concat([0]);
-    const level = JSON.stringify({ u0: 5.5, slope_deg: 0, slope_start: 0.5, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0], fall_height: 0.7, fall_thigh_angle: null });
+    const level = JSON.stringify({ u0: 5.5, slope: 0, slope_start: 0.5, incline: false, angles_from: "slope-normal", leg_offsets: [0, 0], fall_height: 0.7, fall_thigh_angle: null });
     const w = new wasm_bindgen.Walker(new Float64Array(ht), level, 0, false);
     const bits = new DataView(new ArrayBuffer(8));
     const hex = (v) => { bits.setFloat64(0, v); return bits.getBigUint64(0).toString(16).padStart(16, "0"); };

@@ -4,17 +4,16 @@
 
 use cpg_biped_core::best_window::{BestWindowTracker, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::evaluate::{Push, TestTally, TestTask, Trial};
-use cpg_biped_core::learner::cma_es::{self, CmaEs, CmaEsParams};
-use cpg_biped_core::learner::natural_ac::{self, NacParams, NaturalActorCritic};
+use cpg_biped_core::learner::cma_es;
+use cpg_biped_core::learner::natural_ac;
 use cpg_biped_core::learner::{
-    ActorCritic, BatchLearner, Checkpoint, CurveRow, LearnerParams, LearnerPreset, WalkJob,
-    WalkOutcome, RECOMMENDED_LEARNER,
+    batch_from_checkpoint_json, ActorCritic, BatchLearner, Checkpoint, CurveRow, LearnerChoice,
+    LearnerParams, LearnerPreset, WalkJob, WalkOutcome, RECOMMENDED_LEARNER,
 };
-use cpg_biped_core::options::ModelOptions;
+use cpg_biped_core::options::{ModelOptions, Naming};
 use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
-use cpg_biped_core::terrain::{parse_terrain, InclineVertical, DEFAULT_SLOPE_START_X};
-use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
-use serde::{Deserialize, Serialize};
+use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
+use cpg_biped_core::{Control, ModelParams, Simulation, Theta, ThetaPreset};
 use wasm_bindgen::prelude::*;
 
 fn js<E: std::fmt::Display>(e: E) -> JsError {
@@ -34,106 +33,38 @@ fn theta_from(values: &[f64]) -> Result<Theta, JsError> {
     Ok(t)
 }
 
-/// The page's choices of the model, as JSON with every member given:
-/// `{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from":
-/// "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}`.
-/// `slope_deg` is made by a height profile from x = `slope_start` m (the CLI's
-/// `--slope-start`), or by tilting gravity if `incline` (`Terrain::Incline`, the CLI's
-/// `--incline`; `slope_start` is then `null`, since the robot starts on the slope), whose
-/// angles are read from `angles_from`: `"slope-normal"` or `"gravity"` (`InclineVertical`,
-/// the CLI's `--angles-from`; `"gravity"` needs `incline`); `terrain`, if given and not
-/// `null`, is the CLI's `--terrain` text in place of the slope (`"rough:0.03"`);
-/// `leg_offsets` (right, left; rad) turn the legs of the initial posture (`[0, 0]` is
-/// docs/model.md's); a fall is the hip below `fall_height` m above the terrain (the CLI's
-/// `--fall-height`), or, unless `fall_thigh_angle` is `null`, a thigh turned further than it
-/// from the vertical, rad (the CLI's `--fall-thigh-angle`).
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PageModel {
-    u0: f64,
-    slope_deg: f64,
-    /// Required even though it may be `null` (`deserialize_with` keeps serde from defaulting
-    /// a missing member to `None`).
-    #[serde(deserialize_with = "Option::deserialize")]
-    slope_start: Option<f64>,
-    incline: bool,
-    angles_from: InclineVertical,
-    leg_offsets: Vec<f64>,
-    fall_height: f64,
-    /// Required even though it may be `null`, as `slope_start`.
-    #[serde(deserialize_with = "Option::deserialize")]
-    fall_thigh_angle: Option<f64>,
-    /// The terrain as the CLI's `--terrain` writes it, in place of the slope (which must then
-    /// be 0, from 0.5 m, not an incline); `null` or left out: the slope. The page offers
-    /// rough ground, `"rough:A"`.
-    #[serde(default)]
-    terrain: Option<String>,
-}
-
-/// Model parameters from the page's `model` JSON ([`PageModel`]): defaults with its
-/// choices, checked.
+/// Model parameters from the page's `model` JSON: the core's [`ModelOptions`] as JSON,
+/// e.g. `{"u0": 5.5, "slope": 2.9, "leg_offsets": [0, 0], "fall_height": 0.7}` (members left
+/// out keep docs/model.md's values; `"terrain": "rough:0.03"` in place of the slope), checked;
+/// errors name the member as `model.NAME`.
 fn model(json: &str) -> Result<ModelParams, String> {
-    let page: PageModel = serde_json::from_str(json).map_err(|e| format!("model: {e}"))?;
-    model_of_page(&page)
-}
-
-/// Model parameters of the page's choices ([`ModelOptions::model`]), errors naming the
-/// members of the page's JSON.
-fn model_of_page(page: &PageModel) -> Result<ModelParams, String> {
-    let [right, left] = page.leg_offsets[..] else {
-        return Err(format!(
-            "model.leg_offsets: expected 2 numbers (right, left), got {}",
-            page.leg_offsets.len()
-        ));
-    };
-    let terrain = match &page.terrain {
-        Some(spec) => Some(
-            parse_terrain(spec, |_| {
+    let value: serde_json::Value =
+        serde_json::from_str(json).map_err(|e| format!("model: not JSON: {e}"))?;
+    let naming = Naming::Member("model");
+    ModelOptions::from_json(value)
+        .and_then(|options| {
+            options.model(|_| {
                 Err(std::io::Error::other(
                     "the page takes no terrain files; use the CLI or Python",
                 ))
             })
-            .map_err(|e| format!("model.terrain: {e}"))?,
-        ),
-        None => None,
-    };
-    let options = ModelOptions {
-        u0: page.u0,
-        terrain,
-        slope_deg: page.slope_deg,
-        slope_start: page.slope_start,
-        incline: page.incline,
-        angles_from: page.angles_from,
-        leg_offsets: [right, left],
-        fall_height: page.fall_height,
-        fall_thigh_angle: page.fall_thigh_angle,
-    };
-    options.model(|name| format!("model.{name}"))
+        })
+        .map_err(|e| e.named(naming))
 }
 
-/// The page's `model` JSON ([`PageModel`]) for `m`, if the page can show it: a model
-/// [`ModelOptions::of`] gives choices for, with |slope| within the slider's 6°. `None` for
-/// any other model.
+/// The page's `model` JSON for `m`, if the page can show it: a model [`ModelOptions::of`]
+/// gives choices for, with the page's RK4 step and knee stop and |slope| within the slider's
+/// 6°. `None` for any other model.
 fn page_model_of(m: &ModelParams) -> Option<String> {
     let o = ModelOptions::of(m)?;
-    if o.slope_deg.abs() > 6.0 {
+    let page = ModelOptions::default();
+    if o.slope.abs() > 6.0 || o.dt != page.dt || o.knee_stop != page.knee_stop {
         return None;
     }
-    let page = PageModel {
-        u0: o.u0,
-        slope_deg: o.slope_deg,
-        slope_start: o.slope_start,
-        incline: o.incline,
-        angles_from: o.angles_from,
-        leg_offsets: o.leg_offsets.to_vec(),
-        fall_height: o.fall_height,
-        fall_thigh_angle: o.fall_thigh_angle,
-        terrain: o.terrain.as_ref().map(Terrain::describe),
-    };
-    serde_json::to_string(&page).ok()
+    serde_json::to_string(&o).ok()
 }
 
-/// The page's `model` JSON (`PageModel`) of a model given as `ModelParams` JSON (a
+/// The page's `model` JSON (`ModelOptions`) of a model given as `ModelParams` JSON (a
 /// checkpoint's `model`, or the `model` member of the CLI's best.json and tested.json), if
 /// the page can show it (see `page_model_of`); `undefined` if it cannot; an error naming the
 /// member if it is not a valid model.
@@ -205,7 +136,7 @@ pub struct Walker {
 
 #[wasm_bindgen]
 impl Walker {
-    /// A walker at the initial posture of `model` (JSON, see `PageModel`). `theta` has 9
+    /// A walker at the initial posture of `model` (JSON, see `model`). `theta` has 9
     /// entries; `perturb` randomises the initial leg angles from `seed`.
     #[wasm_bindgen(constructor)]
     pub fn new(
@@ -468,20 +399,15 @@ impl Learning {
         let model = model(model_json).map_err(js)?;
         let theta = theta_from(theta)?;
         let seed = seed as u64;
-        let learner: Box<dyn BatchLearner> = match learner {
-            cma_es::NAME => {
-                Box::new(CmaEs::new(model, CmaEsParams::default(), &theta, seed).map_err(js)?)
-            }
-            natural_ac::NAME => Box::new(
-                NaturalActorCritic::new(model, NacParams::default(), &theta, seed).map_err(js)?,
-            ),
-            other => {
-                return Err(JsError::new(&format!(
-                    "learner: expected one of {}, got {other:?}",
+        let choice = LearnerChoice::by_name(learner)
+            .filter(|c| !matches!(c, LearnerChoice::ActorCritic(_)))
+            .ok_or_else(|| {
+                JsError::new(&format!(
+                    "learner: expected one of {}, got {learner:?}",
                     batch_learners().join(", ")
-                )))
-            }
-        };
+                ))
+            })?;
+        let learner = choice.start_batch(model, &theta, seed, None).map_err(js)?;
         Ok(Learning {
             learner,
             jobs: Vec::new(),
@@ -492,20 +418,7 @@ impl Learning {
     /// writes it).
     #[wasm_bindgen(js_name = fromCheckpoint)]
     pub fn from_checkpoint(json: &str) -> Result<Learning, JsError> {
-        let learner: Box<dyn BatchLearner> = match checkpoint_format(json).as_deref() {
-            Some(cma_es::CHECKPOINT_FORMAT) => {
-                Box::new(CmaEs::from_checkpoint_json(json).map_err(js)?)
-            }
-            Some(natural_ac::CHECKPOINT_FORMAT) => {
-                Box::new(NaturalActorCritic::from_checkpoint_json(json).map_err(js)?)
-            }
-            _ => {
-                return Err(JsError::new(&format!(
-                    "not a checkpoint of {}",
-                    batch_learners().join(" or ")
-                )))
-            }
-        };
+        let learner = batch_from_checkpoint_json(json).map_err(js)?;
         Ok(Learning {
             learner,
             jobs: Vec::new(),
@@ -593,11 +506,6 @@ impl Learning {
 }
 
 /// The `format` member of a checkpoint's JSON, if it has one.
-fn checkpoint_format(json: &str) -> Option<String> {
-    let value: serde_json::Value = serde_json::from_str(json).ok()?;
-    Some(value.get("format")?.as_str()?.to_string())
-}
-
 /// The test task (`evaluate`'s): `trials` runs of at most `limit_s` from randomised starts
 /// around the initial posture of `model_json` (as for `Walker`), run a number of control
 /// steps at a time so that the page can show progress and stop it, even within a 1000 s
@@ -677,6 +585,7 @@ impl TestRun {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cpg_biped_core::terrain::InclineVertical;
     use cpg_biped_core::Terrain;
 
     fn error_of(json: &str) -> String {
@@ -685,7 +594,7 @@ mod tests {
 
     #[test]
     fn the_model_json_sets_u0_slope_form_posture_and_fall() {
-        let json = r#"{"u0": 6, "slope_deg": 5.7, "slope_start": null, "incline": true, "angles_from": "slope-normal", "leg_offsets": [-0.08, -0.04], "fall_height": 0.8, "fall_thigh_angle": 1.5}"#;
+        let json = r#"{"u0": 6, "slope": 5.7, "slope_start": null, "incline": true, "angles_from": "slope-normal", "leg_offsets": [-0.08, -0.04], "fall_height": 0.8, "fall_thigh_angle": 1.5}"#;
         let m = model(json).unwrap();
         assert_eq!(m.oscillator.u0, 6.0);
         assert_eq!(m.fall.min_hip_height, 0.8);
@@ -705,6 +614,7 @@ mod tests {
             gravity.terrain,
             Terrain::incline_from(5.7, InclineVertical::Gravity)
         );
+        assert_eq!(model("{}").unwrap(), ModelParams::default());
     }
 
     /// The page's model JSON of a model round-trips, for every posture, slope form, two
@@ -717,8 +627,9 @@ mod tests {
             // others fall below 0.7 m and have none.
             let fall = if offsets[0] < 0.0 { 0.8 } else { 0.7 };
             let thigh = (offsets[0] < 0.0).then_some(1.5);
-            serde_json::json!({"u0": 6.0, "slope_deg": slope, "slope_start": start,
-                "incline": start.is_none(), "angles_from": angles, "leg_offsets": offsets,
+            let incline = angles == "gravity" || start.is_none() && slope == 5.7;
+            serde_json::json!({"u0": 6.0, "slope": slope, "slope_start": start,
+                "incline": incline, "angles_from": angles, "leg_offsets": offsets,
                 "fall_height": fall, "fall_thigh_angle": thigh})
             .to_string()
         };
@@ -730,6 +641,7 @@ mod tests {
         ] {
             for (slope, start, angles) in [
                 (0.0, Some(0.5), "slope-normal"),
+                (0.0, None, "slope-normal"),
                 (-2.9, Some(0.5), "slope-normal"),
                 (-5.7, Some(2.0), "slope-normal"),
                 (2.9, Some(-5.0), "slope-normal"),
@@ -741,6 +653,9 @@ mod tests {
                 assert_eq!(model(&shown).unwrap(), m, "{shown}");
             }
         }
+        let rough = model(r#"{"terrain": "rough:0.03"}"#).unwrap();
+        let shown = page_model_of(&rough).expect("rough ground");
+        assert_eq!(model(&shown).unwrap(), rough, "{shown}");
         let page = model(&json(2.9, Some(0.5), "slope-normal", [0.0, 0.0])).unwrap();
         let mut profile = page.clone();
         profile.terrain = Terrain::Profile {
@@ -759,52 +674,46 @@ mod tests {
 
     #[test]
     fn bad_model_json_names_the_member() {
-        let ok = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}"#;
+        let ok = r#"{"u0": 5.5, "slope": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}"#;
         assert!(model(ok).is_ok());
-        assert!(error_of(&ok.replace("\"slope_start\": 0.5, ", ""))
-            .contains("missing field `slope_start`"));
-        assert_eq!(
-            error_of(&ok.replace("0.5", "null")),
-            "model.slope_start: a height-profile slope needs its start, m of x"
-        );
+        assert!(error_of("[1]").contains("expected an object of options"));
+        assert!(error_of("{").starts_with("model: not JSON"));
         assert_eq!(
             error_of(&ok.replace("false", "true")),
-            "model.slope_start: must be none (null) with model.incline (the robot starts on the incline)"
-        );
-        assert!(error_of(&ok.replace("0.5", "\"2\"")).starts_with("model: invalid type"));
-        assert!(
-            error_of(&ok.replace("\"incline\": false, ", "")).contains("missing field `incline`")
+            "`model.slope_start`: must be left out with incline (the robot starts on the incline)"
         );
         assert!(
-            error_of(&ok.replace("\"angles_from\": \"slope-normal\", ", ""))
-                .contains("missing field `angles_from`")
+            error_of(&ok.replace("0.5", "\"2\"")).starts_with("`model.slope_start`: invalid type")
         );
-        assert!(error_of(&ok.replace("slope-normal", "up"))
-            .contains("unknown variant `up`, expected `slope-normal` or `gravity`"));
+        let up = error_of(&ok.replace("slope-normal", "up"));
+        assert!(up.starts_with("`model.angles_from`:"), "{up}");
+        assert!(up.contains("unknown variant `up`, expected `slope-normal` or `gravity`"));
         assert_eq!(
             error_of(&ok.replace("slope-normal", "gravity")),
-            "model.angles_from: \"gravity\" needs model.incline"
+            "`model.angles_from`: \"gravity\" needs incline"
         );
-        assert!(error_of(&ok.replace("\"u0\"", "\"uo\"")).contains("unknown field `uo`"));
-        assert!(error_of(&ok.replace("false", "0")).starts_with("model: invalid type"));
-        assert!(error_of(&ok.replace("[0, 0]", "[0]")).starts_with("model.leg_offsets:"));
-        assert!(error_of(&ok.replace("[0, 0]", "[0.6, 0]")).contains("model.leg_offsets[0]"));
+        assert!(error_of(&ok.replace("\"u0\"", "\"uo\"")).contains("unknown option `uo`"));
+        assert!(error_of(&ok.replace("false", "0")).starts_with("`model.incline`: invalid type"));
+        assert!(error_of(&ok.replace("[0, 0]", "[0]")).starts_with("`model.leg_offsets`:"));
+        let leg = error_of(&ok.replace("[0, 0]", "[0.6, 0]"));
+        assert!(leg.starts_with("`model.leg_offsets`: right leg"), "{leg}");
         assert!(
-            error_of(&ok.replace("\"slope_deg\": 0", "\"slope_deg\": 50"))
-                .contains("model.slope_deg")
+            error_of(&ok.replace("\"slope\": 0", "\"slope\": 50")).starts_with("`model.slope`:")
         );
-        assert!(error_of(&ok.replace("5.5", "null")).starts_with("model: invalid type: null"));
-        assert!(error_of(&ok.replace(", \"fall_height\": 0.7", ""))
-            .contains("missing field `fall_height`"));
-        assert!(error_of(&ok.replace("0.7,", "0,")).contains("`model.fall_height`"));
-        assert!(error_of(&ok.replace("0.7,", "-1,")).contains("`model.fall_height`"));
-        // The thigh limit: null (none) or above 0 rad, and given.
-        assert!(error_of(&ok.replace(", \"fall_thigh_angle\": null", ""))
-            .contains("missing field `fall_thigh_angle`"));
+        assert!(error_of(&ok.replace("5.5", "null")).starts_with("`model.u0`: invalid type: null"));
+        assert!(error_of(&ok.replace("0.7,", "0,")).starts_with("`model.fall_height`"));
+        assert!(error_of(&ok.replace("0.7,", "-1,")).starts_with("`model.fall_height`"));
+        // The thigh limit: null (none) or above 0 rad.
         for bad in ["0}", "-1}"] {
             let err = error_of(&ok.replace("null}", bad));
-            assert!(err.contains("`model.fall_thigh_angle`"), "{err}");
+            assert!(err.starts_with("`model.fall_thigh_angle`"), "{err}");
         }
-        assert!(error_of(&ok.replace("null}", "\"1.5\"}")).starts_with("model: invalid type"));
+        assert!(error_of(&ok.replace("null}", "\"1.5\"}"))
+            .starts_with("`model.fall_thigh_angle`: invalid type"));
+        let files = error_of(r#"{"terrain": "hills.csv"}"#);
+        assert!(
+            files.starts_with("`model.terrain`: cannot read hills.csv"),
+            "{files}"
+        );
     }
 }

@@ -17,7 +17,7 @@ use wasm_bindgen_test::*;
 const GOLDEN: &str = include_str!("../../core/tests/golden/ht_5s.json");
 const HT: [f64; 9] = [1.5, 1.0, 1.5, 1.5, 3.0, 1.5, 3.0, 1.5, 0.0];
 /// The page's default model: u0 5.5, level ground, Taga's posture, a fall below 0.7 m.
-const LEVEL: &str = r#"{"u0": 5.5, "slope_deg": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}"#;
+const LEVEL: &str = r#"{"u0": 5.5, "slope": 0, "slope_start": 0.5, "incline": false, "angles_from": "slope-normal", "leg_offsets": [0, 0], "fall_height": 0.7, "fall_thigh_angle": null}"#;
 
 /// The model JSON of a height profile from x = 0.5 m (`incline` false) or an incline read from
 /// its normal.
@@ -32,7 +32,7 @@ fn model_read_from(
     leg_offsets: &[f64],
 ) -> String {
     let slope_start = (!incline).then_some(0.5);
-    serde_json::json!({"u0": 5.5, "slope_deg": slope_deg, "slope_start": slope_start, "incline": incline,
+    serde_json::json!({"u0": 5.5, "slope": slope_deg, "slope_start": slope_start, "incline": incline,
         "angles_from": angles_from, "leg_offsets": leg_offsets, "fall_height": 0.7, "fall_thigh_angle": null})
     .to_string()
 }
@@ -256,7 +256,7 @@ fn a_test_run_in_pieces_counts_as_one_in_a_piece() {
 fn the_slope_start_moves_where_the_ground_rises() {
     let from = |start: f64| {
         let json = LEVEL
-            .replace("\"slope_deg\": 0", "\"slope_deg\": 5.7")
+            .replace("\"slope\": 0", "\"slope\": 5.7")
             .replace("0.5", &start.to_string());
         Walker::new(&HT, &json, 0, false).unwrap()
     };
@@ -333,8 +333,9 @@ fn the_thigh_limit_ends_the_windmill() {
 #[wasm_bindgen_test]
 fn bad_input_is_an_error_not_a_panic() {
     assert!(Walker::new(&[1.0; 3], LEVEL, 0, false).is_err());
-    // The model JSON: every member, of the right type, valid (messages: the unit tests).
-    assert!(Walker::new(&HT, "{}", 0, false).is_err());
+    // The model JSON: known members, of the right type, valid (messages: the unit tests).
+    assert!(Walker::new(&HT, "[]", 0, false).is_err());
+    assert!(Walker::new(&HT, r#"{"slop": 1}"#, 0, false).is_err());
     assert!(Walker::new(&HT, &model(45.0, true, &[0.0, 0.0]), 0, false).is_err());
     // Leg offsets: two numbers within ±0.5 rad.
     assert!(Walker::new(&HT, &model(0.0, false, &[0.0]), 0, false).is_err());
@@ -357,7 +358,7 @@ fn bad_input_is_an_error_not_a_panic() {
     assert!(TestRun::new(&HT, LEVEL, 0, 20.0, 1).is_err());
     assert!(TestRun::new(&HT, LEVEL, 10, 0.0, 1).is_err());
     assert!(TestRun::new(&HT, LEVEL, 10, f64::NAN, 1).is_err());
-    assert!(TestRun::new(&HT, "{}", 10, 20.0, 1).is_err());
+    assert!(TestRun::new(&HT, r#"{"u0": "fast"}"#, 10, 20.0, 1).is_err());
     assert!(TestRun::new(&[1.0; 9][..8], LEVEL, 10, 20.0, 1).is_err());
 }
 

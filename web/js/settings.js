@@ -17,9 +17,9 @@ function showModel(json, unshown) {
     return;
   }
   settings.rough = rough;
-  Object.assign(settings, { u0: model.u0, slope: model.slope_deg, incline: model.incline, anglesFrom: model.angles_from, fallHeight: model.fall_height, fallThighAngle: model.fall_thigh_angle });
+  Object.assign(settings, { u0: model.u0, slope: model.slope, incline: model.incline, anglesFrom: model.angles_from, fallHeight: model.fall_height, fallThighAngle: model.fall_thigh_angle });
   // Level ground and the incline have no slope start: the page keeps its own.
-  if (model.slope_start !== null && model.slope_deg !== 0) settings.slopeStart = model.slope_start;
+  if (!model.incline && model.slope !== 0) settings.slopeStart = model.slope_start ?? wasm_bindgen.defaultSlopeStart();
   const calibrated = Array.from(wasm_bindgen.calibratedLegOffsets());
   settings.posture = model.leg_offsets.every((v) => v === 0) ? "taga" : model.leg_offsets.every((v, i) => v === calibrated[i]) ? "turned" : "custom";
   if (settings.posture === "custom") settings.legOffsets = model.leg_offsets.slice();
@@ -120,7 +120,7 @@ function legOffsets() {
 function modelJson() {
   const common = { u0: settings.u0, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle };
   if (settings.rough > 0) {
-    return JSON.stringify({ ...common, slope_deg: 0, slope_start: wasm_bindgen.defaultSlopeStart(), incline: false, angles_from: "slope-normal", terrain: `rough:${settings.rough}` });
+    return JSON.stringify({ ...common, terrain: `rough:${settings.rough}` });
   }
-  return JSON.stringify({ ...common, slope_deg: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, terrain: null });
+  return JSON.stringify({ ...common, slope: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom });
 }

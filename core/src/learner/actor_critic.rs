@@ -145,6 +145,15 @@ impl LearnerParams {
                 "must be at least learner.variance_floor",
             ));
         }
+        if self.variance_ceiling > crate::actor::MAX_POLICY_VARIANCE {
+            return Err(invalid(
+                "learner.variance_ceiling",
+                format!(
+                    "must be at most θ9's bound {}",
+                    crate::actor::MAX_POLICY_VARIANCE
+                ),
+            ));
+        }
         check_positive("learner.episode_s", self.episode_s)?;
         check_non_negative("learner.fall_penalty", self.fall_penalty)?;
         check_positive("learner.lstd_forgetting", self.lstd_forgetting)?;

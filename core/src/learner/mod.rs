@@ -16,15 +16,17 @@
 
 pub mod actor_critic;
 pub mod batch;
+pub mod choice;
 pub mod cma_es;
 pub mod natural_ac;
 pub mod training_set;
 
 pub use actor_critic::*;
 pub use batch::{iterate_batch, BatchLearner, WalkJob, WalkOutcome};
+pub use choice::{batch_from_checkpoint_json, from_checkpoint_json, LearnerChoice};
 
 use crate::actor::Theta;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::evaluate::Walk;
 use crate::params::ModelParams;
 use serde::{Deserialize, Serialize};
@@ -144,19 +146,6 @@ impl CheckOutcome {
     /// Mean walking time of the check's walks, s.
     pub fn mean_walk_s(&self) -> f64 {
         self.simulated_s / self.trials as f64
-    }
-}
-
-/// The learner a checkpoint of any learner describes; the error says what is wrong.
-pub fn from_checkpoint_json(text: &str) -> Result<Box<dyn Learner>> {
-    let value: serde_json::Value = serde_json::from_str(text)
-        .map_err(|e| Error::InvalidState(format!("not a checkpoint: {e}")))?;
-    match value.get("format").and_then(|f| f.as_str()) {
-        Some(cma_es::CHECKPOINT_FORMAT) => Ok(Box::new(cma_es::CmaEs::from_checkpoint_json(text)?)),
-        Some(natural_ac::CHECKPOINT_FORMAT) => Ok(Box::new(
-            natural_ac::NaturalActorCritic::from_checkpoint_json(text)?,
-        )),
-        _ => Ok(Box::new(Checkpoint::from_json(text)?.into_learner()?)),
     }
 }
 
