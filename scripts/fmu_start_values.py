@@ -1,17 +1,19 @@
 #!/usr/bin/env python3
-"""Prints a θ file's θ as fmpy start values: `theta_1 V1 ... theta_9 V9`.
+"""Prints a θ file's θ as fmpy start values: `theta_1 V1 ... theta_9 V9` for the FMI 2.0
+FMU, or with --fmi3 `theta "V1 ... V9"` for the FMI 3.0 FMU, whose θ is one array variable:
 
     fmpy simulate cpg_biped.fmu --start-values $(python3 scripts/fmu_start_values.py thetas/cma-es-zero.json)
+    python3 scripts/fmu_start_values.py --fmi3 thetas/cma-es-zero.json | xargs fmpy simulate cpg_biped_fmi3.fmu --start-values
 
 θ9 is the file's `test_variance` when it has one (the variance it is meant to be tested
 with), else its ninth number. A file whose model changes the CPG's constants (a CMA-ES
 search with `--search feedback-and-cpg`) is refused: the FMU's CPG constants are fixed.
 """
+import argparse
 import json
-import sys
 
 
-def start_values(path):
+def start_values(path, fmi3=False):
     with open(path) as f:
         data = json.load(f)
     theta = data["theta"] if isinstance(data, dict) else data
@@ -28,10 +30,14 @@ def start_values(path):
     changed += [k for k, v in gains.items() if k in torque and torque[k] != v]
     if changed:
         raise SystemExit(f"{path}: its model changes the CPG's {', '.join(changed)}, which the FMU keeps fixed")
+    if fmi3:
+        return ["theta", '"' + " ".join(repr(float(v)) for v in theta) + '"']
     return [str(x) for i, v in enumerate(theta) for x in (f"theta_{i + 1}", repr(float(v)))]
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        raise SystemExit("usage: fmu_start_values.py THETA_FILE")
-    print(" ".join(start_values(sys.argv[1])))
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("theta_file", help="a θ file: best.json, tested.json, thetas/*.json, a bare array")
+    parser.add_argument("--fmi3", action="store_true", help="the FMI 3.0 FMU's array variable `theta`")
+    args = parser.parse_args()
+    print(" ".join(start_values(args.theta_file, args.fmi3)))

@@ -1,13 +1,14 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
 use crate::arg_checks::{at_least_one, positive_seconds};
-use crate::files::{read_checkpoint, read_theta, write_json_atomic};
+use crate::files::{read_learner, read_theta, write_json_atomic};
 use crate::model_args::{check_trained_model, model_for_file, model_of, ModelArgs};
 use crate::terrain_args::TerrainArgs;
-use crate::train::load_curve;
+use crate::train::thetas_along;
 use clap::Args;
 use cpg_biped_core::evaluate::{
-    paper_table, run_test_task, run_test_tasks, Push, TestTask, CELL_TOLERANCE, TEST_VARIANCE,
+    paper_table, run_test_task, run_test_tasks, run_test_tasks_observed, Push, TestTask,
+    CELL_TOLERANCE, TEST_VARIANCE,
 };
 use cpg_biped_core::options::ModelOptions;
 use cpg_biped_core::{ModelParams, Theta};
@@ -173,7 +174,17 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
     task.validate()
         .map_err(|e| e.to_string().replace("`limit_s`", "`--limit`"))?;
     let started = std::time::Instant::now();
-    let s = run_test_task(&m, &task).map_err(|e| e.to_string())?;
+    // Progress on a terminal (indicatif draws nothing elsewhere): trials started.
+    let bar = indicatif::ProgressBar::new(task.trials.into());
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} trials started  ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    let s = run_test_tasks_observed(&m, std::slice::from_ref(&task), &|| bar.inc(1))
+        .map_err(|e| e.to_string())?
+        .remove(0);
+    bar.finish_and_clear();
     let secs = started.elapsed().as_secs_f64();
     if args.json {
         let mut v = serde_json::json!({
@@ -315,8 +326,9 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             dir.display()
         ));
     }
-    let history = load_curve(&curve_path, u64::MAX).map_err(|e| format!("--along: {e}"))?;
-    let Some(last) = history.last().map(|r| r.episode) else {
+    // θ after each row of the curve, for any learner's layout.
+    let history = thetas_along(&curve_path).map_err(|e| format!("--along: {e}"))?;
+    let Some(&(last, _)) = history.last() else {
         return Err(format!(
             "--along {}: curve.csv has no episodes",
             curve_path.display()
@@ -329,9 +341,10 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
     let m = model(&options(args), args)?;
     let checkpoint_path = dir.join("checkpoint.json");
     if checkpoint_path.is_file() {
-        let trained = read_checkpoint(&checkpoint_path)
+        let trained = read_learner(&checkpoint_path)
             .map_err(|e| format!("--along: {e}"))?
-            .model;
+            .model()
+            .clone();
         let source = format!("--along {} (its checkpoint.json)", dir.display());
         check_trained_model(&source, &trained, &m, args.other_model)?;
     }
@@ -360,19 +373,26 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         })
     };
     let mut screened: Vec<Screened> = Vec::new();
-    for record in history
-        .iter()
-        .filter(|r| r.episode % args.every == 0 || r.episode == last)
-    {
-        let theta = Theta::new(record.theta.0[..8].try_into().unwrap(), variance);
+    // The rows where the episodes pass a multiple of --every (every such row of a curve of
+    // episodes; a batch learner's generation boundaries), and the last.
+    let mut previous = 0;
+    let mut picked = Vec::new();
+    for &(episode, weights) in &history {
+        if episode / args.every != previous / args.every || episode == last {
+            picked.push((episode, weights));
+        }
+        previous = episode;
+    }
+    for (episode, weights) in picked {
+        let theta = Theta::new(weights, variance);
         theta
             .validate(&format!(
                 "{} episode {}: theta",
                 curve_path.display(),
-                record.episode
+                episode
             ))
             .map_err(|e| e.to_string())?;
-        screened.push(test("", record.episode, theta, args.limit, args.seed)?);
+        screened.push(test("", episode, theta, args.limit, args.seed)?);
     }
     let mut finals: Vec<Screened> = Vec::new();
     if let Some((k, final_seed)) = finalists {

@@ -1,7 +1,7 @@
 //! File I/O of the CLI: atomic writes, θ and checkpoint files.
 
 use cpg_biped_core::actor::parse_theta_weights;
-use cpg_biped_core::learner::{self, Checkpoint, Learner};
+use cpg_biped_core::learner::{self, Learner};
 pub use cpg_biped_core::theta_file::ThetaFile;
 use std::fs::{self, File};
 use std::io::Write;
@@ -38,12 +38,6 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), String> {
 pub fn write_json_atomic(path: &Path, value: &serde_json::Value) -> Result<(), String> {
     let text = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
     write_atomic(path, text.as_bytes())
-}
-
-/// Reads a checkpoint; the error names the file and what is wrong with it.
-pub fn read_checkpoint(path: &Path) -> Result<Checkpoint, String> {
-    let text = fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    Checkpoint::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Reads the checkpoint of any learner; the error names the file and what is wrong with it.

@@ -118,6 +118,7 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         let mut v = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
         args.model.add_to_json(&mut v);
         args.terrain.add_to_json(&params.terrain, &mut v);
+        v["model"] = serde_json::to_value(&params).map_err(|e| e.to_string())?;
         outln!("{v}");
     } else {
         let opt =

@@ -401,9 +401,15 @@ fn save(
             }))
         }
     };
-    if let Some(mut best) = best {
-        best["run"] = run;
-        write_json_atomic(&out.join("best.json"), &best)?;
+    match best {
+        Some(mut best) => {
+            best["run"] = run;
+            write_json_atomic(&out.join("best.json"), &best)?;
+        }
+        None => crate::output::note(format_args!(
+            "no best.json yet: the paper's learner picks the best {best_window} consecutive episodes (--best-window), and the run has {} so far",
+            learner.episodes()
+        )),
     }
     match history {
         Curve::Episodes(records) => plot_curve(&out.join("curve.svg"), records),

@@ -83,7 +83,7 @@ fn slope_start_moves_where_the_slope_begins() {
         assert!(out.status.success(), "{extra:?}");
         serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
     };
-    // The summary echoes the terrain; `gait` is the summary without it.
+    // The summary echoes the terrain and the model; `gait` is the summary without them.
     let gait = |mut v: serde_json::Value| {
         let members = v.as_object_mut().unwrap();
         for key in [
@@ -92,6 +92,7 @@ fn slope_start_moves_where_the_slope_begins() {
             "incline",
             "angles_from",
             "terrain",
+            "model",
         ] {
             assert!(members.remove(key).is_some(), "{key} missing");
         }
@@ -1669,4 +1670,35 @@ fn theta_files_and_variances_out_of_range_are_named() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");
     }
+}
+
+/// `evaluate --along` walks any learner's run: a CMA-ES curve of generations too.
+#[test]
+fn evaluate_along_takes_a_cma_es_run() {
+    let out = scratch("along-cma-es");
+    let dir = out.to_str().unwrap();
+    let run = [
+        "train",
+        "--learner",
+        "cma-es",
+        "--from",
+        "zero",
+        "--episodes",
+        "100",
+        "--quiet",
+        "--out",
+        dir,
+    ];
+    assert!(cpg_biped(&run).status.success());
+    let along = cpg_biped(&[
+        "evaluate", "--along", dir, "--every", "50", "--trials", "2", "--limit", "2", "--json",
+    ]);
+    assert!(
+        along.status.success(),
+        "{}",
+        String::from_utf8_lossy(&along.stderr)
+    );
+    let tested: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("tested.json")).unwrap()).unwrap();
+    assert!(tested["episode"].as_u64().unwrap() >= 50, "{tested}");
 }

@@ -1,6 +1,6 @@
 //! Hot-loop benchmarks: one RK4 step of the coupled system, one control step, one 5 s episode.
 
-use cpg_biped_core::batch::step_in_lanes;
+use cpg_biped_core::lane_trials::step_in_lanes;
 use cpg_biped_core::oscillator::action_to_inputs;
 use cpg_biped_core::{Control, ModelParams, Simulation, ThetaPreset};
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -1,14 +1,15 @@
 //! The time derivative of the coupled system (eq. 6) and its RK4 step (docs/model.md §7),
 //! for one trial (`T = f64`, [`crate::Simulation`]) or several side by side in SIMD lanes
-//! (`T =` [`crate::lanes::F64x4`], [`crate::batch`]): one implementation, the same IEEE
+//! (`T =` [`crate::lanes::F64x4`], [`crate::lane_trials`]): one implementation, the same IEEE
 //! operations in every lane.
 
 use crate::body::{self, Leg, QD};
-use crate::contact::ankle_force;
+use crate::contact::{ankle_force, GroundForce};
 use crate::lanes::Real;
-use crate::oscillator::{joint_torques_of, Oscillator, JOINTS, NEURONS};
+use crate::model::{Model, StateVector, STATE_DIM};
+use crate::oscillator::{joint_torques_of, NeuronVector, Oscillator, JOINTS, NEURONS};
 use crate::params::KneeStop;
-use crate::sim::{Model, STATE_DIM};
+use nalgebra::Vector2;
 
 /// Where u and v start in a coupled state (q, q̇, u, v).
 pub const U: usize = 12;
@@ -144,7 +145,7 @@ pub fn rk4_step<T: Real>(
 
 /// [`rk4_step`] with eq. (6) evaluated by `derive(state, anchors)`: [`derivative`] of the
 /// model and the held inputs, compiled where the caller chooses (the lanes' AVX2 copy,
-/// [`crate::batch`]).
+/// [`crate::lane_trials`]).
 #[inline(always)]
 pub fn rk4_step_with<T: Real>(
     derive: impl Fn(&[T; STATE_DIM], &[[T; 2]; 2]) -> Derivative<T>,
@@ -194,4 +195,69 @@ fn stage<T: Real>(x: &[T; STATE_DIM], h: T, k: &[T; STATE_DIM], out: &mut [T; ST
     for i in 0..STATE_DIM {
         out[i] = x[i] + h * k[i];
     }
+}
+
+/// The model's derivative and RK4 step in the nalgebra types of [`crate::sim`].
+impl Model {
+    /// The time derivative of the coupled state (eq. 6) with the anchors and the neuron
+    /// inputs held; also returns the ground forces and joint torques it used.
+    #[inline]
+    pub fn evaluate(
+        &self,
+        x: &StateVector,
+        anchors: &[Vector2<f64>; 2],
+        inputs: &NeuronVector,
+    ) -> (StateVector, [GroundForce; 2], [f64; JOINTS]) {
+        let d = derivative(
+            self,
+            state_array(x),
+            &anchor_arrays(anchors),
+            neuron_array(inputs),
+        );
+        let force = |i: usize| GroundForce {
+            force: Vector2::new(d.forces[i][0], d.forces[i][1]),
+            touching: d.touching[i],
+            ankle: Vector2::new(d.ankles[i][0], d.ankles[i][1]),
+        };
+        (StateVector::from(d.dx), [force(0), force(1)], d.torques)
+    }
+
+    /// One classical RK4 step of `dt` with the inputs held ([`rk4_step`]).
+    /// Returns which feet touched the ground at the start state.
+    ///
+    /// Always inlined: in the FMU's shared library the compiler otherwise kept it a separate
+    /// function and copied the state in and out with memcpy, 25 % slower than in the core.
+    #[inline(always)]
+    pub fn rk4_step(
+        &self,
+        x: &mut StateVector,
+        anchors: &mut [Vector2<f64>; 2],
+        inputs: &NeuronVector,
+        dt: f64,
+    ) -> [bool; 2] {
+        let next: &mut [f64; STATE_DIM] = x.as_mut_slice().try_into().expect("36 states");
+        let start = *next;
+        let mut a = anchor_arrays(anchors);
+        let touching = rk4_step(self, &start, next, &mut a, neuron_array(inputs), dt);
+        *anchors = a.map(|[x, y]| Vector2::new(x, y));
+        touching
+    }
+}
+
+/// A state as the array the derivative takes.
+#[inline(always)]
+pub(crate) fn state_array(x: &StateVector) -> &[f64; STATE_DIM] {
+    x.as_slice().try_into().expect("36 states")
+}
+
+/// Neuron inputs as the array the derivative takes.
+#[inline(always)]
+pub(crate) fn neuron_array(n: &NeuronVector) -> &[f64; NEURONS] {
+    n.as_slice().try_into().expect("12 neurons")
+}
+
+/// Anchors as (x, y) arrays.
+#[inline(always)]
+pub(crate) fn anchor_arrays(anchors: &[Vector2<f64>; 2]) -> [[f64; 2]; 2] {
+    anchors.map(|a| [a.x, a.y])
 }

@@ -1,7 +1,7 @@
 //! Numbers that carry one trial ([`f64`]) or [`LANES`] independent trials side by side
 //! ([`F64x4`]), so that one generic implementation of the equations of motion
 //! ([`crate::dynamics`]) serves the scalar simulator and the batched one
-//! ([`crate::batch`]). Every operation is the same IEEE operation in every lane, so a lane
+//! ([`crate::lane_trials`]). Every operation is the same IEEE operation in every lane, so a lane
 //! computes exactly what the scalar path computes for its trial.
 
 use std::ops::{Add, AddAssign, BitAnd, Div, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -11,7 +11,7 @@ pub const LANES: usize = 4;
 
 /// Four f64 lanes. Each operation is written lane by lane for the compiler to vectorize:
 /// into one AVX instruction in code compiled for AVX2 (chosen at run time,
-/// [`crate::batch`]), into two SSE2 ones otherwise, into wasm's simd128 where enabled. (The
+/// [`crate::lane_trials`]), into two SSE2 ones otherwise, into wasm's simd128 where enabled. (The
 /// `wide` crate fixes its instruction set when compiled, so a portable binary would never
 /// use AVX.) A mask lane is all ones (true) or all zeros (false).
 #[derive(Debug, Clone, Copy, PartialEq)]

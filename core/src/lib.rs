@@ -6,8 +6,8 @@
 //!
 //! Modules are named after what they hold: [`body`] (linkage dynamics), [`contact`]
 //! (ground), [`terrain`], [`oscillator`] (basic CPG and torques), [`actor`] (feedback,
-//! policy), [`cost`], [`dynamics`] (eq. 6 and its RK4 step, generic over [`lanes`]: one
-//! trial, or four in SIMD lanes), [`sim`] (the coupled system, control), [`batch`] (trials in
+//! policy), [`cost`], [`model`] (the derived constants), [`dynamics`] (eq. 6 and its RK4 step, generic over [`lanes`]: one
+//! trial, or four in SIMD lanes), [`sim`] (the coupled system, control), [`lane_trials`] (trials in
 //! SIMD lanes), [`gait`] (metrics),
 //! [`run`] (whole runs), [`learner`] (the CPG-actor-critic), [`evaluate`] (test tasks, pushes), [`robustness`] (slopes, rough ground and pushes in one report), [`stability`] (the gait's Floquet multipliers),
 //! [`best_window`] (the best stretch of a learning curve), [`options`] (the model choices
@@ -16,7 +16,6 @@
 //! wasm32. docs/architecture.md says where each concept lives.
 
 pub mod actor;
-pub mod batch;
 pub mod best_window;
 pub mod body;
 pub mod contact;
@@ -27,8 +26,10 @@ pub mod evaluate;
 pub mod gait;
 pub mod golden;
 mod keyed;
+pub mod lane_trials;
 pub mod lanes;
 pub mod learner;
+pub mod model;
 pub mod options;
 pub mod oscillator;
 pub mod params;

@@ -9,13 +9,13 @@
 //! [`Simulation::snapshot`] and [`Simulation::restore`] copy out and back bit for bit.
 
 use crate::actor::{policy_mean, sensory_feedback, Feedback, Theta};
-use crate::body::{self, BodyConstants, Leg, LegKinematics, HIP_X, HIP_Y, QD};
+use crate::body::{self, Leg, HIP_X, HIP_Y, QD};
 use crate::contact::GroundForce;
 use crate::cost::step_cost;
-use crate::dynamics::{self, U};
+use crate::dynamics::{self, anchor_arrays, neuron_array, state_array, U};
 use crate::error::{invalid, Error, Result};
 use crate::oscillator::{action_to_inputs, NeuronVector, Oscillator, JOINTS, NEURONS};
-use crate::params::{ModelParams, PerturbationShape};
+use crate::params::ModelParams;
 use nalgebra::{SVector, Vector2, Vector6};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -23,14 +23,7 @@ use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 
-/// Length of the coupled state: q (6), q̇ (6), u (12), v (12).
-pub const STATE_DIM: usize = 36;
-/// The coupled state vector (x, ν).
-pub type StateVector = SVector<f64, STATE_DIM>;
-
-/// A foot must have been in the air this long before a contact counts as a touch-down
-/// for gait metrics, s (filters the grazes at lift-off; a choice).
-pub const MIN_SWING_TIME_S: f64 = 0.1;
+pub use crate::model::{Model, StateVector, MIN_SWING_TIME_S, STATE_DIM};
 
 /// How the action u of one control interval is chosen (docs/model.md §6).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -221,171 +214,6 @@ pub struct Outputs {
     pub hip_height: f64,
     /// Ankle heights above the terrain under them, m.
     pub ankle_heights: [f64; 2],
-}
-
-/// Immutable model data derived from `ModelParams`.
-#[derive(Debug, Clone)]
-pub struct Model {
-    pub params: ModelParams,
-    pub body: BodyConstants,
-    pub oscillator: Oscillator,
-    pub steps_per_interval: u32,
-    /// φ of the vertical the angles the model reads are measured from, rad
-    /// ([`crate::Terrain::vertical_angle`]).
-    pub vertical_angle: f64,
-    /// [`MIN_SWING_TIME_S`] in integration steps.
-    pub min_swing_steps: u64,
-}
-
-impl Model {
-    /// Validates `params` and derives the constants.
-    pub fn new(params: ModelParams) -> Result<Self> {
-        params.validate()?;
-        Ok(Self {
-            body: BodyConstants::new(&params.body, params.terrain.gravity_direction()),
-            oscillator: Oscillator::new(&params.oscillator),
-            steps_per_interval: params.timing.steps_per_interval(),
-            vertical_angle: params.terrain.vertical_angle(),
-            min_swing_steps: (MIN_SWING_TIME_S / params.timing.dt).round() as u64,
-            params,
-        })
-    }
-
-    /// The initial posture of docs/model.md §8, perturbed uniformly within
-    /// ±`posture.perturbation` per segment or per leg (`posture.perturbation_shape`) when
-    /// `perturb` is set; neurons zero, at rest.
-    pub fn initial_state(&self, perturb: bool, rng: &mut ChaCha8Rng) -> StateVector {
-        let p = &self.params.posture;
-        let mut x = StateVector::zeros();
-        x[HIP_X] = p.hip_x;
-        x[HIP_Y] = p.hip_height + self.params.terrain.height(p.hip_x);
-        x[Leg::Right.thigh()] = p.right_leg_angle;
-        x[Leg::Right.shank()] = p.right_leg_angle;
-        x[Leg::Left.thigh()] = p.left_leg_angle;
-        x[Leg::Left.shank()] = p.left_leg_angle;
-        if perturb && p.perturbation > 0.0 {
-            match p.perturbation_shape {
-                PerturbationShape::Segments => {
-                    for i in 2..6 {
-                        x[i] += rng.random_range(-p.perturbation..=p.perturbation);
-                    }
-                }
-                PerturbationShape::Legs => {
-                    for leg in [Leg::Right, Leg::Left] {
-                        let d = rng.random_range(-p.perturbation..=p.perturbation);
-                        x[leg.thigh()] += d;
-                        x[leg.shank()] += d;
-                    }
-                }
-            }
-        }
-        x
-    }
-
-    /// The right and left shanks' angles from the vertical the model reads, a4 and a5, rad.
-    fn shank_angles(&self, x: &StateVector) -> [f64; 2] {
-        [
-            x[Leg::Right.shank()] - self.vertical_angle,
-            x[Leg::Left.shank()] - self.vertical_angle,
-        ]
-    }
-
-    /// Both legs' kinematics in state `x`.
-    #[inline]
-    fn legs(&self, x: &StateVector) -> [LegKinematics; 2] {
-        body::legs_kinematics(&self.body, x.as_slice())
-    }
-
-    /// The time derivative of the coupled state (eq. 6) with the anchors and the neuron
-    /// inputs held; also returns the ground forces and joint torques it used.
-    #[inline]
-    pub fn evaluate(
-        &self,
-        x: &StateVector,
-        anchors: &[Vector2<f64>; 2],
-        inputs: &NeuronVector,
-    ) -> (StateVector, [GroundForce; 2], [f64; JOINTS]) {
-        let d = dynamics::derivative(
-            self,
-            state_array(x),
-            &anchor_arrays(anchors),
-            neuron_array(inputs),
-        );
-        let force = |i: usize| GroundForce {
-            force: Vector2::new(d.forces[i][0], d.forces[i][1]),
-            touching: d.touching[i],
-            ankle: Vector2::new(d.ankles[i][0], d.ankles[i][1]),
-        };
-        (StateVector::from(d.dx), [force(0), force(1)], d.torques)
-    }
-
-    /// One classical RK4 step of `dt` with the inputs held ([`dynamics::rk4_step`]).
-    /// Returns which feet touched the ground at the start state.
-    ///
-    /// Always inlined: in the FMU's shared library the compiler otherwise kept it a separate
-    /// function and copied the state in and out with memcpy, 25 % slower than in the core.
-    #[inline(always)]
-    pub fn rk4_step(
-        &self,
-        x: &mut StateVector,
-        anchors: &mut [Vector2<f64>; 2],
-        inputs: &NeuronVector,
-        dt: f64,
-    ) -> [bool; 2] {
-        let next: &mut [f64; STATE_DIM] = x.as_mut_slice().try_into().expect("36 states");
-        let start = *next;
-        let mut a = anchor_arrays(anchors);
-        let touching = dynamics::rk4_step(self, &start, next, &mut a, neuron_array(inputs), dt);
-        *anchors = a.map(|[x, y]| Vector2::new(x, y));
-        touching
-    }
-
-    /// Ankle positions of a state, m.
-    #[inline]
-    pub fn ankles(&self, x: &StateVector) -> [Vector2<f64>; 2] {
-        self.legs(x)
-            .map(|leg| Vector2::new(leg.ankle[0], leg.ankle[1]))
-    }
-
-    /// Hip height above the terrain under it, m.
-    #[inline]
-    pub fn hip_height(&self, x: &StateVector) -> f64 {
-        x[HIP_Y] - self.params.terrain.height(x[HIP_X])
-    }
-
-    /// True if `fall.max_thigh_angle` is set and a thigh is turned further than it from
-    /// the model frame's vertical (φ = π/2).
-    #[inline]
-    pub fn thigh_overturned(&self, x: &StateVector) -> bool {
-        self.thighs_overturned([x[Leg::Right.thigh()], x[Leg::Left.thigh()]])
-    }
-
-    /// [`Self::thigh_overturned`] of the thigh angles φ2, φ3.
-    #[inline]
-    fn thighs_overturned(&self, thighs: [f64; 2]) -> bool {
-        self.params
-            .fall
-            .max_thigh_angle
-            .is_some_and(|limit| thighs.iter().any(|phi| (phi - FRAC_PI_2).abs() > limit))
-    }
-}
-
-/// A state as the array [`dynamics`] takes.
-#[inline(always)]
-fn state_array(x: &StateVector) -> &[f64; STATE_DIM] {
-    x.as_slice().try_into().expect("36 states")
-}
-
-/// Neuron inputs as the array [`dynamics`] takes.
-#[inline(always)]
-fn neuron_array(n: &NeuronVector) -> &[f64; NEURONS] {
-    n.as_slice().try_into().expect("12 neurons")
-}
-
-/// Anchors as (x, y) arrays.
-#[inline(always)]
-fn anchor_arrays(anchors: &[Vector2<f64>; 2]) -> [[f64; 2]; 2] {
-    anchors.map(|a| [a.x, a.y])
 }
 
 /// Entries `start..start + N` of a state, copied.

@@ -1,8 +1,8 @@
 //! The control step (100 RK4 steps, contact, actor) performs no heap allocation, scalar or
 //! in SIMD lanes, on level ground and on a terrain profile (whose model holds a Vec).
 
-use cpg_biped_core::batch::step_in_lanes;
 use cpg_biped_core::evaluate::trial_start;
+use cpg_biped_core::lane_trials::step_in_lanes;
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, ThetaPreset};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -50,7 +50,7 @@ def sections(path):
 
 HEADINGS = {name: sections(path) for name, path in DOCS.items()}
 # Files whose bare § numbers are another document's sections.
-OWN = {"scripts/ablations.sh": "ablations"}
+OWN = {"experiments/ablations.sh": "ablations"}
 
 
 def nearby_document(text, at):

@@ -222,3 +222,22 @@ def test_fmu_state_round_trips_bit_identically(importer):
     fmu.freeFMUState(state)
     fmu.freeFMUState(restored)
     fmu.terminate()
+
+
+def test_a_theta_file_reaches_the_fmi3_fmu_through_the_documented_fmpy_line(tmp_path):
+    """docs/usage.md's line: fmu_start_values.py --fmi3 FILE | xargs fmpy simulate FMU3
+    --start-values. The array `theta` takes the file's θ: θ = 0 falls within a second,
+    cma-es-zero walks 20 s, as through FMI 2.0."""
+    zero = tmp_path / "zero.json"
+    zero.write_text('{"theta": [0, 0, 0, 0, 0, 0, 0, 0, 0.01]}')
+    ends = {}
+    for path in (zero, ROOT / "thetas" / "cma-es-zero.json"):
+        values = subprocess.run([sys.executable, str(ROOT / "scripts" / "fmu_start_values.py"), "--fmi3", str(path)],
+                                check=True, capture_output=True, text=True).stdout
+        out = tmp_path / f"{path.stem}.csv"
+        subprocess.run(f"xargs {BIN / 'fmpy'} simulate {FMU3} --output-variables x1 fallen --output-file {out} --start-values",
+                       shell=True, input=values, text=True, check=True)
+        r = np.genfromtxt(out, delimiter=",", names=True, dtype=None, encoding="utf-8")
+        ends[path.stem] = (r["time"][-1], bool(r["fallen"][-1]))
+    assert ends["zero"][1] and ends["zero"][0] < 1.0, ends
+    assert ends["cma-es-zero"] == (pytest.approx(20.0), False), ends

@@ -335,6 +335,7 @@ for (const [engine, launched] of Object.entries(engines)) for (const [scheme, ur
       ["legs-far.json", { posture: "custom", leg_offsets: [0, -0.7] }, /legs-far\.json.*left leg offset must be a number of rad within ±0.5, got -0.7/],
       ["fall.json", { fall_height: 0 }, /fall\.json.*fall_height must be a number of metres above 0, got 0/],
       ["thigh.json", { fall_thigh_angle: -1 }, /thigh\.json.*fall_thigh_angle must be a number of rad above 0, or none, got -1/],
+      ["huge.json", { theta: [...saved.theta.slice(0, 8), 1e308] }, /huge\.json.*theta\[8\] \(theta_9\).*\[0, 10\]/],
     ]) {
       await page.setInputFiles("#load-theta", { name, mimeType: "application/json", buffer: Buffer.from(JSON.stringify({ theta: saved.theta, ...bad })) });
       await page.waitForFunction((m) => new RegExp(m).test(document.getElementById("error").textContent), message.source);
@@ -988,6 +989,55 @@ test("http: CMA-ES from θ_HT learns train's θ for the 5.7° up-slope, which cl
   assert.equal(await page.evaluate(() => window.cpgBiped.fallen()), false, "the learnt θ fell on the slope");
   assert.ok((await num(page, "distance")) > 10);
   await setRange(page, "slope", 0); // later tests on this origin start from level ground
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// One θ file and one set of model options, given to the CLI, Python and the page's wasm, make
+// the same model and the same first 100 control steps (the policy's mean: θ9 = 0).
+test("http: one θ file and one set of options walk alike in the CLI, Python and the page", async () => {
+  const { page, errors } = await open(browser.context, server.url);
+  const file = path.join(ROOT, "thetas", "cma-es-zero.json");
+  const options = { u0: 5.8, terrain: "rough:0.02", leg_offsets: [-0.08, -0.04], fall_height: 0.6 };
+  const dir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-three-roads-"));
+  const csv = path.join(dir, "walk.csv");
+  const cli = JSON.parse(execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
+    ["simulate", "--theta", file, "--variance", "0", "--u0", "5.8", "--terrain", "rough:0.02",
+      "--leg-offsets=-0.08,-0.04", "--fall-height", "0.6", "--duration", "1", "--csv", csv, "--json", "--other-model"]));
+  const cliRows = fs.readFileSync(csv, "utf8").trim().split("\n").slice(1)
+    .map((line) => line.split(",").slice(0, 13).map(Number));
+  const script = `
+import json, sys, cpg_biped
+theta = list(cpg_biped.load_theta(sys.argv[1])["theta"][:8]) + [0.0]
+sim = cpg_biped.Simulation(**json.loads(sys.argv[2]))
+rows = []
+for _ in range(100):
+    sim.step(cpg_biped.policy_mean(theta, sim.feedback()))
+    rows.append([sim.time()] + list(sim.physical()))
+print(json.dumps({"model": json.loads(sim.model_json()), "rows": rows}))`;
+  const python = JSON.parse(execFileSync(path.join(ROOT, "tests", ".venv", "bin", "python"),
+    ["-c", script, file, JSON.stringify(options)]));
+  const theta = JSON.parse(fs.readFileSync(file, "utf8")).theta.slice(0, 8).concat([0]);
+  const wasm = await page.evaluate(({ theta, model }) => {
+    const walker = new wasm_bindgen.Walker(new Float64Array(theta), model, 0, false);
+    const rows = [];
+    for (let i = 0; i < 100; i++) {
+      walker.step(1);
+      rows.push([walker.time(), ...walker.physical()]);
+    }
+    return { model: JSON.parse(wasm_bindgen.modelParams(model)), rows };
+  }, { theta, model: JSON.stringify(options) });
+  assert.deepEqual(python.model, cli.model, "Python's model is the CLI's");
+  assert.deepEqual(wasm.model, cli.model, "the page's model is the CLI's");
+  assert.deepEqual(wasm.rows, python.rows, "the page's steps are Python's, bit for bit");
+  assert.equal(cliRows.length, 100);
+  for (let k = 0; k < 100; k++) {
+    for (let j = 0; j < 13; j++) {
+      // The CSV prints 9 decimals.
+      assert.ok(Math.abs(cliRows[k][j] - python.rows[k][j]) < 1e-8, `step ${k + 1}, column ${j}: ${cliRows[k][j]} against ${python.rows[k][j]}`);
+    }
+  }
+  fs.rmSync(dir, { recursive: true });
   assert.deepEqual(errors, []);
   await page.close();
 });

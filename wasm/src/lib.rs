@@ -13,6 +13,7 @@ use cpg_biped_core::learner::{
 use cpg_biped_core::options::{ModelOptions, Naming};
 use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
 use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
+use cpg_biped_core::theta_file::ThetaFile;
 use cpg_biped_core::{Control, ModelParams, Simulation, Theta, ThetaPreset};
 use wasm_bindgen::prelude::*;
 
@@ -62,6 +63,24 @@ fn page_model_of(m: &ModelParams) -> Option<String> {
         return None;
     }
     serde_json::to_string(&o).ok()
+}
+
+/// θ1..θ9 of a θ file's text (the page's "Save θ", best.json, tested.json, a shipped walker,
+/// a bare array), read and checked by the core (`ThetaFile`): θ9 the file's own, NaN if it
+/// holds 8 numbers; an error saying what is wrong, naming the member.
+#[wasm_bindgen(js_name = thetaOfFile)]
+pub fn theta_of_file(text: &str) -> Result<Vec<f64>, JsError> {
+    let file = ThetaFile::from_json(text).map_err(|e| js(e.reason()))?;
+    let mut theta = file.weights.to_vec();
+    theta.push(file.variance.unwrap_or(f64::NAN));
+    Ok(theta)
+}
+
+/// The model parameters (`ModelParams` JSON, a checkpoint's `model`) the page's `model` JSON
+/// makes, checked.
+#[wasm_bindgen(js_name = modelParams)]
+pub fn model_params(model_json: &str) -> Result<String, JsError> {
+    serde_json::to_string(&model(model_json).map_err(js)?).map_err(js)
 }
 
 /// The page's `model` JSON (`ModelOptions`) of a model given as `ModelParams` JSON (a

@@ -131,14 +131,8 @@ function readJsonFile(input, onJson) {
 }
 
 function thetaFromJson(json) {
-  let t = json && (json.theta ?? (json.state && json.state.theta));
-  if (!Array.isArray(t) && Array.isArray(json)) t = json;
-  if (!Array.isArray(t) || (t.length !== 8 && t.length !== 9) || !t.every(Number.isFinite)) {
-    throw new Error("expected {\"theta\": [8 or 9 numbers]} or a learner checkpoint");
-  }
-  t = t.slice();
-  if (t.length === 8) t.push(settings.theta[8]);
-  if (t[8] < 0) throw new Error("θ9 (the variance) must be >= 0");
+  const t = Array.from(wasm_bindgen.thetaOfFile(JSON.stringify(json))); // read and checked by the core
+  if (Number.isNaN(t[8])) t[8] = settings.theta[8];
   return t;
 }
 

@@ -7,9 +7,9 @@
 
 use super::{CurveRow, Learner};
 use crate::actor::{score_function, Theta};
-use crate::batch::{run_episode, run_episodes, Episode};
 use crate::error::{invalid, Result};
 use crate::evaluate::{trial_start, Push, ScheduledPush, Walk, WalkEpisode};
+use crate::lane_trials::{run_episode, run_episodes, Episode};
 use crate::params::ModelParams;
 use crate::sim::{Control, Simulation, StepOutcome};
 use serde::{Deserialize, Serialize};

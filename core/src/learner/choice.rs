@@ -46,6 +46,12 @@ impl LearnerChoice {
                 "expected an object of learner settings, got {value}"
             )));
         }
+        if value.get("theta").is_some() || value.get("format").is_some() {
+            return Err(Error::InvalidState(
+                "a θ file or a checkpoint, not learner settings (train takes a θ file as --from, a run as --resume)"
+                    .into(),
+            ));
+        }
         let choice = if let Some(v) = value.get("cma_es") {
             let p: CmaEsParams = serde_json::from_value(v.clone()).map_err(settings)?;
             p.validate()?;
@@ -208,6 +214,12 @@ mod tests {
         };
         assert_eq!(p.population, 8);
         assert!(LearnerChoice::from_json("[1]").is_err());
+        let theta = LearnerChoice::from_json(r#"{"theta": [0, 0, 0, 0, 0, 0, 0, 0, 0.01]}"#);
+        assert!(theta.unwrap_err().to_string().contains("a θ file"));
+        let huge = LearnerChoice::from_json(r#"{"cma_es": {"population": 9223372036854775808}}"#);
+        assert!(huge.is_err());
+        let many = LearnerChoice::from_json(r#"{"cma_es": {"population": 100000}}"#);
+        assert!(many.unwrap_err().to_string().contains("cma_es.population"));
         assert!(LearnerChoice::from_json(r#"{"cma_es": {"population": 0}}"#).is_err());
         let model = ModelParams::default();
         let start = Theta::new([0.0; 8], 0.1);

@@ -112,6 +112,10 @@ pub trait Learner: Send {
 /// so that a θ that passes walks on for long at the test variance (docs/learners.md).
 pub const CHECK_VARIANCE: f64 = 0.05;
 
+/// The most walks a batch learner's iteration may ask for (CMA-ES's population, the natural
+/// actor-critic's batch): far above any useful setting, below what would exhaust memory.
+pub const MAX_BATCH_WALKS: usize = 10_000;
+
 /// What a learner's check of its θ found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CheckOutcome {

@@ -89,6 +89,12 @@ impl NacParams {
                 "must be at least 10 (more episodes than θ1..θ8 and J)",
             ));
         }
+        if self.batch as usize > super::MAX_BATCH_WALKS {
+            return Err(invalid(
+                "nac.batch",
+                format!("must be at most {}", super::MAX_BATCH_WALKS),
+            ));
+        }
         check_positive("nac.episode_s", self.episode_s)?;
         if self.episode_s > 10.0 {
             return Err(invalid("nac.episode_s", "must be at most 10 s"));

@@ -5,17 +5,17 @@
 # (the paper's Fig. 8); after each stage the test task (100 trials, limit 1000 s, θ9 = 0.01) of
 # the last θ and of best.json.
 # Usage: [CRITIC=lstd|td-averaged|slow-td] [RETRAIN=EPISODES] [RETRAIN_SEED=1] \
-#   bash scripts/from_zero.sh [STAGE2_SEED=9] [OUT=runs/from-zero-chain] [EPISODES1=200000] [EPISODES2=50000]
+#   bash experiments/from_zero.sh [STAGE2_SEED=9] [OUT=runs/from-zero-chain] [EPISODES1=200000] [EPISODES2=50000]
 # CRITIC=lstd (default, docs/ablations.md §5.6): the least-squares critic, λ = 0.99. Stage-2 seed 9 walks 900 s
 #   (90 of 100 trials to 1000 s), seed 7 206 s; most other seeds 2.5-10 s.
 # CRITIC=td-averaged (docs/ablations.md §5.8): eq. 14's TD critic, λ = 0.99, γ = 0.01, the actor reading its
 #   weights averaged over 4,000 critic episodes. Stage-2 seed 6 walks 517 s; the other eleven
 #   seeds tried 0.9-4.6 s. Its re-training (docs/ablations.md §5.9) warms the fresh critic up for 4,000
 #   episodes (LSTD's, docs/ablations.md §5.7, for 1,000); `CRITIC=td-averaged RETRAIN=50000 bash
-#   scripts/from_zero.sh 6` ends at 1000 s in 100 of 100 trials (RETRAIN_SEED=2 loses it).
+#   experiments/from_zero.sh 6` ends at 1000 s in 100 of 100 trials (RETRAIN_SEED=2 loses it).
 # CRITIC=slow-td (docs/ablations.md §5.12): eq. 14's TD critic read directly by the actor, as docs/model.md §10 writes
 #   the learner, at λ = 0.99 and a slow rate γ = 0.002 (the preset slow-td, here after the
-#   chain's first stage). `CRITIC=slow-td RETRAIN=50000 bash scripts/from_zero.sh 6` walks
+#   chain's first stage). `CRITIC=slow-td RETRAIN=50000 bash experiments/from_zero.sh 6` walks
 #   5.5 s after stage 2 and 987 s after the re-training (97 of 100 trials to 1000 s); seed 9
 #   4.2 s, then 85.7 s. Its re-training warms the fresh critic up for 4,000 episodes.
 # About 20 min for stage 1 on an idle 2-core machine (reused if already there), 6-24 min for

@@ -5,7 +5,7 @@
 # and over the recommended training set (3,000 at most), each walker's report and
 # multipliers. Writes runs/robustness/ (the JSON of every report and tables.md, the tables
 # of docs/robustness.md). A walker already reported is kept, so an interrupted run goes on.
-#   SEEDS=1-10 bash scripts/robustness.sh      # about 40 minutes on 2 cores
+#   SEEDS=1-10 bash experiments/robustness.sh      # about 40 minutes on 2 cores
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cpg=./target/release/cpg-biped

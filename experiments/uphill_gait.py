@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How a walker meets the 5.7° up-slope, stride by stride (docs/ablations.md §1.6).
 
-    python3 scripts/uphill_gait.py THETA TRIALS [SIMULATE_ARGS...]
+    python3 experiments/uphill_gait.py THETA TRIALS [SIMULATE_ARGS...]
 
 TRIALS stochastic test trials of THETA (a preset or θ1..θ8; θ9 = 0.01, ±0.02 rad starts,
 `cpg-biped simulate --perturb --seed 1..TRIALS`, 20 s, to the fall) on level ground, on

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Does the rounding of a printed θ explain its Table 1/2 counts? (docs/ablations.md §2.4)
 
-    python3 scripts/theta_rounding.py NAME THETA DRAWS [EVALUATE_ARGS...]
+    python3 experiments/theta_rounding.py NAME THETA DRAWS [EVALUATE_ARGS...]
 
 Draw 0 is THETA (θ1..θ8, comma-separated, as printed); draws 1.. add to each component a
 uniform offset within ±0.005, the rounding range of two decimals (random.Random(1)). Each

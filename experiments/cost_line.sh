@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The average cost per step α and the mean steps to failure along the straight line from
 # θ_A to θ_B (docs/ablations.md §5.4): gradient_check without finite differences at each point.
-# Usage: bash scripts/cost_line.sh "A1 .. A8" "B1 .. B8" [VARIANCE=0.01] [EPISODES=400] [SLOPE=0] [POINTS=5]
+# Usage: bash experiments/cost_line.sh "A1 .. A8" "B1 .. B8" [VARIANCE=0.01] [EPISODES=400] [SLOPE=0] [POINTS=5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 from=($1) to=($2) variance=${3:-0.01} episodes=${4:-400} slope=${5:-0} points=${6:-5}

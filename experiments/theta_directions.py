@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Which directions in θ climb the 5.7° up-slope in this model? (docs/ablations.md §3.5)
 
-    python3 scripts/theta_directions.py line THETA_A THETA_B T1,T2,... [EVALUATE_ARGS...]
-    python3 scripts/theta_directions.py grid THETA I,J V1,V2,... [EVALUATE_ARGS...]
-    python3 scripts/theta_directions.py scale THETA I,J F1,F2,... [EVALUATE_ARGS...]
+    python3 experiments/theta_directions.py line THETA_A THETA_B T1,T2,... [EVALUATE_ARGS...]
+    python3 experiments/theta_directions.py grid THETA I,J V1,V2,... [EVALUATE_ARGS...]
+    python3 experiments/theta_directions.py scale THETA I,J F1,F2,... [EVALUATE_ARGS...]
 
 THETA is a `--theta` preset (ht, rl-flat, rl-slope, …), θ1..θ8 comma-separated, or a θ file. `line` tests θ_A + t·(θ_B − θ_A) for each t; `grid` sets
 components I and J (1-based) of THETA to every pair of the values; `scale` multiplies

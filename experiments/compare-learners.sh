@@ -4,7 +4,7 @@
 # Table 2's terrains, 100 trials of 20 s). Writes runs/compare/{zero,slope}/ with
 # results.csv, along.csv, summary.md and comparison.svg; a run already tested is kept, so an
 # interrupted benchmark goes on where it stopped.
-#   LEARNERS=cma-es,nac SEEDS=1-10 bash scripts/compare-learners.sh
+#   LEARNERS=cma-es,nac SEEDS=1-10 bash experiments/compare-learners.sh
 # With Ray in the project's venv (scripts/test.sh installs it), every learner × seed × task
 # is one Ray task (python -m cpg_biped.shell), local by default or on the cluster of
 # RAY_ADDRESS (the checkout on a filesystem that every node shares); then one pass gathers

@@ -1,10 +1,10 @@
 //! The batched simulator against the scalar one: every trial in a SIMD lane follows the
 //! scalar trajectory bit for bit, including a lane refilled after a fall.
 
-use cpg_biped_core::batch::{run_episode, run_episodes, step_in_lanes};
 use cpg_biped_core::evaluate::{
     run_test_task, run_test_tasks, trial_start, TestTask, Trial, WalkEpisode,
 };
+use cpg_biped_core::lane_trials::{run_episode, run_episodes, step_in_lanes};
 use cpg_biped_core::learner::batch::{run_walks, WalkJob, WalkKind};
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 

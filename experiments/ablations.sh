@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The ablations of docs/ablations.md, by its topics:
-#   bash scripts/ablations.sh [TOPIC...]
+#   bash experiments/ablations.sh [TOPIC...]
 # TOPIC is slope-form, posture, constants, feedback-timing, critics, picks or slopes (§1–§7);
 # no TOPIC runs them all, in that order. picks and slopes read runs that critics writes.
 # Long (≈ 57 h on 2 cores for all): run on an idle machine after scripts/main.sh.
@@ -185,10 +185,10 @@ slope_form() {
   # on level ground, the height profile from 3 m and the incline, from both postures, and §7.1's
   # seed 5 (learnt on that slope) from Taga's posture (≈ 4 min).
   for theta in ht rl-slope; do
-    CPG_BIPED="$B" python3 scripts/uphill_gait.py "$theta" 50 | tee -a "$OUT/summary.txt"
-    CPG_BIPED="$B" python3 scripts/uphill_gait.py "$theta" 50 "$TURNED" | tee -a "$OUT/summary.txt"
+    CPG_BIPED="$B" python3 experiments/uphill_gait.py "$theta" 50 | tee -a "$OUT/summary.txt"
+    CPG_BIPED="$B" python3 experiments/uphill_gait.py "$theta" 50 "$TURNED" | tee -a "$OUT/summary.txt"
   done
-  CPG_BIPED="$B" python3 scripts/uphill_gait.py 2.53,1.16,2.58,2.55,2.44,1.47,2.89,1.43 50 |
+  CPG_BIPED="$B" python3 experiments/uphill_gait.py 2.53,1.16,2.58,2.55,2.44,1.47,2.89,1.43 50 |
     tee -a "$OUT/summary.txt"
   # §1.7: the paper's three θ on slopes from +1° to −14°, both postures
   # (72 test tasks, ≈ 8 min).
@@ -236,9 +236,9 @@ posture() {
   # §2.4: does the rounding of the printed θ_RL^flat and θ_RL^slope explain
   # their cells? 30 draws within ±0.005 of each, both postures.
   for lo in "" "$TURNED"; do
-    CPG_BIPED=$B python3 scripts/theta_rounding.py rl-flat 1.46,0.96,1.39,1.49,2.73,1.33,2.72,1.23 30 $lo \
+    CPG_BIPED=$B python3 experiments/theta_rounding.py rl-flat 1.46,0.96,1.39,1.49,2.73,1.33,2.72,1.23 30 $lo \
       | tee -a "$OUT/summary.txt"
-    CPG_BIPED=$B python3 scripts/theta_rounding.py rl-slope 1.51,1.00,2.55,1.51,1.66,1.39,2.87,1.47 30 $lo \
+    CPG_BIPED=$B python3 experiments/theta_rounding.py rl-slope 1.51,1.00,2.55,1.51,1.66,1.39,2.87,1.47 30 $lo \
       | tee -a "$OUT/summary.txt"
   done
 }
@@ -290,7 +290,7 @@ constants() {
   # §3.5: directions in θ on level ground and ±2.9°, ±5.7°, turned posture:
   # the paper's learnt direction from θ_HT and beyond, θ1 × θ4 on θ_RL^slope, and θ1 and θ4 of
   # each paper θ scaled together (≈ 3 + 8 + 9 min).
-  D=scripts/theta_directions.py
+  D=experiments/theta_directions.py
   CPG_BIPED="$B" python3 $D line ht rl-slope 0,0.5,1,1.5,2,2.5,3 "$TURNED" | tee -a "$OUT/summary.txt"
   CPG_BIPED="$B" python3 $D grid rl-slope 1,4 1.51,2,2.5,3 "$TURNED" | tee -a "$OUT/summary.txt"
   for theta in ht rl-flat rl-slope; do
@@ -304,7 +304,7 @@ constants() {
 feedback_timing() {
   local w="$OUT/feedback-timing-worktree"
   rm -rf "$w" && git worktree prune && git worktree add --detach "$w" HEAD
-  git -C "$w" apply "$PWD/docs/patches/feedback-timing.patch"
+  git -C "$w" apply "$PWD/experiments/patches/feedback-timing.patch"
   (cd "$w" && cargo build --release -q -p cpg-biped-cli)
   for reading in CPG_CONT_FB CPG_INST_RATE CPG_DELAY; do
     for model in "" "$TURNED"; do
@@ -397,10 +397,10 @@ critics() {
   # §5.4: the average cost along straight lines in θ.
   Z="0 0 0 0 0 0 0 0" RL="0.72 0.73 4.5 1.3 0.58 3.7 5.3 2.3" HT="1.5 1 1.5 1.5 3 1.5 3 1.5"
   {
-    echo "0 -> rl"; bash scripts/cost_line.sh "$Z" "$RL" 0.01 400 0 11
-    echo "0 -> ht"; bash scripts/cost_line.sh "$Z" "$HT" 0.01 400 0 11
-    echo "200k seed 2 -> rl"; bash scripts/cost_line.sh "0.33 1.54 0.15 0.75 0.45 0.74 0.34 3.02" "$RL" 0.01 400 0 5
-    echo "default seed 1 -> rl"; bash scripts/cost_line.sh "2.34 2.48 -0.37 2.22 -1.16 1.22 0.01 1.74" "$RL" 0.01 400 0 5
+    echo "0 -> rl"; bash experiments/cost_line.sh "$Z" "$RL" 0.01 400 0 11
+    echo "0 -> ht"; bash experiments/cost_line.sh "$Z" "$HT" 0.01 400 0 11
+    echo "200k seed 2 -> rl"; bash experiments/cost_line.sh "0.33 1.54 0.15 0.75 0.45 0.74 0.34 3.02" "$RL" 0.01 400 0 5
+    echo "default seed 1 -> rl"; bash experiments/cost_line.sh "2.34 2.48 -0.37 2.22 -1.16 1.22 0.01 1.74" "$RL" 0.01 400 0 5
   } | tee "$OUT/cost-lines.txt"
   # §5.6: from θ_1.9, the end of the 200,000-episode run above (walks 1.9 s, the paper's start).
   for seed in 1 2 3 4 5; do from19 lstd "$seed" "$LSTD,$F01,$(warmup)"; done
@@ -556,7 +556,7 @@ critics() {
   slow_retrain "$d/checkpoint.json" "$d-retrain"
   TEST_MODEL=()
   for seed in 6 9; do
-    CRITIC=slow-td RETRAIN=50000 bash scripts/from_zero.sh "$seed" "$OUT/from-zero-chain" | tee -a "$OUT/summary.txt"
+    CRITIC=slow-td RETRAIN=50000 bash experiments/from_zero.sh "$seed" "$OUT/from-zero-chain" | tee -a "$OUT/summary.txt"
   done
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The experiments of docs/results.md. Long: run on an idle machine. Outputs in runs/.
-# Usage: bash scripts/experiments.sh [flat-episodes] [slope-episodes] [zero-episodes]
+# Usage: bash experiments/experiments.sh [flat-episodes] [slope-episodes] [zero-episodes]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FLAT=${1:-50000}
