@@ -1,4 +1,4 @@
-//! The FMI 3.0 Co-Simulation C API, beside the FMI 2.0 one (`ffi.rs`) in the same library
+//! The FMI 3.0 Co-Simulation C API, beside the FMI 2.0 one (`fmi2_ffi.rs`) in the same library
 //! and on the same [`Instance`]. Every entry point checks its pointers, arguments and the
 //! call sequence, runs inside `catch_unwind` (a panic becomes fmi3Error), and logs each error
 //! through the importer's callback.
@@ -9,11 +9,10 @@
 //! No event mode, Model Exchange, Scheduled Execution, clocks or derivatives: those entry
 //! points log and return fmi3Error (the instantiate functions return NULL).
 
-use crate::ffi::{cstring, slice_arg, slice_mut_arg, str_arg, LOG_CATEGORIES};
+use crate::fmi2_ffi::{cstring, slice_arg, slice_mut_arg, str_arg, LOG_CATEGORIES};
 use crate::fmi3_variables::{instantiation_token, variables3, Variable3, TIME_VR};
-use crate::instance::{
-    deserialize_snapshot, serialize_snapshot, Instance, Phase, Snapshot, StepResult,
-};
+use crate::fmu_state;
+use crate::instance::{Instance, Phase, StepResult};
 use crate::variables::VarType;
 use fmi_sys::fmi3::*;
 use std::ffi::c_char;
@@ -543,16 +542,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
     with_component(instance, "fmi3GetFMUState", |comp| {
-        if state.is_null() {
-            return Err("FMUState is NULL".into());
-        }
-        let snap = comp.instance.snapshot();
-        let existing = unsafe { *state };
-        if existing.is_null() {
-            unsafe { *state = Box::into_raw(Box::new(snap)) as fmi3FMUState };
-        } else {
-            unsafe { *(existing as *mut Snapshot) = snap };
-        }
+        unsafe { fmu_state::get(&comp.instance, state.cast(), "FMUState") }?;
         comp.log(OK, "logEvents", "fmi3GetFMUState: state saved");
         Ok(OK)
     })
@@ -566,11 +556,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
     state: fmi3FMUState,
 ) -> fmi3Status {
     with_component(instance, "fmi3SetFMUState", |comp| {
-        if state.is_null() {
-            return Err("FMUState is NULL".into());
-        }
-        let snap = unsafe { &*(state as *const Snapshot) };
-        comp.instance.restore(snap)?;
+        unsafe { fmu_state::set(&mut comp.instance, state.cast(), "FMUState") }?;
         comp.log(OK, "logEvents", "fmi3SetFMUState: state restored");
         Ok(OK)
     })
@@ -584,15 +570,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
     with_component(instance, "fmi3FreeFMUState", |_| {
-        if state.is_null() {
-            return Err("FMUState pointer is NULL".into());
-        }
-        let s = unsafe { *state };
-        if !s.is_null() {
-            drop(unsafe { Box::from_raw(s as *mut Snapshot) });
-            unsafe { *state = std::ptr::null_mut() };
-        }
-        Ok(OK)
+        unsafe { fmu_state::free(state.cast(), "FMUState") }.map(|()| OK)
     })
 }
 
@@ -605,12 +583,8 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     size: *mut usize,
 ) -> fmi3Status {
     with_component(instance, "fmi3SerializedFMUStateSize", |comp| {
-        if state.is_null() || size.is_null() {
-            return Err("FMUState or size is NULL".into());
-        }
-        let snap = unsafe { &*(state as *const Snapshot) };
-        unsafe { *size = serialize_snapshot(snap, &comp.token).len() };
-        Ok(OK)
+        unsafe { fmu_state::serialized_size(state.cast(), &comp.token, size, "FMUState") }
+            .map(|()| OK)
     })
 }
 
@@ -624,19 +598,8 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> fmi3Status {
     with_component(instance, "fmi3SerializeFMUState", |comp| {
-        if state.is_null() || bytes.is_null() {
-            return Err("FMUState or serializedState is NULL".into());
-        }
-        let snap = unsafe { &*(state as *const Snapshot) };
-        let data = serialize_snapshot(snap, &comp.token);
-        if data.len() != size {
-            return Err(format!(
-                "size is {size} but the state needs {} bytes",
-                data.len()
-            ));
-        }
-        unsafe { std::ptr::copy_nonoverlapping(data.as_ptr(), bytes, size) };
-        Ok(OK)
+        let token = &comp.token;
+        unsafe { fmu_state::serialize(state.cast(), token, bytes, size, "FMUState") }.map(|()| OK)
     })
 }
 
@@ -650,18 +613,8 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
     with_component(instance, "fmi3DeserializeFMUState", |comp| {
-        if state.is_null() {
-            return Err("FMUState pointer is NULL".into());
-        }
-        let data = unsafe { slice_arg(bytes, size, "serializedState") }?;
-        let snap = deserialize_snapshot(data, &comp.token)?;
-        let existing = unsafe { *state };
-        if existing.is_null() {
-            unsafe { *state = Box::into_raw(Box::new(snap)) as fmi3FMUState };
-        } else {
-            unsafe { *(existing as *mut Snapshot) = snap };
-        }
-        Ok(OK)
+        let token = &comp.token;
+        unsafe { fmu_state::deserialize(bytes, size, token, state.cast(), "FMUState") }.map(|()| OK)
     })
 }
 

@@ -1,12 +1,12 @@
 //! The FMI 3.0 modelDescription.xml, generated from the FMI 3.0 view of the variable table
-//! (`fmi3_variables.rs`), with the units and log categories of the FMI 2.0 one (`xml.rs`).
+//! (`fmi3_variables.rs`), with the units and log categories of the FMI 2.0 one (`fmi2_xml.rs`).
 
-use crate::fmi3_variables::{instantiation_token, variables3, TIME_VR};
-use crate::variables::{Causality, VarType, Variability};
-use crate::xml::{
+use crate::fmi2_xml::{
     documentation_page, escape, log_categories, number, unit_definitions, MODEL_DESCRIPTION,
     MODEL_IDENTIFIER,
 };
+use crate::fmi3_variables::{instantiation_token, variables3, TIME_VR};
+use crate::variables::{Causality, VarType};
 use std::fmt::Write;
 
 /// The complete modelDescription.xml (FMI 3.0, Co-Simulation).
@@ -39,20 +39,8 @@ pub fn model_description3() -> String {
             VarType::Integer => "Int32",
             VarType::Boolean => "Boolean",
         };
-        let causality = match v.causality {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-        };
-        let variability = match v.variability {
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            // FMI 3.0: only Float variables are continuous.
-            Variability::Continuous => match v.var_type {
-                VarType::Real => "continuous",
-                _ => "discrete",
-            },
-        };
+        let causality = v.causality.xml_name();
+        let variability = v.variability.xml_name(v.var_type);
         let mut attrs = format!(
             r#" name="{}" valueReference="{}" description="{}" causality="{causality}" variability="{variability}""#,
             escape(&v.name),

@@ -1,5 +1,5 @@
 //! One FMU instance: parameters, inputs, the Co-Simulation state machine, and the core
-//! `Simulation`. No FFI here: `ffi.rs` (FMI 2.0) and `fmi3_ffi.rs` (FMI 3.0) check pointers
+//! `Simulation`. No FFI here: `fmi2_ffi.rs` (FMI 2.0) and `fmi3_ffi.rs` (FMI 3.0) check pointers
 //! and translate; the state machine is FMI 2.0's, whose states FMI 3.0's Co-Simulation
 //! without event mode has too (step mode is `StepComplete`).
 

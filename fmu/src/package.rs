@@ -1,8 +1,8 @@
 //! Writes the .fmu archives, FMI 2.0 and 3.0: modelDescription.xml, one shared library per
 //! platform (the same library serves both APIs) and the documentation.
 
+use crate::fmi2_xml::{documentation, model_description, MODEL_IDENTIFIER};
 use crate::fmi3_xml::{documentation3, model_description3};
-use crate::xml::{documentation, model_description, MODEL_IDENTIFIER};
 use std::io::Write;
 use std::path::Path;
 

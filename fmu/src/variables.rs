@@ -36,6 +36,32 @@ pub enum Variability {
     Continuous,
 }
 
+impl Causality {
+    /// The `causality` attribute of both model descriptions.
+    pub fn xml_name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+impl Variability {
+    /// The `variability` attribute of both model descriptions for a variable of `var_type`:
+    /// only Real (FMI 3.0: Float) variables are continuous, the others discrete.
+    pub fn xml_name(self, var_type: VarType) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Continuous => match var_type {
+                VarType::Real => "continuous",
+                _ => "discrete",
+            },
+        }
+    }
+}
+
 /// What a variable reads or writes in the instance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Binding {

@@ -1,8 +1,8 @@
 //! The packaged cpg_biped.fmu loaded with rust-fmi's importer (and, for calls the importer
 //! cannot make, with fmi-sys's raw binding).
 
+use cpg_biped::fmi2_xml::MODEL_IDENTIFIER;
 use cpg_biped::package::{write_fmu, Platform};
-use cpg_biped::xml::MODEL_IDENTIFIER;
 use cpg_biped_core::{Control, ModelParams, Simulation, ThetaPreset};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};

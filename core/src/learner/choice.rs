@@ -97,20 +97,7 @@ impl LearnerChoice {
                 }
                 Ok(Box::new(ActorCritic::new(model, p, *start, seed)?))
             }
-            Self::CmaEs(p) => {
-                let l = CmaEs::new(model, p, start, seed)?;
-                Ok(match set {
-                    Some(set) => Box::new(l.with_training_set(set)?),
-                    None => Box::new(l),
-                })
-            }
-            Self::Nac(p) => {
-                let l = NaturalActorCritic::new(model, p, start, seed)?;
-                Ok(match set {
-                    Some(set) => Box::new(l.with_training_set(set)?),
-                    None => Box::new(l),
-                })
-            }
+            batch => Ok(batch.start_batch(model, start, seed, set)?),
         }
     }
 

@@ -1,8 +1,8 @@
 //! modelDescription.xml and documentation/index.html, both generated from the variable
 //! table (`variables.rs`).
 
-use crate::ffi::LOG_CATEGORIES;
-use crate::variables::{guid, indexed, Causality, VarType, Variability, UNITS};
+use crate::fmi2_ffi::LOG_CATEGORIES;
+use crate::variables::{guid, indexed, Causality, VarType, UNITS};
 use std::fmt::Write;
 
 /// The model identifier: the shared library is `binaries/<platform>/cpg_biped.so`.
@@ -84,19 +84,8 @@ pub fn model_description() -> String {
     let mut outputs = Vec::new();
     for (i, iv) in vars.iter().enumerate() {
         let v = &iv.var;
-        let causality = match v.causality {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-        };
-        let variability = match v.variability {
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Continuous => match v.var_type {
-                VarType::Real => "continuous",
-                _ => "discrete",
-            },
-        };
+        let causality = v.causality.xml_name();
+        let variability = v.variability.xml_name(v.var_type);
         let initial = match v.causality {
             Causality::Parameter => r#" initial="exact""#,
             _ => "",

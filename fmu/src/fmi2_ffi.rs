@@ -2,9 +2,8 @@
 //! runs inside `catch_unwind` (a panic becomes fmi2Error, never an unwind into C), and
 //! logs each error through the master's callback with a pre-formatted message.
 
-use crate::instance::{
-    deserialize_snapshot, serialize_snapshot, Instance, Phase, Snapshot, StepResult,
-};
+use crate::fmu_state;
+use crate::instance::{Instance, Phase, StepResult};
 use crate::variables::{guid, VarType};
 use fmi_sys::fmi2::*;
 use std::ffi::{c_char, CStr, CString};
@@ -419,16 +418,7 @@ pub unsafe extern "C" fn fmi2SetString(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     with_component(c, "fmi2GetFMUstate", |comp| {
-        if state.is_null() {
-            return Err("FMUstate is NULL".into());
-        }
-        let snap = comp.instance.snapshot();
-        let existing = unsafe { *state };
-        if existing.is_null() {
-            unsafe { *state = Box::into_raw(Box::new(snap)) as fmi2FMUstate };
-        } else {
-            unsafe { *(existing as *mut Snapshot) = snap };
-        }
+        unsafe { fmu_state::get(&comp.instance, state.cast(), "FMUstate") }?;
         comp.log(OK, "logEvents", "fmi2GetFMUstate: state saved");
         Ok(OK)
     })
@@ -439,11 +429,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUst
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     with_component(c, "fmi2SetFMUstate", |comp| {
-        if state.is_null() {
-            return Err("FMUstate is NULL".into());
-        }
-        let snap = unsafe { &*(state as *const Snapshot) };
-        comp.instance.restore(snap)?;
+        unsafe { fmu_state::set(&mut comp.instance, state.cast(), "FMUstate") }?;
         comp.log(OK, "logEvents", "fmi2SetFMUstate: state restored");
         Ok(OK)
     })
@@ -457,15 +443,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with_component(c, "fmi2FreeFMUstate", |_| {
-        if state.is_null() {
-            return Err("FMUstate pointer is NULL".into());
-        }
-        let s = unsafe { *state };
-        if !s.is_null() {
-            drop(unsafe { Box::from_raw(s as *mut Snapshot) });
-            unsafe { *state = std::ptr::null_mut() };
-        }
-        Ok(OK)
+        unsafe { fmu_state::free(state.cast(), "FMUstate") }.map(|()| OK)
     })
 }
 
@@ -478,12 +456,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     size: *mut usize,
 ) -> fmi2Status {
     with_component(c, "fmi2SerializedFMUstateSize", |comp| {
-        if state.is_null() || size.is_null() {
-            return Err("FMUstate or size is NULL".into());
-        }
-        let snap = unsafe { &*(state as *const Snapshot) };
-        unsafe { *size = serialize_snapshot(snap, &comp.guid).len() };
-        Ok(OK)
+        unsafe { fmu_state::serialized_size(state.cast(), &comp.guid, size, "FMUstate") }
+            .map(|()| OK)
     })
 }
 
@@ -497,19 +471,9 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     with_component(c, "fmi2SerializeFMUstate", |comp| {
-        if state.is_null() || bytes.is_null() {
-            return Err("FMUstate or serializedState is NULL".into());
-        }
-        let snap = unsafe { &*(state as *const Snapshot) };
-        let data = serialize_snapshot(snap, &comp.guid);
-        if data.len() != size {
-            return Err(format!(
-                "size is {size} but the state needs {} bytes",
-                data.len()
-            ));
-        }
-        unsafe { std::ptr::copy_nonoverlapping(data.as_ptr(), bytes as *mut u8, size) };
-        Ok(OK)
+        let token = &comp.guid;
+        unsafe { fmu_state::serialize(state.cast(), token, bytes.cast(), size, "FMUstate") }
+            .map(|()| OK)
     })
 }
 
@@ -523,18 +487,9 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     with_component(c, "fmi2DeSerializeFMUstate", |comp| {
-        if state.is_null() {
-            return Err("FMUstate pointer is NULL".into());
-        }
-        let data = unsafe { slice_arg(bytes as *const u8, size, "serializedState") }?;
-        let snap = deserialize_snapshot(data, &comp.guid)?;
-        let existing = unsafe { *state };
-        if existing.is_null() {
-            unsafe { *state = Box::into_raw(Box::new(snap)) as fmi2FMUstate };
-        } else {
-            unsafe { *(existing as *mut Snapshot) = snap };
-        }
-        Ok(OK)
+        let token = &comp.guid;
+        unsafe { fmu_state::deserialize(bytes.cast(), size, token, state.cast(), "FMUstate") }
+            .map(|()| OK)
     })
 }
 
