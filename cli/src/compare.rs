@@ -44,10 +44,10 @@ pub struct CompareArgs {
     #[arg(long)]
     episodes: Option<u64>,
     /// Trials of each best.json's test.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 100)]
     trials: u32,
     /// Trials of each test along a run (its curve in the figure).
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 10)]
     along_trials: u32,
     /// Time limit of the tests along a run, s [default: 100 from zero, 20 on the slope].
     #[arg(long)]

@@ -71,7 +71,7 @@ pub struct EvaluateArgs {
     )]
     push_window: Option<f64>,
     /// Number of trials.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 100)]
     trials: u32,
     /// Time limit of a trial, s.
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
@@ -94,7 +94,7 @@ pub struct EvaluateArgs {
     #[arg(long, allow_negative_numbers = true)]
     perturbation: Option<f64>,
     /// Seed; trial k uses stream k of it.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     seed: u64,
     /// Run the paper's Table 1 or 2 and print ours beside the paper's.
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=2), conflicts_with_all = ["slope", "terrain"])]
@@ -346,7 +346,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             .model()
             .clone();
         let source = format!("--along {} (its checkpoint.json)", dir.display());
-        check_trained_model(&source, &trained, &m, args.other_model)?;
+        check_trained_model(&source, &trained, &m, args.other_model, false)?;
     }
     let started = std::time::Instant::now();
     // The test task of one θ of the run, with its own limit and seed.

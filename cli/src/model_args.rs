@@ -9,6 +9,7 @@ use cpg_biped_core::options::{ModelOptions, Naming};
 use cpg_biped_core::params::{
     check_leg_offset, FallParams, OscillatorParams, PassiveParams, TimingParams,
 };
+use cpg_biped_core::theta_file::{same_model, with_test_of};
 use cpg_biped_core::{KneeStop, ModelParams};
 
 /// `--u0 U0 [--leg-offsets DR,DL] --dt DT --knee-stop S --fall-height H [--fall-thigh-angle A]`.
@@ -133,20 +134,20 @@ pub fn parse_leg_offsets(text: &str) -> Result<[f64; 2], String> {
 /// Checks that `here`, the model a command builds from its options, is the model `trained`
 /// that a θ file (named by `source`, as `--theta FILE`) was trained or tested in, the
 /// terrain and the initial perturbation aside: those are the test's own. The error names the
-/// options that would make them equal, and `--other-model`, which lets the command go on in
-/// its own model; with `other_model` (that option given), a difference is a note on stderr.
+/// options that would make them equal, `--file-model` if the command `offers_file_model`, and
+/// `--other-model`, which lets the command go on in its own model; with `other_model` (that
+/// option given), a difference is a note on stderr.
 pub fn check_trained_model(
     source: &str,
     trained: &ModelParams,
     here: &ModelParams,
     other_model: bool,
+    offers_file_model: bool,
 ) -> Result<(), String> {
-    let mut trained = trained.clone();
-    trained.terrain = here.terrain.clone();
-    trained.posture.perturbation = here.posture.perturbation;
-    if trained == *here {
+    if same_model(trained, here) {
         return Ok(());
     }
+    let trained = with_test_of(trained, here);
     let differences = ModelDifferences::between(&trained, here);
     if other_model {
         crate::output::note(format_args!(
@@ -154,10 +155,11 @@ pub fn check_trained_model(
         ));
         return Ok(());
     }
-    let remedy = if differences.unset.is_empty() {
-        "give those options, or --other-model to use this command's model"
-    } else {
-        "give --other-model to use this command's model"
+    let remedy = match (differences.unset.is_empty(), offers_file_model) {
+        (true, true) => "give those options, --file-model to use the file's model, or --other-model to use this command's",
+        (true, false) => "give those options, or --other-model to use this command's model",
+        (false, true) => "give --file-model to use the file's model, or --other-model to use this command's",
+        (false, false) => "give --other-model to use this command's model",
     };
     Err(format!(
         "{source} is from another model: this command's {differences}; {remedy}"
@@ -179,7 +181,7 @@ pub fn model_for_file(
         return file_model(&source, file.model.as_ref(), &here);
     }
     if let Some(trained) = &file.model {
-        check_trained_model(&source, trained, &here, other_model)?;
+        check_trained_model(&source, trained, &here, other_model, true)?;
     }
     Ok(here)
 }
@@ -191,11 +193,8 @@ pub fn file_model(
     file: Option<&ModelParams>,
     here: &ModelParams,
 ) -> Result<ModelParams, String> {
-    let mut m = file
-        .ok_or_else(|| format!("--file-model: {source} holds no model"))?
-        .clone();
-    m.terrain = here.terrain.clone();
-    m.posture.perturbation = here.posture.perturbation;
+    let file = file.ok_or_else(|| format!("--file-model: {source} holds no model"))?;
+    let m = with_test_of(file, here);
     m.validate()
         .map_err(|e| format!("--file-model: {source}: {e}"))?;
     Ok(m)

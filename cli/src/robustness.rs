@@ -19,13 +19,13 @@ pub struct RobustnessArgs {
     #[arg(long, allow_negative_numbers = true)]
     variance: Option<f64>,
     /// Trials per row.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 100)]
     trials: u32,
     /// Time limit of a trial, s (a push comes in [5 s, 5 s + one stride]).
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     limit: f64,
     /// Seed; trial k of every row uses stream k of it (and on rough ground its own profile).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     seed: u64,
     #[command(flatten)]
     model: ModelArgs,

@@ -36,7 +36,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
     duration: f64,
     /// Seed of every random draw (initial perturbation, policy noise).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     seed: u64,
     /// Randomise the initial leg angles (uniform within ±posture.perturbation).
     #[arg(long)]

@@ -32,14 +32,14 @@ pub struct TrainArgs {
     #[arg(long, default_value = "ht", allow_hyphen_values = true)]
     from: String,
     /// Episodes to run in this invocation.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     episodes: u64,
     #[command(flatten)]
     terrain: TerrainArgs,
     #[command(flatten)]
     model: ModelArgs,
     /// Seed of every random draw of the run.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
     seed: u64,
     /// Initial policy variance θ9 of the actor-critic (raised to its floor) [default: the
     /// --from file's θ9, else 0.02]. CMA-ES and the natural actor-critic hold their own.
@@ -288,7 +288,7 @@ fn new_learner(args: &TrainArgs) -> Result<Box<dyn Learner>, String> {
         let file = read_theta(&args.from).map_err(|e| e.replace("--theta", "--from"))?;
         if let Some(trained) = &file.model {
             let source = format!("--from {}", args.from);
-            check_trained_model(&source, trained, &model, args.other_model)?;
+            check_trained_model(&source, trained, &model, args.other_model, false)?;
         }
         (file.weights, file.variance)
     };

@@ -954,7 +954,9 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
         assert!(!out.status.success(), "{source} was not refused");
         let err = String::from_utf8_lossy(&out.stderr).into_owned();
         assert!(
-            err.contains(&format!("{source} is from another model: this command's with --u0 6 --fall-thigh-angle 1.5 --leg-offsets=-0.08,-0.04; give those options, or --other-model")),
+            err.contains(&format!("{source} is from another model: this command's with --u0 6 --fall-thigh-angle 1.5 --leg-offsets=-0.08,-0.04; give those options, "))
+                && err.contains("or --other-model")
+                && err.contains("--file-model") == source.starts_with("--theta"),
             "{err}"
         );
     };
@@ -1067,7 +1069,7 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
     std::fs::write(&edited_path, edited.to_string()).unwrap();
     fails_with(
         evaluate(edited_path.to_str().unwrap(), &own),
-        "this command's with another body, which no option sets; give --other-model",
+        "this command's with another body, which no option sets; give --file-model to use the file's model, or --other-model",
     );
     // The page's θ file ("Save θ"): its model is checked too, and its members named.
     let page_path = dir.join("page.json");

@@ -6,14 +6,16 @@
 //!
 //! Modules are named after what they hold: [`body`] (linkage dynamics), [`contact`]
 //! (ground), [`terrain`], [`oscillator`] (basic CPG and torques), [`actor`] (feedback,
-//! policy), [`cost`], [`model`] (the derived constants), [`dynamics`] (eq. 6 and its RK4 step, generic over [`lanes`]: one
-//! trial, or four in SIMD lanes), [`sim`] (the coupled system, control), [`lane_trials`] (trials in
-//! SIMD lanes), [`gait`] (metrics),
-//! [`run`] (whole runs), [`learner`] (the CPG-actor-critic), [`evaluate`] (test tasks, pushes), [`robustness`] (slopes, rough ground and pushes in one report), [`stability`] (the gait's Floquet multipliers),
-//! [`best_window`] (the best stretch of a learning curve), [`options`] (the model choices
-//! every front-end makes, errors named as each front-end's user writes them),
-//! [`theta_file`] (θ files, read and checked). No I/O happens here; everything builds for
-//! wasm32. docs/architecture.md says where each concept lives.
+//! policy), [`cost`], [`model`] (the derived constants), [`dynamics`] (eq. 6 and its RK4
+//! step, generic over [`lanes`]: one trial, or four in SIMD lanes), [`sim`] (the coupled
+//! system, control), [`lane_trials`] (trials in SIMD lanes), [`gait`] (metrics), [`run`]
+//! (whole runs), [`learner`] (the learners), [`evaluate`] (test tasks, pushes, the learners'
+//! walk), [`robustness`] (slopes, rough ground and pushes in one report), [`stability`]
+//! (the gait's Floquet multipliers), [`best_window`] (the best stretch of a learning
+//! curve), [`options`] (the model choices every front-end makes, errors named as each
+//! front-end's user writes them), [`theta_file`] (θ files, read and checked). No I/O
+//! happens here; everything builds for wasm32. docs/architecture.md says where each
+//! concept lives.
 
 pub mod actor;
 pub mod best_window;

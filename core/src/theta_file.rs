@@ -2,7 +2,7 @@
 //! --along`'s tested.json, the shipped `thetas/*.json`, the page's "Save θ" file, a bare
 //! array of 8 or 9 numbers, or any learner's checkpoint (its recommendation). The front-end
 //! reads the text; this module checks it (θ1..θ8 finite, θ9 within
-//! [0, [`MAX_POLICY_VARIANCE`]]) and says what is wrong, naming the member.
+//! [0, [`crate::actor::MAX_POLICY_VARIANCE`]]) and says what is wrong, naming the member.
 
 use crate::actor::Theta;
 use crate::error::{Error, Result};
@@ -156,6 +156,22 @@ impl ThetaFile {
             model: Some(model),
         })
     }
+}
+
+/// `trained` (the model a θ file was trained or tested in) with `here`'s terrain and initial
+/// perturbation, which are a test's own: the model a front-end tests the file in when asked
+/// to use the file's model.
+pub fn with_test_of(trained: &ModelParams, here: &ModelParams) -> ModelParams {
+    let mut m = trained.clone();
+    m.terrain = here.terrain.clone();
+    m.posture.perturbation = here.posture.perturbation;
+    m
+}
+
+/// Whether a θ file's model `trained` is `here`, the terrain and the initial perturbation
+/// aside.
+pub fn same_model(trained: &ModelParams, here: &ModelParams) -> bool {
+    with_test_of(trained, here) == *here
 }
 
 #[cfg(test)]

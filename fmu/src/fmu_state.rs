@@ -1,8 +1,9 @@
-//! The FMU-state functions of both APIs, once (FMI 2.0 §2.1.8 `fmi2GetFMUstate` ...; FMI 3.0
-//! §2.2.6.4 `fmi3GetFMUState` ...): an FMU state is a boxed [`Snapshot`] behind an opaque
-//! pointer, serialised with the instance's token. `fmi2_ffi.rs` and `fmi3_ffi.rs` check the
-//! component and log; these check the state pointers. `what` is the API's name of the state
-//! (`FMUstate`, `FMUState`), for the messages.
+//! The FMU-state functions of both APIs, once (FMI 2.0 spec, section 2.1.8,
+//! `fmi2GetFMUstate` ...; FMI 3.0 spec, section 2.2.6.4, `fmi3GetFMUState` ...): an FMU
+//! state is a boxed [`Snapshot`] behind an opaque pointer, serialised with the instance's
+//! token. `fmi2_ffi.rs` and `fmi3_ffi.rs` check the component and log; these check the
+//! state pointers. `what` is the API's name of the state (`FMUstate`, `FMUState`), for the
+//! messages.
 
 use crate::instance::{deserialize_snapshot, serialize_snapshot, Instance, Snapshot};
 use std::ffi::c_void;

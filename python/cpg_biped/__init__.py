@@ -31,25 +31,30 @@ SHIPPED_WALKERS = {name: json.loads(text) for name, text in _core.shipped_walker
 __all__ = ["Simulation", "evaluate", "robustness", "train", "load_theta", "policy_mean", "OPTIONS", "PRESETS", "SHIPPED_WALKERS"]
 
 
-def evaluate(theta, trials=100, limit=20.0, seed=1, variance=None, push=None, push_window=None, **options):
+def evaluate(theta, trials=100, limit=20.0, seed=1, variance=None, push=None, push_window=None,
+             other_model=False, file_model=False, **options):
     """The test task: ``trials`` walks of θ from randomised starts, each until a fall or
     ``limit`` s; with ``push`` (m/s) each is pushed once in [5 s, 5 s + ``push_window``]
     (default: one stride of θ), as ``evaluate --push``. θ is 8 or 9 numbers, what
     ``load_theta`` returns, or a shipped walker's name or a θ file's path; ``variance``, if
     given, is θ9 (as ``--variance``), else the file's test variance, else θ9, else 0.01.
+    A θ file's model must be the one the options make (terrain aside), as the CLI checks it:
+    ``file_model=True`` tests it in the file's model, ``other_model=True`` in the options'.
     Returns a dict with ``successes``, ``trials`` and ``mean_walk_time_s``, as ``cpg-biped
     evaluate --json``."""
-    theta = _test_theta(theta, variance)
-    return _core.evaluate(theta, _count(trials, "trials"), limit, seed, theta[8], push, push_window, **options)
+    theta, model = _test_theta(theta, variance)
+    return _core.evaluate(theta, _count(trials, "trials"), limit, seed, theta[8], push, push_window,
+                          model, other_model, file_model, **options)
 
 
-def robustness(theta, trials=100, limit=20.0, seed=1, variance=None, **options):
+def robustness(theta, trials=100, limit=20.0, seed=1, variance=None, other_model=False, file_model=False, **options):
     """``cpg-biped robustness``: the test task of θ (as ``evaluate`` takes it) on the five
     slopes of the paper's Tables 1–2, rough ground of ±1, ±2, ±3 and ±5 cm and pushes of
     −1.5, −1, −0.6, +1 and +1.5 m/s. Returns one dict per row: ``name``, ``condition``,
     ``push_window_s`` and ``summary`` (``successes``, ``trials``, ``mean_walk_time_s``)."""
-    theta = _test_theta(theta, variance)
-    return json.loads(_core.robustness(theta, _count(trials, "trials"), limit, seed, theta[8], **options))
+    theta, model = _test_theta(theta, variance)
+    return json.loads(_core.robustness(theta, _count(trials, "trials"), limit, seed, theta[8],
+                                       model, other_model, file_model, **options))
 
 
 def train(learner="cma-es", start=None, episodes=5000, seed=1, variance=0.1, terrains=None, **options):
@@ -81,7 +86,7 @@ def load_theta(name_or_path):
 def _theta_dict(text, source):
     """A θ file's text as its dict, checked by the core (``ThetaFile``); errors name ``source``."""
     try:
-        weights, variance, test_variance = _core.theta_file(text)
+        weights, variance, test_variance, model = _core.theta_file(text)
     except ValueError as e:
         raise ValueError(f"theta: {source}: {e}") from None
     data = json.loads(text)
@@ -90,25 +95,30 @@ def _theta_dict(text, source):
     data["theta"] = np.array(weights + ([] if variance is None else [variance]))
     if test_variance is not None:
         data["test_variance"] = test_variance
+    if model is not None:
+        data["model"] = json.loads(model)  # the model the file was trained or tested in
     return data
 
 
 def _test_theta(theta, variance):
-    """θ1..θ9 to test: from 8 or 9 numbers, a ``load_theta`` dict, or a name or path."""
+    """θ1..θ9 to test, from 8 or 9 numbers, a ``load_theta`` dict, or a name or path; and the
+    JSON of the model the θ file carries (None for bare numbers)."""
     if isinstance(theta, (str, os.PathLike)):
         theta = load_theta(os.fspath(theta))
+    model = None
     if isinstance(theta, dict):
         if "theta" not in theta:
             raise ValueError("theta: the dict holds no \"theta\"")
         numbers = _floats(theta["theta"], "theta")
         variance = variance if variance is not None else theta.get("test_variance")
+        model = json.dumps(theta["model"]) if "model" in theta else None
     else:
         numbers = _floats(theta, "theta")
     if len(numbers) not in (8, 9):
         raise ValueError(f"theta: expected 8 or 9 numbers (θ1..θ8, θ9), got {len(numbers)}")
     if variance is None:
         variance = numbers[8] if len(numbers) == 9 else 0.01
-    return numbers[:8] + [float(variance)]
+    return numbers[:8] + [float(variance)], model
 
 
 def _count(value, name):

@@ -59,6 +59,10 @@ def parse(argv=None):
     p.add_argument("--address", default=os.environ.get("RAY_ADDRESS"), help="a Ray cluster (default: local)")
     a = p.parse_args(argv)
     a.learners = _list(a.learners, str, "learners")
+    known = cpg_biped._core.learners()
+    for learner in a.learners:
+        if learner not in known:
+            p.error(f"--learners: unknown learner {learner!r}: expected one of {', '.join(known)}")
     a.seeds = _list(a.seeds, int, "seeds")
     a.slopes = _list(a.slopes, float, "slopes")
     if a.episodes < 1 or a.trials < 1 or not a.limit > 0:

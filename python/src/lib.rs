@@ -8,7 +8,7 @@ use cpg_biped_core::learner::training_set::TrainingSet;
 use cpg_biped_core::learner::{CurveRow, LearnerChoice, RECOMMENDED_LEARNER};
 use cpg_biped_core::options::{ModelOptions, Naming, OPTION_NAMES};
 use cpg_biped_core::robustness::robustness_report;
-use cpg_biped_core::theta_file::ThetaFile;
+use cpg_biped_core::theta_file::{same_model, with_test_of, ThetaFile};
 use cpg_biped_core::{actor, Control, ModelParams, Theta};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -49,6 +49,38 @@ fn model_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<ModelParams> {
     ModelOptions::from_members(readers.iter_mut().map(|(k, d)| (k.clone(), d)))
         .and_then(|o| o.model(|path| std::fs::read_to_string(path)))
         .map_err(|e| value_error(e.named(Naming::Keyword)))
+}
+
+/// The model θ is tested in: `model` (the call's options), checked against `theta_model`,
+/// the JSON of the model of the θ file θ came from, as the CLI checks `--theta FILE`
+/// (the terrain and the perturbation are the test's own); with `file_model` the file's
+/// model with the call's terrain and perturbation; with `other_model` the call's anyway.
+fn model_for_theta(
+    model: ModelParams,
+    theta_model: Option<&str>,
+    other_model: bool,
+    file_model: bool,
+) -> PyResult<ModelParams> {
+    let Some(json) = theta_model else {
+        if file_model {
+            return Err(value_error("file_model: θ comes with no model"));
+        }
+        return Ok(model);
+    };
+    let trained =
+        ModelParams::from_json(json).map_err(|e| value_error(format!("theta: model: {e}")))?;
+    if file_model {
+        let m = with_test_of(&trained, &model);
+        m.validate()
+            .map_err(|e| value_error(format!("file_model: {e}")))?;
+        return Ok(m);
+    }
+    if other_model || same_model(&trained, &model) {
+        return Ok(model);
+    }
+    Err(value_error(
+        "theta: the θ file comes from another model than this call's options make; give the options that make it, file_model=True to test it in the file's model, or other_model=True to test it in this call's",
+    ))
 }
 
 /// θ from 8 or 9 numbers (θ9 `variance` if 8).
@@ -246,7 +278,7 @@ fn policy_mean(theta: Vec<f64>, omega: Vec<f64>) -> PyResult<Vec<f64>> {
 /// `push_window`] if given (the window defaults to one stride of θ); returns {"successes",
 /// "trials", "mean_walk_time_s"}.
 #[pyfunction]
-#[pyo3(signature = (theta, trials=100, limit=20.0, seed=1, variance=0.01, push=None, push_window=None, **options))]
+#[pyo3(signature = (theta, trials=100, limit=20.0, seed=1, variance=0.01, push=None, push_window=None, theta_model=None, other_model=false, file_model=false, **options))]
 #[allow(clippy::too_many_arguments)]
 fn evaluate(
     py: Python<'_>,
@@ -257,9 +289,12 @@ fn evaluate(
     variance: f64,
     push: Option<f64>,
     push_window: Option<f64>,
+    theta_model: Option<&str>,
+    other_model: bool,
+    file_model: bool,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Py<PyDict>> {
-    let model = model_of(options)?;
+    let model = model_for_theta(model_of(options)?, theta_model, other_model, file_model)?;
     let theta = theta_of(theta, variance, "theta")?;
     let push = match (push, push_window) {
         (Some(dv), Some(window_s)) => Some(Push {
@@ -298,7 +333,8 @@ fn evaluate(
 /// ground and pushes, `trials` trials of `limit` s each; a list of dicts with "name",
 /// "condition", "push_window_s" and "successes", "trials", "mean_walk_time_s".
 #[pyfunction]
-#[pyo3(signature = (theta, trials=100, limit=20.0, seed=1, variance=0.01, **options))]
+#[pyo3(signature = (theta, trials=100, limit=20.0, seed=1, variance=0.01, theta_model=None, other_model=false, file_model=false, **options))]
+#[allow(clippy::too_many_arguments)]
 fn robustness(
     py: Python<'_>,
     theta: Vec<f64>,
@@ -306,9 +342,12 @@ fn robustness(
     limit: f64,
     seed: u64,
     variance: f64,
+    theta_model: Option<&str>,
+    other_model: bool,
+    file_model: bool,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<String> {
-    let model = model_of(options)?;
+    let model = model_for_theta(model_of(options)?, theta_model, other_model, file_model)?;
     let theta = theta_of(theta, variance, "theta")?;
     if trials == 0 {
         return Err(value_error("trials: must be at least 1"));
@@ -400,11 +439,28 @@ fn train(
 }
 
 /// A θ file's text read by the core (`ThetaFile::from_json`): (θ1..θ8, θ9 or None, the test
-/// variance or None); a `ValueError` saying what is wrong, naming the member.
+/// variance or None, the JSON of its model or None); a `ValueError` saying what is wrong,
+/// naming the member.
 #[pyfunction]
-fn theta_file(text: &str) -> PyResult<(Vec<f64>, Option<f64>, Option<f64>)> {
+#[allow(clippy::type_complexity)]
+fn theta_file(text: &str) -> PyResult<(Vec<f64>, Option<f64>, Option<f64>, Option<String>)> {
     let file = ThetaFile::from_json(text).map_err(|e| value_error(e.reason()))?;
-    Ok((file.weights.to_vec(), file.variance, file.test_variance))
+    let model = match &file.model {
+        Some(m) => Some(serde_json::to_string(m).map_err(value_error)?),
+        None => None,
+    };
+    Ok((
+        file.weights.to_vec(),
+        file.variance,
+        file.test_variance,
+        model,
+    ))
+}
+
+/// Every learner name `train` takes (`train --learner`'s).
+#[pyfunction]
+fn learners() -> Vec<&'static str> {
+    cpg_biped_core::learner::learner_list()
 }
 
 /// The shipped walkers (thetas/*.json) as {name: θ file JSON text}.
@@ -441,6 +497,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(robustness, m)?)?;
     m.add_function(wrap_pyfunction!(shipped_walkers, m)?)?;
     m.add_function(wrap_pyfunction!(theta_file, m)?)?;
+    m.add_function(wrap_pyfunction!(learners, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     m.add("OPTIONS", OPTION_NAMES.to_vec())?;
     Ok(())

@@ -290,3 +290,27 @@ def test_every_model_option_of_the_core_is_a_keyword():
         cpg_biped.Simulation(dt=3e-3)
     with pytest.raises(ValueError, match="`knee_stop`: "):
         cpg_biped.Simulation(knee_stop="hard")
+
+
+def test_a_theta_file_is_tested_in_its_own_model_or_refused(tmp_path):
+    """As the CLI's --theta FILE: a file from another model is refused, naming the way out;
+    other_model=True tests it in the call's model, file_model=True in the file's."""
+    model = json.loads(cpg_biped.Simulation(u0=6.0).model_json())
+    path = tmp_path / "faster.json"
+    path.write_text(json.dumps({"theta": list(THETA_HT) + [0.01], "model": model}))
+    with pytest.raises(ValueError, match="another model.*file_model=True.*other_model=True"):
+        cpg_biped.evaluate(str(path), trials=2, limit=3.0)
+    theirs = cpg_biped.evaluate(THETA_HT, trials=2, limit=3.0, u0=6.0)
+    assert cpg_biped.evaluate(str(path), trials=2, limit=3.0, u0=6.0) == theirs
+    assert cpg_biped.evaluate(str(path), trials=2, limit=3.0, file_model=True) == theirs
+    ours = cpg_biped.evaluate(THETA_HT, trials=2, limit=3.0)
+    assert cpg_biped.evaluate(str(path), trials=2, limit=3.0, other_model=True) == ours
+
+
+def test_a_sweep_refuses_an_unknown_learner_before_ray_starts(tmp_path, capsys):
+    from cpg_biped import sweep
+
+    with pytest.raises(SystemExit):
+        sweep.parse(["--learners", "cma-es,cmaes", "--seeds", "1", "--episodes", "10", "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert "--learners: unknown learner 'cmaes': expected one of cma-es, nac, default" in err, err

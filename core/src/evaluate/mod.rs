@@ -5,7 +5,7 @@
 //! Trial k draws everything from ChaCha8 seeded with the run's seed on stream k, so the
 //! counts do not depend on how trials are spread over threads.
 //!
-//! [`test_task`] holds the test task and its tally, [`push`] the pushes, [`walk`] the
+//! [`test_task`] holds the test task and its tally, [`push`] the pushes, [`walk`](mod@walk) the
 //! learners' walk, [`paper_tables`] the data of the paper's Tables 1–2.
 
 pub mod paper_tables;

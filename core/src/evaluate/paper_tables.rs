@@ -27,7 +27,7 @@ impl PaperTable {
     }
 
     /// [`Self::successes`] a row at a time: `run(the row's slope in degrees, [θ_HT, the
-    /// learned θ])` gives both cells of the row (for [`run_test_tasks`], which runs them in
+    /// learned θ])` gives both cells of the row (for [`super::run_test_tasks`], which runs them in
     /// one batch). The first error stops it.
     pub fn successes_by_row<E>(
         &self,

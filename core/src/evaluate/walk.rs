@@ -80,7 +80,7 @@ pub fn walk(
     )?)
 }
 
-/// [`walk`] as an [`Episode`], for [`run_episodes`].
+/// [`walk()`] as an [`Episode`], for [`crate::lane_trials::run_episodes`].
 pub struct WalkEpisode {
     sim: Simulation,
     control: Control,

@@ -159,12 +159,15 @@ pub const RECOMMENDED_LEARNER: &str = cma_es::NAME;
 /// Every learner name `train --learner` takes: the new learners, then the actor-critic's
 /// presets.
 pub fn learner_names() -> String {
-    format!(
-        "{}, {}, {}",
-        cma_es::NAME,
-        natural_ac::NAME,
-        LearnerPreset::names()
-    )
+    learner_list().join(", ")
+}
+
+/// Every name [`LearnerChoice::by_name`] takes: CMA-ES, the natural actor-critic, then the
+/// paper's actor-critic's presets.
+pub fn learner_list() -> Vec<&'static str> {
+    let mut names = vec![cma_es::NAME, natural_ac::NAME];
+    names.extend(LearnerPreset::ALL.map(LearnerPreset::name));
+    names
 }
 
 impl Learner for ActorCritic {
