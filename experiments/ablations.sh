@@ -617,7 +617,7 @@ slopes() {
   # at 0.1 with the warm-up.
   for seed in 1 2 3; do
     d="$OUT/fromht-slope-turned-td-default-seed$seed"
-    $B train --force --from ht --variance 0.01 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
+    $B train --force --learner default --from ht --variance 0.01 --slope 5.7 --episodes 15000 --seed "$seed" --out "$d" \
       --quiet "$TURNED"
     for f in checkpoint best; do terrains "fromht slope turned td default seed $seed $f" "$d/$f.json" "$TURNED"; done
     d="$OUT/fromht-slope-turned-td-seed$seed"

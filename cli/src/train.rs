@@ -12,8 +12,8 @@ use cpg_biped_core::evaluate::TEST_VARIANCE;
 use cpg_biped_core::learner::cma_es::{Objective, SearchSpace};
 use cpg_biped_core::learner::training_set::TrainingSet;
 use cpg_biped_core::learner::{
-    learner_names, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerChoice, LearnerParams,
-    Phase,
+    learner_names, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerChoice, Phase,
+    RECOMMENDED_LEARNER, START_VARIANCE,
 };
 use cpg_biped_core::Theta;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -28,8 +28,8 @@ use std::sync::Arc;
 
 #[derive(Args, Debug)]
 pub struct TrainArgs {
-    /// Initial actor: ht, zero, random (θ1..θ8 uniform in ±0.1), a preset, or a θ/checkpoint file.
-    #[arg(long, default_value = "ht", allow_hyphen_values = true)]
+    /// Initial actor: zero, ht, random (θ1..θ8 uniform in ±0.1), a preset, or a θ/checkpoint file.
+    #[arg(long, default_value = "zero", allow_hyphen_values = true)]
     from: String,
     /// Episodes to run in this invocation.
     #[arg(long, allow_negative_numbers = true)]
@@ -38,8 +38,8 @@ pub struct TrainArgs {
     terrain: TerrainArgs,
     #[command(flatten)]
     model: ModelArgs,
-    /// Seed of every random draw of the run.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0)]
+    /// Seed of every random draw of the run (Python's and the page's default too).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     seed: u64,
     /// Initial policy variance θ9 of the actor-critic (raised to its floor) [default: the
     /// --from file's θ9, else 0.02]. CMA-ES and the natural actor-critic hold their own.
@@ -73,8 +73,8 @@ pub struct TrainArgs {
     /// The learner: cma-es (CMA-ES over θ1..θ8, the fastest), nac (the episodic natural
     /// actor-critic), or the paper's actor-critic as a preset (default, averaged-td,
     /// slow-td, slow-td-retrain) or a JSON file (LearnerParams, or {"cma_es": {...}} or
-    /// {"nac": {...}}; members left out keep their defaults) [default: the paper's
-    /// actor-critic, `default`]. A name wins over a file of that name.
+    /// {"nac": {...}}; members left out keep their defaults) [default: cma-es, as in Python
+    /// and the page]. A name wins over a file of that name.
     #[arg(long, value_name = "NAME|FILE")]
     learner: Option<String>,
     /// With --learner cma-es: search θ1..θ8 only (feedback) or also the CPG's u0, torque
@@ -97,9 +97,6 @@ pub struct TrainArgs {
     #[arg(skip)]
     pub(crate) command: Option<String>,
 }
-
-/// θ9 of an actor-critic run from a source without one.
-const DEFAULT_TRAIN_VARIANCE: f64 = 0.02;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 enum SearchArg {
@@ -273,7 +270,7 @@ fn iteration_message(r: &IterationRecord) -> String {
 fn new_learner(args: &TrainArgs) -> Result<Box<dyn Learner>, String> {
     let model = args.model.model(Some(&args.terrain))?;
     let choice = match args.learner.as_deref() {
-        None => LearnerChoice::ActorCritic(LearnerParams::default()),
+        None => LearnerChoice::by_name(RECOMMENDED_LEARNER).expect("a learner's name"),
         Some(name) => match LearnerChoice::by_name(name) {
             Some(choice) => choice,
             None => read_learner_file(name)?,
@@ -292,10 +289,7 @@ fn new_learner(args: &TrainArgs) -> Result<Box<dyn Learner>, String> {
         }
         (file.weights, file.variance)
     };
-    let variance = args
-        .variance
-        .or(file_variance)
-        .unwrap_or(DEFAULT_TRAIN_VARIANCE);
+    let variance = args.variance.or(file_variance).unwrap_or(START_VARIANCE);
     let theta = Theta::new(weights, variance);
     theta
         .validate("--from/--variance")

@@ -288,8 +288,20 @@ fn scratch(name: &str) -> std::path::PathBuf {
     dir
 }
 
+/// `train` with `args`; a new run is the paper's learner from θ_HT with seed 0 unless `args`
+/// say otherwise (the tests of that learner were written against those, once `train`'s
+/// defaults).
 fn train(args: &[&str]) {
-    let out = cpg_biped(&[&["train", "--quiet", "--checkpoint-every", "7"], args].concat());
+    let mut all = vec!["train", "--quiet", "--checkpoint-every", "7"];
+    if !args.contains(&"--resume") {
+        for (flag, value) in [("--learner", "default"), ("--from", "ht"), ("--seed", "0")] {
+            if !args.contains(&flag) {
+                all.extend([flag, value]);
+            }
+        }
+    }
+    all.extend(args);
+    let out = cpg_biped(&all);
     assert!(
         out.status.success(),
         "{}",
@@ -1001,6 +1013,10 @@ fn a_theta_file_is_tested_in_its_own_model_or_refused() {
     let from = [
         "train",
         "--quiet",
+        "--learner",
+        "default",
+        "--seed",
+        "0",
         "--episodes",
         "1",
         "--from",
@@ -1110,6 +1126,8 @@ fn ctrl_c_writes_a_checkpoint_that_resumes_bit_identically() {
         .args([
             "train",
             "--quiet",
+            "--learner",
+            "default",
             "--from",
             "ht",
             "--episodes",
@@ -1430,7 +1448,15 @@ fn bad_terrains_and_pushes_name_the_argument() {
             "--terrains: `push:fast`: DV",
         ),
         (
-            &["train", "--episodes", "1", "--terrains", "level"],
+            &[
+                "train",
+                "--episodes",
+                "1",
+                "--learner",
+                "default",
+                "--terrains",
+                "level",
+            ],
             "only the cma-es and nac learners take a terrain set",
         ),
         (&["evaluate", "--terrain", "rough:x"], "AMP_M"),
@@ -1703,4 +1729,30 @@ fn evaluate_along_takes_a_cma_es_run() {
     let tested: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("tested.json")).unwrap()).unwrap();
     assert!(tested["episode"].as_u64().unwrap() >= 50, "{tested}");
+}
+
+/// `train`'s defaults are Python's and the page's: CMA-ES from θ = 0 with seed 1.
+#[test]
+fn train_defaults_to_cma_es_from_zero_with_seed_1() {
+    let dir = scratch("train-defaults");
+    let best = |out: &std::path::Path, extra: &[&str]| {
+        let out_s = out.to_str().unwrap();
+        let args = [
+            &["train", "--episodes", "60", "--quiet", "--out", out_s][..],
+            extra,
+        ]
+        .concat();
+        assert!(cpg_biped(&args).status.success(), "{args:?}");
+        let text = std::fs::read_to_string(out.join("best.json")).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()
+    };
+    let defaults = best(&dir.join("defaults"), &[]);
+    let explicit = best(
+        &dir.join("explicit"),
+        &["--learner", "cma-es", "--from", "zero", "--seed", "1"],
+    );
+    assert_eq!(defaults["theta"], explicit["theta"]);
+    assert_eq!(defaults["run"]["learner"], "cma-es");
+    let other = best(&dir.join("other"), &["--seed", "2"]);
+    assert_ne!(defaults["theta"], other["theta"]);
 }

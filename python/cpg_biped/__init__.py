@@ -57,7 +57,7 @@ def robustness(theta, trials=100, limit=20.0, seed=1, variance=None, other_model
                                        model, other_model, file_model, **options))
 
 
-def train(learner="cma-es", start=None, episodes=5000, seed=1, variance=0.1, terrains=None, **options):
+def train(learner="cma-es", start=None, episodes=5000, seed=1, variance=0.02, terrains=None, **options):
     """A learner run, as ``cpg-biped train``: ``learner`` ("cma-es", "nac" or a preset of the
     paper's actor-critic) from θ ``start`` (None: zero feedback) until it has passed its check
     or run ``episodes`` episodes. Returns a dict: ``theta`` (numpy, θ9 the test variance),

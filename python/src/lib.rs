@@ -5,7 +5,7 @@
 
 use cpg_biped_core::evaluate::{run_test_task, Push, TestTask};
 use cpg_biped_core::learner::training_set::TrainingSet;
-use cpg_biped_core::learner::{CurveRow, LearnerChoice, RECOMMENDED_LEARNER};
+use cpg_biped_core::learner::{CurveRow, LearnerChoice, RECOMMENDED_LEARNER, START_VARIANCE};
 use cpg_biped_core::options::{ModelOptions, Naming, OPTION_NAMES};
 use cpg_biped_core::robustness::robustness_report;
 use cpg_biped_core::theta_file::{same_model, with_test_of, ThetaFile};
@@ -366,7 +366,7 @@ fn robustness(
 /// the test variance), "selected_by", "episodes", "simulated_s", "finished", "curve" (one
 /// dict per iteration of a batch learner, or per episode of the paper's), "checkpoint"}.
 #[pyfunction]
-#[pyo3(signature = (learner=RECOMMENDED_LEARNER, start=None, episodes=5000, seed=1, variance=0.1, terrains=None, **options))]
+#[pyo3(signature = (learner=RECOMMENDED_LEARNER, start=None, episodes=5000, seed=1, variance=START_VARIANCE, terrains=None, **options))]
 #[allow(clippy::too_many_arguments)]
 fn train(
     py: Python<'_>,

@@ -613,7 +613,7 @@ test("http: the best stretch of the page's training is train's best.json", async
   }
   const dir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-page-best-"));
   execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
-    ["train", "--from", "ht", "--variance", "0.02", "--seed", "1", "--episodes", String(episodes), "--best-window", "20", "--out", dir, "--quiet"]);
+    ["train", "--learner", "default", "--from", "ht", "--variance", "0.02", "--seed", "1", "--episodes", String(episodes), "--best-window", "20", "--out", dir, "--quiet"]);
   const best = JSON.parse(fs.readFileSync(path.join(dir, "best.json"), "utf8"));
   fs.rmSync(dir, { recursive: true });
   assert.equal(await page.textContent("#best-info"),
@@ -683,7 +683,7 @@ test("http: a θ file from the CLI brings its model, or says the page cannot", a
   const cliBest = (...args) => {
     const dir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-page-best-model-"));
     execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
-      ["train", "--from", "ht", "--episodes", "3", "--best-window", "2", "--seed", "1", "--out", dir, "--quiet", ...args]);
+      ["train", "--learner", "default", "--from", "ht", "--episodes", "3", "--best-window", "2", "--seed", "1", "--out", dir, "--quiet", ...args]);
     const text = fs.readFileSync(path.join(dir, "best.json"), "utf8");
     fs.rmSync(dir, { recursive: true });
     return text;
@@ -768,7 +768,7 @@ test("http: a loaded checkpoint shows its slope and posture, or says the page ca
   const cliCheckpoint = (...args) => {
     const dir = fs.mkdtempSync(path.join(ROOT, "target", "tmp-page-checkpoint-"));
     execFileSync(path.join(ROOT, "target", "release", "cpg-biped"),
-      ["train", "--from", "ht", "--episodes", "3", "--seed", "1", "--out", dir, "--quiet", ...args]);
+      ["train", "--learner", "default", "--from", "ht", "--episodes", "3", "--seed", "1", "--out", dir, "--quiet", ...args]);
     const text = fs.readFileSync(path.join(dir, "checkpoint.json"), "utf8");
     fs.rmSync(dir, { recursive: true });
     return text;

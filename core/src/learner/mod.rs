@@ -112,6 +112,10 @@ pub trait Learner: Send {
 /// so that a θ that passes walks on for long at the test variance (docs/learners.md).
 pub const CHECK_VARIANCE: f64 = 0.05;
 
+/// θ9 of a start θ given as its 8 weights: the paper's actor-critic starts its policy
+/// variance there (raised to its floor); CMA-ES and the natural actor-critic hold their own.
+pub const START_VARIANCE: f64 = 0.02;
+
 /// The most walks a batch learner's iteration may ask for (CMA-ES's population, the natural
 /// actor-critic's batch): far above any useful setting, below what would exhaust memory.
 pub const MAX_BATCH_WALKS: usize = 10_000;
