@@ -89,12 +89,8 @@ impl ThetaFile {
         }
         let model = match value.get("model") {
             Some(m) => Some(
-                serde_json::from_value::<ModelParams>(m.clone())
-                    .map_err(|e| bad(format!("model: {e}")))
-                    .and_then(|m| {
-                        m.validate().map_err(|e| bad(format!("model: {e}")))?;
-                        Ok(m)
-                    })?,
+                ModelParams::from_json(&m.to_string())
+                    .map_err(|e| bad(format!("model: {}", e.reason())))?,
             ),
             None => None,
         };
