@@ -2,7 +2,7 @@
 //! CPG-actor-critic) with curve.csv, checkpoint.json, curve.svg and best.json.
 
 use crate::arg_checks::at_least_one;
-use crate::files::{read_learner, read_theta, write_atomic, write_json_atomic};
+use crate::files::{read_learner, read_theta, write_atomic};
 use crate::model_args::{check_trained_model, ModelArgs};
 use crate::plot::{plot_curve, plot_iterations};
 use crate::terrain_args::TerrainArgs;
@@ -15,6 +15,7 @@ use cpg_biped_core::learner::{
     learner_names, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerChoice, Phase,
     RECOMMENDED_LEARNER, START_VARIANCE,
 };
+use cpg_biped_core::theta_file::ThetaRecord;
 use cpg_biped_core::Theta;
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::{RngExt, SeedableRng};
@@ -373,32 +374,29 @@ fn save(
     });
     let best = match history {
         Curve::Episodes(records) => lowest_cost_window(records, best_window).map(|best| {
-            serde_json::json!({
-                "theta": best.theta.0,
-                "test_variance": TEST_VARIANCE,
-                "episode": best.last_episode,
-                "window_episodes": best.window,
-                "cost_per_step": best.cost_per_step,
-                "mean_steps_to_failure": best.mean_steps,
-                "selected_by": "lowest pooled cost per step (eq. 21) over a window of consecutive episodes; θ after its last episode",
-                "model": learner.model(),
-            })
+            ThetaRecord::new(
+                best.theta,
+                TEST_VARIANCE,
+                learner.model().clone(),
+                "lowest pooled cost per step (eq. 21) over a window of consecutive episodes; θ after its last episode",
+            )
+            .with("episode", best.last_episode)
+            .with("window_episodes", best.window)
+            .with("cost_per_step", best.cost_per_step)
+            .with("mean_steps_to_failure", best.mean_steps)
         }),
         Curve::Iterations(_) => {
             let r = learner.recommended().map_err(|e| e.to_string())?;
-            Some(serde_json::json!({
-                "theta": r.theta.0,
-                "test_variance": r.theta.variance(),
-                "episode": learner.episodes(),
-                "selected_by": r.selected_by,
-                "model": r.model,
-            }))
+            Some(
+                ThetaRecord::new(r.theta, r.theta.variance(), r.model, &r.selected_by)
+                    .with("episode", learner.episodes()),
+            )
         }
     };
     match best {
-        Some(mut best) => {
-            best["run"] = run;
-            write_json_atomic(&out.join("best.json"), &best)?;
+        Some(best) => {
+            let text = best.with("run", run).to_json().map_err(|e| format!("best.json: {e}"))?;
+            write_atomic(&out.join("best.json"), text.as_bytes())?;
         }
         None => crate::output::note(format_args!(
             "no best.json yet: the paper's learner picks the best {best_window} consecutive episodes (--best-window), and the run has {} so far",

@@ -10,6 +10,7 @@ use crate::evaluate::TEST_VARIANCE;
 use crate::learner::{self, Checkpoint, CHECKPOINT_FORMAT};
 use crate::options::{ModelOptions, Naming};
 use crate::params::ModelParams;
+use serde::Serialize;
 
 /// The `format` of the θ files the page saves ("Save θ", web/js/controls.js).
 pub const PAGE_THETA_FORMAT: &str = "cpg-biped-theta";
@@ -154,6 +155,79 @@ impl ThetaFile {
     }
 }
 
+/// A θ file as `train` (best.json) writes it: the members [`ThetaFile::from_json`] reads,
+/// typed, and what else the writer says of the θ.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ThetaRecord {
+    /// θ1..θ8 and θ9 (the variance it was learnt with, or the one to test with).
+    pub theta: [f64; 9],
+    /// θ9 to test it with.
+    pub test_variance: f64,
+    /// The model it was learnt or tested in.
+    pub model: ModelParams,
+    /// How it was chosen, for people.
+    pub selected_by: String,
+    /// Members that describe it further (its episode, the run, a test), which readers skip.
+    #[serde(flatten)]
+    pub about: serde_json::Map<String, serde_json::Value>,
+}
+
+impl ThetaRecord {
+    /// θ with the variance to test it with, its model and how it was chosen.
+    pub fn new(theta: Theta, test_variance: f64, model: ModelParams, selected_by: &str) -> Self {
+        Self {
+            theta: theta.0,
+            test_variance,
+            model,
+            selected_by: selected_by.to_string(),
+            about: serde_json::Map::new(),
+        }
+    }
+
+    /// The record with the member `name` = `value` among [`Self::about`].
+    pub fn with(mut self, name: &str, value: impl Serialize) -> Self {
+        let value = serde_json::to_value(value).expect("plain values serialise");
+        self.about.insert(name.to_string(), value);
+        self
+    }
+
+    /// The file's text, checked to read back as a θ file.
+    pub fn to_json(&self) -> Result<String> {
+        // Checked before writing: JSON has no NaN, which would come out as null.
+        Theta(self.theta).validate("theta")?;
+        let weights = self.theta[..8].try_into().expect("nine numbers");
+        Theta::new(weights, self.test_variance).validate("test_variance")?;
+        let text = serde_json::to_string_pretty(self).map_err(|e| bad(e.to_string()))?;
+        ThetaFile::from_json(&text)?;
+        Ok(text)
+    }
+}
+
+/// The page's "Save θ" file: [`PAGE_THETA_FORMAT`], θ1..θ9 and the page's `choices` as
+/// members: `u0`, `leg_offsets`, `fall_height` and `fall_thigh_angle`, which
+/// [`ThetaFile::from_json`] reads as the model, and the page's own (`slope`, `posture`, ...).
+/// Checked as the reader checks it, so a saved file reads back; errors name the member.
+pub fn page_theta_file(
+    theta: [f64; 9],
+    choices: serde_json::Map<String, serde_json::Value>,
+) -> Result<String> {
+    let mut file = serde_json::Map::new();
+    for name in ["format", "theta"] {
+        if choices.contains_key(name) {
+            return Err(bad(format!(
+                "{name}: written by the file itself, not a choice"
+            )));
+        }
+    }
+    Theta(theta).validate("theta")?;
+    file.insert("format".into(), PAGE_THETA_FORMAT.into());
+    file.insert("theta".into(), serde_json::json!(theta));
+    file.extend(choices);
+    let value = serde_json::Value::Object(file);
+    ThetaFile::of_page_file(&value)?;
+    serde_json::to_string_pretty(&value).map_err(|e| bad(e.to_string()))
+}
+
 /// `trained` (the model a θ file was trained or tested in) with `here`'s terrain and initial
 /// perturbation, which are a test's own: the model a front-end tests the file in when asked
 /// to use the file's model.
@@ -174,6 +248,62 @@ pub fn same_model(trained: &ModelParams, here: &ModelParams) -> bool {
 mod tests {
     use super::*;
     use crate::actor::MAX_POLICY_VARIANCE;
+
+    /// What the writers write reads back: θ, θ9 to test with and the model; a bad θ or
+    /// model member is refused by name before anything is written.
+    #[test]
+    fn written_files_read_back() {
+        let theta = Theta::new([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0], 0.05);
+        let mut model = ModelParams::default();
+        model.oscillator.u0 = 5.8;
+        let record = ThetaRecord::new(theta, 0.01, model.clone(), "its check")
+            .with("episode", 12)
+            .with("run", serde_json::json!({"learner": "cma-es"}));
+        let read = ThetaFile::from_json(&record.to_json().unwrap()).unwrap();
+        assert_eq!(read.weights, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
+        assert_eq!(
+            (read.variance, read.test_variance),
+            (Some(0.05), Some(0.01))
+        );
+        assert_eq!(read.model, Some(model));
+        let bad_theta = ThetaRecord::new(
+            Theta::new([f64::NAN; 8], 0.01),
+            0.01,
+            ModelParams::default(),
+            "",
+        );
+        assert!(bad_theta
+            .to_json()
+            .unwrap_err()
+            .reason()
+            .contains("theta[0]"));
+
+        let choices = |text: &str| match serde_json::from_str(text).unwrap() {
+            serde_json::Value::Object(m) => m,
+            _ => unreachable!(),
+        };
+        let page = page_theta_file(
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.01],
+            choices(
+                r#"{"u0": 6.0, "leg_offsets": [-0.08, -0.04], "fall_height": 0.8,
+                "fall_thigh_angle": null, "slope": 2.9, "posture": "turned"}"#,
+            ),
+        )
+        .unwrap();
+        let read = ThetaFile::from_json(&page).unwrap();
+        let m = read.model.unwrap();
+        assert_eq!((m.oscillator.u0, m.fall.min_hip_height), (6.0, 0.8));
+        assert_eq!(read.test_variance, Some(0.01));
+        let err = page_theta_file([0.0; 9], choices(r#"{"u0": "fast"}"#)).unwrap_err();
+        assert!(err.reason().contains("u0"), "{}", err.reason());
+        let err = page_theta_file([0.0; 9], choices(r#"{"theta": [1]}"#)).unwrap_err();
+        assert!(err.reason().contains("theta"), "{}", err.reason());
+        let err = page_theta_file(
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0],
+            choices("{}"),
+        );
+        assert!(err.unwrap_err().reason().contains("theta[8]"));
+    }
 
     /// Each form gives its θ and model; bad numbers are errors naming the member.
     #[test]

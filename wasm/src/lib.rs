@@ -13,7 +13,7 @@ use cpg_biped_core::learner::{
 use cpg_biped_core::options::{ModelOptions, Naming};
 use cpg_biped_core::params::{FallParams, CALIBRATED_LEG_OFFSETS, MAX_LEG_OFFSET};
 use cpg_biped_core::terrain::DEFAULT_SLOPE_START_X;
-use cpg_biped_core::theta_file::ThetaFile;
+use cpg_biped_core::theta_file::{page_theta_file, ThetaFile};
 use cpg_biped_core::{Control, ModelParams, Simulation, Theta, ThetaPreset};
 use wasm_bindgen::prelude::*;
 
@@ -74,6 +74,22 @@ pub fn theta_of_file(text: &str) -> Result<Vec<f64>, JsError> {
     let mut theta = file.weights.to_vec();
     theta.push(file.variance.unwrap_or(f64::NAN));
     Ok(theta)
+}
+
+/// The text of the page's "Save θ" file for θ1..θ9 and the page's choices (a JSON object:
+/// `u0`, `leg_offsets`, `fall_height`, `fall_thigh_angle`, `slope`, `posture`, ...), written
+/// and checked by the core (`page_theta_file`) so that it reads back; an error naming the
+/// member.
+#[wasm_bindgen(js_name = pageThetaFile)]
+pub fn page_theta_file_text(theta: Vec<f64>, choices: &str) -> Result<String, JsError> {
+    let theta: [f64; 9] = theta
+        .try_into()
+        .map_err(|t: Vec<f64>| js(format!("theta: expected 9 numbers, got {}", t.len())))?;
+    let choices = match serde_json::from_str(choices).map_err(js)? {
+        serde_json::Value::Object(m) => m,
+        _ => return Err(js("choices: expected a JSON object")),
+    };
+    page_theta_file(theta, choices).map_err(|e| js(e.reason()))
 }
 
 /// The model parameters (`ModelParams` JSON, a checkpoint's `model`) the page's `model` JSON

@@ -235,7 +235,11 @@ function wire() {
     resetWalker();
     persist();
   };
-  $("save-theta").onclick = () => download("cpg-biped-theta.json", JSON.stringify({ format: "cpg-biped-theta", theta: settings.theta, u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle, rough: settings.rough }, null, 2));
+  $("save-theta").onclick = () => {
+    const choices = { u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle, rough: settings.rough };
+    // Written and checked by the core, the one that reads it back.
+    try { download("cpg-biped-theta.json", wasm_bindgen.pageThetaFile(Float64Array.from(settings.theta), JSON.stringify(choices))); } catch (e) { showError(`Save θ: ${e.message}`); }
+  };
   $("load-theta").onchange = (ev) => readJsonFile(ev.target, applyThetaFile);
   $("save-checkpoint").onclick = () => {
     if (isBatch(settings.learner) && batch) download("cpg-biped-checkpoint.json", batch.learning.checkpoint());
