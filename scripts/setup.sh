@@ -4,6 +4,9 @@
 WASM_BINDGEN_VERSION=0.2.130 # must equal the `=` pin of wasm-bindgen in wasm/Cargo.toml
 ROOT_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="$ROOT_DIR/tests/.venv"
+# Gymnasium 1.x, Stable-Baselines3 and torch (CPU), for the vector environment's tests and the
+# deep-RL experiment; apart from $VENV, whose fmugym needs Gymnasium 0.29.
+RL_VENV="$ROOT_DIR/tests/.venv-rl"
 
 apt_install() {
     local missing=()
@@ -65,6 +68,18 @@ setup_python() {
         echo "setup: pip install fmpy fmu-manipulation-toolbox fmugym pytest gymnasium ray"
         "$VENV/bin/pip" install -q -r "$ROOT_DIR/tests/requirements.txt"
     fi
+}
+
+# The RL venv (tests/requirements-rl.txt) with the package installed (about 5 GB: torch).
+setup_rl() {
+    if [ ! -x "$RL_VENV/bin/python" ]; then
+        python3 -m venv "$RL_VENV"
+    fi
+    if ! "$RL_VENV/bin/python" -c "import gymnasium, stable_baselines3, pytest; assert gymnasium.__version__ >= '1'" 2>/dev/null; then
+        echo "setup: pip install gymnasium 1.x stable-baselines3 (torch) pytest into tests/.venv-rl"
+        "$RL_VENV/bin/pip" install -q -r "$ROOT_DIR/tests/requirements-rl.txt"
+    fi
+    "$RL_VENV/bin/pip" install -q "$ROOT_DIR/python"
 }
 
 setup_browser() {

@@ -24,7 +24,11 @@ x86_64-w64-mingw32-gcc -O2 -shared -o target/x86_64-pc-windows-gnu/release/bcryp
     tests/fmu/wine/bcryptprimitives.c -ladvapi32
 
 setup_python
-CPG_BIPED_FMU="$PWD/cpg_biped.fmu" CPG_BIPED_FMU3="$PWD/cpg_biped_fmi3.fmu" "$VENV/bin/python" -m pytest -q tests/fmu tests/docs python/tests
+CPG_BIPED_FMU="$PWD/cpg_biped.fmu" CPG_BIPED_FMU3="$PWD/cpg_biped_fmi3.fmu" "$VENV/bin/python" -m pytest -q tests/fmu tests/docs python/tests \
+    --ignore=python/tests/test_vector_env.py
+# The vector environment and its SB3 adapter, under Gymnasium 1.x.
+setup_rl
+"$RL_VENV/bin/python" -m pytest -q python/tests/test_vector_env.py
 
 if [ -d tests/web ]; then
     setup_browser

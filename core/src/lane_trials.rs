@@ -14,7 +14,8 @@ use crate::error::Result;
 use crate::lanes::{mask_lane, F64x4, LANES};
 use crate::oscillator::{action_to_inputs, NEURONS};
 use crate::sim::{
-    Control, Model, SimState, Simulation, StepEnd, StepOutcome, Touchdown, STATE_DIM,
+    Control, Model, SimState, Simulation, StepEnd, StepOutcome, Touchdown, OBSERVATION_SIZE,
+    STATE_DIM,
 };
 use arrayvec::ArrayVec;
 use nalgebra::Vector2;
@@ -66,6 +67,105 @@ pub fn step_in_lanes(
             Ok(sim.end_interval(chosen, touchdowns))
         })
         .collect()
+}
+
+/// One control step of every simulation in `sims` whose control in `controls` is `Some`
+/// (all of the same [`crate::ModelParams`]), [`LANES`] neighbours at a time and, with the
+/// `parallel` feature, those groups across rayon's threads: `outcomes[i]` becomes the
+/// outcome of `sims[i]`, bit for bit that of [`Simulation::step`], or `None` for a
+/// simulation left alone. Nothing is allocated; a single group runs on the calling thread.
+pub fn step_all(
+    sims: &mut [Simulation],
+    controls: &[Option<Control>],
+    outcomes: &mut [Option<Result<StepOutcome>>],
+) {
+    assert!(sims.len() == controls.len() && sims.len() == outcomes.len());
+    let group =
+        |(sims, (controls, outcomes)): (_, (_, &mut [_]))| step_group(sims, controls, outcomes);
+    #[cfg(feature = "parallel")]
+    if sims.len() > LANES {
+        use rayon::prelude::*;
+        sims.par_chunks_mut(LANES)
+            .zip(
+                controls
+                    .par_chunks(LANES)
+                    .zip(outcomes.par_chunks_mut(LANES)),
+            )
+            .for_each(group);
+        return;
+    }
+    sims.chunks_mut(LANES)
+        .zip(controls.chunks(LANES).zip(outcomes.chunks_mut(LANES)))
+        .for_each(group);
+}
+
+/// Writes [`Simulation::observation`] of each `sims[i]` whose `controls[i]` is `Some` (the
+/// ones [`step_all`] stepped) into `observations[i * OBSERVATION_SIZE..]`, groups of
+/// neighbours across rayon's threads (with the `parallel` feature).
+pub fn observe_stepped(
+    sims: &[Simulation],
+    controls: &[Option<Control>],
+    observations: &mut [f64],
+) {
+    assert!(sims.len() == controls.len() && observations.len() == sims.len() * OBSERVATION_SIZE);
+    let observe =
+        |(sims, (controls, rows)): (_, (_, &mut [f64]))| observe_group(sims, controls, rows);
+    #[cfg(feature = "parallel")]
+    if sims.len() > LANES {
+        use rayon::prelude::*;
+        sims.par_chunks(LANES)
+            .zip(
+                controls
+                    .par_chunks(LANES)
+                    .zip(observations.par_chunks_mut(LANES * OBSERVATION_SIZE)),
+            )
+            .for_each(observe);
+        return;
+    }
+    observe((sims, (controls, observations)));
+}
+
+/// [`observe_stepped`] of a group of neighbours.
+fn observe_group(sims: &[Simulation], controls: &[Option<Control>], rows: &mut [f64]) {
+    let rows = rows.chunks_exact_mut(OBSERVATION_SIZE);
+    for ((sim, control), row) in sims.iter().zip(controls).zip(rows) {
+        if control.is_some() {
+            row.copy_from_slice(&sim.observation());
+        }
+    }
+}
+
+/// Groups of at most this many simulations to step run on the scalar path: four trials in
+/// lanes take about twice one scalar control step (the README's performance table).
+const SCALAR_UP_TO: usize = 2;
+
+/// [`step_all`] of at most [`LANES`] neighbours.
+fn step_group(
+    sims: &mut [Simulation],
+    controls: &[Option<Control>],
+    outcomes: &mut [Option<Result<StepOutcome>>],
+) {
+    let mut stepped: PerLane<usize> = PerLane::new();
+    let mut lanes: PerLane<&mut Simulation> = PerLane::new();
+    let mut chosen: PerLane<Control> = PerLane::new();
+    for (i, (sim, control)) in sims.iter_mut().zip(controls).enumerate() {
+        outcomes[i] = None;
+        if let Some(control) = control {
+            stepped.push(i);
+            lanes.push(sim);
+            chosen.push(*control);
+        }
+    }
+    if lanes.len() <= SCALAR_UP_TO {
+        // Lanes cost about two scalar steps, whatever their count.
+        for ((i, sim), control) in stepped.into_iter().zip(lanes).zip(&chosen) {
+            outcomes[i] = Some(sim.step(control));
+        }
+        return;
+    }
+    for (i, outcome) in stepped.into_iter().zip(step_in_lanes(&mut lanes, &chosen)) {
+        outcomes[i] = Some(outcome);
+    }
 }
 
 /// `n` RK4 steps of every simulation in `lanes` with its held action, as

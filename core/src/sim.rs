@@ -23,6 +23,9 @@ use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::FRAC_PI_2;
 
+/// Entries of [`Simulation::observation`]: ω (8), the physical state (12), the neurons (12).
+pub const OBSERVATION_SIZE: usize = 8 + 12 + NEURONS;
+
 pub use crate::model::{Model, StateVector, MIN_SWING_TIME_S, STATE_DIM};
 
 /// How the action u of one control interval is chosen (docs/model.md §6).
@@ -483,6 +486,22 @@ impl Simulation {
             st.x = StateVector::from(next);
         }
         Ok(touchdowns)
+    }
+
+    /// The learner's view of the current state, the observation of Python's
+    /// `CpgBiped-v0`: ω (8, [`Self::feedback`]), then [`Outputs::physical`] (12: x1, h1 in
+    /// m, a2..a5 in rad, their rates), then the 12 neurons' outputs.
+    pub fn observation(&self) -> [f64; OBSERVATION_SIZE] {
+        let (feedback, out) = (self.feedback(), self.outputs());
+        let mut observation = [0.0; OBSERVATION_SIZE];
+        let values = feedback
+            .iter()
+            .chain(&out.physical)
+            .chain(&out.neuron_outputs);
+        for (o, v) in observation.iter_mut().zip(values) {
+            *o = *v;
+        }
+        observation
     }
 
     /// Outputs of the current state.

@@ -4,8 +4,11 @@
 use cpg_biped_core::evaluate::{
     run_test_task, run_test_tasks, trial_start, TestTask, Trial, WalkEpisode,
 };
-use cpg_biped_core::lane_trials::{run_episode, run_episodes, step_in_lanes};
+use cpg_biped_core::lane_trials::{
+    observe_stepped, run_episode, run_episodes, step_all, step_in_lanes,
+};
 use cpg_biped_core::learner::batch::{run_walks, WalkJob, WalkKind};
+use cpg_biped_core::sim::OBSERVATION_SIZE;
 use cpg_biped_core::{Control, ModelParams, Simulation, Terrain, Theta, ThetaPreset};
 
 /// θ_HT, θ = 0 (falls within a second) and two learnt θ, with the test variance: lanes
@@ -118,6 +121,70 @@ fn refilled_lanes_give_the_scalar_results_whatever_the_threads() {
         let lanes: Vec<_> = lanes.into_iter().map(|r| r.unwrap()).collect();
         assert_eq!(lanes, scalar, "{threads} threads");
     }
+}
+
+/// `step_all` of 11 simulations, some left alone at some steps, equals each stepped on its
+/// own, state and outcome, at 1 and 2 threads; `observe_stepped` writes the stepped ones'
+/// observations and leaves the others' rows alone.
+#[test]
+fn step_all_equals_each_simulation_stepped_alone_whatever_the_threads() {
+    let model = ModelParams::default();
+    let thetas = mixed_thetas();
+    let start = || -> Vec<Simulation> {
+        (0..11)
+            .map(|k| trial_start(&model, 5, k, true).unwrap())
+            .collect()
+    };
+    let control = |i: usize, step: usize| {
+        // Every third simulation skips every fifth step.
+        (!(i.is_multiple_of(3) && step.is_multiple_of(5)))
+            .then(|| Control::Stochastic(thetas[i % 4]))
+    };
+    let mut alone = start();
+    let mut expected = Vec::new();
+    for step in 0..150 {
+        let row: Vec<_> = alone
+            .iter_mut()
+            .enumerate()
+            .map(|(i, s)| control(i, step).map(|c| s.step(&c)))
+            .collect();
+        expected.push(row);
+    }
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let mut sims = start();
+        let mut outcomes: Vec<_> = (0..11).map(|_| None).collect();
+        for (step, expected_row) in expected.iter().enumerate() {
+            let controls: Vec<_> = (0..11).map(|i| control(i, step)).collect();
+            let mut observations = vec![f64::NAN; 11 * OBSERVATION_SIZE];
+            pool.install(|| {
+                step_all(&mut sims, &controls, &mut outcomes);
+                observe_stepped(&sims, &controls, &mut observations);
+            });
+            for (i, row) in observations.chunks(OBSERVATION_SIZE).enumerate() {
+                let want = controls[i].map(|_| sims[i].observation().map(f64::to_bits));
+                let got: Vec<u64> = row.iter().map(|v| v.to_bits()).collect();
+                match want {
+                    Some(w) => assert_eq!(got, w, "observation {i}, step {step}"),
+                    None => assert!(row.iter().all(|v| v.is_nan()), "row {i} left alone"),
+                }
+            }
+            for i in 0..11 {
+                assert_eq!(
+                    format!("{:?}", outcomes[i]),
+                    format!("{:?}", expected_row[i]),
+                    "{threads} threads, simulation {i}, step {step}"
+                );
+            }
+        }
+        for (i, (got, want)) in sims.iter().zip(&alone).enumerate() {
+            assert_eq!(bits(got), bits(want), "{threads} threads, simulation {i}");
+        }
+    }
+    assert!(alone.iter().any(|s| s.fallen()) && alone.iter().any(|s| !s.fallen()));
 }
 
 /// A test task in lanes equals its trials run one by one on the scalar path.

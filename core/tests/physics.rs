@@ -586,3 +586,28 @@ fn sub_interval_stepping_equals_whole_intervals() {
     }
     assert_eq!(whole.snapshot(), pieces.snapshot());
 }
+
+/// The observation is ω, then the physical state, then the neurons' outputs, as its doc says.
+#[test]
+fn the_observation_is_feedback_then_physical_state_then_neurons() {
+    let mut sim = Simulation::new(ModelParams::default(), 3).unwrap();
+    sim.reset(Some(3), true);
+    for _ in 0..37 {
+        sim.step(&Control::Deterministic(ThetaPreset::Ht.theta(0.0)))
+            .unwrap();
+    }
+    let (observation, out) = (sim.observation(), sim.outputs());
+    let expected: Vec<f64> = sim
+        .feedback()
+        .iter()
+        .chain(&out.physical)
+        .chain(&out.neuron_outputs)
+        .copied()
+        .collect();
+    assert_eq!(observation.to_vec(), expected);
+    assert_eq!(
+        observation[8],
+        sim.state().x[0],
+        "x1, the hip's forward position"
+    );
+}

@@ -23,23 +23,41 @@ OBSERVATION_SIZE = 32
 ACTION_BOUND = 20.0
 
 
+def checked_render_mode(render_mode):
+    if render_mode not in (None, "rgb_array"):
+        raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
+    return render_mode
+
+
+def checked_time_limit(time_limit):
+    if not (isinstance(time_limit, (int, float)) and np.isfinite(time_limit) and time_limit > 0):
+        raise ValueError(f"time_limit: expected a time above 0 s, got {time_limit!r}")
+    return float(time_limit)
+
+
+def checked_residual(residual):
+    """θ's 8 weights of ``residual=`` as a list, or None."""
+    if residual is None:
+        return None
+    theta = np.asarray(residual, dtype=np.float64).ravel()
+    if theta.size not in (8, 9) or not np.all(np.isfinite(theta)):
+        raise ValueError("residual: expected θ as 8 or 9 finite numbers")
+    return theta[:8].tolist()
+
+
+def truncated_at(time_s, time_limit):
+    """Whether a step that ended at ``time_s`` reached the time limit."""
+    return time_s >= time_limit - 1e-9
+
+
 class CpgBipedEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
 
     def __init__(self, render_mode=None, time_limit=20.0, perturb=False, residual=None, **options):
-        if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode: expected None or 'rgb_array', got {render_mode!r}")
-        if not (isinstance(time_limit, (int, float)) and np.isfinite(time_limit) and time_limit > 0):
-            raise ValueError(f"time_limit: expected a time above 0 s, got {time_limit!r}")
-        self.render_mode = render_mode
-        self.time_limit = float(time_limit)
+        self.render_mode = checked_render_mode(render_mode)
+        self.time_limit = checked_time_limit(time_limit)
         self.perturb = bool(perturb)
-        self.residual = None
-        if residual is not None:
-            theta = np.asarray(residual, dtype=np.float64).ravel()
-            if theta.size not in (8, 9) or not np.all(np.isfinite(theta)):
-                raise ValueError("residual: expected θ as 8 or 9 finite numbers")
-            self.residual = theta[:8].tolist()
+        self.residual = checked_residual(residual)
         self._sim = _core.Simulation(0, **options)  # ValueError for a bad option
         self.action_space = spaces.Box(-ACTION_BOUND, ACTION_BOUND, shape=(6,), dtype=np.float64)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float64)
@@ -65,7 +83,7 @@ class CpgBipedEnv(gym.Env):
         # One call into Rust: the step (which checks that the action is finite), the
         # observation and what info needs; the observation's bytes become its array uncopied.
         buf, cost, fallen, time_s, hip_x = self._sim.step_env(a.tolist(), self.residual)
-        truncated = (not fallen) and time_s >= self.time_limit - 1e-9
+        truncated = (not fallen) and truncated_at(time_s, self.time_limit)
         return np.frombuffer(buf, dtype=np.float64), -cost, fallen, truncated, self._info(hip_x, time_s, fallen)
 
     def snapshot(self):
@@ -112,4 +130,12 @@ def draw(joints, terrain_height, width=480, height=240, scale=120.0):
     return img
 
 
-gym.register(id="CpgBiped-v0", entry_point="cpg_biped.env:CpgBipedEnv")
+if int(gym.__version__.split(".")[0]) >= 1:
+    # Gymnasium 1.x: gym.make_vec steps all environments in one Rust call (cpg_biped.vector).
+    gym.register(
+        id="CpgBiped-v0",
+        entry_point="cpg_biped.env:CpgBipedEnv",
+        vector_entry_point="cpg_biped.vector:CpgBipedVectorEnv",
+    )
+else:
+    gym.register(id="CpgBiped-v0", entry_point="cpg_biped.env:CpgBipedEnv")

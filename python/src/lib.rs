@@ -8,6 +8,7 @@ use cpg_biped_core::learner::training_set::TrainingSet;
 use cpg_biped_core::learner::{CurveRow, LearnerChoice, RECOMMENDED_LEARNER, START_VARIANCE};
 use cpg_biped_core::options::{ModelOptions, Naming, OPTION_NAMES};
 use cpg_biped_core::robustness::robustness_report;
+use cpg_biped_core::sim::OBSERVATION_SIZE;
 use cpg_biped_core::theta_file::{same_model, with_test_of, ThetaFile};
 use cpg_biped_core::{actor, Control, ModelParams, Theta};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -16,12 +17,14 @@ use pyo3::types::{PyByteArray, PyDict};
 use pythonize::Depythonizer;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-fn value_error(e: impl std::fmt::Display) -> PyErr {
+mod vector;
+
+pub(crate) fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
 
 /// Runs `f`, turning a panic into `RuntimeError`.
-fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+pub(crate) fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     catch_unwind(AssertUnwindSafe(f)).unwrap_or_else(|_| {
         Err(PyRuntimeError::new_err(
             "cpg_biped: internal error (a Rust panic); please report it",
@@ -35,7 +38,7 @@ fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 /// "gravity"), `leg_offsets` (right, left; rad), `dt` (s), `knee_stop` ("smooth" or
 /// "as-printed"), `fall_height` (m), `fall_thigh_angle` (rad, or None)); an unknown or
 /// ill-typed option is a `ValueError` naming it.
-fn model_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<ModelParams> {
+pub(crate) fn model_of(options: Option<&Bound<'_, PyDict>>) -> PyResult<ModelParams> {
     let mut members = Vec::new();
     if let Some(options) = options {
         for (key, value) in options.iter() {
@@ -98,21 +101,14 @@ fn theta_of(values: Vec<f64>, variance: f64, name: &str) -> PyResult<Theta> {
     Ok(theta)
 }
 
-/// Entries of the environment's observation: ω (8), the physical state (12), the neurons (12).
-const OBSERVATION_SIZE: usize = 8 + 12 + 12;
-
-/// The environment's observation as native-endian f64 bytes, and the hip x (m).
+/// The environment's observation ([`cpg_biped_core::Simulation::observation`]) as
+/// native-endian f64 bytes, and the hip x (m).
 fn observation_bytes(sim: &cpg_biped_core::Simulation) -> ([u8; OBSERVATION_SIZE * 8], f64) {
-    let (feedback, out) = (sim.feedback(), sim.outputs());
     let mut bytes = [0u8; OBSERVATION_SIZE * 8];
-    let values = feedback
-        .iter()
-        .chain(&out.physical)
-        .chain(&out.neuron_outputs);
-    for (chunk, v) in bytes.chunks_exact_mut(8).zip(values) {
+    for (chunk, v) in bytes.chunks_exact_mut(8).zip(sim.observation()) {
         chunk.copy_from_slice(&v.to_ne_bytes());
     }
-    (bytes, out.joints[0][0])
+    (bytes, sim.state().x[0])
 }
 
 /// One simulation of the CPG-driven biped, stepped one control interval (0.01 s) at a time
@@ -491,6 +487,7 @@ fn presets() -> Vec<(&'static str, Vec<f64>)> {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Simulation>()?;
+    m.add_class::<vector::VectorSimulation>()?;
     m.add_function(wrap_pyfunction!(policy_mean, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(train, m)?)?;
