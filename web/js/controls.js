@@ -1,20 +1,21 @@
 // The controls: θ's sliders, the learner choice, files, the share link, and the wiring of
 // every button and field to the rest.
 "use strict";
+scriptLoaded("controls");
 
 // ---------- settings, sliders, persistence ----------
 /** Shows a loaded checkpoint's hyper-parameters in the learner choice: its preset, or "checkpoint". */
 function showLearner(params) {
   const same = (a) => Object.keys(a).length === Object.keys(params).length && Object.keys(a).every((k) => a[k] === params[k]);
-  let name = Object.keys(LEARNERS).find((n) => same(LEARNERS[n]));
+  let name = Object.keys(page.learners).find((n) => same(page.learners[n]));
   if (!name) {
     name = "checkpoint";
     let option = $("learner").querySelector('option[value="checkpoint"]');
     if (!option) $("learner").append(option = Object.assign(document.createElement("option"), { value: name, textContent: "the checkpoint's" }));
     option.title = JSON.stringify(params);
-    LEARNERS[name] = params;
+    page.learners[name] = params;
   }
-  settings.learner = name;
+  page.settings.learner = name;
   $("learner").value = name;
   persist();
 }
@@ -24,11 +25,11 @@ function showLearner(params) {
 const BATCH_LEARNER_LABELS = { "cma-es": "CMA-ES", nac: "natural actor-critic" };
 
 function buildLearnerChoice() {
-  for (const name of BATCH_LEARNERS) {
-    const label = (BATCH_LEARNER_LABELS[name] ?? name) + (name === BATCH_LEARNERS[0] ? " (recommended)" : "");
+  for (const name of page.batchLearners) {
+    const label = (BATCH_LEARNER_LABELS[name] ?? name) + (name === page.batchLearners[0] ? " (recommended)" : "");
     $("learner").append(Object.assign(document.createElement("option"), { value: name, textContent: label, title: `train --learner ${name}, its default settings` }));
   }
-  for (const [name, params] of Object.entries(LEARNERS)) {
+  for (const [name, params] of Object.entries(page.learners)) {
     const option = document.createElement("option");
     Object.assign(option, { value: name, textContent: `paper's actor-critic: ${name}`, title: JSON.stringify(params) });
     $("learner").append(option);
@@ -63,21 +64,21 @@ function buildSliders() {
 }
 
 function syncSliders() {
-  settings.theta.forEach((v, i) => setSlider("theta-" + (i + 1), v));
-  setSlider("u0", settings.u0);
-  setSlider("slope", settings.slope);
-  $("preset").value = settings.preset;
-  $("posture").value = settings.posture;
-  $("custom-offsets").hidden = settings.posture !== "custom";
-  $("offset-right").value = String(settings.legOffsets[0]); // a checkpoint's: the shortest exact decimals
-  $("offset-left").value = String(settings.legOffsets[1]);
-  $("slope-form").value = slopeFormOf(settings.incline, settings.anglesFrom);
-  $("slope-start").value = String(settings.slopeStart);
-  $("fall-height").value = String(settings.fallHeight);
-  $("fall-thigh-angle").value = settings.fallThighAngle === null ? "" : String(settings.fallThighAngle);
-  $("ground").value = String(settings.rough);
+  page.settings.theta.forEach((v, i) => setSlider("theta-" + (i + 1), v));
+  setSlider("u0", page.settings.u0);
+  setSlider("slope", page.settings.slope);
+  $("preset").value = page.settings.preset;
+  $("posture").value = page.settings.posture;
+  $("custom-offsets").hidden = page.settings.posture !== "custom";
+  $("offset-right").value = String(page.settings.legOffsets[0]); // a checkpoint's: the shortest exact decimals
+  $("offset-left").value = String(page.settings.legOffsets[1]);
+  $("slope-form").value = slopeFormOf(page.settings.incline, page.settings.anglesFrom);
+  $("slope-start").value = String(page.settings.slopeStart);
+  $("fall-height").value = String(page.settings.fallHeight);
+  $("fall-thigh-angle").value = page.settings.fallThighAngle === null ? "" : String(page.settings.fallThighAngle);
+  $("ground").value = String(page.settings.rough);
   lockLearnerControls();
-  $("learner").value = settings.learner;
+  $("learner").value = page.settings.learner;
 }
 
 function setSlider(id, v) {
@@ -86,23 +87,23 @@ function setSlider(id, v) {
 }
 
 function onSliderInput(id, v) {
-  if (id === "u0") settings.u0 = v;
-  else if (id === "slope") settings.slope = v;
-  else settings.theta[Number(id.split("-")[1]) - 1] = v;
-  if (id !== "slope" && id !== "u0") settings.preset = "custom";
+  if (id === "u0") page.settings.u0 = v;
+  else if (id === "slope") page.settings.slope = v;
+  else page.settings.theta[Number(id.split("-")[1]) - 1] = v;
+  if (id !== "slope" && id !== "u0") page.settings.preset = "custom";
   setSlider(id, v);
-  $("preset").value = settings.preset;
-  trainerFresh = true;
-  if (id === "u0" || id === "slope") resetWalker(); else walker.setTheta(new Float64Array(settings.theta));
+  $("preset").value = page.settings.preset;
+  page.trainerFresh = true;
+  if (id === "u0" || id === "slope") resetWalker(); else page.walker.setTheta(new Float64Array(page.settings.theta));
   persist();
 }
 
 function applyTheta(theta, { fromTrainer = false } = {}) {
-  settings.theta = theta.slice(0, 9);
-  settings.preset = "custom";
+  page.settings.theta = theta.slice(0, 9);
+  page.settings.preset = "custom";
   syncSliders();
-  if (walker) walker.setTheta(new Float64Array(settings.theta));
-  if (!fromTrainer) trainerFresh = true;
+  if (page.walker) page.walker.setTheta(new Float64Array(page.settings.theta));
+  if (!fromTrainer) page.trainerFresh = true;
   persist();
 }
 
@@ -132,15 +133,15 @@ function readJsonFile(input, onJson) {
 
 function thetaFromJson(json) {
   const t = Array.from(wasm_bindgen.thetaOfFile(JSON.stringify(json))); // read and checked by the core
-  if (Number.isNaN(t[8])) t[8] = settings.theta[8];
+  if (Number.isNaN(t[8])) t[8] = page.settings.theta[8];
   return t;
 }
 
 function shareLink() {
-  const hash = `theta=${settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${settings.u0}&slope=${settings.slope}&slope_start=${settings.slopeStart}&incline=${Number(settings.incline)}&angles_from=${settings.anglesFrom}&posture=${settings.posture}`
-    + (settings.posture === "custom" ? `&leg_offsets=${settings.legOffsets.join(",")}` : "") + `&fall_height=${settings.fallHeight}`
-    + (settings.fallThighAngle === null ? "" : `&fall_thigh_angle=${settings.fallThighAngle}`)
-    + (settings.rough > 0 ? `&rough=${settings.rough}` : "");
+  const hash = `theta=${page.settings.theta.map((v) => +v.toFixed(4)).join(",")}&u0=${page.settings.u0}&slope=${page.settings.slope}&slope_start=${page.settings.slopeStart}&incline=${Number(page.settings.incline)}&angles_from=${page.settings.anglesFrom}&posture=${page.settings.posture}`
+    + (page.settings.posture === "custom" ? `&leg_offsets=${page.settings.legOffsets.join(",")}` : "") + `&fall_height=${page.settings.fallHeight}`
+    + (page.settings.fallThighAngle === null ? "" : `&fall_thigh_angle=${page.settings.fallThighAngle}`)
+    + (page.settings.rough > 0 ? `&rough=${page.settings.rough}` : "");
   history.replaceState(null, "", "#" + hash);
   const field = $("share-url");
   field.hidden = false;
@@ -166,56 +167,56 @@ function modelField(id, unit, current, problem, apply, empty = NaN) {
     }
     clearError();
     apply(v);
-    trainerFresh = true;
+    page.trainerFresh = true;
     resetWalker();
     persist();
   };
 }
 
 function wire() {
-  $("play").onclick = () => { if (walker.fallen()) resetWalker(); setPlaying(!playing); };
+  $("play").onclick = () => { if (page.walker.fallen()) resetWalker(); setPlaying(!page.playing); };
   $("step").onclick = () => { setPlaying(false); stepWalker(1); updateReadouts(); draw(); };
   $("reset").onclick = () => { resetWalker(); updateReadouts(); };
-  $("push").onclick = () => { try { walker.push(0.5); } catch (e) { showError(e.message); } };
+  $("push").onclick = () => { try { page.walker.push(0.5); } catch (e) { showError(e.message); } };
   $("perturb").onchange = resetWalker;
   $("posture").onchange = () => {
-    settings.posture = $("posture").value;
-    $("custom-offsets").hidden = settings.posture !== "custom";
-    trainerFresh = true;
+    page.settings.posture = $("posture").value;
+    $("custom-offsets").hidden = page.settings.posture !== "custom";
+    page.trainerFresh = true;
     resetWalker();
     persist();
   };
   $("ground").onchange = () => {
-    settings.rough = Number($("ground").value);
+    page.settings.rough = Number($("ground").value);
     lockLearnerControls();
-    trainerFresh = true;
+    page.trainerFresh = true;
     resetWalker();
     persist();
   };
   $("slope-form").onchange = () => {
-    Object.assign(settings, SLOPE_FORMS[$("slope-form").value]);
+    Object.assign(page.settings, SLOPE_FORMS[$("slope-form").value]);
     lockLearnerControls();
-    trainerFresh = true;
+    page.trainerFresh = true;
     resetWalker();
     persist();
   };
-  const withOffset = (i, v) => settings.legOffsets.map((old, k) => (k === i ? v : old));
+  const withOffset = (i, v) => page.settings.legOffsets.map((old, k) => (k === i ? v : old));
   for (const [id, i] of [["offset-right", 0], ["offset-left", 1]]) {
-    modelField(id, "", () => settings.legOffsets[i], (v) => legOffsetsError(withOffset(i, v)),
-      (v) => { settings.legOffsets = withOffset(i, v); });
+    modelField(id, "", () => page.settings.legOffsets[i], (v) => legOffsetsError(withOffset(i, v)),
+      (v) => { page.settings.legOffsets = withOffset(i, v); });
   }
-  modelField("slope-start", " m", () => settings.slopeStart,
+  modelField("slope-start", " m", () => page.settings.slopeStart,
     (v, text) => (Number.isFinite(v) ? null : `slope start: enter a position in metres, got ${JSON.stringify(text)}`),
-    (v) => { settings.slopeStart = v; });
-  modelField("fall-height", " m", () => settings.fallHeight,
+    (v) => { page.settings.slopeStart = v; });
+  modelField("fall-height", " m", () => page.settings.fallHeight,
     (v, text) => (fallHeightError(v) === null ? null : `fall height: enter a height above 0 m, got ${JSON.stringify(text)}`),
-    (v) => { settings.fallHeight = v; });
-  modelField("fall-thigh-angle", " rad", () => settings.fallThighAngle,
+    (v) => { page.settings.fallHeight = v; });
+  modelField("fall-thigh-angle", " rad", () => page.settings.fallThighAngle,
     (v, text) => (fallThighAngleError(v) === null ? null : `thigh limit: enter an angle above 0 rad, or nothing for none, got ${JSON.stringify(text)}`),
-    (v) => { settings.fallThighAngle = v; }, null);
+    (v) => { page.settings.fallThighAngle = v; }, null);
   $("learner").onchange = () => {
-    settings.learner = $("learner").value;
-    trainerFresh = true;
+    page.settings.learner = $("learner").value;
+    page.trainerFresh = true;
     persist();
   };
   $("preset").onchange = () => {
@@ -223,50 +224,50 @@ function wire() {
     if (p in SHIPPED_WALKERS) {
       // A shipped walker is a θ file: its θ9 and model come with it.
       try { applyThetaFile(SHIPPED_WALKERS[p]); } catch (e) { showError(`thetas/${p}.json: ${e.message}`); return; }
-      settings.preset = p;
+      page.settings.preset = p;
       syncSliders();
       persist();
       return;
     }
-    settings.theta = PRESETS[p].concat([settings.theta[8]]);
-    settings.preset = p;
+    page.settings.theta = page.presets[p].concat([page.settings.theta[8]]);
+    page.settings.preset = p;
     syncSliders();
-    trainerFresh = true;
+    page.trainerFresh = true;
     resetWalker();
     persist();
   };
   $("save-theta").onclick = () => {
-    const choices = { u0: settings.u0, slope: settings.slope, slope_start: settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom, posture: settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle, rough: settings.rough };
+    const choices = { u0: page.settings.u0, slope: page.settings.slope, slope_start: page.settings.slopeStart, incline: page.settings.incline, angles_from: page.settings.anglesFrom, posture: page.settings.posture, leg_offsets: Array.from(legOffsets()), fall_height: page.settings.fallHeight, fall_thigh_angle: page.settings.fallThighAngle, rough: page.settings.rough };
     // Written and checked by the core, the one that reads it back.
-    try { download("cpg-biped-theta.json", wasm_bindgen.pageThetaFile(Float64Array.from(settings.theta), JSON.stringify(choices))); } catch (e) { showError(`Save θ: ${e.message}`); }
+    try { download("cpg-biped-theta.json", wasm_bindgen.pageThetaFile(Float64Array.from(page.settings.theta), JSON.stringify(choices))); } catch (e) { showError(`Save θ: ${e.message}`); }
   };
   $("load-theta").onchange = (ev) => readJsonFile(ev.target, applyThetaFile);
   $("save-checkpoint").onclick = () => {
-    if (isBatch(settings.learner) && batch) download("cpg-biped-checkpoint.json", batch.learning.checkpoint());
-    else worker.postMessage({ type: "checkpoint" });
+    if (isBatch(page.settings.learner) && page.batch) download("cpg-biped-checkpoint.json", page.batch.learning.checkpoint());
+    else page.worker.postMessage({ type: "checkpoint" });
   };
   $("load-checkpoint").onchange = (ev) => readJsonFile(ev.target, (json, text) => {
     if (!json || typeof json.format !== "string" || !json.format.startsWith("cpg-biped-")) throw new Error("not a cpg-biped learner checkpoint");
     if (json.format !== "cpg-biped-learner-checkpoint") { loadBatchCheckpoint(text); return; }
     const best = bestWindow();
     if (best === null) return;
-    if (training) toggleTraining();
+    if (page.training) toggleTraining();
     clearError();
-    worker.postMessage({ type: "load", json: text, bestWindow: best });
+    page.worker.postMessage({ type: "load", json: text, bestWindow: best });
   });
   $("train-toggle").onclick = toggleTraining;
   $("learn").onclick = learnToWalk;
-  $("reset-critic").onclick = () => worker.postMessage({ type: "resetCritic" });
+  $("reset-critic").onclick = () => page.worker.postMessage({ type: "resetCritic" });
   $("use-best").onclick = () => {
-    if (isBatch(settings.learner) && batch) { useRecommended(); return; }
-    if (bestStretch) applyTheta(bestStretch.theta);
+    if (isBatch(page.settings.learner) && page.batch) { useRecommended(); return; }
+    if (page.bestStretch) applyTheta(page.bestStretch.theta);
     resetWalker();
   };
   $("test").onclick = toggleTest;
   $("png").onclick = () => $("scene").toBlob((b) => {
     const a = document.createElement("a");
     a.href = URL.createObjectURL(b);
-    a.download = `cpg-biped-t${walker.time().toFixed(2)}.png`;
+    a.download = `cpg-biped-t${page.walker.time().toFixed(2)}.png`;
     a.click();
   });
   $("share").onclick = shareLink;
@@ -284,15 +285,15 @@ function wire() {
  * the learner continues from it on its own model, as `train --resume` does. */
 function loadBatchCheckpoint(text) {
   const learning = wasm_bindgen.Learning.fromCheckpoint(text); // throws: shown by readJsonFile
-  if (training) toggleTraining();
+  if (page.training) toggleTraining();
   clearError();
-  worker.postMessage({ type: "stop" });
+  page.worker.postMessage({ type: "stop" });
   clearCurves();
   showBest(null);
   newBatch(learning);
-  trainerFresh = false;
-  settings.learner = learning.name();
-  $("learner").value = settings.learner;
+  page.trainerFresh = false;
+  page.settings.learner = learning.name();
+  $("learner").value = page.settings.learner;
   showModel(learning.pageModel() ?? null, "the checkpoint trains on a model the page has no controls for (its own terrain, posture or parameters): the learner keeps it, while the walker and the test task use the page's settings");
   applyTheta(Array.from(learning.recommended()), { fromTrainer: true });
   $("episodes").textContent = String(learning.episodes());
@@ -307,21 +308,21 @@ function applyThetaFile(json) {
   // The CLI's θ files (best.json, tested.json, a checkpoint) carry the model they came from:
   // the controls take it after the page's own members below (null: the page cannot show it).
   const cliModel = json.model === undefined ? undefined : wasm_bindgen.pageModelOfParams(JSON.stringify(json.model)) ?? null;
-  const u0 = json.u0 ?? settings.u0, slope = json.slope ?? settings.slope;
+  const u0 = json.u0 ?? page.settings.u0, slope = json.slope ?? page.settings.slope;
   // Files saved before the posture or slope-form choice carry none: keep the current one.
   // A file with an incline but no angles_from was saved before that choice: slope normal.
-  const posture = json.posture ?? settings.posture, incline = json.incline ?? settings.incline;
-  const anglesFrom = json.angles_from ?? (json.incline === undefined ? settings.anglesFrom : "slope-normal");
+  const posture = json.posture ?? page.settings.posture, incline = json.incline ?? page.settings.incline;
+  const anglesFrom = json.angles_from ?? (json.incline === undefined ? page.settings.anglesFrom : "slope-normal");
   // A file with a slope but no slope_start was saved before that choice: docs/model.md's start.
-  const slopeStart = json.slope_start ?? (json.slope === undefined ? settings.slopeStart : wasm_bindgen.defaultSlopeStart());
+  const slopeStart = json.slope_start ?? (json.slope === undefined ? page.settings.slopeStart : wasm_bindgen.defaultSlopeStart());
   if (!Number.isFinite(u0) || !Number.isFinite(slope) || Math.abs(slope) > 6) throw new Error("u0 and slope must be numbers, |slope| <= 6");
   if (!Number.isFinite(slopeStart)) throw new Error(`slope_start must be a number of metres, got ${JSON.stringify(slopeStart)}`);
   // A file with u0 but no fall_height was saved before that choice: docs/model.md's height.
-  const fallHeight = json.fall_height ?? (json.u0 === undefined ? settings.fallHeight : wasm_bindgen.defaultFallHeight());
+  const fallHeight = json.fall_height ?? (json.u0 === undefined ? page.settings.fallHeight : wasm_bindgen.defaultFallHeight());
   const fallProblem = fallHeightError(fallHeight, "fall_height");
   if (fallProblem) throw new Error(fallProblem);
   // null is none; a file with u0 but no fall_thigh_angle was saved before the limit: none.
-  const fallThighAngle = "fall_thigh_angle" in json ? json.fall_thigh_angle : (json.u0 === undefined ? settings.fallThighAngle : null);
+  const fallThighAngle = "fall_thigh_angle" in json ? json.fall_thigh_angle : (json.u0 === undefined ? page.settings.fallThighAngle : null);
   const thighProblem = fallThighAngleError(fallThighAngle, "fall_thigh_angle");
   if (thighProblem) throw new Error(thighProblem);
   if (typeof incline !== "boolean") throw new Error(`incline must be true or false, got ${JSON.stringify(incline)}`);
@@ -330,15 +331,15 @@ function applyThetaFile(json) {
   if (!POSTURES.includes(posture)) throw new Error(`posture must be one of ${POSTURES.join(", ")}, got ${JSON.stringify(posture)}`);
   // A file's custom posture needs its offsets; the other two have theirs, and a file with
   // no posture keeps the page's, offsets and all.
-  const offsets = json.posture === "custom" ? json.leg_offsets : settings.legOffsets;
+  const offsets = json.posture === "custom" ? json.leg_offsets : page.settings.legOffsets;
   const offsetsProblem = legOffsetsError(offsets);
   if (offsetsProblem) throw new Error(offsetsProblem);
   // A file with u0 but no rough was saved before rough ground: the slope.
-  const rough = json.rough ?? (json.u0 === undefined ? settings.rough : 0);
+  const rough = json.rough ?? (json.u0 === undefined ? page.settings.rough : 0);
   if (!ROUGH_AMPLITUDES.includes(rough)) throw new Error(`rough must be one of ${ROUGH_AMPLITUDES.join(", ")} m, got ${JSON.stringify(rough)}`);
   clearError();
-  settings.rough = rough;
-  settings.u0 = u0; settings.slope = slope; settings.slopeStart = slopeStart; settings.incline = incline; settings.anglesFrom = anglesFrom; settings.posture = posture; settings.legOffsets = offsets.slice(); settings.fallHeight = fallHeight; settings.fallThighAngle = fallThighAngle;
+  page.settings.rough = rough;
+  page.settings.u0 = u0; page.settings.slope = slope; page.settings.slopeStart = slopeStart; page.settings.incline = incline; page.settings.anglesFrom = anglesFrom; page.settings.posture = posture; page.settings.legOffsets = offsets.slice(); page.settings.fallHeight = fallHeight; page.settings.fallThighAngle = fallThighAngle;
   if (cliModel !== undefined) showModel(cliModel, "the θ file comes from a model the page has no controls for (its own terrain, posture or parameters): its θ is loaded, and the walker and the test task use the page's settings");
   applyTheta(theta); // syncs the controls, posture and slope form included
   resetWalker();

@@ -1,25 +1,26 @@
 // The learning panel's curves: the actor-critic's cost, steps and θ per episode, and the
 // best walking time against episodes.
 "use strict";
+scriptLoaded("plots");
 
 function drawCurves() {
   // The best walk so far: both kinds of learner.
-  const step = Math.max(1, Math.floor(bestCurve.length / 300));
-  const best = bestCurve.filter((_, i) => i % step === 0 || i === bestCurve.length - 1);
-  if (best.length) best.push([Number($("episodes").textContent), bestWalk.walkS]); // on to now
+  const step = Math.max(1, Math.floor(page.bestCurve.length / 300));
+  const best = page.bestCurve.filter((_, i) => i % step === 0 || i === page.bestCurve.length - 1);
+  if (best.length) best.push([Number($("episodes").textContent), page.bestWalk.walkS]); // on to now
   plot($("curve-best"), "best walk so far (s) against episodes", [best]);
-  if (batch) {
+  if (page.batch) {
     // A batch learner: one point per iteration.
-    const rows = batch.rows;
+    const rows = page.batch.rows;
     plot($("curve-cost"), "mean walk of each iteration's walks (s)", [rows.map((r) => [r.episode, r.mean])]);
     plot($("curve-steps"), "step size (CMA-ES: σ)", [rows.map((r) => [r.episode, r.stepSize])]);
     plot($("curve-theta"), "θ recommended", Array.from({ length: 9 }, (_, k) => rows.map((r) => [r.episode, r.theta[k]])));
     return;
   }
-  const block = Math.max(1, Math.floor(curve.length / 300));
+  const block = Math.max(1, Math.floor(page.curve.length / 300));
   const pts = [];
-  for (let i = 0; i < curve.length; i += block) {
-    const c = curve.slice(i, i + block);
+  for (let i = 0; i < page.curve.length; i += block) {
+    const c = page.curve.slice(i, i + block);
     pts.push({
       e: c[c.length - 1].episode,
       cost: c.reduce((a, r) => a + r.cost, 0) / c.length,

@@ -1,6 +1,7 @@
 // The page's settings: checks of each field, the model JSON the wasm takes, what a
 // loaded model shows, and persistence (localStorage, the share link).
 "use strict";
+scriptLoaded("settings");
 
 /** A loaded checkpoint trains on its own model, and a θ file from the CLI comes with one:
  * the controls show it (wasm's `model` JSON), or, if the page has no controls for it
@@ -16,13 +17,13 @@ function showModel(json, unshown) {
     showError(unshown);
     return;
   }
-  settings.rough = rough;
-  Object.assign(settings, { u0: model.u0, slope: model.slope, incline: model.incline, anglesFrom: model.angles_from, fallHeight: model.fall_height, fallThighAngle: model.fall_thigh_angle });
+  page.settings.rough = rough;
+  Object.assign(page.settings, { u0: model.u0, slope: model.slope, incline: model.incline, anglesFrom: model.angles_from, fallHeight: model.fall_height, fallThighAngle: model.fall_thigh_angle });
   // Level ground and the incline have no slope start: the page keeps its own.
-  if (!model.incline && model.slope !== 0) settings.slopeStart = model.slope_start ?? wasm_bindgen.defaultSlopeStart();
+  if (!model.incline && model.slope !== 0) page.settings.slopeStart = model.slope_start ?? wasm_bindgen.defaultSlopeStart();
   const calibrated = Array.from(wasm_bindgen.calibratedLegOffsets());
-  settings.posture = model.leg_offsets.every((v) => v === 0) ? "taga" : model.leg_offsets.every((v, i) => v === calibrated[i]) ? "turned" : "custom";
-  if (settings.posture === "custom") settings.legOffsets = model.leg_offsets.slice();
+  page.settings.posture = model.leg_offsets.every((v) => v === 0) ? "taga" : model.leg_offsets.every((v, i) => v === calibrated[i]) ? "turned" : "custom";
+  if (page.settings.posture === "custom") page.settings.legOffsets = model.leg_offsets.slice();
 }
 
 /** The #ground amplitude of a model's `terrain` text (null or absent: 0, the slope), or
@@ -36,7 +37,7 @@ function roughOf(terrain) {
 }
 
 function persist() {
-  try { localStorage.setItem(STORAGE_KEY, JSON.stringify(settings)); } catch (e) { /* storage may be off */ }
+  try { localStorage.setItem(STORAGE_KEY, JSON.stringify(page.settings)); } catch (e) { /* storage may be off */ }
 }
 
 function validSettings(s) {
@@ -76,8 +77,8 @@ function anglesFromError(incline, anglesFrom) {
 
 function restoreSettings() {
   const defaultSlopeStart = wasm_bindgen.defaultSlopeStart(), defaultFallHeight = wasm_bindgen.defaultFallHeight();
-  settings.slopeStart = defaultSlopeStart;
-  settings.fallHeight = defaultFallHeight;
+  page.settings.slopeStart = defaultSlopeStart;
+  page.settings.fallHeight = defaultFallHeight;
   const hash = new URLSearchParams(location.hash.slice(1));
   if (hash.has("theta")) {
     const incline = { 0: false, 1: true }[hash.get("incline") ?? 0], anglesFrom = hash.get("angles_from") ?? "slope-normal";
@@ -86,9 +87,9 @@ function restoreSettings() {
     const fallHeight = hash.has("fall_height") ? Number(hash.get("fall_height")) : defaultFallHeight;
     const fallThighAngle = hash.has("fall_thigh_angle") ? Number(hash.get("fall_thigh_angle")) : null;
     const rough = Number(hash.get("rough") ?? 0);
-    const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, fallHeight, fallThighAngle, rough, preset: "custom", learner: BATCH_LEARNERS[0] };
+    const s = { theta: hash.get("theta").split(",").map(Number), u0: Number(hash.get("u0") ?? 5.5), slope: Number(hash.get("slope") ?? 0), slopeStart, incline, anglesFrom, posture: hash.get("posture") ?? "taga", legOffsets, fallHeight, fallThighAngle, rough, preset: "custom", learner: page.batchLearners[0] };
     if (s.theta.length === 8) s.theta.push(0);
-    if (validSettings(s)) { settings = s; return; }
+    if (validSettings(s)) { page.settings = s; return; }
     showError("the link's θ, u0, slope, slope_start, incline, angles_from, posture, leg_offsets, fall_height, fall_thigh_angle or rough is not valid; using the defaults");
   }
   try {
@@ -101,8 +102,8 @@ function restoreSettings() {
     if (s && s.fallHeight === undefined) s.fallHeight = defaultFallHeight; // saved before the fall-height choice
     if (s && s.fallThighAngle === undefined) s.fallThighAngle = null; // saved before the thigh limit
     if (s && s.rough === undefined) s.rough = 0; // saved before rough ground
-    if (validSettings(s)) settings = Object.assign({ preset: "custom" }, s);
-    if (!(settings.learner in LEARNERS) && !BATCH_LEARNERS.includes(settings.learner)) settings.learner = BATCH_LEARNERS[0]; // saved before the learner choice
+    if (validSettings(s)) page.settings = Object.assign({ preset: "custom" }, s);
+    if (!(page.settings.learner in page.learners) && !page.batchLearners.includes(page.settings.learner)) page.settings.learner = page.batchLearners[0]; // saved before the learner choice
   } catch (e) { /* ignore a corrupt entry */ }
 }
 
@@ -110,17 +111,17 @@ function restoreSettings() {
 /** Leg offsets (right, left; rad) of the chosen initial posture: docs/model.md's, turned as
  * calibrated in docs/results.md §2.2 (the values come from the core), or the custom ones. */
 function legOffsets() {
-  if (settings.posture === "turned") return wasm_bindgen.calibratedLegOffsets();
-  return settings.posture === "custom" ? Float64Array.from(settings.legOffsets) : new Float64Array(2);
+  if (page.settings.posture === "turned") return wasm_bindgen.calibratedLegOffsets();
+  return page.settings.posture === "custom" ? Float64Array.from(page.settings.legOffsets) : new Float64Array(2);
 }
 
 /** The model choices for the walker, the learner and the test task (wasm's `model` JSON).
  * Rough ground (#ground) replaces the slope: each trial of the test task and each learning
  * walk then draws its own profile, as the CLI's --terrain rough:A does. */
 function modelJson() {
-  const common = { u0: settings.u0, leg_offsets: Array.from(legOffsets()), fall_height: settings.fallHeight, fall_thigh_angle: settings.fallThighAngle };
-  if (settings.rough > 0) {
-    return JSON.stringify({ ...common, terrain: `rough:${settings.rough}` });
+  const common = { u0: page.settings.u0, leg_offsets: Array.from(legOffsets()), fall_height: page.settings.fallHeight, fall_thigh_angle: page.settings.fallThighAngle };
+  if (page.settings.rough > 0) {
+    return JSON.stringify({ ...common, terrain: `rough:${page.settings.rough}` });
   }
-  return JSON.stringify({ ...common, slope: settings.slope, slope_start: settings.incline ? null : settings.slopeStart, incline: settings.incline, angles_from: settings.anglesFrom });
+  return JSON.stringify({ ...common, slope: page.settings.slope, slope_start: page.settings.incline ? null : page.settings.slopeStart, incline: page.settings.incline, angles_from: page.settings.anglesFrom });
 }

@@ -1,66 +1,67 @@
 // The walker on the canvas: a core Simulation stepped in real time or faster, drawn as a
 // stick figure with a trail, the readouts under it.
 "use strict";
+scriptLoaded("view");
 
 function resetWalker() {
   const seed = ($("perturb").checked ? (Date.now() % 100000) : 0) >>> 0;
   try {
-    walker = new wasm_bindgen.Walker(new Float64Array(settings.theta), modelJson(), seed, $("perturb").checked);
+    page.walker = new wasm_bindgen.Walker(new Float64Array(page.settings.theta), modelJson(), seed, $("perturb").checked);
   } catch (e) { showError(String(e.message || e)); return; }
-  trail = [];
-  owed = 0;
+  page.trail = [];
+  page.owed = 0;
   updateReadouts();
   draw();
 }
 
 function stepWalker(n) {
-  if (walker.fallen()) return;
-  try { walker.step(n); } catch (e) { showError(String(e.message || e)); setPlaying(false); return; }
-  const t = walker.time();
-  if (trail.length === 0 || t - trail[trail.length - 1].t >= 0.1 - 1e-9) {
-    trail.push({ t, joints: Array.from(walker.joints()) });
-    if (trail.length > 40) trail.shift();
+  if (page.walker.fallen()) return;
+  try { page.walker.step(n); } catch (e) { showError(String(e.message || e)); setPlaying(false); return; }
+  const t = page.walker.time();
+  if (page.trail.length === 0 || t - page.trail[page.trail.length - 1].t >= 0.1 - 1e-9) {
+    page.trail.push({ t, joints: Array.from(page.walker.joints()) });
+    if (page.trail.length > 40) page.trail.shift();
   }
 }
 
 function updateReadouts() {
-  $("time").textContent = walker.time().toFixed(2);
-  $("distance").textContent = walker.joints()[0].toFixed(2);
-  const fallen = walker.fallen();
-  $("status").textContent = fallen ? `fell at t = ${walker.fallTime().toFixed(2)} s, ${walker.fallCause()}` : (playing ? "walking" : "paused");
+  $("time").textContent = page.walker.time().toFixed(2);
+  $("distance").textContent = page.walker.joints()[0].toFixed(2);
+  const fallen = page.walker.fallen();
+  $("status").textContent = fallen ? `fell at t = ${page.walker.fallTime().toFixed(2)} s, ${page.walker.fallCause()}` : (page.playing ? "walking" : "paused");
   $("status").dataset.fallen = fallen ? "1" : "0";
 }
 
 function setPlaying(on) {
-  playing = on;
+  page.playing = on;
   $("play").textContent = on ? "Pause" : "Play";
   $("play").classList.toggle("playing", on);
-  lastFrame = performance.now();
-  owed = 0;
+  page.lastFrame = performance.now();
+  page.owed = 0;
   updateReadouts();
 }
 
 function frame(now) {
-  if (playing && walker) {
+  if (page.playing && page.walker) {
     const speed = $("speed").value;
     if (speed === "max") {
       const until = performance.now() + 12;
-      while (performance.now() < until && !walker.fallen()) stepWalker(5);
+      while (performance.now() < until && !page.walker.fallen()) stepWalker(5);
     } else {
-      owed += Math.min(0.25, (now - lastFrame) / 1000) * Number(speed) / CONTROL_DT;
-      const n = Math.floor(owed);
-      owed -= n;
-      for (let i = 0; i < n && !walker.fallen(); i++) stepWalker(1);
+      page.owed += Math.min(0.25, (now - page.lastFrame) / 1000) * Number(speed) / CONTROL_DT;
+      const n = Math.floor(page.owed);
+      page.owed -= n;
+      for (let i = 0; i < n && !page.walker.fallen(); i++) stepWalker(1);
     }
-    if (walker.fallen()) {
+    if (page.walker.fallen()) {
       setPlaying(false);
       // While a learner runs, its best walker walks again from the start after a fall.
-      if (replayWhileLearning) setTimeout(() => { if (replayWhileLearning && walker.fallen()) { resetWalker(); setPlaying(true); } }, 800);
+      if (page.replayWhileLearning) setTimeout(() => { if (page.replayWhileLearning && page.walker.fallen()) { resetWalker(); setPlaying(true); } }, 800);
     }
     updateReadouts();
     draw();
   }
-  lastFrame = now;
+  page.lastFrame = now;
   requestAnimationFrame(frame);
 }
 
@@ -72,10 +73,10 @@ function draw() {
   const ctx = c.getContext("2d");
   const W = c.width, H = c.height;
   const scale = 170; // px per m
-  const j = walker.joints();
-  const [sin, cos] = walker.gravityDirection();
+  const j = page.walker.joints();
+  const [sin, cos] = page.walker.gravityDirection();
   const turn = (x, y) => [x * cos - y * sin, x * sin + y * cos];
-  const [camX, camY] = turn(j[0], walker.terrainHeight(j[0]));
+  const [camX, camY] = turn(j[0], page.walker.terrainHeight(j[0]));
   const groundY = H - 50;
   const P = (x, y) => { const [X, Y] = turn(x, y); return [W * 0.45 + (X - camX) * scale, groundY - (Y - camY) * scale]; };
   ctx.clearRect(0, 0, W, H);
@@ -84,7 +85,7 @@ function draw() {
   // ground
   const x0 = Math.floor(j[0] - W / scale), x1 = Math.ceil(j[0] + W / scale);
   const ground = [];
-  for (let x = x0; x <= x1 + 1e-9; x += 0.1) ground.push(P(x, walker.terrainHeight(x)));
+  for (let x = x0; x <= x1 + 1e-9; x += 0.1) ground.push(P(x, page.walker.terrainHeight(x)));
   ctx.beginPath();
   ctx.moveTo(ground[0][0], H + W);
   for (const [px, py] of ground) ctx.lineTo(px, py);
@@ -103,19 +104,19 @@ function draw() {
   ctx.lineWidth = 1;
   ctx.font = "12px sans-serif";
   for (let x = x0; x <= x1; x++) {
-    const [px, py] = P(x, walker.terrainHeight(x));
+    const [px, py] = P(x, page.walker.terrainHeight(x));
     ctx.beginPath(); ctx.moveTo(px, py); ctx.lineTo(px, py + 8); ctx.stroke();
     ctx.fillText(x + " m", px + 3, py + 20);
   }
   // stick-figure trail (paper Fig. 7, 9)
-  trail.forEach((s, k) => {
-    ctx.globalAlpha = 0.08 + 0.25 * (k / trail.length);
+  page.trail.forEach((s, k) => {
+    ctx.globalAlpha = 0.08 + 0.25 * (k / page.trail.length);
     drawFigure(ctx, s.joints, P, "#50607a", 1.5, false);
   });
   ctx.globalAlpha = 1;
   drawFigure(ctx, j, P, null, 5, true);
   // contact marks
-  const contacts = walker.contacts();
+  const contacts = page.walker.contacts();
   [[j[6], j[7]], [j[8], j[9]]].forEach(([x, y], k) => {
     if (contacts[k]) {
       const [px, py] = P(x, y);
@@ -125,10 +126,10 @@ function draw() {
   });
   ctx.fillStyle = "#1d2330";
   ctx.font = "14px sans-serif";
-  const form = sin !== 0 ? (settings.anglesFrom === "gravity" ? " (tilted gravity, angles from gravity)" : " (tilted gravity)")
-    : settings.slope !== 0 ? ` from x = ${settings.slopeStart} m` : "";
-  ctx.fillText(`t = ${walker.time().toFixed(2)} s   x = ${j[0].toFixed(2)} m   slope ${settings.slope}°${form}`, 12, 20);
-  if (walker.fallen()) {
+  const form = sin !== 0 ? (page.settings.anglesFrom === "gravity" ? " (tilted gravity, angles from gravity)" : " (tilted gravity)")
+    : page.settings.slope !== 0 ? ` from x = ${page.settings.slopeStart} m` : "";
+  ctx.fillText(`t = ${page.walker.time().toFixed(2)} s   x = ${j[0].toFixed(2)} m   slope ${page.settings.slope}°${form}`, 12, 20);
+  if (page.walker.fallen()) {
     ctx.fillStyle = "#8a1c1c";
     ctx.font = "bold 22px sans-serif";
     ctx.fillText("fell", W / 2 - 20, 60);

@@ -1,6 +1,7 @@
 // The source of the page's workers (Blob URLs of the glue followed by this function): the
 // paper's actor-critic, the test task, and the walks of the batch learners.
 "use strict";
+scriptLoaded("worker");
 
 // ---------- the workers ----------
 function workerMain() {
