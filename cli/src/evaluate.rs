@@ -1,7 +1,7 @@
 //! `cpg-biped evaluate`: the paper's test task, and its Tables 1 and 2.
 
 use crate::arg_checks::{at_least_one, positive_seconds};
-use crate::files::{read_learner, read_theta, write_json_atomic};
+use crate::files::{read_learner, read_theta, write_atomic};
 use crate::model_args::{check_trained_model, model_for_file, model_of, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use crate::train::thetas_along;
@@ -11,6 +11,7 @@ use cpg_biped_core::evaluate::{
     CELL_TOLERANCE, TEST_VARIANCE,
 };
 use cpg_biped_core::options::ModelOptions;
+use cpg_biped_core::theta_file::ThetaRecord;
 use cpg_biped_core::{ModelParams, Theta};
 use std::path::{Path, PathBuf};
 
@@ -440,22 +441,25 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             format!("longest mean walking time of the test task after every {} episodes and the last; θ9 is the test's", args.every),
         ),
     };
-    let mut tested = serde_json::json!({
-        "theta": best.theta.0,
-        "episode": best.episode,
-        "successes": best.successes,
-        "trials": args.trials,
-        "mean_walk_time_s": best.mean_walk_time_s,
-        "limit_s": limit,
-        "seed": seed,
-        "perturbation_rad": m.posture.perturbation,
-        "selected_by": selected_by,
-        "model": m,
-    });
-    args.model.add_to_json(&mut tested);
-    args.terrain.add_to_json(&m.terrain, &mut tested);
+    // The options the test ran with, as the other results name them.
+    let mut options = serde_json::json!({});
+    args.model.add_to_json(&mut options);
+    args.terrain.add_to_json(&m.terrain, &mut options);
+    let mut record = ThetaRecord::new(best.theta, best.theta.variance(), m.clone(), &selected_by)
+        .with("episode", best.episode)
+        .with("successes", best.successes)
+        .with("trials", args.trials)
+        .with("mean_walk_time_s", best.mean_walk_time_s)
+        .with("limit_s", limit)
+        .with("seed", seed)
+        .with("perturbation_rad", m.posture.perturbation);
+    if let serde_json::Value::Object(members) = options {
+        record.about.extend(members);
+    }
+    let text = record.to_json().map_err(|e| format!("tested.json: {e}"))?;
+    let tested: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
     let tested_path = dir.join("tested.json");
-    write_json_atomic(&tested_path, &tested)?;
+    write_atomic(&tested_path, text.as_bytes())?;
     let secs = started.elapsed().as_secs_f64();
     if args.json {
         let rows = |tested: &[Screened]| -> Vec<serde_json::Value> {
