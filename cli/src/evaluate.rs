@@ -457,7 +457,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
         record.about.extend(members);
     }
     let text = record.to_json().map_err(|e| format!("tested.json: {e}"))?;
-    let tested: serde_json::Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
+    let tested = serde_json::to_value(&record).map_err(|e| e.to_string())?;
     let tested_path = dir.join("tested.json");
     write_atomic(&tested_path, text.as_bytes())?;
     let secs = started.elapsed().as_secs_f64();

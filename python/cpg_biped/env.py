@@ -45,6 +45,13 @@ def checked_residual(residual):
     return theta[:8].tolist()
 
 
+def single_spaces():
+    """One environment's action and observation spaces."""
+    action = spaces.Box(-ACTION_BOUND, ACTION_BOUND, shape=(6,), dtype=np.float64)
+    observation = spaces.Box(-np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float64)
+    return action, observation
+
+
 def truncated_at(time_s, time_limit):
     """Whether a step that ended at ``time_s`` reached the time limit."""
     return time_s >= time_limit - 1e-9
@@ -59,8 +66,7 @@ class CpgBipedEnv(gym.Env):
         self.perturb = bool(perturb)
         self.residual = checked_residual(residual)
         self._sim = _core.Simulation(0, **options)  # ValueError for a bad option
-        self.action_space = spaces.Box(-ACTION_BOUND, ACTION_BOUND, shape=(6,), dtype=np.float64)
-        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float64)
+        self.action_space, self.observation_space = single_spaces()
 
     def _info(self, hip_x, time_s, fallen):
         info = {"hip_x": hip_x, "time_s": time_s}

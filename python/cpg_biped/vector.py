@@ -21,19 +21,19 @@ straight into the returned numpy array.
 """
 
 import numpy as np
-from gymnasium import spaces
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from . import _core
 from .env import (
-    ACTION_BOUND,
     OBSERVATION_SIZE,
+    CpgBipedEnv,
     checked_render_mode,
     checked_residual,
     checked_time_limit,
     draw,
+    single_spaces,
     truncated_at,
 )
 
@@ -65,9 +65,8 @@ class CpgBipedVectorEnv(VectorEnv):
         # ValueError naming num_envs, threads or a model option.
         self._sims = _core.VectorSimulation(num_envs, threads, self.residual, **options)
         self.num_envs = n = self._sims.num_envs()
-        self.metadata = {"render_modes": ["rgb_array"], "render_fps": 100, "autoreset_mode": autoreset_mode}
-        self.single_action_space = spaces.Box(-ACTION_BOUND, ACTION_BOUND, shape=(6,), dtype=np.float64)
-        self.single_observation_space = spaces.Box(-np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float64)
+        self.metadata = {**CpgBipedEnv.metadata, "autoreset_mode": autoreset_mode}
+        self.single_action_space, self.single_observation_space = single_spaces()
         self.action_space = batch_space(self.single_action_space, n)
         self.observation_space = batch_space(self.single_observation_space, n)
         # Environment i's generator, as a single environment's np_random: it draws the

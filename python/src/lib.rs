@@ -87,7 +87,7 @@ fn model_for_theta(
 }
 
 /// θ from 8 or 9 numbers (θ9 `variance` if 8).
-fn theta_of(values: Vec<f64>, variance: f64, name: &str) -> PyResult<Theta> {
+pub(crate) fn theta_of(values: Vec<f64>, variance: f64, name: &str) -> PyResult<Theta> {
     let theta = match values.len() {
         8 => Theta::new(values.try_into().expect("length 8"), variance),
         9 => Theta(values.try_into().expect("length 9")),
@@ -108,7 +108,26 @@ fn observation_bytes(sim: &cpg_biped_core::Simulation) -> ([u8; OBSERVATION_SIZE
     for (chunk, v) in bytes.chunks_exact_mut(8).zip(sim.observation()) {
         chunk.copy_from_slice(&v.to_ne_bytes());
     }
-    (bytes, sim.state().x[0])
+    (bytes, hip_x(sim))
+}
+
+/// The hip's forward position x1, m (the environment's `info["hip_x"]`).
+pub(crate) fn hip_x(sim: &cpg_biped_core::Simulation) -> f64 {
+    sim.state().x[0]
+}
+
+/// Hip, knee R, knee L, ankle R, ankle L as x, y pairs (10 numbers), m.
+pub(crate) fn joints_of(sim: &cpg_biped_core::Simulation) -> Vec<f64> {
+    sim.outputs().joints.iter().flatten().copied().collect()
+}
+
+/// The environment's control: u = `action`, plus μ(θ, ω) of eq. (20) with `residual`'s θ
+/// (θ9 = 0: no noise).
+pub(crate) fn env_control(residual: Option<Theta>, action: [f64; 6]) -> Control {
+    match residual {
+        Some(theta) => Control::StochasticWithOffset(theta, action),
+        None => Control::External(action),
+    }
 }
 
 /// One simulation of the CPG-driven biped, stepped one control interval (0.01 s) at a time
@@ -181,12 +200,11 @@ impl Simulation {
                     u[i]
                 )));
             }
-            let control = match residual {
-                // θ9 = 0: no noise, u = μ(θ, ω) + action.
-                Some(weights) => Control::StochasticWithOffset(Theta::new(weights, 0.0), u),
-                None => Control::External(u),
-            };
-            let o = self.sim.step(&control).map_err(value_error)?;
+            let residual = residual.map(|weights| Theta::new(weights, 0.0));
+            let o = self
+                .sim
+                .step(&env_control(residual, u))
+                .map_err(value_error)?;
             let (bytes, hip_x) = observation_bytes(&self.sim);
             Ok((
                 PyByteArray::new(py, &bytes),
@@ -217,13 +235,7 @@ impl Simulation {
     }
     /// Hip, knee R, knee L, ankle R, ankle L as x, y pairs (10 numbers), m.
     fn joints(&self) -> Vec<f64> {
-        self.sim
-            .outputs()
-            .joints
-            .iter()
-            .flatten()
-            .copied()
-            .collect()
+        joints_of(&self.sim)
     }
     /// Terrain height at x, m.
     fn terrain_height(&self, x: f64) -> f64 {

@@ -3,7 +3,7 @@
 //! released, results written into the caller's numpy arrays. Python keeps the environment's
 //! contract (autoreset, seeds, infos); this side checks shapes and values and steps.
 
-use crate::{guarded, model_of, value_error};
+use crate::{env_control, guarded, hip_x, joints_of, model_of, theta_of, value_error};
 use cpg_biped_core::lane_trials::{observe_stepped, step_all};
 use cpg_biped_core::sim::OBSERVATION_SIZE;
 use cpg_biped_core::{Control, Result as CoreResult, Simulation, StepOutcome, Theta};
@@ -40,12 +40,27 @@ fn checked_len(name: &str, shape: &[usize], expected: &[usize]) -> PyResult<()> 
     Ok(())
 }
 
+/// `work` with the GIL released, on `pool` or rayon's global pool.
+fn detached<T: Send>(
+    py: Python<'_>,
+    pool: Option<&rayon::ThreadPool>,
+    work: impl FnOnce() -> T + Send,
+) -> T {
+    match pool {
+        Some(pool) => py.detach(|| pool.install(work)),
+        None => py.detach(work),
+    }
+}
+
 impl VectorSimulation {
-    fn control(&self, u: [f64; ACTIONS]) -> Control {
-        match self.residual {
-            Some(theta) => Control::StochasticWithOffset(theta, u),
-            None => Control::External(u),
-        }
+    /// Environment `index`, or an error naming it.
+    fn sim(&self, index: usize) -> PyResult<&Simulation> {
+        self.sims.get(index).ok_or_else(|| {
+            value_error(format!(
+                "index: expected an environment below {}, got {index}",
+                self.sims.len()
+            ))
+        })
     }
 
     /// Environment i's control from row i of `actions`, or None where `skip[i]`; a
@@ -72,7 +87,7 @@ impl VectorSimulation {
                 }
                 *u = *a;
             }
-            self.controls[i] = Some(self.control(u));
+            self.controls[i] = Some(env_control(self.residual, u));
         }
         Ok(())
     }
@@ -113,18 +128,10 @@ impl VectorSimulation {
                     )))
                 }
             };
-            let residual = match residual {
-                None => None,
-                Some(weights) => {
-                    if let Some(i) = weights.iter().position(|w| !w.is_finite()) {
-                        return Err(value_error(format!(
-                            "residual[{i}]: must be finite, got {}",
-                            weights[i]
-                        )));
-                    }
-                    Some(Theta::new(weights, 0.0))
-                }
-            };
+            // θ9 = 0: no noise on u = μ(θ, ω) + action.
+            let residual = residual
+                .map(|weights| theta_of(weights.to_vec(), 0.0, "residual"))
+                .transpose()?;
             let model = model_of(options)?;
             let first = Simulation::new(model, 0).map_err(value_error)?;
             Ok(Self {
@@ -156,7 +163,7 @@ impl VectorSimulation {
         seeds: PyReadonlyArray1<'_, u64>,
         perturb: bool,
         mut observations: PyReadwriteArray2<'_, f64>,
-        mut hip_x: PyReadwriteArray1<'_, f64>,
+        mut hip_x_out: PyReadwriteArray1<'_, f64>,
         mut time_s: PyReadwriteArray1<'_, f64>,
     ) -> PyResult<()> {
         guarded(|| {
@@ -164,19 +171,18 @@ impl VectorSimulation {
             checked_len("mask", mask.shape(), &[n])?;
             checked_len("seeds", seeds.shape(), &[n])?;
             checked_len("observations", observations.shape(), &[n, OBSERVATION_SIZE])?;
-            checked_len("hip_x", hip_x.shape(), &[n])?;
+            checked_len("hip_x", hip_x_out.shape(), &[n])?;
             checked_len("time_s", time_s.shape(), &[n])?;
             let (mask, seeds) = (mask.as_array(), seeds.as_array());
             let mut observations = observations.as_array_mut();
-            let (mut hip_x, mut time_s) = (hip_x.as_array_mut(), time_s.as_array_mut());
+            let (mut hip_x_out, mut time_s) = (hip_x_out.as_array_mut(), time_s.as_array_mut());
             for (i, sim) in self.sims.iter_mut().enumerate() {
                 if mask[i] {
                     sim.reset(Some(seeds[i]), perturb);
-                    let obs = sim.observation();
-                    for (o, v) in observations.row_mut(i).iter_mut().zip(obs) {
+                    for (o, v) in observations.row_mut(i).iter_mut().zip(sim.observation()) {
                         *o = v;
                     }
-                    hip_x[i] = obs[8];
+                    hip_x_out[i] = hip_x(sim);
                     time_s[i] = sim.time();
                 }
             }
@@ -199,7 +205,7 @@ impl VectorSimulation {
         mut rewards: PyReadwriteArray1<'_, f64>,
         mut terminated: PyReadwriteArray1<'_, bool>,
         mut time_s: PyReadwriteArray1<'_, f64>,
-        mut hip_x: PyReadwriteArray1<'_, f64>,
+        mut hip_x_out: PyReadwriteArray1<'_, f64>,
     ) -> PyResult<()> {
         guarded(|| {
             let n = self.sims.len();
@@ -210,7 +216,7 @@ impl VectorSimulation {
                 ("rewards", rewards.shape()),
                 ("terminated", terminated.shape()),
                 ("time_s", time_s.shape()),
-                ("hip_x", hip_x.shape()),
+                ("hip_x", hip_x_out.shape()),
             ] {
                 checked_len(name, shape, &[n])?;
             }
@@ -219,18 +225,13 @@ impl VectorSimulation {
                 .as_slice_mut()
                 .map_err(|_| value_error("observations: expected a contiguous array"))?;
             let (sims, controls, outcomes) = (&mut self.sims, &self.controls, &mut self.outcomes);
-            let pool = self.pool.as_ref();
-            let work = move || {
+            detached(py, self.pool.as_ref(), move || {
                 step_all(sims, controls, outcomes);
                 observe_stepped(sims, controls, observations);
-            };
-            match pool {
-                Some(pool) => py.detach(|| pool.install(work)),
-                None => py.detach(work),
-            }
+            });
             let mut rewards = rewards.as_array_mut();
             let mut terminated = terminated.as_array_mut();
-            let (mut time_s, mut hip_x) = (time_s.as_array_mut(), hip_x.as_array_mut());
+            let (mut time_s, mut hip_x_out) = (time_s.as_array_mut(), hip_x_out.as_array_mut());
             for (i, outcome) in self.outcomes.iter().enumerate() {
                 let (reward, fallen) = match outcome {
                     None => (0.0, false),
@@ -242,7 +243,7 @@ impl VectorSimulation {
                 rewards[i] = reward;
                 terminated[i] = fallen;
                 time_s[i] = self.sims[i].time();
-                hip_x[i] = observations_hip_x(&self.sims[i]);
+                hip_x_out[i] = hip_x(&self.sims[i]);
             }
             Ok(())
         })
@@ -280,10 +281,7 @@ impl VectorSimulation {
                 }
                 run
             };
-            let run = match &self.pool {
-                Some(pool) => py.detach(|| pool.install(work)),
-                None => py.detach(work),
-            };
+            let run = detached(py, self.pool.as_ref(), work);
             self.controls = controls;
             Ok(run)
         })
@@ -299,13 +297,7 @@ impl VectorSimulation {
 
     /// Environment `index`'s joints as `Simulation.joints` gives them.
     fn joints(&self, index: usize) -> PyResult<Vec<f64>> {
-        let sim = self.sims.get(index).ok_or_else(|| {
-            value_error(format!(
-                "index: expected an environment below {}, got {index}",
-                self.sims.len()
-            ))
-        })?;
-        Ok(sim.outputs().joints.iter().flatten().copied().collect())
+        Ok(joints_of(self.sim(index)?))
     }
 
     /// Terrain height at x, m (one model for every environment).
@@ -315,17 +307,6 @@ impl VectorSimulation {
 
     /// Environment `index`'s whole dynamic state as JSON, as `Simulation.snapshot`.
     fn snapshot(&self, index: usize) -> PyResult<String> {
-        let sim = self.sims.get(index).ok_or_else(|| {
-            value_error(format!(
-                "index: expected an environment below {}, got {index}",
-                self.sims.len()
-            ))
-        })?;
-        serde_json::to_string(&sim.snapshot()).map_err(value_error)
+        serde_json::to_string(&self.sim(index)?.snapshot()).map_err(value_error)
     }
-}
-
-/// The hip's forward position, m: the observation's entry 8 (x1).
-fn observations_hip_x(sim: &Simulation) -> f64 {
-    sim.state().x[0]
 }
