@@ -1,158 +1,61 @@
-//! The FMI 2.0 Co-Simulation C API. Every entry point checks its pointers and arguments,
-//! runs inside `catch_unwind` (a panic becomes fmi2Error, never an unwind into C), and
-//! logs each error through the master's callback with a pre-formatted message.
+//! The FMI 2.0 Co-Simulation C API: each entry point is a few lines over the shared
+//! co-simulation layer ([`crate::cosim`]), which checks the handle, the pointers, the
+//! arguments and the call sequence, catches panics (one becomes fmi2Error, never an unwind
+//! into C) and logs each error through the master's callback.
 
-use crate::fmu_state;
-use crate::instance::{Instance, Phase, StepResult};
+use crate::cosim::{self, fmu_state, values, Api, Component, Instantiation};
+use crate::instance::{Instance, StepResult};
 use crate::variables::{guid, VarType};
 use fmi_sys::fmi2::*;
-use std::ffi::{c_char, CStr, CString};
-use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ffi::c_char;
 
-/// Log categories declared in modelDescription.xml.
-pub const LOG_CATEGORIES: [(&str, &str); 4] = [
-    ("logEvents", "falls, resets, state save and restore"),
-    ("logStatusWarning", "calls that returned Warning"),
-    ("logStatusDiscard", "steps that returned Discard"),
-    (
-        "logStatusError",
-        "calls that returned Error (always logged)",
-    ),
-];
-
-const OK: fmi2Status = fmi2Status_fmi2OK;
-const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
-const ERROR: fmi2Status = fmi2Status_fmi2Error;
-
-/// What an `fmi2Component` points to.
-struct Component {
-    instance: Instance,
+/// The FMI 2.0 part of a component: the master's logger.
+pub(crate) struct Fmi2 {
     logger: fmi2CallbackLogger,
     environment: fmi2ComponentEnvironment,
-    categories: Vec<String>,
-    guid: String,
 }
 
-impl Component {
-    fn log(&self, status: fmi2Status, category: &str, message: &str) {
-        let always = status >= ERROR;
-        let enabled = self.instance.logging_on
-            && (self.categories.is_empty()
-                || self
-                    .categories
-                    .iter()
-                    .any(|c| c == category || c == "logAll"));
-        if !(always || enabled) {
-            return;
+impl Api for Fmi2 {
+    type Status = fmi2Status;
+    const OK: fmi2Status = fmi2Status_fmi2OK;
+    const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
+    const ERROR: fmi2Status = fmi2Status_fmi2Error;
+    const FMU_STATE: &'static str = "FMUstate";
+    const VRS_ARG: &'static str = "vr";
+    const VALUES_ARG: &'static str = "value";
+
+    fn send(&self, instance_name: &str, status: fmi2Status, category: &str, message: &str) {
+        if let Some(logger) = self.logger {
+            // The message is pre-formatted: escape '%' so printf-style loggers print it as is.
+            let (n, c, m) = (
+                cosim::cstring(instance_name),
+                cosim::cstring(category),
+                cosim::cstring(&message.replace('%', "%%")),
+            );
+            unsafe { logger(self.environment, n.as_ptr(), status, c.as_ptr(), m.as_ptr()) };
         }
-        log_to(
-            self.logger,
-            self.environment,
-            &self.instance.name,
-            status,
-            category,
-            message,
-        );
+    }
+
+    /// FMI 2.0's value references are the table's rows, one value each.
+    fn places(
+        &self,
+        vrs: &[u32],
+        _t: VarType,
+        _n_values: usize,
+    ) -> Result<Vec<values::Place>, String> {
+        Ok(vrs.iter().map(|&vr| values::Place::Row(vr)).collect())
     }
 }
 
-pub(crate) fn cstring(s: &str) -> CString {
-    CString::new(s.replace('\0', " ")).unwrap_or_default()
-}
+const OK: fmi2Status = Fmi2::OK;
+const DISCARD: fmi2Status = Fmi2::DISCARD;
 
-fn log_to(
-    logger: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
-    name: &str,
-    status: fmi2Status,
-    category: &str,
-    message: &str,
-) {
-    if let Some(logger) = logger {
-        // The message is pre-formatted: escape '%' so printf-style loggers print it as is.
-        let (n, c, m) = (
-            cstring(name),
-            cstring(category),
-            cstring(&message.replace('%', "%%")),
-        );
-        unsafe { logger(environment, n.as_ptr(), status, c.as_ptr(), m.as_ptr()) };
-    }
-}
-
-/// Runs `f` on the component behind `c`, turning `Err` and panics into a logged fmi2Error.
 fn with_component(
     c: fmi2Component,
     call: &str,
-    f: impl FnOnce(&mut Component) -> Result<fmi2Status, String>,
+    f: impl FnOnce(&mut Component<Fmi2>) -> Result<fmi2Status, String>,
 ) -> fmi2Status {
-    if c.is_null() {
-        return ERROR;
-    }
-    let comp = unsafe { &mut *(c as *mut Component) };
-    match catch_unwind(AssertUnwindSafe(|| f(comp))) {
-        Ok(Ok(status)) => {
-            if status == DISCARD {
-                comp.log(DISCARD, "logStatusDiscard", &format!("{call}: discarded"));
-            }
-            status
-        }
-        Ok(Err(message)) => {
-            comp.log(ERROR, "logStatusError", &format!("{call}: {message}"));
-            ERROR
-        }
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "unknown panic".into());
-            comp.instance.phase = Phase::Error;
-            comp.log(
-                ERROR,
-                "logStatusError",
-                &format!("{call}: internal error: {what}"),
-            );
-            ERROR
-        }
-    }
-}
-
-pub(crate) unsafe fn str_arg<'a>(p: fmi2String, name: &str) -> Result<&'a str, String> {
-    if p.is_null() {
-        return Err(format!("{name} is NULL"));
-    }
-    unsafe { CStr::from_ptr(p) }
-        .to_str()
-        .map_err(|_| format!("{name} is not UTF-8"))
-}
-
-/// A slice from a C array, checking that a non-empty array is not NULL.
-pub(crate) unsafe fn slice_arg<'a, T>(
-    p: *const T,
-    n: usize,
-    name: &str,
-) -> Result<&'a [T], String> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    if p.is_null() {
-        return Err(format!("{name} is NULL but holds {n} values"));
-    }
-    Ok(unsafe { std::slice::from_raw_parts(p, n) })
-}
-
-pub(crate) unsafe fn slice_mut_arg<'a, T>(
-    p: *mut T,
-    n: usize,
-    name: &str,
-) -> Result<&'a mut [T], String> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    if p.is_null() {
-        return Err(format!("{name} is NULL but holds {n} values"));
-    }
-    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+    cosim::with_component::<Fmi2>(c, call, f)
 }
 
 #[unsafe(no_mangle)]
@@ -177,54 +80,32 @@ pub unsafe extern "C" fn fmi2Instantiate(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
-    let result = catch_unwind(|| {
-        if functions.is_null() {
-            return std::ptr::null_mut();
-        }
-        let f = unsafe { &*functions };
-        let name = unsafe { str_arg(instance_name, "instanceName") }.unwrap_or("");
-        let fail = |m: &str| {
-            log_to(
-                f.logger,
-                f.componentEnvironment,
-                name,
-                ERROR,
-                "logStatusError",
-                &format!("fmi2Instantiate: {m}"),
-            );
-            std::ptr::null_mut()
-        };
-        if name.is_empty() {
-            return fail("instanceName must be a non-empty string");
-        }
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return fail("this FMU supports Co-Simulation only (fmuType must be fmi2CoSimulation)");
-        }
-        let expected = guid();
-        match unsafe { str_arg(fmu_guid, "fmuGUID") } {
-            Ok(g) if g == expected => {}
-            Ok(g) => return fail(&format!("fmuGUID {g} does not match this FMU's {expected}")),
-            Err(e) => return fail(&e),
-        }
-        let comp = Box::new(Component {
-            instance: Instance::new(name, logging_on != 0),
-            logger: f.logger,
-            environment: f.componentEnvironment,
-            categories: Vec::new(),
-            guid: expected,
-        });
-        Box::into_raw(comp) as fmi2Component
-    });
-    result.unwrap_or(std::ptr::null_mut())
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    let f = unsafe { &*functions };
+    let api = Fmi2 {
+        logger: f.logger,
+        environment: f.componentEnvironment,
+    };
+    let how = Instantiation {
+        call: "fmi2Instantiate",
+        name: instance_name,
+        token_arg: (fmu_guid, "fmuGUID"),
+        token: guid(),
+        refusals: &[(
+            fmu_type != fmi2Type_fmi2CoSimulation,
+            "this FMU supports Co-Simulation only (fmuType must be fmi2CoSimulation)",
+        )],
+    };
+    cosim::instantiate(api, how, Instance::new, logging_on != 0)
 }
 
 /// # Safety
 /// `c` is NULL or a component from `fmi2Instantiate`, not used afterwards.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    if !c.is_null() {
-        let _ = catch_unwind(|| drop(unsafe { Box::from_raw(c as *mut Component) }));
-    }
+    unsafe { cosim::free::<Fmi2>(c) }
 }
 
 /// # Safety
@@ -236,20 +117,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    with_component(c, "fmi2SetDebugLogging", |comp| {
-        let cats = unsafe { slice_arg(categories, n, "categories") }?;
-        let mut names = Vec::new();
-        for (i, &p) in cats.iter().enumerate() {
-            let s = unsafe { str_arg(p, &format!("categories[{i}]")) }?;
-            if s != "logAll" && !LOG_CATEGORIES.iter().any(|(c, _)| *c == s) {
-                return Err(format!("unknown log category `{s}`"));
-            }
-            names.push(s.to_string());
-        }
-        comp.instance.logging_on = logging_on != 0;
-        comp.categories = names;
-        Ok(OK)
-    })
+    let on = logging_on != 0;
+    unsafe { cosim::set_debug_logging::<Fmi2>(c, "fmi2SetDebugLogging", on, n, categories) }
 }
 
 /// # Safety
@@ -264,9 +133,10 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stop_time: fmi2Real,
 ) -> fmi2Status {
     with_component(c, "fmi2SetupExperiment", |comp| {
+        let stop = (stop_time_defined != 0).then_some(stop_time);
         comp.instance
-            .setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))?;
-        Ok(OK)
+            .setup_experiment(start_time, stop)
+            .map(|()| OK)
     })
 }
 
@@ -277,10 +147,7 @@ macro_rules! transition {
         /// FMI 2.0 arguments.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(c: fmi2Component) -> fmi2Status {
-            with_component(c, stringify!($name), |comp| {
-                comp.instance.$method()?;
-                Ok(OK)
-            })
+            cosim::transition::<Fmi2>(c, stringify!($name), Instance::$method)
         }
     };
 }
@@ -293,11 +160,7 @@ transition!(fmi2Terminate, terminate);
 /// FMI 2.0 arguments.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    with_component(c, "fmi2Reset", |comp| {
-        comp.instance.reset();
-        comp.log(OK, "logEvents", "fmi2Reset: back to the instantiated state");
-        Ok(OK)
-    })
+    cosim::reset::<Fmi2>(c, "fmi2Reset")
 }
 
 macro_rules! getter {
@@ -311,15 +174,8 @@ macro_rules! getter {
             nvr: usize,
             value: *mut $ctype,
         ) -> fmi2Status {
-            with_component(c, stringify!($name), |comp| {
-                let vrs = unsafe { slice_arg(vr, nvr, "vr") }?;
-                let out = unsafe { slice_mut_arg(value, nvr, "value") }?;
-                for (v, o) in vrs.iter().zip(out.iter_mut()) {
-                    let x = comp.instance.get($vtype, *v)?;
-                    *o = $conv(x);
-                }
-                Ok(OK)
-            })
+            let call = stringify!($name);
+            unsafe { values::get_values::<Fmi2, _>(c, call, $vtype, vr, nvr, value, nvr, $conv) }
         }
     };
 }
@@ -335,59 +191,29 @@ macro_rules! setter {
             nvr: usize,
             value: *const $ctype,
         ) -> fmi2Status {
-            with_component(c, stringify!($name), |comp| {
-                let vrs = unsafe { slice_arg(vr, nvr, "vr") }?;
-                let vals = unsafe { slice_arg(value, nvr, "value") }?;
-                for (v, x) in vrs.iter().zip(vals) {
-                    comp.instance.set($vtype, *v, $conv(*x))?;
-                }
-                Ok(OK)
-            })
+            let call = stringify!($name);
+            unsafe { values::set_values::<Fmi2, _>(c, call, $vtype, vr, nvr, value, nvr, $conv) }
         }
     };
 }
 
-getter!(fmi2GetReal, fmi2Real, VarType::Real, |x: f64| x);
-getter!(fmi2GetInteger, fmi2Integer, VarType::Integer, |x: f64| x
+getter!(fmi2GetReal, fmi2Real, VarType::Real, |x| x);
+getter!(fmi2GetInteger, fmi2Integer, VarType::Integer, |x| x
     as fmi2Integer);
 getter!(
     fmi2GetBoolean,
     fmi2Boolean,
     VarType::Boolean,
-    |x: f64| (x != 0.0) as fmi2Boolean
+    |x| (x != 0.0) as fmi2Boolean
 );
-setter!(fmi2SetReal, fmi2Real, VarType::Real, |x: f64| x);
-setter!(
-    fmi2SetInteger,
-    fmi2Integer,
-    VarType::Integer,
-    |x: fmi2Integer| x as f64
-);
+setter!(fmi2SetReal, fmi2Real, VarType::Real, |x| x);
+setter!(fmi2SetInteger, fmi2Integer, VarType::Integer, |x| x as f64);
 setter!(
     fmi2SetBoolean,
     fmi2Boolean,
     VarType::Boolean,
-    |x: fmi2Boolean| if x != 0 { 1.0 } else { 0.0 }
+    |x| if x != 0 { 1.0 } else { 0.0 }
 );
-
-/// fmi2GetString / fmi2SetString: this FMU has no String variables, so any value
-/// reference is an error and an empty request succeeds.
-fn no_string_variables(
-    c: fmi2Component,
-    call: &str,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-) -> fmi2Status {
-    with_component(c, call, |_| {
-        let vrs = unsafe { slice_arg(vr, nvr, "vr") }?;
-        match vrs.first() {
-            None => Ok(OK),
-            Some(v) => Err(format!(
-                "String value reference {v} does not exist (this FMU has no String variables)"
-            )),
-        }
-    })
-}
 
 /// # Safety
 /// FMI 2.0 arguments.
@@ -398,7 +224,7 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    no_string_variables(c, "fmi2GetString", vr, nvr)
+    unsafe { values::no_values::<Fmi2>(c, "fmi2GetString", "String", vr, nvr) }
 }
 
 /// # Safety
@@ -410,29 +236,21 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     _value: *const fmi2String,
 ) -> fmi2Status {
-    no_string_variables(c, "fmi2SetString", vr, nvr)
+    unsafe { values::no_values::<Fmi2>(c, "fmi2SetString", "String", vr, nvr) }
 }
 
 /// # Safety
 /// FMI 2.0 arguments.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    with_component(c, "fmi2GetFMUstate", |comp| {
-        unsafe { fmu_state::get(&comp.instance, state.cast(), "FMUstate") }?;
-        comp.log(OK, "logEvents", "fmi2GetFMUstate: state saved");
-        Ok(OK)
-    })
+    unsafe { fmu_state::get::<Fmi2>(c, "fmi2GetFMUstate", state) }
 }
 
 /// # Safety
 /// FMI 2.0 arguments.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    with_component(c, "fmi2SetFMUstate", |comp| {
-        unsafe { fmu_state::set(&mut comp.instance, state.cast(), "FMUstate") }?;
-        comp.log(OK, "logEvents", "fmi2SetFMUstate: state restored");
-        Ok(OK)
-    })
+    unsafe { fmu_state::set::<Fmi2>(c, "fmi2SetFMUstate", state) }
 }
 
 /// # Safety
@@ -442,9 +260,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     c: fmi2Component,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    with_component(c, "fmi2FreeFMUstate", |_| {
-        unsafe { fmu_state::free(state.cast(), "FMUstate") }.map(|()| OK)
-    })
+    unsafe { fmu_state::free::<Fmi2>(c, "fmi2FreeFMUstate", state) }
 }
 
 /// # Safety
@@ -455,10 +271,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    with_component(c, "fmi2SerializedFMUstateSize", |comp| {
-        unsafe { fmu_state::serialized_size(state.cast(), &comp.guid, size, "FMUstate") }
-            .map(|()| OK)
-    })
+    unsafe { fmu_state::serialized_size::<Fmi2>(c, "fmi2SerializedFMUstateSize", state, size) }
 }
 
 /// # Safety
@@ -470,11 +283,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     bytes: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    with_component(c, "fmi2SerializeFMUstate", |comp| {
-        let token = &comp.guid;
-        unsafe { fmu_state::serialize(state.cast(), token, bytes.cast(), size, "FMUstate") }
-            .map(|()| OK)
-    })
+    let call = "fmi2SerializeFMUstate";
+    unsafe { fmu_state::serialize::<Fmi2>(c, call, state, bytes.cast(), size) }
 }
 
 /// # Safety
@@ -486,11 +296,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    with_component(c, "fmi2DeSerializeFMUstate", |comp| {
-        let token = &comp.guid;
-        unsafe { fmu_state::deserialize(bytes.cast(), size, token, state.cast(), "FMUstate") }
-            .map(|()| OK)
-    })
+    let call = "fmi2DeSerializeFMUstate";
+    unsafe { fmu_state::deserialize::<Fmi2>(c, call, bytes.cast(), size, state) }
 }
 
 /// # Safety
@@ -624,9 +431,8 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 /// FMI 2.0 arguments.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    with_component(c, "fmi2CancelStep", |_| {
-        Err("not supported: fmi2DoStep is synchronous and never returns fmi2Pending".into())
-    })
+    let why = "fmi2DoStep is synchronous and never returns fmi2Pending";
+    cosim::unsupported::<Fmi2>(c, "fmi2CancelStep", why)
 }
 
 macro_rules! unsupported {
@@ -637,7 +443,7 @@ macro_rules! unsupported {
         /// FMI 2.0 arguments.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(c: fmi2Component, $(_: $t),*) -> fmi2Status {
-            with_component(c, stringify!($name), |_| Err(format!("not supported: {}", $why)))
+            cosim::unsupported::<Fmi2>(c, stringify!($name), $why)
         }
     };
 }

@@ -1,7 +1,7 @@
 //! modelDescription.xml and documentation/index.html, both generated from the variable
 //! table (`variables.rs`).
 
-use crate::fmi2_ffi::LOG_CATEGORIES;
+use crate::cosim::LOG_CATEGORIES;
 use crate::variables::{guid, indexed, Causality, VarType, UNITS};
 use std::fmt::Write;
 

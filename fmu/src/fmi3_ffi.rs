@@ -1,7 +1,7 @@
-//! The FMI 3.0 Co-Simulation C API, beside the FMI 2.0 one (`fmi2_ffi.rs`) in the same library
-//! and on the same [`Instance`]. Every entry point checks its pointers, arguments and the
-//! call sequence, runs inside `catch_unwind` (a panic becomes fmi3Error), and logs each error
-//! through the importer's callback.
+//! The FMI 3.0 Co-Simulation C API, beside the FMI 2.0 one (`fmi2_ffi.rs`) in the same library:
+//! each entry point is a few lines over the shared co-simulation layer ([`crate::cosim`]),
+//! which checks the handle, the pointers, the arguments and the call sequence, catches panics
+//! (one becomes fmi3Error) and logs each error through the importer's callback.
 //!
 //! Variables are those of the FMI 3.0 view (`fmi3_variables.rs`): θ, u and ω are arrays, and
 //! a Get or Set of an array moves all its elements. A fall with `stop_on_fall` sets
@@ -9,43 +9,23 @@
 //! No event mode, Model Exchange, Scheduled Execution, clocks or derivatives: those entry
 //! points log and return fmi3Error (the instantiate functions return NULL).
 
-use crate::fmi2_ffi::{cstring, slice_arg, slice_mut_arg, str_arg, LOG_CATEGORIES};
+use crate::cosim::{self, fmu_state, values, Api, Component, Instantiation};
 use crate::fmi3_variables::{instantiation_token, variables3, Variable3, TIME_VR};
-use crate::fmu_state;
 use crate::instance::{Instance, Phase, StepResult};
 use crate::variables::VarType;
 use fmi_sys::fmi3::*;
 use std::ffi::c_char;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
-const OK: fmi3Status = fmi3Status_fmi3OK;
-const ERROR: fmi3Status = fmi3Status_fmi3Error;
-
-/// What an `fmi3Instance` points to.
-struct Component {
-    instance: Instance,
+/// The FMI 3.0 part of a component: the importer's logger, its early-return choice and the
+/// FMI 3.0 view of the variables.
+pub(crate) struct Fmi3 {
     logger: fmi3LogMessageCallback,
     environment: fmi3InstanceEnvironment,
-    categories: Vec<String>,
-    token: String,
     early_return_allowed: bool,
     variables: Vec<Variable3>,
 }
 
-impl Component {
-    fn log(&self, status: fmi3Status, category: &str, message: &str) {
-        let always = status >= ERROR;
-        let enabled = self.instance.logging_on
-            && (self.categories.is_empty()
-                || self
-                    .categories
-                    .iter()
-                    .any(|c| c == category || c == "logAll"));
-        if always || enabled {
-            log_to(self.logger, self.environment, status, category, message);
-        }
-    }
-
+impl Fmi3 {
     /// The variable of value reference `vr` (not `time`).
     fn variable(&self, vr: fmi3ValueReference) -> Result<&Variable3, String> {
         vr.checked_sub(1)
@@ -54,52 +34,64 @@ impl Component {
     }
 }
 
-fn log_to(
-    logger: fmi3LogMessageCallback,
-    environment: fmi3InstanceEnvironment,
-    status: fmi3Status,
-    category: &str,
-    message: &str,
-) {
-    if let Some(logger) = logger {
-        // FMI 3.0's logger takes the message as it is (no printf formatting).
-        let (c, m) = (cstring(category), cstring(message));
-        unsafe { logger(environment, status, c.as_ptr(), m.as_ptr()) };
+impl Api for Fmi3 {
+    type Status = fmi3Status;
+    const OK: fmi3Status = fmi3Status_fmi3OK;
+    const DISCARD: fmi3Status = fmi3Status_fmi3Discard;
+    const ERROR: fmi3Status = fmi3Status_fmi3Error;
+    const FMU_STATE: &'static str = "FMUState";
+    const VRS_ARG: &'static str = "valueReferences";
+    const VALUES_ARG: &'static str = "values";
+
+    fn send(&self, _instance_name: &str, status: fmi3Status, category: &str, message: &str) {
+        if let Some(logger) = self.logger {
+            // FMI 3.0's logger takes the message as it is (no printf formatting).
+            let (c, m) = (cosim::cstring(category), cosim::cstring(message));
+            unsafe { logger(self.environment, status, c.as_ptr(), m.as_ptr()) };
+        }
+    }
+
+    /// The table rows behind `vrs`, an array variable's in order; `time` (value reference
+    /// 0) is a Float64.
+    fn places(
+        &self,
+        vrs: &[fmi3ValueReference],
+        t: VarType,
+        n_values: usize,
+    ) -> Result<Vec<values::Place>, String> {
+        let mut places = Vec::new();
+        for &vr in vrs {
+            if vr == TIME_VR && t == VarType::Real {
+                places.push(values::Place::Time);
+                continue;
+            }
+            let v = self.variable(vr)?;
+            if v.var_type != t {
+                return Err(format!(
+                    "{} (value reference {vr}) is a {:?} variable, not {t:?}",
+                    v.name, v.var_type
+                ));
+            }
+            places.extend(v.rows.iter().map(|(row, _)| values::Place::Row(*row)));
+        }
+        if places.len() != n_values {
+            return Err(format!(
+                "nValues is {n_values} but the value references hold {} values",
+                places.len()
+            ));
+        }
+        Ok(places)
     }
 }
 
-/// Runs `f` on the component behind `instance`, turning `Err` and panics into a logged
-/// fmi3Error.
+const OK: fmi3Status = Fmi3::OK;
+
 fn with_component(
     instance: fmi3Instance,
     call: &str,
-    f: impl FnOnce(&mut Component) -> Result<fmi3Status, String>,
+    f: impl FnOnce(&mut Component<Fmi3>) -> Result<fmi3Status, String>,
 ) -> fmi3Status {
-    if instance.is_null() {
-        return ERROR;
-    }
-    let comp = unsafe { &mut *(instance as *mut Component) };
-    match catch_unwind(AssertUnwindSafe(|| f(comp))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(message)) => {
-            comp.log(ERROR, "logStatusError", &format!("{call}: {message}"));
-            ERROR
-        }
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<String>()
-                .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
-                .unwrap_or_else(|| "unknown panic".into());
-            comp.instance.phase = Phase::Error;
-            comp.log(
-                ERROR,
-                "logStatusError",
-                &format!("{call}: internal error: {what}"),
-            );
-            ERROR
-        }
-    }
+    cosim::with_component::<Fmi3>(instance, call, f)
 }
 
 #[unsafe(no_mangle)]
@@ -116,20 +108,8 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     n: usize,
     categories: *const fmi3String,
 ) -> fmi3Status {
-    with_component(instance, "fmi3SetDebugLogging", |comp| {
-        let cats = unsafe { slice_arg(categories, n, "categories") }?;
-        let mut names = Vec::new();
-        for (i, &p) in cats.iter().enumerate() {
-            let s = unsafe { str_arg(p, &format!("categories[{i}]")) }?;
-            if s != "logAll" && !LOG_CATEGORIES.iter().any(|(c, _)| *c == s) {
-                return Err(format!("unknown log category `{s}`"));
-            }
-            names.push(s.to_string());
-        }
-        comp.instance.logging_on = logging_on;
-        comp.categories = names;
-        Ok(OK)
-    })
+    let call = "fmi3SetDebugLogging";
+    unsafe { cosim::set_debug_logging::<Fmi3>(instance, call, logging_on, n, categories) }
 }
 
 /// # Safety
@@ -149,52 +129,46 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     log_message: fmi3LogMessageCallback,
     _intermediate_update: fmi3IntermediateUpdateCallback,
 ) -> fmi3Instance {
-    let result = catch_unwind(|| {
-        let fail = |m: &str| {
-            log_to(
-                log_message,
-                instance_environment,
-                ERROR,
-                "logStatusError",
-                &format!("fmi3InstantiateCoSimulation: {m}"),
-            );
-            std::ptr::null_mut()
-        };
-        let name = match unsafe { str_arg(instance_name, "instanceName") } {
-            Ok(n) if !n.trim().is_empty() => n,
-            Ok(_) => return fail("instanceName must be a non-empty string"),
-            Err(e) => return fail(&e),
-        };
-        let expected = instantiation_token();
-        match unsafe { str_arg(instantiation_token_arg, "instantiationToken") } {
-            Ok(t) if t == expected => {}
-            Ok(t) => {
-                return fail(&format!(
-                    "instantiationToken {t} does not match this FMU's {expected}"
-                ))
-            }
-            Err(e) => return fail(&e),
-        }
-        if event_mode_used {
-            return fail("eventModeUsed: this FMU has no event mode (hasEventMode is false)");
-        }
-        if n_required_intermediate_variables > 0 {
-            return fail(
+    let api = Fmi3 {
+        logger: log_message,
+        environment: instance_environment,
+        early_return_allowed,
+        variables: variables3(),
+    };
+    let how = Instantiation {
+        call: "fmi3InstantiateCoSimulation",
+        name: instance_name,
+        token_arg: (instantiation_token_arg, "instantiationToken"),
+        token: instantiation_token(),
+        refusals: &[
+            (
+                event_mode_used,
+                "eventModeUsed: this FMU has no event mode (hasEventMode is false)",
+            ),
+            (
+                n_required_intermediate_variables > 0,
                 "requiredIntermediateVariables: this FMU provides no intermediate updates",
-            );
-        }
-        let comp = Box::new(Component {
-            instance: Instance::new_fmi3(name, logging_on),
-            logger: log_message,
-            environment: instance_environment,
-            categories: Vec::new(),
-            token: expected,
-            early_return_allowed,
-            variables: variables3(),
-        });
-        Box::into_raw(comp) as fmi3Instance
-    });
-    result.unwrap_or(std::ptr::null_mut())
+            ),
+        ],
+    };
+    cosim::instantiate(api, how, Instance::new_fmi3, logging_on)
+}
+
+/// An interface type this FMU does not offer: logs why and returns NULL.
+fn not_instantiated(
+    environment: fmi3InstanceEnvironment,
+    logger: fmi3LogMessageCallback,
+    call: &str,
+) -> fmi3Instance {
+    let api = Fmi3 {
+        logger,
+        environment,
+        early_return_allowed: false,
+        variables: Vec::new(),
+    };
+    let message = format!("{call}: not supported: this FMU is Co-Simulation only");
+    api.send("", Fmi3::ERROR, "logStatusError", &message);
+    std::ptr::null_mut()
 }
 
 /// Not offered: this FMU is Co-Simulation only. Logs and returns NULL.
@@ -211,14 +185,11 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instance_environment: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    log_to(
-        log_message,
+    not_instantiated(
         instance_environment,
-        ERROR,
-        "logStatusError",
-        "fmi3InstantiateModelExchange: not supported: this FMU is Co-Simulation only",
-    );
-    std::ptr::null_mut()
+        log_message,
+        "fmi3InstantiateModelExchange",
+    )
 }
 
 /// Not offered: this FMU is Co-Simulation only. Logs and returns NULL.
@@ -238,23 +209,15 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _lock_preemption: fmi3LockPreemptionCallback,
     _unlock_preemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
-    log_to(
-        log_message,
-        instance_environment,
-        ERROR,
-        "logStatusError",
-        "fmi3InstantiateScheduledExecution: not supported: this FMU is Co-Simulation only",
-    );
-    std::ptr::null_mut()
+    let call = "fmi3InstantiateScheduledExecution";
+    not_instantiated(instance_environment, log_message, call)
 }
 
 /// # Safety
 /// `instance` is NULL or an instance from `fmi3InstantiateCoSimulation`, not used afterwards.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-    if !instance.is_null() {
-        let _ = catch_unwind(|| drop(unsafe { Box::from_raw(instance as *mut Component) }));
-    }
+    unsafe { cosim::free::<Fmi3>(instance) }
 }
 
 /// # Safety
@@ -272,8 +235,7 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
         let i = &mut comp.instance;
         i.require(&[Phase::Instantiated], "EnterInitializationMode")?;
         i.setup_experiment(start_time, stop_time_defined.then_some(stop_time))?;
-        i.enter_initialization()?;
-        Ok(OK)
+        i.enter_initialization().map(|()| OK)
     })
 }
 
@@ -281,63 +243,22 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 /// FMI 3.0 arguments.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
-    with_component(instance, "fmi3ExitInitializationMode", |comp| {
-        comp.instance.exit_initialization()?;
-        Ok(OK)
-    })
+    let call = "fmi3ExitInitializationMode";
+    cosim::transition::<Fmi3>(instance, call, Instance::exit_initialization)
 }
 
 /// # Safety
 /// FMI 3.0 arguments.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
-    with_component(instance, "fmi3Terminate", |comp| {
-        comp.instance.terminate()?;
-        Ok(OK)
-    })
+    cosim::transition::<Fmi3>(instance, "fmi3Terminate", Instance::terminate)
 }
 
 /// # Safety
 /// FMI 3.0 arguments.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
-    with_component(instance, "fmi3Reset", |comp| {
-        comp.instance.reset();
-        comp.log(OK, "logEvents", "fmi3Reset: back to the instantiated state");
-        Ok(OK)
-    })
-}
-
-/// The FMI 2.0 rows behind `vrs`, each with its type, checking that every variable is of
-/// type `t` and that `n_values` is the number of their elements. `time` is (None, Real).
-fn rows_of(
-    comp: &Component,
-    vrs: &[fmi3ValueReference],
-    t: VarType,
-    n_values: usize,
-) -> Result<Vec<Option<u32>>, String> {
-    let mut rows = Vec::new();
-    for &vr in vrs {
-        if vr == TIME_VR && t == VarType::Real {
-            rows.push(None);
-            continue;
-        }
-        let v = comp.variable(vr)?;
-        if v.var_type != t {
-            return Err(format!(
-                "{} (value reference {vr}) is a {:?} variable, not {t:?}",
-                v.name, v.var_type
-            ));
-        }
-        rows.extend(v.rows.iter().map(|(row, _)| Some(*row)));
-    }
-    if rows.len() != n_values {
-        return Err(format!(
-            "nValues is {n_values} but the value references hold {} values",
-            rows.len()
-        ));
-    }
-    Ok(rows)
+    cosim::reset::<Fmi3>(instance, "fmi3Reset")
 }
 
 /// Get for the FMI 3.0 types this FMU has: Float64 (the table's Real), Int32 (Integer) and
@@ -354,31 +275,12 @@ macro_rules! getter {
             values: *mut $ctype,
             n_values: usize,
         ) -> fmi3Status {
-            with_component(instance, stringify!($name), |comp| {
-                let vrs = unsafe { slice_arg(vrs, n_vrs, "valueReferences") }?;
-                let out = unsafe { slice_mut_arg(values, n_values, "values") }?;
-                let rows = rows_of(comp, vrs, $vtype, n_values)?;
-                for (row, o) in rows.iter().zip(out.iter_mut()) {
-                    let x = match row {
-                        Some(r) => comp.instance.get($vtype, *r)?,
-                        None => {
-                            comp.instance.require(
-                                &[
-                                    Phase::InitializationMode,
-                                    Phase::StepComplete,
-                                    Phase::StepFailed,
-                                    Phase::Terminated,
-                                    Phase::Error,
-                                ],
-                                "GetFloat64",
-                            )?;
-                            comp.instance.time()
-                        }
-                    };
-                    *o = $conv(x);
-                }
-                Ok(OK)
-            })
+            let call = stringify!($name);
+            unsafe {
+                values::get_values::<Fmi3, _>(
+                    instance, call, $vtype, vrs, n_vrs, values, n_values, $conv,
+                )
+            }
         }
     };
 }
@@ -395,52 +297,26 @@ macro_rules! setter {
             values: *const $ctype,
             n_values: usize,
         ) -> fmi3Status {
-            with_component(instance, stringify!($name), |comp| {
-                let vrs = unsafe { slice_arg(vrs, n_vrs, "valueReferences") }?;
-                let vals = unsafe { slice_arg(values, n_values, "values") }?;
-                let rows = rows_of(comp, vrs, $vtype, n_values)?;
-                for (row, x) in rows.iter().zip(vals) {
-                    let r = row.ok_or("time is the independent variable and cannot be set")?;
-                    comp.instance.set($vtype, r, $conv(*x))?;
-                }
-                Ok(OK)
-            })
+            let call = stringify!($name);
+            unsafe {
+                values::set_values::<Fmi3, _>(
+                    instance, call, $vtype, vrs, n_vrs, values, n_values, $conv,
+                )
+            }
         }
     };
 }
 
-getter!(fmi3GetFloat64, fmi3Float64, VarType::Real, |x: f64| x);
-getter!(fmi3GetInt32, fmi3Int32, VarType::Integer, |x: f64| x as i32);
-getter!(fmi3GetBoolean, fmi3Boolean, VarType::Boolean, |x: f64| x
-    != 0.0);
-setter!(fmi3SetFloat64, fmi3Float64, VarType::Real, |x: f64| x);
-setter!(fmi3SetInt32, fmi3Int32, VarType::Integer, |x: i32| x as f64);
-setter!(
-    fmi3SetBoolean,
-    fmi3Boolean,
-    VarType::Boolean,
-    |x: bool| if x { 1.0 } else { 0.0 }
-);
-
-/// Get and Set of a type this FMU has no variables of: an empty request succeeds, any value
-/// reference is an error.
-fn no_variables_of(
-    instance: fmi3Instance,
-    call: &str,
-    type_name: &str,
-    vrs: *const fmi3ValueReference,
-    n_vrs: usize,
-) -> fmi3Status {
-    with_component(instance, call, |_| {
-        let vrs = unsafe { slice_arg(vrs, n_vrs, "valueReferences") }?;
-        match vrs.first() {
-            None => Ok(OK),
-            Some(v) => Err(format!(
-                "value reference {v} is not a {type_name} variable (this FMU has none)"
-            )),
-        }
-    })
-}
+getter!(fmi3GetFloat64, fmi3Float64, VarType::Real, |x| x);
+getter!(fmi3GetInt32, fmi3Int32, VarType::Integer, |x| x as i32);
+getter!(fmi3GetBoolean, fmi3Boolean, VarType::Boolean, |x| x != 0.0);
+setter!(fmi3SetFloat64, fmi3Float64, VarType::Real, |x| x);
+setter!(fmi3SetInt32, fmi3Int32, VarType::Integer, |x| x as f64);
+setter!(fmi3SetBoolean, fmi3Boolean, VarType::Boolean, |x| if x {
+    1.0
+} else {
+    0.0
+});
 
 macro_rules! absent_type {
     ($get:ident, $set:ident, $ctype:ty, $type_name:expr) => {
@@ -454,7 +330,7 @@ macro_rules! absent_type {
             _values: *mut $ctype,
             _n_values: usize,
         ) -> fmi3Status {
-            no_variables_of(instance, stringify!($get), $type_name, vrs, n_vrs)
+            unsafe { values::no_values::<Fmi3>(instance, stringify!($get), $type_name, vrs, n_vrs) }
         }
 
         /// # Safety
@@ -467,7 +343,7 @@ macro_rules! absent_type {
             _values: *const $ctype,
             _n_values: usize,
         ) -> fmi3Status {
-            no_variables_of(instance, stringify!($set), $type_name, vrs, n_vrs)
+            unsafe { values::no_values::<Fmi3>(instance, stringify!($set), $type_name, vrs, n_vrs) }
         }
     };
 }
@@ -493,7 +369,7 @@ pub unsafe extern "C" fn fmi3GetBinary(
     _values: *mut fmi3Binary,
     _n_values: usize,
 ) -> fmi3Status {
-    no_variables_of(instance, "fmi3GetBinary", "Binary", vrs, n_vrs)
+    unsafe { values::no_values::<Fmi3>(instance, "fmi3GetBinary", "Binary", vrs, n_vrs) }
 }
 
 /// # Safety
@@ -507,7 +383,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
     _values: *const fmi3Binary,
     _n_values: usize,
 ) -> fmi3Status {
-    no_variables_of(instance, "fmi3SetBinary", "Binary", vrs, n_vrs)
+    unsafe { values::no_values::<Fmi3>(instance, "fmi3SetBinary", "Binary", vrs, n_vrs) }
 }
 
 /// # Safety
@@ -519,7 +395,7 @@ pub unsafe extern "C" fn fmi3GetClock(
     n_vrs: usize,
     _values: *mut fmi3Clock,
 ) -> fmi3Status {
-    no_variables_of(instance, "fmi3GetClock", "Clock", vrs, n_vrs)
+    unsafe { values::no_values::<Fmi3>(instance, "fmi3GetClock", "Clock", vrs, n_vrs) }
 }
 
 /// # Safety
@@ -531,7 +407,7 @@ pub unsafe extern "C" fn fmi3SetClock(
     n_vrs: usize,
     _values: *const fmi3Clock,
 ) -> fmi3Status {
-    no_variables_of(instance, "fmi3SetClock", "Clock", vrs, n_vrs)
+    unsafe { values::no_values::<Fmi3>(instance, "fmi3SetClock", "Clock", vrs, n_vrs) }
 }
 
 /// # Safety
@@ -541,11 +417,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     instance: fmi3Instance,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
-    with_component(instance, "fmi3GetFMUState", |comp| {
-        unsafe { fmu_state::get(&comp.instance, state.cast(), "FMUState") }?;
-        comp.log(OK, "logEvents", "fmi3GetFMUState: state saved");
-        Ok(OK)
-    })
+    unsafe { fmu_state::get::<Fmi3>(instance, "fmi3GetFMUState", state) }
 }
 
 /// # Safety
@@ -555,11 +427,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
     instance: fmi3Instance,
     state: fmi3FMUState,
 ) -> fmi3Status {
-    with_component(instance, "fmi3SetFMUState", |comp| {
-        unsafe { fmu_state::set(&mut comp.instance, state.cast(), "FMUState") }?;
-        comp.log(OK, "logEvents", "fmi3SetFMUState: state restored");
-        Ok(OK)
-    })
+    unsafe { fmu_state::set::<Fmi3>(instance, "fmi3SetFMUState", state) }
 }
 
 /// # Safety
@@ -569,9 +437,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     instance: fmi3Instance,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
-    with_component(instance, "fmi3FreeFMUState", |_| {
-        unsafe { fmu_state::free(state.cast(), "FMUState") }.map(|()| OK)
-    })
+    unsafe { fmu_state::free::<Fmi3>(instance, "fmi3FreeFMUState", state) }
 }
 
 /// # Safety
@@ -582,10 +448,8 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     state: fmi3FMUState,
     size: *mut usize,
 ) -> fmi3Status {
-    with_component(instance, "fmi3SerializedFMUStateSize", |comp| {
-        unsafe { fmu_state::serialized_size(state.cast(), &comp.token, size, "FMUState") }
-            .map(|()| OK)
-    })
+    let call = "fmi3SerializedFMUStateSize";
+    unsafe { fmu_state::serialized_size::<Fmi3>(instance, call, state, size) }
 }
 
 /// # Safety
@@ -597,10 +461,8 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     bytes: *mut fmi3Byte,
     size: usize,
 ) -> fmi3Status {
-    with_component(instance, "fmi3SerializeFMUState", |comp| {
-        let token = &comp.token;
-        unsafe { fmu_state::serialize(state.cast(), token, bytes, size, "FMUState") }.map(|()| OK)
-    })
+    let call = "fmi3SerializeFMUState";
+    unsafe { fmu_state::serialize::<Fmi3>(instance, call, state, bytes, size) }
 }
 
 /// # Safety
@@ -612,10 +474,8 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     state: *mut fmi3FMUState,
 ) -> fmi3Status {
-    with_component(instance, "fmi3DeserializeFMUState", |comp| {
-        let token = &comp.token;
-        unsafe { fmu_state::deserialize(bytes, size, token, state.cast(), "FMUState") }.map(|()| OK)
-    })
+    let call = "fmi3DeserializeFMUState";
+    unsafe { fmu_state::deserialize::<Fmi3>(instance, call, bytes, size, state) }
 }
 
 /// # Safety
@@ -643,7 +503,7 @@ pub unsafe extern "C" fn fmi3DoStep(
         }
         let result = comp
             .instance
-            .do_step(current, h, comp.early_return_allowed)?;
+            .do_step(current, h, comp.api.early_return_allowed)?;
         let t = comp.instance.last_successful_time;
         let fell = result == StepResult::Fell;
         unsafe {
@@ -674,9 +534,12 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
     _vr: fmi3ValueReference,
     _n: *mut usize,
 ) -> fmi3Status {
-    with_component(instance, "fmi3GetNumberOfVariableDependencies", |_| {
-        Err("not supported: modelDescription.xml declares no dependencies".into())
-    })
+    let call = "fmi3GetNumberOfVariableDependencies";
+    cosim::unsupported::<Fmi3>(
+        instance,
+        call,
+        "modelDescription.xml declares no dependencies",
+    )
 }
 
 macro_rules! unsupported {
@@ -687,7 +550,7 @@ macro_rules! unsupported {
         /// FMI 3.0 arguments.
         #[unsafe(no_mangle)]
         pub unsafe extern "C" fn $name(instance: fmi3Instance, $(_: $t),*) -> fmi3Status {
-            with_component(instance, stringify!($name), |_| Err(format!("not supported: {}", $why)))
+            cosim::unsupported::<Fmi3>(instance, stringify!($name), $why)
         }
     };
 }

@@ -1,7 +1,8 @@
 //! One FMU instance: parameters, inputs, the Co-Simulation state machine, and the core
-//! `Simulation`. No FFI here: `fmi2_ffi.rs` (FMI 2.0) and `fmi3_ffi.rs` (FMI 3.0) check pointers
-//! and translate; the state machine is FMI 2.0's, whose states FMI 3.0's Co-Simulation
-//! without event mode has too (step mode is `StepComplete`).
+//! `Simulation`. No FFI here: `cosim/` checks the C pointers and arguments for the entry
+//! points of `fmi2_ffi.rs` (FMI 2.0) and `fmi3_ffi.rs` (FMI 3.0). The state machine is FMI
+//! 2.0's, whose states FMI 3.0's Co-Simulation without event mode has too (step mode is
+//! `StepComplete`).
 
 use crate::variables::{Binding, Causality, Dispatch, VarType, Variability, Variable};
 use cpg_biped_core::actor::Feedback;
@@ -300,6 +301,15 @@ pub struct Instance {
 
 const TIME_TOLERANCE: f64 = 1e-9;
 
+/// The states in which variables (and FMI 3.0's `time`) may be read.
+const READABLE: [Phase; 5] = [
+    Phase::InitializationMode,
+    Phase::StepComplete,
+    Phase::StepFailed,
+    Phase::Terminated,
+    Phase::Error,
+];
+
 impl Instance {
     pub fn new(name: &str, logging_on: bool) -> Self {
         let dispatch = Dispatch::new();
@@ -338,6 +348,13 @@ impl Instance {
     /// Model time, s.
     pub fn time(&self) -> f64 {
         self.start_time + self.sim.as_ref().map_or(0.0, |s| s.time())
+    }
+
+    /// Model time, s, read as a variable (FMI 3.0's `time`): in the states [`Self::get`]
+    /// reads in.
+    pub fn read_time(&self) -> Result<f64, String> {
+        self.require(&READABLE, "GetFloat64")?;
+        Ok(self.time())
     }
 
     /// Replaces the simulation and forgets the cached outputs.
@@ -428,16 +445,7 @@ impl Instance {
 
     /// Reads a variable; in initialization mode the simulation is (re)built on demand.
     pub fn get(&mut self, t: VarType, vr: u32) -> Result<f64, String> {
-        self.require(
-            &[
-                Phase::InitializationMode,
-                Phase::StepComplete,
-                Phase::StepFailed,
-                Phase::Terminated,
-                Phase::Error,
-            ],
-            "Get*",
-        )?;
+        self.require(&READABLE, "Get*")?;
         let var = self.variable(t, vr)?;
         let (binding, causality) = (var.binding, var.causality);
         match causality {

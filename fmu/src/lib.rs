@@ -3,16 +3,17 @@
 //!
 //! The model logic lives in `cpg_biped_core`. Here: the variable table ([`variables`]) and
 //! its FMI 3.0 view ([`fmi3_variables`]), the instance and its state machine ([`instance`]),
-//! the C APIs ([`fmi2_ffi`], [`fmi3_ffi`], a few lines each over one instance, with the FMU
-//! state functions once in `fmu_state`), the generated `modelDescription.xml` files
+//! the co-simulation layer both C APIs share (`cosim`: the component, argument checks,
+//! logging, Get and Set, FMU states), the C APIs' entry points ([`fmi2_ffi`], [`fmi3_ffi`],
+//! a few lines each over that layer), the generated `modelDescription.xml` files
 //! ([`fmi2_xml`], [`fmi3_xml`]) and the archives ([`package`]).
 
+mod cosim;
 pub mod fmi2_ffi;
 pub mod fmi2_xml;
 pub mod fmi3_ffi;
 pub mod fmi3_variables;
 pub mod fmi3_xml;
-mod fmu_state;
 pub mod instance;
 pub mod package;
 pub mod variables;
