@@ -12,7 +12,7 @@ use cpg_biped_core::evaluate::TEST_VARIANCE;
 use cpg_biped_core::learner::cma_es::{Objective, SearchSpace};
 use cpg_biped_core::learner::training_set::TrainingSet;
 use cpg_biped_core::learner::{
-    learner_names, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerChoice, Phase,
+    learner_names, Budget, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerChoice, Phase,
     RECOMMENDED_LEARNER, START_VARIANCE,
 };
 use cpg_biped_core::theta_file::ThetaRecord;
@@ -32,7 +32,9 @@ pub struct TrainArgs {
     /// Initial actor: zero, ht, random (θ1..θ8 uniform in ±0.1), a preset, or a θ/checkpoint file.
     #[arg(long, default_value = "zero", allow_hyphen_values = true)]
     from: String,
-    /// Episodes to run in this invocation.
+    /// Episodes to run in this invocation, in whole iterations: at least one iteration's (one
+    /// CMA-ES generation is population × trials), and the run stops at the end of the
+    /// iteration that reaches it.
     #[arg(long, allow_negative_numbers = true)]
     episodes: u64,
     #[command(flatten)]
@@ -134,7 +136,6 @@ impl From<ObjectiveArg> for Objective {
 const CURVE_HEADER: &str = "episode,phase,steps,fell,mean_cost,mean_critic,td_variance,average_cost,theta_1,theta_2,theta_3,theta_4,theta_5,theta_6,theta_7,theta_8,theta_9";
 
 pub fn run(args: TrainArgs) -> Result<(), String> {
-    at_least_one("--episodes", args.episodes)?;
     at_least_one("--checkpoint-every", args.checkpoint_every)?;
     at_least_one("--best-window", args.best_window as u64)?;
     let (mut learner, out) = match &args.resume {
@@ -163,6 +164,8 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
             .reset_critic()
             .map_err(|e| format!("--reset-critic: {e}"))?;
     }
+    let budget =
+        Budget::new(learner.as_ref(), args.episodes).map_err(|e| format!("--episodes: {e}"))?;
     fs::create_dir_all(&out).map_err(|e| format!("--out {}: {e}", out.display()))?;
     let curve_path = out.join("curve.csv");
     let mut history = Curve::load(&curve_path, learner.as_ref())?;
@@ -191,7 +194,7 @@ pub fn run(args: TrainArgs) -> Result<(), String> {
     let first_episode = learner.episodes();
     let mut since_checkpoint = 0;
     let mut iterations = 0u64;
-    while learner.episodes() - first_episode < args.episodes && !learner.finished() {
+    while budget.goes_on(learner.as_ref()) {
         if interrupted.load(Ordering::SeqCst) {
             save(learner.as_ref(), &mut curve, &history)?;
             bar.abandon_with_message("interrupted: checkpoint written");

@@ -164,7 +164,7 @@ fn csv_has_one_row_per_control_step() {
 
 #[test]
 fn bad_arguments_name_the_argument_and_fail() {
-    let cases: [(&[&str], &str); 28] = [
+    let cases: [(&[&str], &str); 29] = [
         (&["simulate", "--dt", "0.003"], "`--dt`: must divide"),
         (&["simulate", "--fall-height", "0"], "--fall-height"),
         (
@@ -229,6 +229,11 @@ fn bad_arguments_name_the_argument_and_fail() {
         ),
         (&["evaluate", "--u0", "nan", "--trials", "1"], "--u0"),
         (&["train", "--episodes", "1", "--u0", "inf"], "--u0"),
+        // One CMA-ES generation is 12 candidates × 2 walks: a run stops only between them.
+        (
+            &["train", "--learner", "cma-es", "--episodes", "23"],
+            "--episodes: 23 is fewer than the 24 episodes of one cma-es iteration",
+        ),
         (
             &[
                 "train",
@@ -1235,7 +1240,7 @@ fn train_runs_the_new_learners_and_best_json_carries_its_test_variance() {
             "--from",
             "zero",
             "--episodes",
-            "8",
+            "10",
             "--seed",
             "3",
             "--out",
@@ -1247,7 +1252,7 @@ fn train_runs_the_new_learners_and_best_json_carries_its_test_variance() {
         assert_eq!(best["theta"][8], 0.01, "{name}");
         assert_eq!(best["run"]["learner"], name);
         let episodes = best["run"]["episodes"].as_u64().unwrap();
-        assert!(episodes >= 8, "{name}: {episodes}");
+        assert!(episodes >= 10, "{name}: {episodes}");
         assert!(best["run"]["command"]
             .as_str()
             .unwrap()
@@ -1262,10 +1267,10 @@ fn train_runs_the_new_learners_and_best_json_carries_its_test_variance() {
         // The checkpoint names its learner's format and resumes.
         let checkpoint = std::fs::read_to_string(out.join("checkpoint.json")).unwrap();
         assert!(checkpoint.contains(&format!("cpg-biped-{name}-checkpoint")));
-        train(&["--resume", out_s, "--episodes", "5"]);
+        train(&["--resume", out_s, "--episodes", "10"]);
         let resumed: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(out.join("best.json")).unwrap()).unwrap();
-        assert!(resumed["run"]["episodes"].as_u64().unwrap() >= episodes + 5);
+        assert!(resumed["run"]["episodes"].as_u64().unwrap() >= episodes + 10);
         let rows = std::fs::read_to_string(out.join("curve.csv")).unwrap();
         let last: u64 = rows
             .lines()
@@ -1616,7 +1621,7 @@ fn train_keeps_a_saved_run_unless_forced() {
         "--from",
         "zero",
         "--episodes",
-        "2",
+        "24",
         "--quiet",
         "--out",
         dir,

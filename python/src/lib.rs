@@ -5,7 +5,9 @@
 
 use cpg_biped_core::evaluate::{run_test_task, Push, TestTask};
 use cpg_biped_core::learner::training_set::TrainingSet;
-use cpg_biped_core::learner::{CurveRow, LearnerChoice, RECOMMENDED_LEARNER, START_VARIANCE};
+use cpg_biped_core::learner::{
+    Budget, CurveRow, LearnerChoice, RECOMMENDED_LEARNER, START_VARIANCE,
+};
 use cpg_biped_core::options::{ModelOptions, Naming, OPTION_NAMES};
 use cpg_biped_core::robustness::robustness_report;
 use cpg_biped_core::sim::OBSERVATION_SIZE;
@@ -395,9 +397,6 @@ fn train(
         ),
         None => None,
     };
-    if episodes == 0 {
-        return Err(value_error("episodes: must be at least 1"));
-    }
     let choice = LearnerChoice::by_name(learner).ok_or_else(|| {
         value_error(format!(
             "learner: expected one of {}, got {learner:?}",
@@ -412,10 +411,12 @@ fn train(
             }
             other => value_error(other),
         })?;
+    let budget =
+        Budget::new(l.as_ref(), episodes).map_err(|e| value_error(format!("episodes: {e}")))?;
     let rows = py.detach(|| {
         guarded(|| {
             let mut rows = Vec::new();
-            while l.episodes() < episodes && !l.finished() {
+            while budget.goes_on(l.as_ref()) {
                 rows.push(l.iterate().map_err(value_error)?);
             }
             Ok(rows)

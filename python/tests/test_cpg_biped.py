@@ -270,6 +270,10 @@ def test_bad_counts_theta_files_and_budgets_are_value_errors(tmp_path):
         cpg_biped.evaluate(THETA_HT, trials=-1)
     with pytest.raises(ValueError, match="episodes: must be at least 1"):
         cpg_biped.train(episodes=0)
+    # A run stops only between iterations: one CMA-ES generation is 12 candidates x 2 walks.
+    with pytest.raises(ValueError, match="episodes: 23 is fewer than the 24 episodes of one cma-es iteration"):
+        cpg_biped.train(episodes=23)
+    assert 24 <= cpg_biped.train(episodes=24, seed=5)["episodes"] < 48
     bad = tmp_path / "bad.json"
     bad.write_text('{"theta": [0, 0, 0, 0, 0, 0, 0, 0, 1e308]}')
     with pytest.raises(ValueError, match=r"theta: .*bad.json: .*theta\[8\]"):

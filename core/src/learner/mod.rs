@@ -88,6 +88,9 @@ pub trait Learner: Send {
     fn model(&self) -> &ModelParams;
     /// Episodes run so far.
     fn episodes(&self) -> u64;
+    /// The fewest episodes one iteration runs (its walks before any check): a run's budget
+    /// is spent in whole iterations.
+    fn episodes_per_iteration(&self) -> u64;
     /// Simulated seconds walked so far.
     fn simulated_s(&self) -> f64;
     /// Runs the next iteration (one episode, or one batch of episodes).
@@ -157,6 +160,40 @@ impl CheckOutcome {
     }
 }
 
+/// A run's budget: `episodes` more episodes of a learner, spent in whole iterations (the run
+/// stops at the end of the iteration that reaches it, so by less than one iteration's
+/// episodes past it), or until the learner has finished.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Budget {
+    until: u64,
+}
+
+impl Budget {
+    /// `episodes` more episodes of `learner`: at least one, and at least one iteration's
+    /// ([`Learner::episodes_per_iteration`]). The error is the reason, for the front-end to
+    /// name its argument.
+    pub fn new(learner: &dyn Learner, episodes: u64) -> std::result::Result<Self, String> {
+        let iteration = learner.episodes_per_iteration();
+        if episodes == 0 {
+            return Err("must be at least 1".into());
+        }
+        if episodes < iteration {
+            return Err(format!(
+                "{episodes} is fewer than the {iteration} episodes of one {} iteration, and a run stops only between iterations",
+                learner.name()
+            ));
+        }
+        Ok(Budget {
+            until: learner.episodes().saturating_add(episodes),
+        })
+    }
+
+    /// True while the run goes on: the budget is not spent and the learner has not finished.
+    pub fn goes_on(&self, learner: &dyn Learner) -> bool {
+        learner.episodes() < self.until && !learner.finished()
+    }
+}
+
 /// The learner users get by default where they choose none (the page's "Learn to walk").
 pub const RECOMMENDED_LEARNER: &str = cma_es::NAME;
 
@@ -183,6 +220,9 @@ impl Learner for ActorCritic {
     }
     fn episodes(&self) -> u64 {
         self.state().episodes
+    }
+    fn episodes_per_iteration(&self) -> u64 {
+        1
     }
     fn simulated_s(&self) -> f64 {
         self.state().simulated_s

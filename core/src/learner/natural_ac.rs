@@ -408,6 +408,9 @@ impl Learner for NaturalActorCritic {
     fn episodes(&self) -> u64 {
         self.state.episodes
     }
+    fn episodes_per_iteration(&self) -> u64 {
+        self.params.batch as u64
+    }
     fn simulated_s(&self) -> f64 {
         self.state.simulated_s
     }

@@ -422,6 +422,9 @@ impl Learner for CmaEs {
     fn episodes(&self) -> u64 {
         self.state.episodes
     }
+    fn episodes_per_iteration(&self) -> u64 {
+        self.params.population as u64 * self.params.trials as u64
+    }
     fn simulated_s(&self) -> f64 {
         self.state.simulated_s
     }
