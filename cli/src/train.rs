@@ -10,11 +10,11 @@ use clap::{Args, ValueEnum};
 use cpg_biped_core::best_window::{lowest_cost_window, DEFAULT_BEST_WINDOW};
 use cpg_biped_core::evaluate::TEST_VARIANCE;
 use cpg_biped_core::learner::cma_es::{Objective, SearchSpace};
-use cpg_biped_core::learner::training_set::TrainingSet;
 use cpg_biped_core::learner::{
     learner_names, Budget, CurveRow, EpisodeRecord, IterationRecord, Learner, LearnerChoice, Phase,
     RECOMMENDED_LEARNER, START_VARIANCE,
 };
+use cpg_biped_core::options::Naming;
 use cpg_biped_core::theta_file::ThetaRecord;
 use cpg_biped_core::Theta;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -298,21 +298,9 @@ fn new_learner(args: &TrainArgs) -> Result<Box<dyn Learner>, String> {
     theta
         .validate("--from/--variance")
         .map_err(|e| e.to_string())?;
-    let set = match &args.terrains {
-        Some(spec) => Some(
-            TrainingSet::parse(spec, &model, |path| std::fs::read_to_string(path))
-                .map_err(|e| format!("--terrains: {e}"))?,
-        ),
-        None => None,
-    };
-    choice
-        .start(model, &theta, args.seed, set)
-        .map_err(|e| match e {
-            cpg_biped_core::Error::InvalidParameter { field, reason } if field == "terrains" => {
-                format!("--terrains: {reason}")
-            }
-            other => other.to_string(),
-        })
+    let read = |path: &str| std::fs::read_to_string(path);
+    let terrains = args.terrains.as_deref();
+    choice.start_over(model, &theta, args.seed, terrains, read, Naming::Cli)
 }
 
 /// `--search` and `--objective` set CMA-ES's; with another learner they are an error.

@@ -11,9 +11,9 @@ use cpg_biped_core::options::{ModelOptions, Naming};
 use cpg_biped_core::params::FallParams;
 use cpg_biped_core::sim::{Outputs, SimState};
 use cpg_biped_core::terrain::{
-    InclineVertical, RoughGround, RoughSpec, DEFAULT_ROUGH_SEED, DEFAULT_ROUGH_SPACING,
+    InclineVertical, RoughSpec, DEFAULT_ROUGH_SEED, DEFAULT_ROUGH_SPACING,
 };
-use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation, Terrain};
+use cpg_biped_core::{Control, KneeStop, ModelParams, Simulation};
 use serde::{Deserialize, Serialize};
 
 /// States of the FMI 2.0 Co-Simulation state machine (FMI 2.0 spec, section 4.2.4).
@@ -186,14 +186,14 @@ impl Settings {
                 spacing: self.rough_spacing,
                 seed: self.rough_seed as u64,
             };
-            Some(Terrain::Rough(RoughGround::new(spec).map_err(
-                |e| match e {
-                    cpg_biped_core::Error::InvalidParameter { field, reason } => {
-                        format!("`{}`: {reason}", field.replace("terrain.", "rough_"))
-                    }
-                    other => other.to_string(),
-                },
-            )?))
+            // Checked here to name the variable (`rough_spacing`); drawn once, by the model.
+            spec.validate("rough").map_err(|e| match e {
+                cpg_biped_core::Error::InvalidParameter { field, reason } => {
+                    format!("`{}`: {reason}", field.replace('.', "_"))
+                }
+                other => other.to_string(),
+            })?;
+            Some(spec.describe())
         } else {
             None
         };
@@ -211,7 +211,7 @@ impl Settings {
         }
         let options = ModelOptions {
             u0: self.u0,
-            terrain: terrain.as_ref().map(Terrain::describe),
+            terrain,
             slope: self.slope_deg,
             slope_start: (!self.incline).then_some(self.slope_start),
             incline: self.incline,

@@ -4,7 +4,6 @@
 //! `RuntimeError`, never unwound into Python.
 
 use cpg_biped_core::evaluate::{run_test_task, Push, TestTask};
-use cpg_biped_core::learner::training_set::TrainingSet;
 use cpg_biped_core::learner::{
     Budget, CurveRow, LearnerChoice, RECOMMENDED_LEARNER, START_VARIANCE,
 };
@@ -390,27 +389,23 @@ fn train(
 ) -> PyResult<Py<PyDict>> {
     let model = model_of(options)?;
     let start = theta_of(start.unwrap_or_else(|| vec![0.0; 8]), variance, "start")?;
-    let set = match &terrains {
-        Some(spec) => Some(
-            TrainingSet::parse(spec, &model, |path| std::fs::read_to_string(path))
-                .map_err(|e| value_error(format!("terrains: {e}")))?,
-        ),
-        None => None,
-    };
     let choice = LearnerChoice::by_name(learner).ok_or_else(|| {
         value_error(format!(
             "learner: expected one of {}, got {learner:?}",
             cpg_biped_core::learner::learner_names()
         ))
     })?;
+    let read = |path: &str| std::fs::read_to_string(path);
     let mut l = choice
-        .start(model, &start, seed, set)
-        .map_err(|e| match e {
-            cpg_biped_core::Error::InvalidParameter { field, reason } if field == "terrains" => {
-                value_error(format!("terrains: {reason}"))
-            }
-            other => value_error(other),
-        })?;
+        .start_over(
+            model,
+            &start,
+            seed,
+            terrains.as_deref(),
+            read,
+            Naming::Keyword,
+        )
+        .map_err(value_error)?;
     let budget =
         Budget::new(l.as_ref(), episodes).map_err(|e| value_error(format!("episodes: {e}")))?;
     let rows = py.detach(|| {

@@ -8,6 +8,7 @@ use super::training_set::TrainingSet;
 use super::{ActorCritic, BatchLearner, Checkpoint, Learner, LearnerParams, LearnerPreset};
 use crate::actor::Theta;
 use crate::error::{invalid, Error, Result};
+use crate::options::Naming;
 use crate::params::ModelParams;
 
 /// A learner and its settings, before it starts.
@@ -119,22 +120,57 @@ impl LearnerChoice {
                     natural_ac::NAME
                 ),
             )),
-            Self::CmaEs(p) => {
-                let l = CmaEs::new(model, p, start, seed)?;
-                Ok(match set {
-                    Some(set) => Box::new(l.with_training_set(set)?),
-                    None => Box::new(l),
-                })
-            }
-            Self::Nac(p) => {
-                let l = NaturalActorCritic::new(model, p, start, seed)?;
-                Ok(match set {
-                    Some(set) => Box::new(l.with_training_set(set)?),
-                    None => Box::new(l),
-                })
-            }
+            Self::CmaEs(p) => over(
+                CmaEs::new(model, p, start, seed)?,
+                set,
+                CmaEs::with_training_set,
+            ),
+            Self::Nac(p) => over(
+                NaturalActorCritic::new(model, p, start, seed)?,
+                set,
+                NaturalActorCritic::with_training_set,
+            ),
         }
     }
+
+    /// [`Self::start`] over the terrain set `terrains` as `--terrains` writes it (a profile
+    /// file in it read by `read`). An error about the set names it as `naming` writes
+    /// `terrains` (`--terrains: ...`, `terrains: ...`).
+    pub fn start_over(
+        self,
+        model: ModelParams,
+        start: &Theta,
+        seed: u64,
+        terrains: Option<&str>,
+        read: impl Fn(&str) -> std::io::Result<String>,
+        naming: Naming,
+    ) -> std::result::Result<Box<dyn Learner>, String> {
+        let name = || naming.name("terrains");
+        let set = match terrains {
+            Some(spec) => Some(
+                TrainingSet::parse(spec, &model, read).map_err(|e| format!("{}: {e}", name()))?,
+            ),
+            None => None,
+        };
+        self.start(model, start, seed, set).map_err(|e| match e {
+            Error::InvalidParameter { field, reason } if field == "terrains" => {
+                format!("{}: {reason}", name())
+            }
+            other => other.to_string(),
+        })
+    }
+}
+
+/// Batch learner `learner`, over `set` if given.
+fn over<L: BatchLearner + 'static>(
+    learner: L,
+    set: Option<TrainingSet>,
+    with_set: fn(L, TrainingSet) -> Result<L>,
+) -> Result<Box<dyn BatchLearner>> {
+    Ok(match set {
+        Some(set) => Box::new(with_set(learner, set)?),
+        None => Box::new(learner),
+    })
 }
 
 /// The `format` member of a checkpoint's JSON, if it has one.

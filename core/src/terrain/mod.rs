@@ -196,10 +196,7 @@ impl Terrain {
                 InclineVertical::Gravity => format!("incline:{degrees} (angles from gravity)"),
             },
             Terrain::Profile { points } => format!("profile of {} points", points.len()),
-            Terrain::Rough(r) => {
-                let s = r.spec();
-                format!("rough:{}:{}:{}", s.amplitude, s.spacing, s.seed)
-            }
+            Terrain::Rough(r) => r.spec().describe(),
         }
     }
 }

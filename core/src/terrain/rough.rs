@@ -65,6 +65,20 @@ impl TryFrom<RoughSpec> for RoughGround {
     }
 }
 
+impl RoughSpec {
+    /// Checked as [`RoughGround::new`] checks it, without drawing the heights; the errors'
+    /// fields are `field`'s members (`field.amplitude`, `field.spacing`).
+    pub fn validate(&self, field: &str) -> Result<()> {
+        check_spec(field, self)
+    }
+
+    /// The ground as terrain text, `rough:AMP_M:SPACING_M:SEED`, which
+    /// [`super::parse_terrain`] reads back.
+    pub fn describe(&self) -> String {
+        format!("rough:{}:{}:{}", self.amplitude, self.spacing, self.seed)
+    }
+}
+
 impl RoughGround {
     /// The ground of `spec`, checked: A in [0, [`MAX_ROUGH_AMPLITUDE`]], spacing in
     /// [[`MIN_ROUGH_SPACING`], ROUGH_END_X].
