@@ -2,7 +2,7 @@
 
 use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_learner, read_theta, write_atomic};
-use crate::model_args::{check_trained_model, model_for_file, model_of, ModelArgs};
+use crate::model_args::{check_trained_model, model_of, FileModelArgs, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use crate::train::thetas_along;
 use clap::Args;
@@ -28,7 +28,7 @@ pub struct EvaluateArgs {
     /// Test θ1..θ8 along the training run in DIR instead (its curve.csv, every --every
     /// episodes and the last) and write the longest walker to DIR/tested.json. Choose a
     /// --seed other than the one of the final test, so that the choice is not fitted to it.
-    #[arg(long, value_name = "DIR", conflicts_with = "table")]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["table", "file_model"])]
     along: Option<PathBuf>,
     /// With --along: test θ after every this many episodes.
     #[arg(long, default_value_t = 1000, requires = "along")]
@@ -81,16 +81,8 @@ pub struct EvaluateArgs {
     terrain: TerrainArgs,
     #[command(flatten)]
     model: ModelArgs,
-    /// Test a θ file's θ in this command's model even where the file is from another
-    /// (a checkpoint's, best.json's or tested.json's model, or with --along the run's).
-    /// Without it such a test is refused, naming the options that give the file's model;
-    /// the terrain and --perturbation are the test's own and never compared.
-    #[arg(long)]
-    other_model: bool,
-    /// Test in the θ file's own model (e.g. the constants a CPG search found), with this
-    /// command's terrain and perturbation.
-    #[arg(long, conflicts_with_all = ["other_model", "table", "along"])]
-    file_model: bool,
+    #[command(flatten)]
+    file_model: FileModelArgs,
     /// Half-width of the initial leg-angle perturbation, rad [default: posture.perturbation].
     #[arg(long, allow_negative_numbers = true)]
     perturbation: Option<f64>,
@@ -98,7 +90,7 @@ pub struct EvaluateArgs {
     #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     seed: u64,
     /// Run the paper's Table 1 or 2 and print ours beside the paper's.
-    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=2), conflicts_with_all = ["slope", "terrain"])]
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=2), conflicts_with_all = ["slope", "terrain", "file_model"])]
     table: Option<u8>,
     /// Print one JSON object.
     #[arg(long)]
@@ -151,7 +143,7 @@ pub fn run(args: EvaluateArgs) -> Result<(), String> {
         .test_theta(args.variance, "--variance")
         .map_err(|e| e.to_string())?;
     let m = model(&options(&args), &args)?;
-    let m = model_for_file(&args.theta, &file, m, args.file_model, args.other_model)?;
+    let m = args.file_model.model_for(&args.theta, &file, m)?;
     let push = match args.push {
         Some(dv) => {
             let push = match args.push_window {
@@ -347,7 +339,7 @@ fn run_along(dir: &Path, args: &EvaluateArgs) -> Result<(), String> {
             .model()
             .clone();
         let source = format!("--along {} (its checkpoint.json)", dir.display());
-        check_trained_model(&source, &trained, &m, args.other_model, false)?;
+        check_trained_model(&source, &trained, &m, args.file_model.other_model, false)?;
     }
     let started = std::time::Instant::now();
     // The test task of one θ of the run, with its own limit and seed.

@@ -166,24 +166,41 @@ pub fn check_trained_model(
     ))
 }
 
-/// The model a command runs a θ file (`--theta SPEC`) in: `here`, the command's own,
-/// checked against the file's ([`check_trained_model`]), or with `--file-model` the file's
-/// ([`file_model`]).
-pub fn model_for_file(
-    spec: &str,
-    file: &crate::files::ThetaFile,
-    here: ModelParams,
-    use_file_model: bool,
-    other_model: bool,
-) -> Result<ModelParams, String> {
-    let source = format!("--theta {spec}");
-    if use_file_model {
-        return file_model(&source, file.model.as_ref(), &here);
+/// Which model a command runs a θ file in, when the file is from another: the flags of
+/// `evaluate`, `simulate`, `robustness` and `stability`.
+#[derive(Args, Debug, Clone, Copy)]
+pub struct FileModelArgs {
+    /// Use a θ file's θ in this command's model even where the file is from another (a
+    /// checkpoint's, best.json's or tested.json's model, or with `evaluate --along` the
+    /// run's). Without it that is refused, naming the options that give the file's model; the
+    /// terrain and --perturbation are the command's own and never compared.
+    #[arg(long)]
+    pub other_model: bool,
+    /// Use the θ file's own model (e.g. the constants a CPG search found), with this
+    /// command's terrain and perturbation.
+    #[arg(long, conflicts_with = "other_model")]
+    pub file_model: bool,
+}
+
+impl FileModelArgs {
+    /// The model a command runs a θ file (`--theta SPEC`) in: `here`, the command's own,
+    /// checked against the file's ([`check_trained_model`]), or with `--file-model` the
+    /// file's ([`file_model`]).
+    pub fn model_for(
+        self,
+        spec: &str,
+        file: &crate::files::ThetaFile,
+        here: ModelParams,
+    ) -> Result<ModelParams, String> {
+        let source = format!("--theta {spec}");
+        if self.file_model {
+            return file_model(&source, file.model.as_ref(), &here);
+        }
+        if let Some(trained) = &file.model {
+            check_trained_model(&source, trained, &here, self.other_model, true)?;
+        }
+        Ok(here)
     }
-    if let Some(trained) = &file.model {
-        check_trained_model(&source, trained, &here, other_model, true)?;
-    }
-    Ok(here)
 }
 
 /// `--file-model`: the θ file's own model (a CPG search's constants included) with this

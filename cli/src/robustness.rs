@@ -3,7 +3,7 @@
 
 use crate::arg_checks::{at_least_one, positive_seconds};
 use crate::files::{read_theta, write_atomic};
-use crate::model_args::{model_for_file, ModelArgs};
+use crate::model_args::{FileModelArgs, ModelArgs};
 use clap::Args;
 use cpg_biped_core::robustness::{robustness_report, Condition, ReportRow};
 use plotters::prelude::*;
@@ -29,12 +29,8 @@ pub struct RobustnessArgs {
     seed: u64,
     #[command(flatten)]
     model: ModelArgs,
-    /// Test a θ file's θ in this command's model even where the file is from another.
-    #[arg(long)]
-    other_model: bool,
-    /// Test in the θ file's own model.
-    #[arg(long, conflicts_with = "other_model")]
-    file_model: bool,
+    #[command(flatten)]
+    file_model: FileModelArgs,
     /// Also draw the report as an SVG bar chart here.
     #[arg(long, value_name = "FILE.svg")]
     figure: Option<PathBuf>,
@@ -51,7 +47,7 @@ pub fn run(args: RobustnessArgs) -> Result<(), String> {
         .test_theta(args.variance, "--variance")
         .map_err(|e| e.to_string())?;
     let m = args.model.model(None)?;
-    let m = model_for_file(&args.theta, &file, m, args.file_model, args.other_model)?;
+    let m = args.file_model.model_for(&args.theta, &file, m)?;
     let started = std::time::Instant::now();
     let rows = robustness_report(&m, &theta, args.trials, args.limit, args.seed)
         .map_err(|e| e.to_string().replace("`limit_s`", "`--limit`"))?;

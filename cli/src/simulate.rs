@@ -2,7 +2,7 @@
 
 use crate::arg_checks::positive_seconds;
 use crate::files::read_theta;
-use crate::model_args::{model_for_file, ModelArgs};
+use crate::model_args::{FileModelArgs, ModelArgs};
 use crate::terrain_args::TerrainArgs;
 use clap::Args;
 use cpg_biped_core::run::{simulate_with, RunConfig};
@@ -20,14 +20,8 @@ pub struct SimulateArgs {
     /// θ9, the policy variance; 0 is the deterministic controller (also for a θ file's θ).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     variance: f64,
-    /// Simulate a θ file's θ in this command's model even where the file is from another
-    /// (see `evaluate --other-model`).
-    #[arg(long)]
-    other_model: bool,
-    /// Simulate in the θ file's own model (e.g. the constants a CPG search found), with this
-    /// command's terrain.
-    #[arg(long, conflicts_with = "other_model")]
-    file_model: bool,
+    #[command(flatten)]
+    file_model: FileModelArgs,
     #[command(flatten)]
     model: ModelArgs,
     #[command(flatten)]
@@ -57,13 +51,7 @@ const CSV_HEADER: &str = "time_s,x1,h1,a2,a3,a4,a5,dx1,dh1,da2,da3,da4,da5,conta
 pub fn run(args: SimulateArgs) -> Result<(), String> {
     let params = args.model.model(Some(&args.terrain))?;
     let file = read_theta(&args.theta)?;
-    let params = model_for_file(
-        &args.theta,
-        &file,
-        params,
-        args.file_model,
-        args.other_model,
-    )?;
+    let params = args.file_model.model_for(&args.theta, &file, params)?;
     let theta = Theta::new(file.weights, args.variance);
     theta
         .validate("--variance/--theta")

@@ -1,7 +1,7 @@
 //! `cpg-biped stability`: the Floquet multipliers of θ's gait (docs/robustness.md §3).
 
 use crate::files::read_theta;
-use crate::model_args::{model_for_file, ModelArgs};
+use crate::model_args::{FileModelArgs, ModelArgs};
 use clap::Args;
 use cpg_biped_core::stability::{gait_multipliers, modulus, STABILITY_EPSILONS};
 use cpg_biped_core::Theta;
@@ -14,12 +14,8 @@ pub struct StabilityArgs {
     theta: String,
     #[command(flatten)]
     model: ModelArgs,
-    /// Use this command's model even where the θ file is from another.
-    #[arg(long)]
-    other_model: bool,
-    /// Use the θ file's own model.
-    #[arg(long, conflicts_with = "other_model")]
-    file_model: bool,
+    #[command(flatten)]
+    file_model: FileModelArgs,
     /// Print one JSON object: max_abs_multiplier, multipliers ([re, im] pairs, largest |λ|
     /// first), converged, max_abs_by_epsilon and stride_period_s.
     #[arg(long)]
@@ -30,7 +26,7 @@ pub fn run(args: StabilityArgs) -> Result<(), String> {
     let file = read_theta(&args.theta)?;
     let theta = Theta::new(file.weights, 0.0);
     let m = args.model.model(None)?;
-    let m = model_for_file(&args.theta, &file, m, args.file_model, args.other_model)?;
+    let m = args.file_model.model_for(&args.theta, &file, m)?;
     let started = std::time::Instant::now();
     let s = gait_multipliers(&m, &theta).map_err(|e| match e {
         cpg_biped_core::Error::InvalidParameter { reason, .. } => {

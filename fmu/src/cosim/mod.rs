@@ -349,56 +349,32 @@ mod tests {
         assert!(made("one", "another token").is_null());
     }
 
+    /// Get of `time` (the recorder's value reference 0): the status and the value.
+    fn get_time(h: *mut c_void) -> (u8, f64) {
+        let (vrs, mut out) = ([0u32], [f64::NAN]);
+        let (v, o) = (vrs.as_ptr(), out.as_mut_ptr());
+        let status = unsafe {
+            values::get_values::<Recorder, f64>(h, "get", VarType::Real, v, 1, o, 1, |x| x)
+        };
+        (status, out[0])
+    }
+
     #[test]
     fn time_is_read_in_initialization_mode_and_never_set() {
         let h = made("one", "the token");
-        let vrs = [0u32];
-        let mut out = [f64::NAN];
-        let before = unsafe {
-            values::get_values::<Recorder, f64>(
-                h,
-                "get",
-                VarType::Real,
-                vrs.as_ptr(),
-                1,
-                out.as_mut_ptr(),
-                1,
-                |x| x,
-            )
-        };
+        let (before, _) = get_time(h);
         assert_eq!(
             before,
             Recorder::ERROR,
             "not readable before initialization"
         );
-        assert_eq!(
-            transition::<Recorder>(h, "enter", Instance::enter_initialization),
-            0
-        );
-        let read = unsafe {
-            values::get_values::<Recorder, f64>(
-                h,
-                "get",
-                VarType::Real,
-                vrs.as_ptr(),
-                1,
-                out.as_mut_ptr(),
-                1,
-                |x| x,
-            )
-        };
-        assert_eq!((read, out[0]), (Recorder::OK, 0.0));
+        let entered = transition::<Recorder>(h, "enter", Instance::enter_initialization);
+        assert_eq!(entered, Recorder::OK);
+        assert_eq!(get_time(h), (Recorder::OK, 0.0));
+        let (vrs, value) = ([0u32], [1.0]);
+        let (v, x) = (vrs.as_ptr(), value.as_ptr());
         let set = unsafe {
-            values::set_values::<Recorder, f64>(
-                h,
-                "set",
-                VarType::Real,
-                vrs.as_ptr(),
-                1,
-                [1.0].as_ptr(),
-                1,
-                |x| x,
-            )
+            values::set_values::<Recorder, f64>(h, "set", VarType::Real, v, 1, x, 1, |x| x)
         };
         assert_eq!(set, Recorder::ERROR);
         let last = logged(h).pop().unwrap().1;
