@@ -12,6 +12,7 @@ use cpg_biped_core::evaluate::{
     paper_table, run_test_task, TestTask, MIN_WALKING_SPEED, TEST_VARIANCE,
 };
 use cpg_biped_core::run::{simulate, RunConfig};
+use cpg_biped_core::theta_file::ThetaRecord;
 use cpg_biped_core::{ModelParams, Terrain, Theta};
 use plotters::prelude::*;
 use std::fs;
@@ -307,12 +308,19 @@ fn run_one(
         successes.push(r.successes);
         means.push(r.mean_walk_time_s);
     }
-    let checkpoint: serde_json::Value = serde_json::from_str(
-        &fs::read_to_string(dir.join("best.json")).map_err(|e| e.to_string())?,
-    )
-    .map_err(|e| e.to_string())?;
-    let episodes = checkpoint["run"]["episodes"].as_u64().unwrap_or(0);
-    let simulated_s = checkpoint["run"]["simulated_s"].as_f64().unwrap_or(0.0);
+    let best_path = dir.join("best.json");
+    let best_text = fs::read_to_string(&best_path).map_err(|e| e.to_string())?;
+    let record =
+        ThetaRecord::from_json(&best_text).map_err(|e| format!("{}: {e}", best_path.display()))?;
+    let run = |member: &str| {
+        record
+            .about
+            .get("run")
+            .and_then(|r| r.get(member))
+            .and_then(|v| v.as_f64())
+            .ok_or_else(|| format!("{}: run.{member}: missing", best_path.display()))
+    };
+    let (episodes, simulated_s) = (run("episodes")? as u64, run("simulated_s")?);
     let along = test_along(args, &dir, &model, budget, episodes)?;
     let speed_mps = walking_speed(&model, theta)?;
     let mut result = RunResult {
@@ -329,16 +337,19 @@ fn run_one(
         along,
     };
     result.goal = meets_goal(args.task, &result);
-    let mut best_file = checkpoint;
-    best_file["test"] = serde_json::json!({
-        "trials": args.trials,
-        "limit_s": s.limit,
-        "seed": 1,
-        "terrains_deg": s.terrains.iter().map(|t| t.1).collect::<Vec<_>>(),
-        "successes": result.successes,
-        "mean_walk_time_s": result.mean_walk_s,
-    });
-    write_json_atomic(&dir.join("best.json"), &best_file)?;
+    let tested = record.with(
+        "test",
+        serde_json::json!({
+            "trials": args.trials,
+            "limit_s": s.limit,
+            "seed": 1,
+            "terrains_deg": s.terrains.iter().map(|t| t.1).collect::<Vec<_>>(),
+            "successes": result.successes,
+            "mean_walk_time_s": result.mean_walk_s,
+        }),
+    );
+    let text = tested.to_json().map_err(|e| e.to_string())?;
+    write_atomic(&best_path, text.as_bytes())?;
     write_json_atomic(
         &done,
         &serde_json::to_value(&result).map_err(|e| e.to_string())?,

@@ -1398,6 +1398,24 @@ fn compare_keeps_a_tested_run_and_refuses_other_trials() {
     let tested = std::fs::read_to_string(&test_json).unwrap();
     let results = std::fs::read_to_string(dir.join("zero/results.csv")).unwrap();
     assert!(results.lines().nth(1).unwrap().ends_with(",2"), "{results}");
+    // best.json keeps its record and gains the test, and reads back as a θ file.
+    let best_path = dir.join("zero/cma-es/seed-1/best.json");
+    let best: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&best_path).unwrap()).unwrap();
+    assert_eq!(best["test"]["trials"], 2, "{best}");
+    assert_eq!(best["test_variance"], 0.01, "{best}");
+    assert!(best["run"]["episodes"].as_u64().unwrap() >= 24, "{best}");
+    assert!(cpg_biped(&[
+        "evaluate",
+        "--theta",
+        best_path.to_str().unwrap(),
+        "--trials",
+        "1",
+        "--limit",
+        "1"
+    ])
+    .status
+    .success());
     // The same benchmark again: the run is read back and the tables are the same.
     std::fs::remove_file(dir.join("zero/cma-es/seed-1/best.json")).unwrap();
     let again = compare("2");

@@ -10,7 +10,7 @@ use crate::evaluate::TEST_VARIANCE;
 use crate::learner::{self, Checkpoint, CHECKPOINT_FORMAT};
 use crate::options::{ModelOptions, Naming};
 use crate::params::ModelParams;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The `format` of the θ files the page saves ("Save θ", web/js/controls.js).
 pub const PAGE_THETA_FORMAT: &str = "cpg-biped-theta";
@@ -157,7 +157,7 @@ impl ThetaFile {
 
 /// A θ file as `train` (best.json) writes it: the members [`ThetaFile::from_json`] reads,
 /// typed, and what else the writer says of the θ.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ThetaRecord {
     /// θ1..θ8 and θ9 (the variance it was learnt with, or the one to test with).
     pub theta: [f64; 9],
@@ -189,6 +189,13 @@ impl ThetaRecord {
         let value = serde_json::to_value(value).expect("plain values serialise");
         self.about.insert(name.to_string(), value);
         self
+    }
+
+    /// A record's text (best.json, tested.json) read back, checked as
+    /// [`ThetaFile::from_json`] checks a θ file; errors name the member.
+    pub fn from_json(text: &str) -> Result<Self> {
+        ThetaFile::from_json(text)?;
+        serde_json::from_str(text).map_err(|e| bad(e.to_string()))
     }
 
     /// The file's text, checked to read back as a θ file.
@@ -266,6 +273,12 @@ mod tests {
             (Some(0.05), Some(0.01))
         );
         assert_eq!(read.model, Some(model));
+        let text = record.to_json().unwrap();
+        assert_eq!(ThetaRecord::from_json(&text).unwrap(), record);
+        let broken = text.replace(r#""test_variance": 0.01"#, r#""test_variance": -1.0"#);
+        assert_ne!(broken, text);
+        let refused = ThetaRecord::from_json(&broken).unwrap_err();
+        assert!(refused.to_string().contains("test_variance"), "{refused}");
         let bad_theta = ThetaRecord::new(
             Theta::new([f64::NAN; 8], 0.01),
             0.01,
