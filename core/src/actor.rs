@@ -50,7 +50,7 @@ impl Theta {
                 format!("{field}[8] (theta_9)"),
                 format!(
                     "the policy variance must lie in [0, {MAX_POLICY_VARIANCE}], got {}",
-                    self.variance()
+                    crate::error::Shown(self.variance())
                 ),
             ));
         }

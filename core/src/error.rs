@@ -27,6 +27,22 @@ impl Error {
     }
 }
 
+/// A number as an error message shows it: as Rust prints it, but in exponent form beyond
+/// 1e15 and below 1e-6 (1e308 is `1e308`, not 309 digits).
+#[derive(Debug, Clone, Copy)]
+pub struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a.is_finite() && a != 0.0 && !(1e-6..1e15).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
 /// Result alias of the core.
 pub type Result<T> = std::result::Result<T, Error>;
 
@@ -43,7 +59,10 @@ pub(crate) fn check_positive(field: &str, value: f64) -> Result<()> {
         return Err(invalid(field, format!("must be finite, got {value}")));
     }
     if value <= 0.0 {
-        return Err(invalid(field, format!("must be positive, got {value}")));
+        return Err(invalid(
+            field,
+            format!("must be positive, got {}", Shown(value)),
+        ));
     }
     Ok(())
 }
@@ -54,7 +73,10 @@ pub(crate) fn check_non_negative(field: &str, value: f64) -> Result<()> {
         return Err(invalid(field, format!("must be finite, got {value}")));
     }
     if value < 0.0 {
-        return Err(invalid(field, format!("must be non-negative, got {value}")));
+        return Err(invalid(
+            field,
+            format!("must be non-negative, got {}", Shown(value)),
+        ));
     }
     Ok(())
 }
@@ -65,4 +87,21 @@ pub(crate) fn check_finite(field: &str, value: f64) -> Result<()> {
         return Err(invalid(field, format!("must be finite, got {value}")));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Shown;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        let shown = |x: f64| Shown(x).to_string();
+        assert_eq!(shown(1e308), "1e308");
+        assert_eq!(shown(-2.5e20), "-2.5e20");
+        assert_eq!(shown(3e-9), "3e-9");
+        assert_eq!(shown(0.05), "0.05");
+        assert_eq!(shown(95.0), "95");
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(f64::NAN), "NaN");
+    }
 }
