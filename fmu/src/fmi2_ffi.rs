@@ -98,7 +98,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             "this FMU supports Co-Simulation only (fmuType must be fmi2CoSimulation)",
         )],
     };
-    cosim::instantiate(api, how, Instance::new, logging_on != 0)
+    unsafe { cosim::instantiate(api, how, Instance::new, logging_on != 0) }
 }
 
 /// # Safety

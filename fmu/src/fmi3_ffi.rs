@@ -151,7 +151,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             ),
         ],
     };
-    cosim::instantiate(api, how, Instance::new_fmi3, logging_on)
+    unsafe { cosim::instantiate(api, how, Instance::new_fmi3, logging_on) }
 }
 
 /// An interface type this FMU does not offer: logs why and returns NULL.

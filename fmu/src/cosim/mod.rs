@@ -140,7 +140,10 @@ pub(crate) struct Instantiation<'a> {
 
 /// Instantiate…: a new component behind an opaque handle, or NULL with the reason logged
 /// through `api`'s logger.
-pub(crate) fn instantiate<A: Api>(
+///
+/// # Safety
+/// `how.name` and `how.token_arg`'s pointer are NULL or NUL-terminated strings.
+pub(crate) unsafe fn instantiate<A: Api>(
     api: A,
     how: Instantiation,
     new_instance: fn(&str, bool) -> Instance,
@@ -306,7 +309,7 @@ mod tests {
             token: "the token".into(),
             refusals: &[(false, "never refused")],
         };
-        instantiate(Recorder::default(), how, Instance::new, false)
+        unsafe { instantiate(Recorder::default(), how, Instance::new, false) }
     }
 
     fn logged(handle: *mut c_void) -> Vec<(u8, String)> {
