@@ -60,7 +60,9 @@ def robustness(theta, trials=100, limit=20.0, seed=1, variance=None, other_model
 def train(learner="cma-es", start=None, episodes=5000, seed=1, variance=0.02, terrains=None, **options):
     """A learner run, as ``cpg-biped train``: ``learner`` ("cma-es", "nac" or a preset of the
     paper's actor-critic) from θ ``start`` (None: zero feedback) until it has passed its check
-    or run ``episodes`` episodes. Returns a dict: ``theta`` (numpy, θ9 the test variance),
+    or run ``episodes`` episodes (in whole iterations: at least one CMA-ES generation or
+    natural actor-critic batch, and it stops at the end of the one that reaches them).
+    Returns a dict: ``theta`` (numpy, θ9 the test variance),
     ``selected_by``, ``episodes``, ``simulated_s``, ``finished``, ``curve`` (a list of dicts,
     the rows of curve.csv) and ``checkpoint`` (JSON text, which ``train --resume`` takes).
     ``terrains`` is ``train --terrains``: "level,slope:5.7,rough:0.03,push:-1", ...; each
