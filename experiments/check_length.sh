@@ -5,7 +5,7 @@
 # walkers that differ are tested (100 trials of 1000 s, seed 1, θ9 = their test variance).
 # Writes OUT/summary.csv: seed, episodes (default, CHECK_S), same θ, successes of the
 # CHECK_S walker (empty where θ is the default's).
-#   CHECK_S=300 SEEDS=1-20 bash experiments/check_length.sh    # about 25 minutes on 2 cores
+#   CHECK_S=300 SEEDS=1-20 bash experiments/check_length.sh    # about 20 minutes on 2 cores
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cpg=./target/release/cpg-biped

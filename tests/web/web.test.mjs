@@ -195,8 +195,19 @@ for (const [engine, launched] of Object.entries(engines)) for (const [scheme, ur
       await page.waitForTimeout(300);
       const t0 = await num(page, "time");
       await page.click("#step");
-      await page.waitForFunction((t) => Number(document.getElementById("time").textContent) > t, t0, { timeout: 2000 });
-      await page.waitForFunction((n) => window.stepLatencies.length > n, i, { timeout: 2000 });
+      try {
+        await page.waitForFunction((t) => Number(document.getElementById("time").textContent) > t, t0, { timeout: 2000 });
+        await page.waitForFunction((n) => window.stepLatencies.length > n, i, { timeout: 2000 });
+      } catch (e) {
+        // Say what the page showed, so that a miss can be told from a slow machine.
+        const shown = await page.evaluate(() => ({
+          time: document.getElementById("time").textContent,
+          episodes: document.getElementById("episodes").textContent,
+          stepDisabled: document.getElementById("step").disabled,
+          latencies: window.stepLatencies,
+        }));
+        throw new Error(`click ${i + 1} on Step (time was ${t0}): ${e.message}; the page showed ${JSON.stringify(shown)}`);
+      }
     }
     const latencies = (await page.evaluate(() => window.stepLatencies)).map(Math.round);
     assert.equal(latencies.length, 3, `click latencies ${latencies} ms`);
