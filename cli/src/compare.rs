@@ -5,7 +5,7 @@
 //! A run whose test.json exists is not run again, so an interrupted benchmark resumes; read
 //! with another `--trials` than it was tested with, it is refused.
 
-use crate::files::{read_theta, write_atomic, write_json_atomic};
+use crate::files::{write_atomic, write_json_atomic};
 use crate::train::{self, TrainArgs};
 use clap::{Args, Parser, ValueEnum};
 use cpg_biped_core::evaluate::{
@@ -297,9 +297,14 @@ fn run_one(
     train::run(train_args).map_err(|e| format!("{command}: {e}"))?;
     let wall_s = started.elapsed().as_secs_f64();
 
-    let best = read_theta(&dir.join("best.json").display().to_string())?;
-    let model = best.model.clone().unwrap_or_default();
-    let theta = Theta::new(best.weights, best.test_variance.unwrap_or(TEST_VARIANCE));
+    // best.json read once, as the record train wrote: θ, θ9 to test with, the model, the run.
+    let best_path = dir.join("best.json");
+    let best_text = fs::read_to_string(&best_path).map_err(|e| e.to_string())?;
+    let record =
+        ThetaRecord::from_json(&best_text).map_err(|e| format!("{}: {e}", best_path.display()))?;
+    let model = record.model.clone();
+    let weights = record.theta[..8].try_into().expect("nine numbers");
+    let theta = Theta::new(weights, record.test_variance);
     let (mut successes, mut means) = (Vec::new(), Vec::new());
     for (_, slope) in &s.terrains {
         let m = with_slope(&model, *slope);
@@ -308,10 +313,6 @@ fn run_one(
         successes.push(r.successes);
         means.push(r.mean_walk_time_s);
     }
-    let best_path = dir.join("best.json");
-    let best_text = fs::read_to_string(&best_path).map_err(|e| e.to_string())?;
-    let record =
-        ThetaRecord::from_json(&best_text).map_err(|e| format!("{}: {e}", best_path.display()))?;
     let run = |member: &str| {
         record
             .about
