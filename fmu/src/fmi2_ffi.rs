@@ -36,14 +36,10 @@ impl Api for Fmi2 {
         }
     }
 
-    /// FMI 2.0's value references are the table's rows, one value each.
-    fn places(
-        &self,
-        vrs: &[u32],
-        _t: VarType,
-        _n_values: usize,
-    ) -> Result<Vec<values::Place>, String> {
-        Ok(vrs.iter().map(|&vr| values::Place::Row(vr)).collect())
+    /// FMI 2.0's value references are the table's rows, one value each (the instance
+    /// checks that the row exists).
+    fn places_of(&self, vr: u32, _t: VarType) -> Result<values::Places<'_>, String> {
+        Ok(values::Places::one(values::Place::Row(vr)))
     }
 }
 

@@ -51,36 +51,20 @@ impl Api for Fmi3 {
         }
     }
 
-    /// The table rows behind `vrs`, an array variable's in order; `time` (value reference
-    /// 0) is a Float64.
-    fn places(
-        &self,
-        vrs: &[fmi3ValueReference],
-        t: VarType,
-        n_values: usize,
-    ) -> Result<Vec<values::Place>, String> {
-        let mut places = Vec::new();
-        for &vr in vrs {
-            if vr == TIME_VR && t == VarType::Real {
-                places.push(values::Place::Time);
-                continue;
-            }
-            let v = self.variable(vr)?;
-            if v.var_type != t {
-                return Err(format!(
-                    "{} (value reference {vr}) is a {:?} variable, not {t:?}",
-                    v.name, v.var_type
-                ));
-            }
-            places.extend(v.rows.iter().map(|(row, _)| values::Place::Row(*row)));
+    /// The table rows behind `vr`, an array variable's in order; `time` (value reference 0)
+    /// is a Float64.
+    fn places_of(&self, vr: fmi3ValueReference, t: VarType) -> Result<values::Places<'_>, String> {
+        if vr == TIME_VR && t == VarType::Real {
+            return Ok(values::Places::one(values::Place::Time));
         }
-        if places.len() != n_values {
+        let v = self.variable(vr)?;
+        if v.var_type != t {
             return Err(format!(
-                "nValues is {n_values} but the value references hold {} values",
-                places.len()
+                "{} (value reference {vr}) is a {:?} variable, not {t:?}",
+                v.name, v.var_type
             ));
         }
-        Ok(places)
+        Ok(values::Places::rows(&v.rows))
     }
 }
 

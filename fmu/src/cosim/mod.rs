@@ -47,14 +47,9 @@ pub(crate) trait Api: Sized {
     /// Sends a pre-formatted message to the importer's logger.
     fn send(&self, instance_name: &str, status: Self::Status, category: &str, message: &str);
 
-    /// The places behind the value references `vrs` of a Get or Set of `n_values` values of
-    /// type `t`, checked: each variable exists and is of type `t`, and they hold `n_values`.
-    fn places(
-        &self,
-        vrs: &[u32],
-        t: VarType,
-        n_values: usize,
-    ) -> Result<Vec<values::Place>, String>;
+    /// The places behind value reference `vr` in a Get or Set of type `t`, checked as far as
+    /// the API's own view goes (FMI 3.0: the variable exists and is of type `t`).
+    fn places_of(&self, vr: u32, t: VarType) -> Result<values::Places<'_>, String>;
 }
 
 /// What an `fmi2Component` or `fmi3Instance` points to.
@@ -281,22 +276,13 @@ mod tests {
             self.logged.borrow_mut().push((status, message.to_string()));
         }
 
-        fn places(
-            &self,
-            vrs: &[u32],
-            _t: VarType,
-            _n: usize,
-        ) -> Result<Vec<values::Place>, String> {
-            Ok(vrs
-                .iter()
-                .map(|&vr| {
-                    if vr == 0 {
-                        values::Place::Time
-                    } else {
-                        values::Place::Row(vr)
-                    }
-                })
-                .collect())
+        fn places_of(&self, vr: u32, _t: VarType) -> Result<values::Places<'_>, String> {
+            let place = if vr == 0 {
+                values::Place::Time
+            } else {
+                values::Place::Row(vr)
+            };
+            Ok(values::Places::one(place))
         }
     }
 
