@@ -132,6 +132,12 @@ pub fn run(args: SimulateArgs) -> Result<(), String> {
         outln!("  stride length   {}", opt(summary.stride_length_m, "m"));
         outln!("  speed           {}", opt(summary.speed_mps, "m/s"));
         outln!("  mean hip height {:.3} m", summary.mean_hip_height_m);
+        outln!(
+            "  touch-downs     {} ({} bounces: contacts after less than {} s in the air)",
+            summary.touchdowns,
+            summary.bounces,
+            cpg_biped_core::sim::MIN_SWING_TIME_S
+        );
         outln!("  mean cost       {:.4}", summary.mean_cost);
     }
     Ok(())

@@ -28,6 +28,11 @@ pub struct RunSummary {
     pub mean_cost: f64,
     /// Number of strides the averages use.
     pub strides: usize,
+    /// Touch-downs of both feet over the walk.
+    pub touchdowns: u32,
+    /// Bounces of both feet over the walk: contacts after less than
+    /// [`crate::sim::MIN_SWING_TIME_S`] in the air ([`crate::sim::Contacts::bounces`]).
+    pub bounces: u32,
 }
 
 /// Accumulates control steps into a [`RunSummary`]. Pushing allocates only for touch-downs.
@@ -37,6 +42,8 @@ pub struct GaitRecorder {
     hip_heights: Vec<(f64, f64)>,
     cost_sum: f64,
     steps: usize,
+    touchdowns: u32,
+    bounces: u32,
 }
 
 impl GaitRecorder {
@@ -52,6 +59,8 @@ impl GaitRecorder {
         self.hip_heights.push((outcome.time_s, hip_height));
         self.cost_sum += outcome.cost;
         self.steps += 1;
+        self.touchdowns += outcome.touchdowns.iter().flatten().count() as u32;
+        self.bounces += outcome.bounces;
     }
 
     /// Strides are averaged over touch-downs in the second half of the recorded walk
@@ -105,6 +114,8 @@ impl GaitRecorder {
                 0.0
             },
             strides: if strides >= 3 { strides } else { 0 },
+            touchdowns: self.touchdowns,
+            bounces: self.bounces,
         }
     }
 }

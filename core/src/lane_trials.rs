@@ -14,7 +14,7 @@ use crate::error::Result;
 use crate::lanes::{mask_lane, F64x4, LANES};
 use crate::oscillator::{action_to_inputs, NEURONS};
 use crate::sim::{
-    Control, Model, SimState, Simulation, StepEnd, StepOutcome, Touchdown, OBSERVATION_SIZE,
+    Contacts, Control, Model, SimState, Simulation, StepEnd, StepOutcome, OBSERVATION_SIZE,
     STATE_DIM,
 };
 use arrayvec::ArrayVec;
@@ -26,7 +26,7 @@ pub type PerLane<T> = ArrayVec<T, LANES>;
 
 /// What the integration of one lane's control interval gives: its touch-downs, or the
 /// error that stopped it.
-type LaneIntegration = Result<[Option<Touchdown>; 2]>;
+type LaneIntegration = Result<Contacts>;
 
 /// One control step of each simulation in `sims` (at most [`LANES`], all of the same
 /// [`crate::ModelParams`]) under its control in `controls`: the same outcomes, bit for bit,
@@ -61,10 +61,10 @@ pub fn step_in_lanes(
     sims.iter()
         .zip(chosen)
         .zip(integrated)
-        .map(|((sim, chosen), touchdowns)| {
+        .map(|((sim, chosen), contacts)| {
             let chosen = chosen?;
-            let touchdowns = touchdowns.expect("integrated")?;
-            Ok(sim.end_interval(chosen, touchdowns))
+            let contacts = contacts.expect("integrated")?;
+            Ok(sim.end_interval(chosen, contacts))
         })
         .collect()
 }
@@ -250,7 +250,7 @@ fn integrate_in_lanes_portable(
         }
     }
     let mut results: [Option<LaneIntegration>; LANES] = Default::default();
-    let mut touchdowns = [[None; 2]; LANES];
+    let mut contacts = [Contacts::default(); LANES];
     let mut live = [false; LANES];
     live[..count].fill(true);
     // The step goes from `x` to `next`, then the two buffers swap roles (no copy of the
@@ -282,7 +282,7 @@ fn integrate_in_lanes_portable(
                 anchors_x: [anchors_x[0][k], anchors_x[1][k]],
             };
             let touching = [mask_lane(touching[0], k), mask_lane(touching[1], k)];
-            if let Err(e) = st.book_step(model, &end, touching, &mut touchdowns[k]) {
+            if let Err(e) = st.book_step(model, &end, touching, &mut contacts[k]) {
                 // The scalar path keeps the state the step started from, with the anchors
                 // updated.
                 scatter(x, k, &mut st.x);
@@ -305,7 +305,7 @@ fn integrate_in_lanes_portable(
             let st = &mut *states[k];
             scatter(x, k, &mut st.x);
             scatter_anchors(&anchors, k, &mut st.anchors);
-            results[k] = Some(Ok(touchdowns[k]));
+            results[k] = Some(Ok(contacts[k]));
         }
     }
     results

@@ -78,6 +78,16 @@ pub struct Touchdown {
     pub ankle_x: f64,
 }
 
+/// The feet's contacts that began within one control interval.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Contacts {
+    /// Right and left touch-downs, after a swing of at least [`MIN_SWING_TIME_S`].
+    pub touchdowns: [Option<Touchdown>; 2],
+    /// Contacts that began after less than [`MIN_SWING_TIME_S`] in the air: a foot that
+    /// bounced off the ground or scuffed it in its swing.
+    pub bounces: u32,
+}
+
 /// The complete dynamic state: with the same `Simulation` parameters, restoring it
 /// continues a run bit-identically.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -114,16 +124,16 @@ pub(crate) struct StepEnd {
 }
 
 impl SimState {
-    /// Books one RK4 step that started at `self.x` and ended at `end`: swing times and
-    /// touch-downs of the start state (`touching`; the anchors in `end`), the step
-    /// count and the first fall. A non-finite end is an error, the step not counted; the
+    /// Books one RK4 step that started at `self.x` and ended at `end`: swing times,
+    /// touch-downs and bounces of the start state (`touching`; the anchors in `end`), the
+    /// step count and the first fall. A non-finite end is an error, the step not counted; the
     /// caller then keeps `self.x`, else sets it to the end state.
     pub(crate) fn book_step(
         &mut self,
         m: &Model,
         end: &StepEnd,
         touching: [bool; 2],
-        touchdowns: &mut [Option<Touchdown>; 2],
+        contacts: &mut Contacts,
     ) -> Result<()> {
         let dt = m.params.timing.dt;
         if !end.finite {
@@ -134,13 +144,15 @@ impl SimState {
             });
             return Err(Error::NonFinite { time_s });
         }
-        for i in 0..2 {
-            if touching[i] {
+        for (i, touches) in touching.into_iter().enumerate() {
+            if touches {
                 if self.air_steps[i] >= m.min_swing_steps {
-                    touchdowns[i] = Some(Touchdown {
+                    contacts.touchdowns[i] = Some(Touchdown {
                         time_s: self.steps as f64 * dt,
                         ankle_x: end.anchors_x[i],
                     });
+                } else if self.air_steps[i] > 0 {
+                    contacts.bounces += 1;
                 }
                 self.air_steps[i] = 0;
             } else {
@@ -184,6 +196,8 @@ pub struct StepOutcome {
     pub action: [f64; JOINTS],
     /// Right and left touch-downs within the interval.
     pub touchdowns: [Option<Touchdown>; 2],
+    /// Bounces within the interval ([`Contacts::bounces`]).
+    pub bounces: u32,
 }
 
 impl StepOutcome {
@@ -360,16 +374,16 @@ impl Simulation {
     /// non-finite (the state is left at the last finite step and the run counts as fallen).
     pub fn step(&mut self, control: &Control) -> Result<StepOutcome> {
         let chosen = self.begin_interval(control)?;
-        let touchdowns = self.integrate(self.model.steps_per_interval)?;
-        Ok(self.end_interval(chosen, touchdowns))
+        let contacts = self.integrate(self.model.steps_per_interval)?;
+        Ok(self.end_interval(chosen, contacts))
     }
 
     /// The outcome of the interval that began with `chosen` (ω, μ, u) and found
-    /// `touchdowns`, at its end.
+    /// `contacts`, at its end.
     pub(crate) fn end_interval(
         &self,
         (feedback, mean, action): (Feedback, [f64; JOINTS], [f64; JOINTS]),
-        touchdowns: [Option<Touchdown>; 2],
+        contacts: Contacts,
     ) -> StepOutcome {
         StepOutcome {
             time_s: self.time(),
@@ -378,7 +392,8 @@ impl Simulation {
             feedback,
             mean,
             action,
-            touchdowns,
+            touchdowns: contacts.touchdowns,
+            bounces: contacts.bounces,
         }
     }
 
@@ -462,13 +477,13 @@ impl Simulation {
     }
 
     /// Integrates `n` RK4 steps with the held action, updating anchors between steps
-    /// (never inside RK4 stages), and detecting falls and touch-downs.
-    fn integrate(&mut self, n: u32) -> Result<[Option<Touchdown>; 2]> {
+    /// (never inside RK4 stages), and detecting falls, touch-downs and bounces.
+    fn integrate(&mut self, n: u32) -> Result<Contacts> {
         let m = &self.model;
         let dt = m.params.timing.dt;
         let st = &mut self.state;
         let inputs = action_to_inputs(&st.held_action);
-        let mut touchdowns = [None; 2];
+        let mut contacts = Contacts::default();
         let inputs = neuron_array(&inputs);
         let mut next = [0.0; STATE_DIM];
         for _ in 0..n {
@@ -482,10 +497,10 @@ impl Simulation {
                 thighs: [next[Leg::Right.thigh()], next[Leg::Left.thigh()]],
                 anchors_x: [anchors[0][0], anchors[1][0]],
             };
-            st.book_step(m, &end, touching, &mut touchdowns)?;
+            st.book_step(m, &end, touching, &mut contacts)?;
             st.x = StateVector::from(next);
         }
-        Ok(touchdowns)
+        Ok(contacts)
     }
 
     /// The learner's view of the current state, the observation of Python's

@@ -24,6 +24,12 @@ pub struct Walk {
     pub joint_work_j: f64,
     /// The lowest hip height above the terrain at the control instants, m.
     pub min_hip_height_m: f64,
+    /// Touch-downs of both feet.
+    #[serde(default)]
+    pub touchdowns: u32,
+    /// Bounces of both feet ([`crate::sim::Contacts::bounces`]).
+    #[serde(default)]
+    pub bounces: u32,
 }
 
 /// The slowest mean hip speed that counts as walking, m/s. A θ that stands still never
@@ -42,6 +48,8 @@ impl Walk {
             distance_m: sim.state().x[crate::body::HIP_X] - start_x,
             joint_work_j: 0.0,
             min_hip_height_m: 0.0,
+            touchdowns: 0,
+            bounces: 0,
         }
     }
 
@@ -56,6 +64,14 @@ impl Walk {
     /// Walked the whole `limit_s` without a fall, at least at [`MIN_WALKING_SPEED`].
     pub fn walked(&self) -> bool {
         !self.fell && self.progress() >= 1.0
+    }
+
+    /// [`Walk::walked`], its feet bouncing at most `max_bounces_per_touchdown` times per
+    /// touch-down: a gait whose feet chatter on the ground walks for minutes and then falls
+    /// (docs/robustness.md §5).
+    pub fn walked_cleanly(&self, max_bounces_per_touchdown: f64) -> bool {
+        self.walked()
+            && f64::from(self.bounces) <= max_bounces_per_touchdown * f64::from(self.touchdowns)
     }
 }
 
@@ -91,6 +107,8 @@ pub struct WalkEpisode {
     start_x: f64,
     work: f64,
     min_hip: f64,
+    touchdowns: u32,
+    bounces: u32,
 }
 
 impl WalkEpisode {
@@ -116,6 +134,8 @@ impl WalkEpisode {
             measure_work,
             work: 0.0,
             min_hip: f64::INFINITY,
+            touchdowns: 0,
+            bounces: 0,
         })
     }
 }
@@ -151,6 +171,8 @@ impl Episode for WalkEpisode {
             Some(o) if !o.fallen => {
                 let hip = self.sim.model().hip_height(&self.sim.state().x);
                 self.min_hip = self.min_hip.min(hip);
+                self.touchdowns += o.touchdowns.iter().flatten().count() as u32;
+                self.bounces += o.bounces;
             }
             _ => self.steps_left = 0,
         }
@@ -160,6 +182,8 @@ impl Episode for WalkEpisode {
         Walk {
             min_hip_height_m: self.min_hip,
             joint_work_j: self.work,
+            touchdowns: self.touchdowns,
+            bounces: self.bounces,
             ..Walk::so_far(&self.sim, self.start_x)
         }
     }
@@ -177,6 +201,8 @@ mod tests {
             distance_m,
             joint_work_j: 0.0,
             min_hip_height_m: 1.0,
+            touchdowns: 0,
+            bounces: 0,
         }
     }
 

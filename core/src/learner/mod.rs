@@ -141,10 +141,15 @@ impl CheckOutcome {
         self.successes == self.trials
     }
 
-    /// The outcome of a check's walks, counted in episodes of `episode_s`.
-    pub fn of(walks: &[Walk], episode_s: f64) -> Self {
+    /// The outcome of a check's walks, counted in episodes of `episode_s`; walk `i`
+    /// succeeds when `succeeded(i, walk)` (e.g. [`Walk::walked`]).
+    pub fn of(walks: &[Walk], episode_s: f64, succeeded: impl Fn(usize, &Walk) -> bool) -> Self {
         CheckOutcome {
-            successes: walks.iter().filter(|w| w.walked()).count() as u32,
+            successes: walks
+                .iter()
+                .enumerate()
+                .filter(|(i, w)| succeeded(*i, w))
+                .count() as u32,
             trials: walks.len() as u32,
             episodes: walks
                 .iter()

@@ -329,7 +329,11 @@ impl NaturalActorCritic {
         mut row: IterationRecord,
         outcomes: &[WalkOutcome],
     ) -> Result<CurveRow> {
-        let outcome = CheckOutcome::of(&walks_of(outcomes, expected)?, self.params.episode_s);
+        let outcome = CheckOutcome::of(
+            &walks_of(outcomes, expected)?,
+            self.params.episode_s,
+            |_, w| w.walked(),
+        );
         self.state.episodes += outcome.episodes;
         self.state.simulated_s += outcome.simulated_s;
         if outcome.passed() {
@@ -522,6 +526,8 @@ mod tests {
                         distance_m: 0.5 * walk_s,
                         joint_work_j: 0.0,
                         min_hip_height_m: 0.8,
+                        touchdowns: 0,
+                        bounces: 0,
                     },
                     score_sum: std::array::from_fn(|j| ((i * 7 + j * 3) % 11) as f64 - 5.0),
                     reward: (i % 5) as f64,

@@ -16,6 +16,7 @@ use crate::actor::Theta;
 use crate::error::{check_positive, invalid, Error, Result};
 use crate::evaluate::{Walk, TEST_VARIANCE};
 use crate::params::ModelParams;
+use crate::terrain::Terrain;
 use nalgebra::{DMatrix, DVector};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -114,6 +115,11 @@ pub struct CmaEsParams {
     /// long walks): the test task draws a new perturbed start for every trial, and a gait
     /// whose start basin misses some of them falls within seconds. 0: none.
     pub check_start_walks: u32,
+    /// A check walk passes only when its feet bounced (touched the ground after less than
+    /// [`crate::sim::MIN_SWING_TIME_S`] in the air) at most this many times per touch-down:
+    /// gaits whose feet chatter walk 100 s and then fall after minutes, where clean gaits
+    /// bounce not at all (docs/robustness.md §5).
+    pub check_bounces_per_touchdown: f64,
 }
 
 impl Default for CmaEsParams {
@@ -133,6 +139,7 @@ impl Default for CmaEsParams {
             restart_after_failed_checks: 5,
             restart_after_generations_without_check: 30,
             check_start_walks: 0,
+            check_bounces_per_touchdown: 1.0,
         }
     }
 }
@@ -177,6 +184,10 @@ impl CmaEsParams {
             return Err(invalid("cma_es.check_trials", "must be at least 1"));
         }
         check_positive("cma_es.check_s", self.check_s)?;
+        crate::error::check_non_negative(
+            "cma_es.check_bounces_per_touchdown",
+            self.check_bounces_per_touchdown,
+        )?;
         Ok(())
     }
 
@@ -238,6 +249,8 @@ enum Phase {
     Checking {
         mean: Vec<f64>,
         row: Box<IterationRecord>,
+        /// Per check walk: on level ground, where its bounces count.
+        level: Vec<bool>,
     },
 }
 
@@ -557,8 +570,8 @@ impl BatchLearner for CmaEs {
                 candidates,
                 check_seed,
             } => self.tell_scores(&candidates, check_seed, &jobs, outcomes),
-            Phase::Checking { mean, row } => self
-                .tell_check(mean, jobs.len(), *row, outcomes)
+            Phase::Checking { mean, row, level } => self
+                .tell_check(mean, &level, *row, outcomes)
                 .map(|row| Told::Row(Box::new(row))),
         };
         // Walks of the wrong number: the learner is as before the generation.
@@ -639,18 +652,30 @@ impl CmaEs {
             jobs = set.check_jobs(jobs);
         }
         let row = Box::new(row);
-        Ok(Told::More(jobs, Phase::Checking { mean, row }))
+        let level = jobs
+            .iter()
+            .map(|job| job.model.terrain == Terrain::Level)
+            .collect();
+        Ok(Told::More(jobs, Phase::Checking { mean, row, level }))
     }
 
-    /// The check's walks: the generation's row.
+    /// The check's walks (`level`: which are on level ground): the generation's row.
     fn tell_check(
         &mut self,
         mean: Vec<f64>,
-        expected: usize,
+        level: &[bool],
         mut row: IterationRecord,
         outcomes: &[WalkOutcome],
     ) -> Result<CurveRow> {
-        let outcome = CheckOutcome::of(&walks_of(outcomes, expected)?, self.params.episode_s);
+        let max_bounces = self.params.check_bounces_per_touchdown;
+        let walks = walks_of(outcomes, level.len())?;
+        let outcome = CheckOutcome::of(&walks, self.params.episode_s, |i, w| {
+            if level[i] {
+                w.walked_cleanly(max_bounces)
+            } else {
+                w.walked()
+            }
+        });
         self.state.episodes += outcome.episodes;
         self.state.simulated_s += outcome.simulated_s;
         if outcome.passed() {
@@ -687,6 +712,60 @@ impl CmaEs {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::actor::ThetaPreset;
+
+    /// Walks of every job that walk their whole limit at 1 m/s, 100 touch-downs each and
+    /// `bounces` bounces.
+    fn walks(jobs: &[WalkJob], bounces: u32) -> Vec<WalkOutcome> {
+        jobs.iter()
+            .map(|job| {
+                WalkOutcome::Walk(Walk {
+                    walk_time_s: job.limit_s,
+                    fell: false,
+                    distance_m: job.limit_s,
+                    joint_work_j: 0.0,
+                    min_hip_height_m: 1.0,
+                    touchdowns: 100,
+                    bounces,
+                })
+            })
+            .collect()
+    }
+
+    /// A check walk whose feet bounce more often than they touch down fails on level
+    /// ground, and walks on a slope, where clean gaits scuff too; one bounce per touch-down
+    /// is allowed.
+    #[test]
+    fn a_check_walk_that_bounces_fails_on_level_ground_only() {
+        for (terrain, bounces, passes) in [
+            (Terrain::Level, 101, false),
+            (Terrain::Level, 100, true),
+            (Terrain::slope(5.7), 400, true),
+        ] {
+            let model = ModelParams {
+                terrain: terrain.clone(),
+                ..ModelParams::default()
+            };
+            let zero = ThetaPreset::Zero.theta(0.0);
+            let mut cma = CmaEs::new(model, CmaEsParams::default(), &zero, 1).unwrap();
+            let scoring = cma.ask_walks().unwrap();
+            let told = cma.tell_walks(&walks(&scoring, 0)).unwrap();
+            assert!(
+                told.is_none(),
+                "every candidate walked: the check is asked for"
+            );
+            let check = cma.ask_walks().unwrap();
+            assert_eq!(check.len(), 4);
+            assert!(check.iter().all(|job| job.model.terrain == terrain));
+            let Some(CurveRow::Iteration(row)) = cma.tell_walks(&walks(&check, bounces)).unwrap()
+            else {
+                panic!("the check ends the generation");
+            };
+            let expected = if passes { [4, 4] } else { [0, 4] };
+            assert_eq!(row.check, Some(expected), "{terrain:?}, {bounces} bounces");
+            assert_eq!(cma.state().passed.is_some(), passes);
+        }
+    }
 
     #[test]
     fn the_scoring_noise_follows_the_objective_unless_set() {
