@@ -4,8 +4,11 @@
 # each seed of SEEDS. A run whose θ is the default run's walks as that one does, so only the
 # walkers that differ are tested (100 trials of 1000 s, seed 1, θ9 = their test variance).
 # Writes OUT/summary.csv: seed, episodes (default, CHECK_S), same θ, successes of the
-# CHECK_S walker (empty where θ is the default's).
-#   CHECK_S=300 SEEDS=1-20 bash experiments/check_length.sh    # about 20 minutes on 2 cores
+# CHECK_S walker (empty where θ is the default's). BASE adds CMA-ES settings to both
+# variants, as JSON members: docs/robustness.md §5's figures are of checks that did not
+# count bounces,
+#   BASE='"check_bounces_per_touchdown": 1e9' CHECK_S=300 SEEDS=1-20 bash experiments/check_length.sh
+# (about 20 minutes on 2 cores).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cpg=./target/release/cpg-biped
@@ -14,13 +17,15 @@ CHECK_S=${CHECK_S:-300}
 SEEDS=${SEEDS:-1-20}
 OUT=${OUT:-runs/check-length-$CHECK_S}
 mkdir -p "$OUT"
-echo "{\"cma_es\": {\"check_s\": $CHECK_S}}" > "$OUT/learner.json"
+BASE=${BASE:-}
+echo "{\"cma_es\": {${BASE:+$BASE, }\"check_s\": $CHECK_S}}" > "$OUT/learner.json"
+echo "{\"cma_es\": {$BASE}}" > "$OUT/base.json"
 if [[ $SEEDS == *-* ]]; then seeds=$(seq "${SEEDS%-*}" "${SEEDS#*-}"); else seeds=${SEEDS//,/ }; fi
 echo "seed,episodes_default,episodes_check_$CHECK_S,same_theta,successes_check_$CHECK_S" > "$OUT/summary.csv"
 for seed in $seeds; do
     for variant in default "check-$CHECK_S"; do
         dir="$OUT/$variant/seed-$seed"
-        learner=cma-es
+        learner="$OUT/base.json"
         [ "$variant" = default ] || learner="$OUT/learner.json"
         [ -s "$dir/best.json" ] || "$cpg" train --learner "$learner" --from zero --episodes 5000 \
             --seed "$seed" --out "$dir" --force --quiet > /dev/null

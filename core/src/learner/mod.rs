@@ -159,6 +159,16 @@ impl CheckOutcome {
         }
     }
 
+    /// This check's walks and then `more`'s, as one check.
+    pub fn and(&self, more: &CheckOutcome) -> CheckOutcome {
+        CheckOutcome {
+            successes: self.successes + more.successes,
+            trials: self.trials + more.trials,
+            episodes: self.episodes + more.episodes,
+            simulated_s: self.simulated_s + more.simulated_s,
+        }
+    }
+
     /// Mean walking time of the check's walks, s.
     pub fn mean_walk_s(&self) -> f64 {
         self.simulated_s / self.trials as f64

@@ -145,10 +145,16 @@ impl TrainingSet {
                 ..first.clone()
             });
         }
+        self.cycle_jobs(&mut jobs);
+        jobs
+    }
+
+    /// Walk j of `jobs` walks condition j mod the set's size.
+    pub fn cycle_jobs(&self, jobs: &mut [WalkJob]) {
+        let n = self.conditions.len();
         for (j, job) in jobs.iter_mut().enumerate() {
             self.apply(&self.conditions[j % n], job);
         }
-        jobs
     }
 }
 

@@ -111,9 +111,10 @@ pub struct CmaEsParams {
     /// history length for TolFun, 10 + ⌈30·n/λ⌉ with n = 8 and λ = 12; walkers from θ = 0
     /// get their first check within 5–16 generations. 0: never.
     pub restart_after_generations_without_check: u32,
-    /// The check also walks this many fresh starts of `episode_s` (on the streams after its
-    /// long walks): the test task draws a new perturbed start for every trial, and a gait
-    /// whose start basin misses some of them falls within seconds. 0: none.
+    /// Once its long walks have passed, the check also walks this many fresh starts of
+    /// `episode_s` (on the streams after the long walks'), each of which must walk: the test
+    /// task draws a new perturbed start for every trial, and a gait whose start basin misses
+    /// some of them falls within seconds. 0: none.
     pub check_start_walks: u32,
     /// A check walk passes only when its feet bounced (touched the ground after less than
     /// [`crate::sim::MIN_SWING_TIME_S`] in the air) at most this many times per touch-down:
@@ -245,12 +246,18 @@ enum Phase {
         candidates: Vec<DVector<f64>>,
         check_seed: u64,
     },
-    /// The check of its new mean is out.
+    /// The check of its new mean is out: its long walks, then, once they pass, its start
+    /// walks.
     Checking {
         mean: Vec<f64>,
         row: Box<IterationRecord>,
-        /// Per check walk: on level ground, where its bounces count.
+        /// Per walk out: on level ground, where its bounces count.
         level: Vec<bool>,
+        /// The start walks, to walk once the long walks have passed (none: the check ends
+        /// with the walks out).
+        starts: Vec<WalkJob>,
+        /// The long walks' outcome, while the start walks are out.
+        long: Option<CheckOutcome>,
     },
 }
 
@@ -570,9 +577,13 @@ impl BatchLearner for CmaEs {
                 candidates,
                 check_seed,
             } => self.tell_scores(&candidates, check_seed, &jobs, outcomes),
-            Phase::Checking { mean, row, level } => self
-                .tell_check(mean, &level, *row, outcomes)
-                .map(|row| Told::Row(Box::new(row))),
+            Phase::Checking {
+                mean,
+                row,
+                level,
+                starts,
+                long,
+            } => self.tell_check(mean, *row, &level, starts, long, outcomes),
         };
         // Walks of the wrong number: the learner is as before the generation.
         InProgress::settle(before, told, &mut self.state, &mut self.generation)
@@ -643,30 +654,43 @@ impl CmaEs {
         let (theta, model) = self.decode(&mean, self.params.check_variance)?;
         let p = &self.params;
         let mut jobs = check_jobs(&model, &theta, check_seed, p.check_trials, p.check_s);
-        let starts = check_jobs(&model, &theta, check_seed, p.check_start_walks, p.episode_s);
-        jobs.extend(starts.into_iter().map(|job| WalkJob {
-            stream: job.stream + u64::from(p.check_trials),
-            ..job
-        }));
         if let Some(set) = &self.terrains {
             jobs = set.check_jobs(jobs);
         }
-        let row = Box::new(row);
-        let level = jobs
-            .iter()
-            .map(|job| job.model.terrain == Terrain::Level)
-            .collect();
-        Ok(Told::More(jobs, Phase::Checking { mean, row, level }))
+        // The start walks take the streams after the long walks'.
+        let first_start = jobs.len() as u64;
+        let mut starts: Vec<WalkJob> =
+            check_jobs(&model, &theta, check_seed, p.check_start_walks, p.episode_s)
+                .into_iter()
+                .map(|job| WalkJob {
+                    stream: job.stream + first_start,
+                    ..job
+                })
+                .collect();
+        if let Some(set) = &self.terrains {
+            set.cycle_jobs(&mut starts);
+        }
+        let phase = Phase::Checking {
+            mean,
+            row: Box::new(row),
+            level: on_level_ground(&jobs),
+            starts,
+            long: None,
+        };
+        Ok(Told::More(jobs, phase))
     }
 
-    /// The check's walks (`level`: which are on level ground): the generation's row.
+    /// The check's walks (`level`: which are on level ground): its start walks if the long
+    /// walks passed and `starts` are still to walk, else the generation's row.
     fn tell_check(
         &mut self,
         mean: Vec<f64>,
-        level: &[bool],
         mut row: IterationRecord,
+        level: &[bool],
+        starts: Vec<WalkJob>,
+        long: Option<CheckOutcome>,
         outcomes: &[WalkOutcome],
-    ) -> Result<CurveRow> {
+    ) -> Result<Told<Phase>> {
         let max_bounces = self.params.check_bounces_per_touchdown;
         let walks = walks_of(outcomes, level.len())?;
         let outcome = CheckOutcome::of(&walks, self.params.episode_s, |i, w| {
@@ -676,6 +700,17 @@ impl CmaEs {
                 w.walked()
             }
         });
+        if long.is_none() && outcome.passed() && !starts.is_empty() {
+            let phase = Phase::Checking {
+                mean,
+                row: Box::new(row),
+                level: on_level_ground(&starts),
+                starts: Vec::new(),
+                long: Some(outcome),
+            };
+            return Ok(Told::More(starts, phase));
+        }
+        let outcome = long.map_or(outcome, |long| long.and(&outcome));
         self.state.episodes += outcome.episodes;
         self.state.simulated_s += outcome.simulated_s;
         if outcome.passed() {
@@ -705,8 +740,15 @@ impl CmaEs {
         row.check = Some([outcome.successes, outcome.trials]);
         row.check_mean_walk_s = Some(outcome.mean_walk_s());
         row.theta = self.recommended()?.theta;
-        Ok(CurveRow::Iteration(row))
+        Ok(Told::Row(Box::new(CurveRow::Iteration(row))))
     }
+}
+
+/// Per job: its walk is on level ground, where the check counts bounces.
+fn on_level_ground(jobs: &[WalkJob]) -> Vec<bool> {
+    jobs.iter()
+        .map(|job| job.model.terrain == Terrain::Level)
+        .collect()
 }
 
 #[cfg(test)]
@@ -765,6 +807,54 @@ mod tests {
             assert_eq!(row.check, Some(expected), "{terrain:?}, {bounces} bounces");
             assert_eq!(cma.state().passed.is_some(), passes);
         }
+    }
+
+    /// The start walks are walked only once the long walks have passed, on the streams after
+    /// theirs; a start that falls fails the check, and a fall in the long walks ends it
+    /// without them.
+    #[test]
+    fn start_walks_follow_long_walks_that_passed() {
+        let params = CmaEsParams {
+            check_start_walks: 3,
+            ..CmaEsParams::default()
+        };
+        let zero = ThetaPreset::Zero.theta(0.0);
+        let fell = |mut o: Vec<WalkOutcome>| {
+            if let WalkOutcome::Walk(w) = &mut o[1] {
+                w.fell = true;
+            }
+            o
+        };
+        // Long walks that pass, then starts with a fall, then a check without the starts.
+        let mut cma = CmaEs::new(ModelParams::default(), params, &zero, 1).unwrap();
+        let scoring = cma.ask_walks().unwrap();
+        assert!(cma.tell_walks(&walks(&scoring, 0)).unwrap().is_none());
+        let long = cma.ask_walks().unwrap();
+        assert_eq!(long.len(), 4);
+        assert!(long.iter().all(|job| job.limit_s == 100.0));
+        assert!(cma.tell_walks(&walks(&long, 0)).unwrap().is_none());
+        let starts = cma.ask_walks().unwrap();
+        let streams: Vec<u64> = starts.iter().map(|job| job.stream).collect();
+        assert_eq!(streams, [4, 5, 6]);
+        assert!(starts
+            .iter()
+            .all(|job| job.limit_s == 10.0 && job.seed == long[0].seed));
+        let Some(CurveRow::Iteration(row)) = cma.tell_walks(&fell(walks(&starts, 0))).unwrap()
+        else {
+            panic!("the start walks end the check");
+        };
+        assert_eq!(row.check, Some([6, 7]));
+        assert!(cma.state().passed.is_none());
+        assert_eq!(cma.state().episodes, 24 + 40 + 3);
+
+        let mut cma = CmaEs::new(ModelParams::default(), params, &zero, 1).unwrap();
+        let scoring = cma.ask_walks().unwrap();
+        assert!(cma.tell_walks(&walks(&scoring, 0)).unwrap().is_none());
+        let long = cma.ask_walks().unwrap();
+        let Some(CurveRow::Iteration(row)) = cma.tell_walks(&fell(walks(&long, 0))).unwrap() else {
+            panic!("a fall in the long walks ends the check");
+        };
+        assert_eq!(row.check, Some([3, 4]));
     }
 
     #[test]
