@@ -116,10 +116,11 @@ pub struct CmaEsParams {
     /// task draws a new perturbed start for every trial, and a gait whose start basin misses
     /// some of them falls within seconds. 0: none.
     pub check_start_walks: u32,
-    /// A check walk passes only when its feet bounced (touched the ground after less than
-    /// [`crate::sim::MIN_SWING_TIME_S`] in the air) at most this many times per touch-down:
-    /// gaits whose feet chatter walk 100 s and then fall after minutes, where clean gaits
-    /// bounce not at all (docs/robustness.md §5).
+    /// On level ground, a check walk passes only when its feet bounced (touched the ground
+    /// after less than [`crate::sim::MIN_SWING_TIME_S`] in the air) at most this many times
+    /// per touch-down: gaits whose feet chatter walk 100 s and then fall after minutes, where
+    /// clean gaits bounce about once, at their first step. On slopes and rough ground clean
+    /// gaits scuff too, and bounces are not counted (docs/robustness.md §5).
     pub check_bounces_per_touchdown: f64,
 }
 
