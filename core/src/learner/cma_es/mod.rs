@@ -252,8 +252,6 @@ enum Phase {
     Checking {
         mean: Vec<f64>,
         row: Box<IterationRecord>,
-        /// Per walk out: on level ground, where its bounces count.
-        level: Vec<bool>,
         /// The start walks, to walk once the long walks have passed (none: the check ends
         /// with the walks out).
         starts: Vec<WalkJob>,
@@ -581,10 +579,9 @@ impl BatchLearner for CmaEs {
             Phase::Checking {
                 mean,
                 row,
-                level,
                 starts,
                 long,
-            } => self.tell_check(mean, *row, &level, starts, long, outcomes),
+            } => self.tell_check(mean, *row, &jobs, starts, long, outcomes),
         };
         // Walks of the wrong number: the learner is as before the generation.
         InProgress::settle(before, told, &mut self.state, &mut self.generation)
@@ -674,28 +671,27 @@ impl CmaEs {
         let phase = Phase::Checking {
             mean,
             row: Box::new(row),
-            level: on_level_ground(&jobs),
             starts,
             long: None,
         };
         Ok(Told::More(jobs, phase))
     }
 
-    /// The check's walks (`level`: which are on level ground): its start walks if the long
-    /// walks passed and `starts` are still to walk, else the generation's row.
+    /// The check's walks of `jobs`: its start walks if the long walks passed and `starts`
+    /// are still to walk, else the generation's row. Bounces count on level ground only.
     fn tell_check(
         &mut self,
         mean: Vec<f64>,
         mut row: IterationRecord,
-        level: &[bool],
+        jobs: &[WalkJob],
         starts: Vec<WalkJob>,
         long: Option<CheckOutcome>,
         outcomes: &[WalkOutcome],
     ) -> Result<Told<Phase>> {
         let max_bounces = self.params.check_bounces_per_touchdown;
-        let walks = walks_of(outcomes, level.len())?;
+        let walks = walks_of(outcomes, jobs.len())?;
         let outcome = CheckOutcome::of(&walks, self.params.episode_s, |i, w| {
-            if level[i] {
+            if jobs[i].model.terrain == Terrain::Level {
                 w.walked_cleanly(max_bounces)
             } else {
                 w.walked()
@@ -705,7 +701,6 @@ impl CmaEs {
             let phase = Phase::Checking {
                 mean,
                 row: Box::new(row),
-                level: on_level_ground(&starts),
                 starts: Vec::new(),
                 long: Some(outcome),
             };
@@ -743,13 +738,6 @@ impl CmaEs {
         row.theta = self.recommended()?.theta;
         Ok(Told::Row(Box::new(CurveRow::Iteration(row))))
     }
-}
-
-/// Per job: its walk is on level ground, where the check counts bounces.
-fn on_level_ground(jobs: &[WalkJob]) -> Vec<bool> {
-    jobs.iter()
-        .map(|job| job.model.terrain == Terrain::Level)
-        .collect()
 }
 
 #[cfg(test)]
