@@ -462,12 +462,16 @@ impl Learner for CmaEs {
             Some(g) => (
                 g.clone(),
                 format!(
-                    "CMA-ES mean that {}",
+                    "CMA-ES mean that {}{}",
                     passed_check(
                         self.terrains.as_ref(),
                         self.params.check_s,
                         self.params.check_trials
-                    )
+                    ),
+                    match self.params.check_start_walks {
+                        0 => String::new(),
+                        n => format!(", then {} s from {n} of {n} fresh starts", self.params.episode_s),
+                    }
                 ),
             ),
             None => match &self.state.best_check {
@@ -844,6 +848,18 @@ mod tests {
             panic!("a fall in the long walks ends the check");
         };
         assert_eq!(row.check, Some([3, 4]));
+
+        // Long walks and starts that pass: the recommendation names both.
+        let mut cma = CmaEs::new(ModelParams::default(), params, &zero, 1).unwrap();
+        for _ in 0..3 {
+            let jobs = cma.ask_walks().unwrap();
+            cma.tell_walks(&walks(&jobs, 0)).unwrap();
+        }
+        assert!(cma.state().passed.is_some());
+        assert_eq!(
+            cma.recommended().unwrap().selected_by,
+            "CMA-ES mean that walked 100 s in 4 of 4 fresh trials, then 10 s from 3 of 3 fresh starts"
+        );
     }
 
     #[test]
